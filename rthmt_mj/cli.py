@@ -1,0 +1,81 @@
+"""Command line: parses arguments and hands off to plain functions; errors become one line on
+stderr and a non-zero exit, never a traceback."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .errors import RthmtError
+
+
+def _cmd_run(args) -> int:
+    from .run import run_file
+
+    path, summary = run_file(args.scenario, args.set, args.seed, args.out,
+                             report=not args.no_report)
+    print(f"run folder: {path}")
+    print(f"outcome: {summary['outcome']}")
+    for key, value in summary["metrics"].items():
+        print(f"  {key}: {value}")
+    for warning in summary.get("warnings", []):
+        print(f"  warning: {warning}")
+    return 0
+
+
+def _cmd_bench(args) -> int:
+    from . import bench
+
+    result = bench.BENCHES[args.what](args)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for key, value in result.items():
+            print(f"{key}: {value}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="rthmt", description="Twin of a real-time hybrid "
+                                     "model testing rig for deep-water moored floaters.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="run a scenario (scenarios/*.toml)")
+    run.add_argument("scenario", type=Path)
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="override a scenario key, e.g. rig.carriage_mass_kg=5 (repeatable)")
+    run.add_argument("--seed", type=int, default=None)
+    run.add_argument("--out", type=Path, default=None, help="run folder (default: runs/...)")
+    run.add_argument("--no-report", action="store_true", help="skip report.png")
+    run.set_defaults(func=_cmd_run)
+
+    bench = sub.add_parser("bench", help="speed benchmarks")
+    bench.add_argument("what", choices=["rig"])
+    bench.add_argument("--seconds", type=float, default=20.0, help="simulated seconds")
+    bench.add_argument("--json", action="store_true")
+    bench.set_defaults(func=_cmd_bench)
+
+    from .fem import cli as fem_cli  # noqa: PLC0415 (sub-commands register themselves)
+    from .plc import cli as plc_cli  # noqa: PLC0415
+
+    fem_cli.register(sub)
+    plc_cli.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except RthmtError as exc:
+        print(f"rthmt: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rthmt: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,5 @@
+"""CLI sub-commands of this room (placeholder until the room is built)."""
+
+
+def register(sub) -> None:
+    return None

@@ -1,0 +1,72 @@
+"""Time series of every channel at the PLC cycle, written incrementally as Parquet parts.
+
+A run folder holds ``timeseries/part-NNNNNN.parquet``, one complete Parquet file per
+``flush_rows`` rows (1 s at 1 ms) or per ``flush_wall_s`` of wall time, whichever comes first. Each part is written to a temporary name and renamed, so a
+run killed with SIGKILL keeps every finished part: at most ``flush_rows`` cycles are lost.
+pandas (``pd.read_parquet(folder)``) and polars (``pl.read_parquet(folder / "*.parquet")``) read
+the folder as one table.
+"""
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+
+class TimeSeriesWriter:
+    """Rows are tuples in channel order, kept as Python tuples until a part is written (the
+    cheapest thing a 1 ms loop can do); a part is cast to typed columns on flush."""
+
+    def __init__(self, folder: Path, channels: dict[str, str], flush_rows: int = 1000,
+                 flush_wall_s: float = 0.5):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.names = list(channels)
+        self.dtypes = [np.dtype(t) for t in channels.values()]
+        self.flush_rows = flush_rows
+        self._rows: list[tuple] = []
+        self.flush_wall_s = flush_wall_s
+        self._last_flush = time.monotonic()
+        self.part = 0
+        self.rows_written = 0
+
+    def append(self, row: tuple) -> None:
+        rows = self._rows
+        rows.append(row)
+        n = len(rows)
+        if n >= self.flush_rows or (n % 50 == 0 and
+                                    time.monotonic() - self._last_flush > self.flush_wall_s):
+            self.flush()
+
+    def flush(self) -> None:
+        if not self._rows:
+            return
+        columns = list(zip(*self._rows))
+        table = pa.table({name: np.asarray(col, dtype=dtype)
+                          for name, dtype, col in zip(self.names, self.dtypes, columns)})
+        final = self.folder / f"part-{self.part:06d}.parquet"
+        tmp = final.with_suffix(".parquet.tmp")
+        pq.write_table(table, tmp)
+        os.replace(tmp, final)
+        self.part += 1
+        self.rows_written += len(self._rows)
+        self._rows = []
+        self._last_flush = time.monotonic()
+
+    def close(self) -> None:
+        self.flush()
+
+
+def read_timeseries(folder: str | Path):
+    """All parts of a run's time series as one pyarrow Table (sorted by part)."""
+    folder = Path(folder)
+    if (folder / "timeseries").is_dir():
+        folder = folder / "timeseries"
+    parts = sorted(folder.glob("part-*.parquet"))
+    if not parts:
+        raise FileNotFoundError(f"{folder}: no time series parts")
+    return pa.concat_tables([pq.read_table(p) for p in parts])

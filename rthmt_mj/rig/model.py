@@ -1,0 +1,121 @@
+"""The MuJoCo model of the rig: load ``models/rig.xml``, apply a RigConfig, named accessors.
+
+Lookups go by MJCF name, never by raw index, in the manner of dm_control's Physics.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..errors import RthmtError
+from .params import RigConfig
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+RIG_XML = MODELS_DIR / "rig.xml"
+
+
+class PhysicsWarning(RthmtError):
+    """MuJoCo raised a warning (bad qacc, constraint overflow...) during a step."""
+
+
+class RigModel:
+    """MjModel + MjData with accessors in physical terms (model scale)."""
+
+    JOINTS = ("drive_left_slide", "carriage_slide", "drive_right_slide")
+
+    def __init__(self, config: RigConfig, xml_path: Path = RIG_XML):
+        self.config = config
+        self.model = mujoco.MjModel.from_xml_path(str(xml_path))
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        jid = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in self.JOINTS}
+        self.qadr = {n: int(m.jnt_qposadr[i]) for n, i in jid.items()}
+        self.dadr = {n: int(m.jnt_dofadr[i]) for n, i in jid.items()}
+        self.q_left = self.qadr["drive_left_slide"]
+        self.q_carriage = self.qadr["carriage_slide"]
+        self.q_right = self.qadr["drive_right_slide"]
+        self.dof_carriage = self.dadr["carriage_slide"]
+        self.ten_left = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, "spring_left")
+        self.ten_right = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, "spring_right")
+        self.act_left = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "drive_left_motor")
+        self.act_right = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "drive_right_motor")
+        self.act_stiction = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "carriage_stiction")
+        self._apply(config)
+        self._warnings = [self.data.warning[i] for i in range(int(mujoco.mjtWarning.mjNWARNING))]
+        mujoco.mj_resetDataKeyframe(m, self.data, 0)
+        mujoco.mj_forward(m, self.data)
+
+    def _apply(self, c: RigConfig) -> None:
+        m = self.model
+        m.opt.timestep = c.physics_step_s
+        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "carriage")
+        scale = c.carriage_mass_kg / m.body_mass[body]
+        m.body_mass[body] = c.carriage_mass_kg
+        m.body_inertia[body] *= scale
+        for name in ("drive_left", "drive_right"):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            s = c.drive_wagon_mass_kg / m.body_mass[b]
+            m.body_mass[b] = c.drive_wagon_mass_kg
+            m.body_inertia[b] *= s
+            j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{name}_slide")
+            m.dof_frictionloss[m.jnt_dofadr[j]] = c.drive_wagon_friction_n
+        # Place the drive wagons so that each spring spans spring_length_home_m at home.
+        mujoco.mj_forward(m, self.data)
+        for name, ten, sign in (("drive_left", self.ten_left, -1.0),
+                                ("drive_right", self.ten_right, 1.0)):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            m.body_pos[b, 0] += sign * (c.spring_length_home_m - self.data.ten_length[ten])
+        k = c.spring_stiffness_n_per_m if c.springs_attached else 0.0
+        for ten in (self.ten_left, self.ten_right):
+            m.tendon_stiffness[ten] = k
+            m.tendon_lengthspring[ten] = c.spring_length_home_m - c.spring_preelongation_m
+        m.dof_frictionloss[self.dof_carriage] = c.friction_kinetic_n
+        mujoco.mj_setConst(m, self.data)
+
+    # --- state, model scale -------------------------------------------------------------
+    def carriage_position_m(self) -> float:
+        return float(self.data.qpos[self.q_carriage])
+
+    def carriage_velocity_m_per_s(self) -> float:
+        return float(self.data.qvel[self.dadr["carriage_slide"]])
+
+    def drive_positions_m(self) -> tuple[float, float]:
+        return float(self.data.qpos[self.q_left]), float(self.data.qpos[self.q_right])
+
+    def spring_lengths_m(self) -> tuple[float, float]:
+        return float(self.data.ten_length[self.ten_left]), float(self.data.ten_length[self.ten_right])
+
+    def spring_tensions_n(self) -> tuple[float, float]:
+        """Tension of each spring (positive when stretched), as its force ring sees it."""
+        m, d = self.model, self.data
+        return (float(m.tendon_stiffness[self.ten_left]
+                      * (d.ten_length[self.ten_left] - m.tendon_lengthspring[self.ten_left, 0])),
+                float(m.tendon_stiffness[self.ten_right]
+                      * (d.ten_length[self.ten_right] - m.tendon_lengthspring[self.ten_right, 0])))
+
+    def spring_state(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """((length_left, length_right), (tension_left, tension_right)) in m and N."""
+        length = self.data.ten_length
+        ll, lr = float(length[self.ten_left]), float(length[self.ten_right])
+        k = self.model.tendon_stiffness
+        rest = self.model.tendon_lengthspring
+        return (ll, lr), (float(k[self.ten_left] * (ll - rest[self.ten_left, 0])),
+                          float(k[self.ten_right] * (lr - rest[self.ten_right, 0])))
+
+    def set_qpos(self, carriage_m: float, left_m: float = 0.0, right_m: float = 0.0) -> None:
+        d = self.data
+        d.qpos[self.q_carriage] = carriage_m
+        d.qpos[self.q_left] = left_m
+        d.qpos[self.q_right] = right_m
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(self.model, d)
+
+    def step(self, nstep: int) -> None:
+        """Advance ``nstep`` physics steps; any MuJoCo warning becomes PhysicsWarning."""
+        mujoco.mj_step(self.model, self.data, nstep)
+        for i, w in enumerate(self._warnings):
+            if w.number:
+                name = mujoco.mjtWarning(i).name
+                raise PhysicsWarning(f"MuJoCo warning {name} at t={self.data.time:.4f} s")

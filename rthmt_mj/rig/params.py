@@ -1,0 +1,85 @@
+"""Parameters of the dry rig and its drives, model scale, SI units.
+
+Each default cites ../shared/reference/hybrid-testing-thesis.txt (section in brackets) or is an
+assumption explained beside it; every one is a scenario key (``rig.*``, ``drive.*``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..config import field, non_negative, one_of, positive
+
+
+@dataclass(frozen=True)
+class RigConfig:
+    carriage_mass_kg: float = field(15.0, check=positive, doc="[8.1.2] the most it could carry")
+    spring_stiffness_n_per_m: float = field(60.9, check=positive, doc="both springs [6]")
+    # Both springs are alike [6]; at home (drives at zero, carriage at the springs' equilibrium)
+    # each is stretched by the mean of the PLC's springOffset1 = 0.312 m and springOffset2 =
+    # 0.355 m [C.6] [derived]. Their difference is what one start-up left: the carriage stood
+    # 2.15 cm off equilibrium, inside the 2.3 cm that static friction holds, and the PLC
+    # calibrates its offsets against the force rings at each start (appendix E).
+    spring_preelongation_m: float = field(0.3335, check=positive, doc="[derived from C.6]")
+    # The 0.17-0.70 m linear range [6] is read as the spring's length between its hooks; the
+    # home length sits in its middle so the 0.25 m decay release [8.1] stays inside it.
+    spring_length_home_m: float = field(0.435, check=positive, doc="[assumption]")
+    spring_linear_min_m: float = field(0.17, check=positive, doc="[6]")
+    spring_linear_max_m: float = field(0.70, check=positive, doc="[6]")
+    springs_attached: bool = field(True, doc="false for the friction tests: carriage alone")
+    friction_static_n: float = field(2.81, check=non_negative, doc="[table 8.1] at 15 kg")
+    friction_kinetic_n: float = field(3.40, check=non_negative, doc="[table 8.1] at 0.15 m/s")
+    # Below this speed the carriage counts as stuck and the static limit applies [assumption:
+    # 1 mm/s, well under the 0.15 m/s tow speed and the decay's 0.7 m/s peak].
+    stick_velocity_m_per_s: float = field(0.001, check=positive, doc="[assumption]")
+    # Elastic displacement before sliding of a preloaded rolling bearing [assumption: 10 um,
+    # typical of linear guides, Dupont et al. 2002]; sets the stick anchor's stiffness.
+    presliding_displacement_m: float = field(1e-5, check=positive, doc="[assumption]")
+    # Friction is not scaled with the carriage mass: the thesis found the decay unchanged
+    # when mass was added [8.1.2]; bearing preload dominates.
+    drive_wagon_mass_kg: float = field(3.0, check=positive, doc="[assumption] AL3806 forcer+plate")
+    drive_wagon_friction_n: float = field(5.0, check=non_negative, doc="[assumption]")
+    # Encoders are zeroed wherever the carriage stands at start-up; friction leaves it
+    # 1-2 cm apart from start to start [5.2.13]: uniform in +-half of this.
+    start_position_scatter_m: float = field(0.02, check=non_negative, doc="[5.2.13] peak to peak")
+    physics_step_s: float = field(0.0005, check=positive, doc="[6.2.6] half the PLC cycle")
+    # Magnetic end switches cut torque when a drive wagon passes them [6.4]; the software
+    # limits (+-0.4 m left, +-0.35 m right [C.2, C.4]) sit inside them [assumption: 0.42 m].
+    end_switch_m: float = field(0.42, check=positive, doc="[6.4] [assumption: position]")
+
+
+# Drive tunings. Kv and the velocity limit are the two numbers the thesis does not give; they
+# are chosen so that the measurements of 8.0.1 and 8.1.1 come out when measured the same way
+# (tests/test_drive.py), see models/README.md.
+TUNINGS = {
+    # 2 s sine lags ~3 ms [8.0.1]; 6 cm step reaches 90 % in ~31 ms [8.0.1]
+    "default": {"kv_per_s": 250.0, "velocity_limit_m_per_s": 2.0},
+    # 6 cm step reaches 90 % in ~50 ms with the tuning used in the RTHMT tests [8.1.1]
+    "rthmt": {"kv_per_s": 70.0, "velocity_limit_m_per_s": 1.95},
+}
+
+
+@dataclass(frozen=True)
+class DriveConfig:
+    tuning: str = field("default", check=one_of(*TUNINGS), doc="[8.0.1] / [8.1.1]")
+    kv_per_s: float | None = field(None, doc="position loop gain; None: from tuning")
+    velocity_limit_m_per_s: float | None = field(None, doc="None: from tuning")
+    # Velocity controller Kp after halving [6.5]
+    velocity_kp_a_per_m_per_s: float = field(199.9, check=positive, doc="[6.5]")
+    # Velocity integral time [assumption: 10 ms; the thesis gives only Kp].
+    velocity_ti_s: float = field(0.010, check=positive, doc="[assumption]")
+    # AL3806-0000: 282 N continuous at 11.3 A (datasheet) -> 25 N/A.
+    force_constant_n_per_a: float = field(24.96, check=positive, doc="AL3806 datasheet")
+    peak_force_n: float = field(1400.0, check=positive, doc="[5]")
+    continuous_force_n: float = field(287.0, check=positive, doc="[5]")
+    # Peak force may be held 3 s from cold (AL3806 datasheet): tau = 3 s (Fp/Fc)^2 ~ 71 s.
+    thermal_time_constant_s: float = field(71.0, check=positive, doc="derived from datasheet")
+    position_bit_m: float = field(1e-7, check=positive, doc="[C.2-C.6] 1e-7 m per bit")
+    # Raw velocity LSB such that SHR(raw, 12) gives mm/s [assumption; the PLC shifts by 12 C.2].
+    velocity_raw_bit_m_per_s: float = field(1e-3 / 4096, check=positive, doc="[assumption]")
+
+    def resolved(self) -> tuple[float, float]:
+        tuning = TUNINGS[self.tuning]
+        kv = self.kv_per_s if self.kv_per_s is not None else tuning["kv_per_s"]
+        vlim = (self.velocity_limit_m_per_s if self.velocity_limit_m_per_s is not None
+                else tuning["velocity_limit_m_per_s"])
+        return kv, vlim

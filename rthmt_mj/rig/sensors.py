@@ -1,0 +1,80 @@
+"""What the PLC reads: the carriage encoder (UDINT), drive counts (DINT), force rings (REAL)."""
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+from scipy import signal
+
+UDINT_MOD = 1 << 32
+CARRIAGE_BIT_M = 1e-6  # 1 um per bit [C.5]
+
+
+def carriage_encoder_counts(surge_m: float) -> int:
+    """Incremental encoder on the carriage as a wrapping UDINT that counts negative: moving in
+    +x decrements it, so that ReadSurgePos [C.5] unwraps it at 2^32 - 1e6."""
+    return (-int(math.floor(surge_m / CARRIAGE_BIT_M + 0.5))) % UDINT_MOD
+
+
+def surge_from_counts(counts: int) -> float:
+    """The inverse, as ReadSurgePos computes it (valid for surge in (-4294 m, 1 m))."""
+    if counts > UDINT_MOD - 1_000_000:
+        return (UDINT_MOD - counts) * CARRIAGE_BIT_M
+    return -counts * CARRIAGE_BIT_M
+
+
+class ForceRing:
+    """HBM MX840 channel: analog Bessel low-pass, 20 Hz cut-off, sampled at 100 Hz [6.2.7].
+
+    The analog filter (4th order [assumption: the MX840's Bessel filters are 4th order]) is
+    discretized exactly (zero-order hold) at the PLC cycle; the output holds between the 100 Hz
+    samples, as the PLC sees a new value every 10 ms.
+    """
+
+    def __init__(self, cycle_s: float, cutoff_hz: float = 20.0, sample_hz: float = 100.0,
+                 order: int = 4):
+        zpk = signal.bessel(order, 2 * math.pi * cutoff_hz, btype="low", analog=True,
+                            norm="mag", output="zpk")
+        # Exact ZOH discretization, then second-order sections run in plain floats: the filter
+        # runs every 1 ms cycle for two rings, where numpy's per-call overhead would dominate.
+        ss = signal.cont2discrete(signal.zpk2ss(*zpk), cycle_s, method="zoh")[:4]
+        with warnings.catch_warnings():
+            # ZOH makes the numerator strictly proper; scipy warns about its ~1e-17 lead term.
+            warnings.simplefilter("ignore", signal.BadCoefficients)
+            sos = signal.zpk2sos(*signal.ss2zpk(*ss))
+        self._sos = [tuple(float(v) for v in row) for row in sos]
+        self._state = [[0.0, 0.0] for _ in self._sos]
+        self._hold_cycles = max(1, int(round(1.0 / (sample_hz * cycle_s))))
+        self._count = 0
+        self.value_n = 0.0
+        self.initialized = False
+
+    def reset(self, force_n: float) -> None:
+        """Start at steady state: the amplifier has been on before the test."""
+        u = force_n
+        for (b0, b1, b2, _a0, a1, a2), st in zip(self._sos, self._state):
+            y = u * (b0 + b1 + b2) / (1.0 + a1 + a2)
+            # transposed direct form II steady state
+            st[0] = y - b0 * u
+            st[1] = b2 * u - a2 * y
+            u = y
+        self.value_n = u
+        self._count = 0
+        self.initialized = True
+
+    def update(self, force_n: float) -> float:
+        if not self.initialized:
+            self.reset(force_n)
+        u = force_n
+        for (b0, b1, b2, _a0, a1, a2), st in zip(self._sos, self._state):
+            y = b0 * u + st[0]
+            st[0] = b1 * u - a1 * y + st[1]
+            st[1] = b2 * u - a2 * y
+            u = y
+        if self._count == 0:
+            self.value_n = u
+        self._count += 1
+        if self._count == self._hold_cycles:
+            self._count = 0
+        return self.value_n

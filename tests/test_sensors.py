@@ -1,0 +1,36 @@
+"""Sensors as the PLC reads them [C.5, 6.2.7]."""
+import math
+
+import pytest
+
+from rthmt_mj.rig.sensors import ForceRing, carriage_encoder_counts, surge_from_counts
+
+
+def test_carriage_encoder_counts_negative_and_wraps():
+    assert carriage_encoder_counts(0.0) == 0
+    assert carriage_encoder_counts(-0.001) == 1000
+    assert carriage_encoder_counts(+0.001) == 2**32 - 1000
+    for surge in (-0.4, -0.0123, 0.0, 0.000001, 0.2, 0.4):
+        assert surge_from_counts(carriage_encoder_counts(surge)) == pytest.approx(surge, abs=1e-6)
+
+
+def _gain(ring: ForceRing, freq_hz: float) -> float:
+    ring.reset(0.0)
+    out = []
+    for i in range(4000):
+        out.append(ring.update(math.sin(2 * math.pi * freq_hz * i * 0.001)))
+    return max(abs(v) for v in out[2000:])
+
+
+def test_force_ring_is_a_20_hz_low_pass():
+    assert _gain(ForceRing(0.001), 1.0) == pytest.approx(1.0, abs=0.01)
+    assert _gain(ForceRing(0.001), 20.0) == pytest.approx(math.sqrt(0.5), abs=0.06)
+    assert _gain(ForceRing(0.001), 80.0) < 0.1
+
+
+def test_force_ring_holds_between_100_hz_samples():
+    ring = ForceRing(0.001)
+    ring.reset(0.0)
+    values = [ring.update(1.0) for _ in range(100)]
+    changes = sum(1 for a, b in zip(values, values[1:]) if a != b)
+    assert changes <= 10  # a new value every 10 ms
