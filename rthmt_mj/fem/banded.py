@@ -1,0 +1,54 @@
+"""Assembly of the free-DOF Jacobian into LAPACK banded storage (half-bandwidth 5)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .model import FREE, Mesh
+
+BW = 5  # 3 DOFs per node, coupling to the next node only
+
+
+class BandedAssembler:
+    def __init__(self, mesh: Mesh):
+        free = np.flatnonzero(mesh.kind == FREE)
+        self.free_nodes = free
+        dof_node = -np.ones(len(mesh.kind), dtype=int)
+        dof_node[free] = np.arange(len(free))
+        self.dof_node = dof_node
+        self.ndof = 3 * len(free)
+        r, c = np.meshgrid(np.arange(3), np.arange(3), indexing="ij")
+        r, c = r.ravel(), c.ravel()
+        # diagonal blocks of the free nodes
+        base = 3 * np.arange(len(free))
+        self.diag_rows = (BW + r[None, :] - c[None, :]).repeat(len(free), 0).ravel()
+        self.diag_cols = (base[:, None] + c[None, :]).ravel()
+        # element blocks: both ends free -> off-diagonal blocks
+        ka, kb = dof_node[mesh.a], dof_node[mesh.b]
+        both = (ka >= 0) & (kb >= 0)
+        self.both = np.flatnonzero(both)
+        ia, ib = 3 * ka[both], 3 * kb[both]
+        if np.any(np.abs(ia - ib) != 3):
+            raise ValueError("mesh nodes are not numbered along the chains")
+        rows_ab = ia[:, None] + r[None, :]
+        cols_ab = ib[:, None] + c[None, :]
+        self.off_rows = (BW + rows_ab - cols_ab).ravel()
+        self.off_cols = cols_ab.ravel()
+        rows_ba = ib[:, None] + r[None, :]
+        cols_ba = ia[:, None] + c[None, :]
+        self.offT_rows = (BW + rows_ba - cols_ba).ravel()
+        self.offT_cols = cols_ba.ravel()
+        self.ab = np.zeros((2 * BW + 1, self.ndof))
+        self.Sa_free = mesh.Sa[free]
+        self.Sb_free = mesh.Sb[free]
+
+    def assemble(self, G: np.ndarray, node_blocks: np.ndarray) -> np.ndarray:
+        """G: (ne, 3, 3) element blocks (+ on both diagonals, - off), node_blocks: (nn, 3, 3)."""
+        g9 = G.reshape(-1, 9)
+        diag = node_blocks[self.free_nodes].reshape(-1, 9) + self.Sa_free @ g9 + self.Sb_free @ g9
+        ab = self.ab
+        ab.fill(0.0)
+        ab[self.diag_rows, self.diag_cols] = diag.ravel()
+        gb = G[self.both]
+        ab[self.off_rows, self.off_cols] = -gb.reshape(-1)
+        ab[self.offT_rows, self.offT_cols] = -gb.transpose(0, 2, 1).reshape(-1)
+        return ab

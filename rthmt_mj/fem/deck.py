@@ -1,0 +1,296 @@
+"""Reader for MoorDyn v2 input files (the subset a mooring FEM needs).
+
+Sections: LINE TYPES (or LINE DICTIONARY), POINTS (or CONNECTION PROPERTIES / NODE PROPERTIES),
+LINES (or LINE PROPERTIES), OPTIONS, and the closing dashed line. Each section has a header line
+with column names and a units line, then rows. Every fault raises DeckError naming the file,
+the line number and the reason; nothing here can crash on a malformed deck.
+
+Our own OPTIONS, beside MoorDyn's (WtrDpth, dtM, kBot, cBot, FrictionCoefficient, rho, g):
+  ``0:1.0;90:0.9;100:0  CurrentProfile`` depth (m, positive down) : speed (m/s) pairs, linear
+  between them, zero below the last; ``210  CurrentHeading`` direction the current flows to,
+  degrees from +x towards +y.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import RthmtError
+
+
+class DeckError(RthmtError):
+    def __init__(self, path: str, line: int | None, reason: str):
+        self.path, self.line, self.reason = path, line, reason
+        where = f"{path}:{line}" if line else path
+        super().__init__(f"{where}: {reason}")
+
+
+@dataclass(frozen=True)
+class LineType:
+    name: str
+    diameter_m: float
+    mass_per_m_kg: float
+    ea_n: float
+    ba_n_s: float  # negative: minus the damping ratio (MoorDyn convention)
+    cdn: float
+    can: float
+    cdt: float
+    cat: float
+
+
+@dataclass(frozen=True)
+class Point:
+    id: int
+    kind: str  # "fixed", "coupled", "free"
+    position_m: tuple[float, float, float]
+    mass_kg: float
+    volume_m3: float
+    cda_m2: float
+    ca: float
+    source_line: int
+
+
+@dataclass(frozen=True)
+class Line:
+    id: int
+    line_type: str
+    point_a: int
+    point_b: int
+    length_m: float
+    segments: int
+    source_line: int
+
+
+@dataclass
+class Deck:
+    path: str
+    line_types: dict[str, LineType] = field(default_factory=dict)
+    points: dict[int, Point] = field(default_factory=dict)
+    lines: list[Line] = field(default_factory=list)
+    options: dict[str, object] = field(default_factory=dict)
+
+    # options with MoorDyn's defaults
+    @property
+    def depth_m(self) -> float:
+        return float(self.options.get("wtrdpth", 0.0) or 0.0)
+
+    @property
+    def rho_kg_m3(self) -> float:
+        return float(self.options.get("rho", 1025.0))
+
+    @property
+    def g_m_s2(self) -> float:
+        return float(self.options.get("g", 9.80665))
+
+    @property
+    def kbot_pa_per_m(self) -> float:
+        return float(self.options.get("kbot", 3.0e6))
+
+    @property
+    def cbot_pa_s_per_m(self) -> float:
+        return float(self.options.get("cbot", 3.0e5))
+
+    @property
+    def friction_coefficient(self) -> float:
+        return float(self.options.get("frictioncoefficient", 0.0))
+
+    @property
+    def dtm_s(self) -> float | None:
+        value = self.options.get("dtm")
+        return float(value) if value is not None else None
+
+    @property
+    def current_profile(self) -> list[tuple[float, float]]:
+        return list(self.options.get("currentprofile", []))
+
+    @property
+    def current_heading_deg(self) -> float:
+        return float(self.options.get("currentheading", 0.0))
+
+
+SECTION_ALIASES = {
+    "line types": "types", "line dictionary": "types",
+    "points": "points", "connection properties": "points", "node properties": "points",
+    "connections": "points",
+    "lines": "lines", "line properties": "lines",
+    "options": "options", "solver options": "options",
+}
+KNOWN_SECTIONS = ("rod types", "body properties", "rod properties", "bodies", "rods",
+                  "failure", "outputs", "output", "control")
+POINT_KINDS = {"fixed": "fixed", "anchor": "fixed", "coupled": "coupled", "vessel": "coupled",
+               "fairlead": "coupled", "free": "free", "connect": "free"}
+
+
+def _number(text: str, path: str, lineno: int, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise DeckError(path, lineno, f"{what}: '{text}' is not a number") from None
+    if not math.isfinite(value):
+        raise DeckError(path, lineno, f"{what}: '{text}' is not finite")
+    return value
+
+
+def _int(text: str, path: str, lineno: int, what: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise DeckError(path, lineno, f"{what}: '{text}' is not an integer") from None
+
+
+def _section_of(line: str) -> str | None:
+    if not line.lstrip().startswith("--"):
+        return None
+    title = re.sub(r"[-=]+", " ", line).strip().lower()
+    title = re.sub(r"\(.*?\)", "", title).strip()
+    for key, name in SECTION_ALIASES.items():
+        if title.startswith(key):
+            return name
+    for key in KNOWN_SECTIONS:
+        if title.startswith(key):
+            return "ignored"
+    return "end" if title else "end"
+
+
+def read_deck(path: str | Path) -> Deck:
+    path = Path(path)
+    spath = str(path)
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except FileNotFoundError:
+        raise DeckError(spath, None, "deck file not found") from None
+    except OSError as exc:
+        raise DeckError(spath, None, f"cannot read: {exc.strerror}") from None
+    lines = text.splitlines()
+    deck = Deck(spath)
+    section = None
+    header_left = 0
+    closed = False
+    seen: set[str] = set()
+    for lineno, raw in enumerate(lines, start=1):
+        stripped = raw.strip()
+        if not stripped:
+            continue
+        new = _section_of(raw)
+        if new is not None:
+            if new == "end":
+                if "lines" in seen or "types" in seen:
+                    closed = True
+                    break
+                section = None
+                continue
+            section = new
+            seen.add(new)
+            header_left = 2 if new != "options" else 0
+            continue
+        if section is None or section == "ignored":
+            continue
+        if header_left:
+            header_left -= 1
+            # the units line starts with '(' ; a header line starts with a letter
+            continue
+        fields = stripped.split()
+        if section == "types":
+            _type_row(deck, fields, spath, lineno)
+        elif section == "points":
+            _point_row(deck, fields, spath, lineno)
+        elif section == "lines":
+            _line_row(deck, fields, spath, lineno)
+        elif section == "options":
+            _option_row(deck, fields, spath, lineno)
+    if not closed:
+        raise DeckError(spath, len(lines), "the deck ends without its closing dashed line "
+                        "(truncated?)")
+    _check(deck)
+    return deck
+
+
+def _type_row(deck: Deck, f: list[str], path: str, n: int) -> None:
+    if len(f) < 10:
+        raise DeckError(path, n, f"LINE TYPES row has {len(f)} columns, expected 10 "
+                        "(Name Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx)")
+    name = f[0]
+    if name in deck.line_types:
+        raise DeckError(path, n, f"line type '{name}' is defined twice")
+    num = [_number(v, path, n, col) for v, col in zip(
+        f[1:10], ("Diam", "Mass/m", "EA", "BA/-zeta", "EI", "Cd", "Ca", "CdAx", "CaAx"))]
+    diam, mass, ea, ba, _ei, cd, ca, cdax, caax = num
+    for value, col in ((diam, "Diam"), (mass, "Mass/m"), (ea, "EA")):
+        if value <= 0:
+            raise DeckError(path, n, f"{col} of line type '{name}' must be > 0")
+    deck.line_types[name] = LineType(name, diam, mass, ea, ba, cd, ca, cdax, caax)
+
+
+def _point_row(deck: Deck, f: list[str], path: str, n: int) -> None:
+    if len(f) < 9:
+        raise DeckError(path, n, f"POINTS row has {len(f)} columns, expected 9 "
+                        "(ID Attachment X Y Z Mass Volume CdA Ca)")
+    pid = _int(f[0], path, n, "point ID")
+    kind = POINT_KINDS.get(f[1].lower())
+    if kind is None:
+        raise DeckError(path, n, f"point {pid}: attachment '{f[1]}' is not Fixed, Coupled or Free")
+    x, y, z, mass, vol, cda, ca = (_number(v, path, n, col) for v, col in zip(
+        f[2:9], ("X", "Y", "Z", "Mass", "Volume", "CdA", "Ca")))
+    if pid in deck.points:
+        raise DeckError(path, n, f"point {pid} is defined twice")
+    deck.points[pid] = Point(pid, kind, (x, y, z), mass, vol, cda, ca, n)
+
+
+def _line_row(deck: Deck, f: list[str], path: str, n: int) -> None:
+    if len(f) < 6:
+        raise DeckError(path, n, f"LINES row has {len(f)} columns, expected 7 "
+                        "(ID LineType AttachA AttachB UnstrLen NumSegs Outputs)")
+    lid = _int(f[0], path, n, "line ID")
+    a = _int(f[2], path, n, "AttachA")
+    b = _int(f[3], path, n, "AttachB")
+    length = _number(f[4], path, n, "UnstrLen")
+    segs = _int(f[5], path, n, "NumSegs")
+    if length <= 0:
+        raise DeckError(path, n, f"line {lid}: UnstrLen must be > 0, got {length}")
+    if segs < 1:
+        raise DeckError(path, n, f"line {lid}: NumSegs must be >= 1, got {segs}")
+    deck.lines.append(Line(lid, f[1], a, b, length, segs, n))
+
+
+def _option_row(deck: Deck, f: list[str], path: str, n: int) -> None:
+    if len(f) < 2:
+        raise DeckError(path, n, "OPTIONS row needs a value and a name")
+    value, name = f[0], f[1].lower()
+    if name == "currentprofile":
+        pairs = []
+        for item in value.split(";"):
+            if ":" not in item:
+                raise DeckError(path, n, f"CurrentProfile item '{item}' is not depth:speed")
+            d, s = item.split(":", 1)
+            pairs.append((_number(d, path, n, "CurrentProfile depth"),
+                          _number(s, path, n, "CurrentProfile speed")))
+        depths = [p[0] for p in pairs]
+        if depths != sorted(depths):
+            raise DeckError(path, n, "CurrentProfile depths must increase")
+        deck.options[name] = pairs
+    else:
+        try:
+            deck.options[name] = float(value)
+        except ValueError:
+            deck.options[name] = value
+
+
+def _check(deck: Deck) -> None:
+    p = deck.path
+    if not deck.lines:
+        raise DeckError(p, None, "the deck has no LINES")
+    for line in deck.lines:
+        if line.line_type not in deck.line_types:
+            raise DeckError(p, line.source_line, f"line {line.id}: unknown line type "
+                            f"'{line.line_type}'")
+        for end in (line.point_a, line.point_b):
+            if end not in deck.points:
+                raise DeckError(p, line.source_line, f"line {line.id}: point {end} is not "
+                                "defined in POINTS")
+    if "wtrdpth" in deck.options:
+        try:
+            float(deck.options["wtrdpth"])
+        except (TypeError, ValueError):
+            raise DeckError(p, None, "WtrDpth must be a number") from None

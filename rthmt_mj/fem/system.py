@@ -1,0 +1,305 @@
+"""MooringSystem: the API in the spirit of MoorDyn's, full scale SI.
+
+    ms = MooringSystem.from_moordyn("deck.txt")
+    f = ms.initialize(x_coupled)          # static equilibrium, forces on the coupled points
+    f = ms.step(x, v, t, dt)              # x, v at time t, moved on linearly over dt (as MoorDyn)
+    ms.fairlead_tensions(); ms.node_positions(line)
+
+Time integration is Newmark (default beta = 1/3.9, gamma = 0.505, RIFLEX's settings in thesis
+5.2.11) with Newton iterations on the banded free-DOF system, so the step is set by accuracy,
+not by the axial wave speed.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.linalg import solve_banded
+
+from ..errors import RthmtError
+from .banded import BW, BandedAssembler
+from .catenary import solve_catenary
+from .deck import Deck, read_deck
+from .forces import Environment, Evaluator
+from .model import COUPLED, FREE, build_mesh
+
+
+class FEMDivergence(RthmtError):
+    """Newton did not converge, or the state became non-finite."""
+
+
+@dataclass(frozen=True)
+class Integration:
+    beta: float = 1 / 3.9
+    gamma: float = 0.505
+    tolerance_m: float = 1e-5  # Newton correction, 0.01 mm
+    max_iterations: int = 20
+
+
+class MooringSystem:
+    def __init__(self, deck: Deck, segments_scale: float = 1.0, elements_per_line: int | None = None,
+                 integration: Integration = Integration(), friction: bool = True,
+                 rayleigh_mass_per_s: float = 0.0, rayleigh_stiffness_s: float = 0.0):
+        self.deck = deck
+        self.mesh = build_mesh(deck, segments_scale, elements_per_line)
+        self.env = Environment(deck.depth_m, deck.rho_kg_m3, deck.g_m_s2, deck.kbot_pa_per_m,
+                               deck.cbot_pa_s_per_m,
+                               deck.friction_coefficient if friction else 0.0,
+                               tuple(deck.current_profile), deck.current_heading_deg,
+                               rayleigh_mass_per_s=rayleigh_mass_per_s,
+                               rayleigh_stiffness_s=rayleigh_stiffness_s)
+        self.evaluator = Evaluator(self.mesh, self.env)
+        self.assembler = BandedAssembler(self.mesh)
+        self.integration = integration
+        n = len(self.mesh.X0)
+        self.X = self.mesh.X0.copy()
+        self.V = np.zeros((n, 3))
+        self.A = np.zeros((n, 3))
+        self.T = np.zeros(len(self.mesh.L0))
+        self.time_s = 0.0
+        self.free = self.assembler.free_nodes
+        self.coupled_x0 = np.concatenate([self.mesh.X0[nodes[0]] for nodes in self.mesh.coupled_nodes])
+        self._breaks: list[tuple[int, float]] = []
+        self.F = np.zeros((n, 3))
+        m = self.mesh
+        self._coupled_elements = [[int(np.flatnonzero((m.a == node) | (m.b == node))[0])
+                                   for node in nodes] for nodes in m.coupled_nodes]
+        self.iterations_last = 0
+        self.debug = False
+
+    @classmethod
+    def from_moordyn(cls, path: str | Path, **kwargs) -> "MooringSystem":
+        return cls(read_deck(path), **kwargs)
+
+    # ---------------------------------------------------------------- geometry helpers
+    @property
+    def n_coupled(self) -> int:
+        return len(self.mesh.coupled_points)
+
+    @property
+    def n_lines(self) -> int:
+        return len(self.mesh.chains)
+
+    def _set_coupled(self, x: np.ndarray, v: np.ndarray | None = None) -> None:
+        x = np.asarray(x, float).reshape(-1, 3)
+        if len(x) != self.n_coupled:
+            raise ValueError(f"expected {3 * self.n_coupled} coupled coordinates, got {x.size}")
+        for k, nodes in enumerate(self.mesh.coupled_nodes):
+            self.X[nodes] = x[k]
+            self.V[nodes] = 0.0 if v is None else np.asarray(v, float).reshape(-1, 3)[k]
+
+    def coupled_forces(self) -> np.ndarray:
+        """Force of the lines on each coupled point (3 per point, N): at each line end node the
+        tension of the end element plus the node's share of weight, drag and seabed reaction,
+        as MoorDyn reports it; a broken line gives nothing."""
+        out = np.zeros((self.n_coupled, 3))
+        broken = self.evaluator.broken
+        for k, nodes in enumerate(self.mesh.coupled_nodes):
+            for node, element in zip(nodes, self._coupled_elements[k]):
+                if not broken[element]:
+                    out[k] += self.F[node]
+        return out.ravel()
+
+    def _end_elements(self):
+        """(fairlead element, sign), (anchor element) per chain: the chain's ends."""
+        ends = []
+        for chain in self.mesh.chains:
+            first, last = chain.elements[0], chain.elements[-1]
+            kind_first = self.mesh.kind[chain.nodes[0]]
+            if kind_first == COUPLED and self.mesh.kind[chain.nodes[-1]] != COUPLED:
+                ends.append((first, last))
+            else:
+                ends.append((last, first))
+        return ends
+
+    def _end_nodes(self, line: int) -> tuple[int, int]:
+        """(fairlead node, anchor node) of mooring line ``line``."""
+        nodes = self.mesh.chains[line].nodes
+        if self._fairlead_is_last(line):
+            return int(nodes[-1]), int(nodes[0])
+        return int(nodes[0]), int(nodes[-1])
+
+    def fairlead_tensions(self) -> np.ndarray:
+        """Tension (N) at the fairlead (coupled) end of each mooring line, deck order: the
+        magnitude of the line's force on its end point."""
+        out = []
+        for line in range(self.n_lines):
+            node, _ = self._end_nodes(line)
+            cut = self.evaluator.broken[self.mesh.chains[line].elements].any()
+            out.append(0.0 if cut else float(np.linalg.norm(self.F[node])))
+        return np.array(out)
+
+    def anchor_tensions(self) -> np.ndarray:
+        return np.array([float(np.linalg.norm(self.F[self._end_nodes(line)[1]]))
+                         for line in range(self.n_lines)])
+
+    def node_positions(self, line: int) -> np.ndarray:
+        """(n, 3) node positions of mooring line ``line`` (0-based, anchor to fairlead)."""
+        chain = self.mesh.chains[line]
+        nodes = chain.nodes
+        if self.mesh.kind[nodes[0]] == COUPLED and self.mesh.kind[nodes[-1]] != COUPLED:
+            nodes = nodes[::-1]
+        return self.X[nodes].copy()
+
+    def node_tensions(self, line: int) -> np.ndarray:
+        return self.T[self.mesh.chains[line].elements].copy()
+
+    def break_line(self, line: int, at_time_s: float) -> None:
+        """Cut mooring line ``line`` at its fairlead at ``at_time_s``."""
+        if not 0 <= line < self.n_lines:
+            raise ValueError(f"line {line} out of range 0..{self.n_lines - 1}")
+        self._breaks.append((line, at_time_s))
+
+    # ---------------------------------------------------------------- statics
+    def _catenary_start(self) -> None:
+        """Place each chain's nodes on an elastic catenary with its mean properties."""
+        m, depth = self.mesh, self.env.depth_m
+        for chain in m.chains:
+            nodes, elems = chain.nodes, chain.elements
+            p0, p1 = self.X[nodes[0]], self.X[nodes[-1]]
+            low, high = (p0, p1) if p0[2] <= p1[2] else (p1, p0)
+            order = 1 if p0[2] <= p1[2] else -1
+            L = m.L0[elems].sum()
+            w = max(float((m.w[elems] * m.L0[elems]).sum() / L), 1.0)
+            EA = float(L / (m.L0[elems] / m.EA[elems]).sum())
+            horiz = high[:2] - low[:2]
+            X = float(np.linalg.norm(horiz))
+            Z = float(high[2] - low[2])
+            s = np.concatenate([[0.0], np.cumsum(m.L0[elems][::order])])
+            try:
+                if X <= 0:
+                    raise ValueError
+                sol = solve_catenary(X, Z, L, w, EA)
+                x, z = sol.profile(s)
+            except ValueError:
+                x = s / L * X
+                z = s / L * Z
+            u = horiz / X if X > 0 else np.zeros(2)
+            pts = np.zeros((len(s), 3))
+            pts[:, :2] = low[:2] + x[:, None] * u
+            pts[:, 2] = low[2] + z
+            if order == -1:
+                pts = pts[::-1]
+            inner = m.kind[nodes] == FREE
+            self.X[nodes[inner]] = pts[inner]
+            # keep grounded nodes on the seabed
+            below = self.X[nodes, 2] < -depth
+            self.X[nodes[below], 2] = -depth
+
+    def solve_statics(self, tolerance_n: float = 1e-3, max_iterations: int = 300) -> None:
+        """Newton-Levenberg iterations on the free nodes from the current positions."""
+        ev, asm = self.evaluator, self.assembler
+        free = self.free
+        zeros = np.zeros_like(self.V)
+        mass = ev.node_mass_iso[free].repeat(3)
+        lam = 1.0
+        F, T, blocks = ev.evaluate(self.X, zeros)
+        res = float(np.abs(F[free]).max())
+        for _ in range(max_iterations):
+            Ke, Ce, Kloc, Cloc, Mloc = blocks
+            ab = asm.assemble(Ke, Kloc)
+            ab[BW] += lam * mass
+            dx = solve_banded((BW, BW), ab, F[free].ravel(), check_finite=False)
+            trial = self.X.copy()
+            trial[free] += dx.reshape(-1, 3)
+            F2, T2, blocks2 = ev.evaluate(trial, zeros)
+            res2 = float(np.abs(F2[free]).max())
+            if np.isfinite(res2) and res2 < res:
+                self.X, F, T, blocks, res = trial, F2, T2, blocks2, res2
+                lam = max(lam * 0.2, 1e-9)
+                scale = float(np.abs(dx).max())
+                if res < tolerance_n * max(1.0, 1e-6 * float(np.abs(T).max())) and scale < 1e-7:
+                    break
+            else:
+                lam *= 10.0
+                if lam > 1e12:
+                    break
+        if not np.isfinite(res) or res > 1.0 * max(1.0, 1e-6 * float(np.abs(T).max())) * 10:
+            raise FEMDivergence(f"statics did not converge (largest residual {res:.3g} N)")
+        self.T = T
+        self.F = F
+        self.statics_residual_n = res
+
+    def initialize(self, x_coupled=None) -> np.ndarray:
+        """Static equilibrium with the coupled points at ``x_coupled`` (default: the deck's)."""
+        self._set_coupled(self.coupled_x0 if x_coupled is None else x_coupled)
+        self._catenary_start()
+        self.solve_statics()
+        self.V[:] = 0.0
+        self.A[:] = 0.0
+        self.time_s = 0.0
+        return self.coupled_forces()
+
+    def resolve_statics(self, x_coupled) -> np.ndarray:
+        """Static equilibrium at new coupled positions, starting from the present state."""
+        self._set_coupled(x_coupled)
+        self.solve_statics()
+        return self.coupled_forces()
+
+    # ---------------------------------------------------------------- dynamics
+    def step(self, x, v, t: float, dt: float) -> np.ndarray:
+        """Advance from t to t + dt with the coupled points moving from ``x`` at velocity ``v``
+        (MoorDyn's convention); returns the forces on the coupled points (N, 3 per point)."""
+        x = np.asarray(x, float)
+        v = np.asarray(v, float)
+        for line, when in self._breaks:
+            if t + dt >= when:
+                self.evaluator.broken[self.mesh.chains[line].elements[
+                    [0, -1][int(self._fairlead_is_last(line))]]] = True
+        self._set_coupled(x + v * dt, v)
+        it = self.integration
+        beta, gamma = it.beta, it.gamma
+        c0 = 1.0 / (beta * dt * dt)
+        cg = gamma / (beta * dt)
+        free = self.free
+        Xn, Vn, An = self.X[free].copy(), self.V[free].copy(), self.A[free].copy()
+        # predictor: constant acceleration
+        Xf = Xn + dt * Vn + 0.5 * dt * dt * An
+        ev, asm = self.evaluator, self.assembler
+        hydro_t = ev.tangents(self.X)  # lagged over the step (see Evaluator.evaluate)
+        engage = ev.damper_engagement(self.X)
+        converged = False
+        for k in range(it.max_iterations):
+            Af = c0 * (Xf - Xn) - Vn / (beta * dt) - (0.5 / beta - 1.0) * An
+            Vf = Vn + dt * ((1.0 - gamma) * An + gamma * Af)
+            self.X[free] = Xf
+            self.V[free] = Vf
+            F, T, (Ke, Ce, Kloc, Cloc, Mloc) = ev.evaluate(self.X, self.V, hydro_tangent=hydro_t,
+                                                           damper_engagement=engage)
+            Mfree = Mloc[free]
+            r = np.einsum("nij,nj->ni", Mfree, Af) - F[free]
+            ab = asm.assemble(Ke + cg * Ce, Kloc + cg * Cloc + c0 * Mloc)
+            dx = solve_banded((BW, BW), ab, -r.ravel(), check_finite=False).reshape(-1, 3)
+            if k >= 8:  # slow convergence: damp the correction (kinks, contact switching)
+                dx *= 0.5
+            Xf = Xf + dx
+            step_size = float(np.abs(dx).max())
+            if self.debug:
+                j = int(np.abs(r).max(axis=1).argmax())
+                node = free[j]
+                el = np.flatnonzero((self.mesh.a == node) | (self.mesh.b == node))
+                print(k, step_size, float(np.abs(r).max()), node, self.X[node], T[el],
+                      np.abs(dx).max(axis=1).argmax())
+            if not math.isfinite(step_size):
+                break
+            if step_size < it.tolerance_m:
+                converged = True
+                break
+        self.iterations_last = k + 1
+        if not converged:
+            raise FEMDivergence(f"Newton did not converge at t={t + dt:.3f} s "
+                                f"(last correction {step_size:.3g} m)")
+        Af = c0 * (Xf - Xn) - Vn / (beta * dt) - (0.5 / beta - 1.0) * An
+        Vf = Vn + dt * ((1.0 - gamma) * An + gamma * Af)
+        self.X[free], self.V[free], self.A[free] = Xf, Vf, Af
+        self.F, self.T, _ = ev.evaluate(self.X, self.V, jacobian=False, hydro_tangent=hydro_t,
+                                          damper_engagement=engage)
+        self.time_s = t + dt
+        return self.coupled_forces()
+
+    def _fairlead_is_last(self, line: int) -> bool:
+        chain = self.mesh.chains[line]
+        return not (self.mesh.kind[chain.nodes[0]] == COUPLED
+                    and self.mesh.kind[chain.nodes[-1]] != COUPLED)
