@@ -1,11 +1,33 @@
-"""Assembly of the free-DOF Jacobian into LAPACK banded storage (half-bandwidth 5)."""
+"""Assembly of the free-DOF Jacobian into LAPACK banded storage (half-bandwidth 5), with a
+factorization that can be reused over Newton iterations (dgbtrf / dgbtrs)."""
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import lapack
 
 from .model import FREE, Mesh
 
 BW = 5  # 3 DOFs per node, coupling to the next node only
+DIAG = 2 * BW  # row of the main diagonal in LAPACK's (3 BW + 1)-row storage
+
+
+class SolverError(Exception):
+    pass
+
+
+def factor(ab: np.ndarray):
+    lu, piv, info = lapack.dgbtrf(ab, BW, BW, overwrite_ab=1)
+    if info != 0:
+        raise SolverError(f"singular banded matrix (dgbtrf info {info})")
+    return lu, piv
+
+
+def solve(lu_piv, rhs: np.ndarray) -> np.ndarray:
+    lu, piv = lu_piv
+    x, info = lapack.dgbtrs(lu, BW, BW, rhs, piv)
+    if info != 0:
+        raise SolverError(f"banded solve failed (dgbtrs info {info})")
+    return x
 
 
 class BandedAssembler:
@@ -20,7 +42,7 @@ class BandedAssembler:
         r, c = r.ravel(), c.ravel()
         # diagonal blocks of the free nodes
         base = 3 * np.arange(len(free))
-        self.diag_rows = (BW + r[None, :] - c[None, :]).repeat(len(free), 0).ravel()
+        self.diag_rows = (DIAG + r[None, :] - c[None, :]).repeat(len(free), 0).ravel()
         self.diag_cols = (base[:, None] + c[None, :]).ravel()
         # element blocks: both ends free -> off-diagonal blocks
         ka, kb = dof_node[mesh.a], dof_node[mesh.b]
@@ -31,22 +53,26 @@ class BandedAssembler:
             raise ValueError("mesh nodes are not numbered along the chains")
         rows_ab = ia[:, None] + r[None, :]
         cols_ab = ib[:, None] + c[None, :]
-        self.off_rows = (BW + rows_ab - cols_ab).ravel()
+        self.off_rows = (DIAG + rows_ab - cols_ab).ravel()
         self.off_cols = cols_ab.ravel()
         rows_ba = ib[:, None] + r[None, :]
         cols_ba = ia[:, None] + c[None, :]
-        self.offT_rows = (BW + rows_ba - cols_ba).ravel()
+        self.offT_rows = (DIAG + rows_ba - cols_ba).ravel()
         self.offT_cols = cols_ba.ravel()
-        self.ab = np.zeros((2 * BW + 1, self.ndof))
-        self.Sa_free = mesh.Sa[free]
-        self.Sb_free = mesh.Sb[free]
+        self.ab = np.zeros((3 * BW + 1, self.ndof), order="F")
+        # each free node is end a of at most one element and end b of at most one
+        self.a_free = np.flatnonzero(ka >= 0)
+        self.b_free = np.flatnonzero(kb >= 0)
+        self.a_node = ka[self.a_free]
+        self.b_node = kb[self.b_free]
 
     def assemble(self, G: np.ndarray, node_blocks: np.ndarray) -> np.ndarray:
         """G: (ne, 3, 3) element blocks (+ on both diagonals, - off), node_blocks: (nn, 3, 3)."""
         g9 = G.reshape(-1, 9)
-        diag = node_blocks[self.free_nodes].reshape(-1, 9) + self.Sa_free @ g9 + self.Sb_free @ g9
-        ab = self.ab
-        ab.fill(0.0)
+        diag = node_blocks[self.free_nodes].reshape(-1, 9)
+        diag[self.a_node] += g9[self.a_free]
+        diag[self.b_node] += g9[self.b_free]
+        ab = np.zeros_like(self.ab)
         ab[self.diag_rows, self.diag_cols] = diag.ravel()
         gb = G[self.both]
         ab[self.off_rows, self.off_cols] = -gb.reshape(-1)

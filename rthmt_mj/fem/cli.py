@@ -1,5 +1,173 @@
-"""CLI sub-commands of this room (placeholder until the room is built)."""
+"""``rthmt fem ...``: statics, restoring, dynamic, bench of a MoorDyn deck (full scale)."""
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import RthmtError
+
+
+def parse_offsets(text: str) -> list[float]:
+    """'-40:40:10' (start:stop:step, stop included) or '1,2,5'."""
+    try:
+        if ":" in text:
+            start, stop, step = (float(v) for v in text.split(":"))
+            if step <= 0:
+                raise ValueError
+            n = int(np.floor((stop - start) / step + 1e-9)) + 1
+            return [round(start + i * step, 10) for i in range(n)]
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise RthmtError(f"--offsets: expected START:STOP:STEP or a comma list, got {text!r}") from None
+
+
+def _mesh(args) -> dict:
+    out = {}
+    if getattr(args, "elements_per_line", None):
+        out["elements_per_line"] = args.elements_per_line
+    if getattr(args, "segments_scale", None):
+        out["segments_scale"] = args.segments_scale
+    return out
+
+
+def _print(result: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    for key, value in result.items():
+        if isinstance(value, list) and value and isinstance(value[0], float):
+            value = ", ".join(f"{v:.6g}" for v in value)
+        print(f"{key}: {value}")
+
+
+def _statics(args) -> int:
+    from .analysis import statics
+
+    _print(statics(str(args.deck), **_mesh(args)), args.json)
+    return 0
+
+
+def _restoring(args) -> int:
+    from .analysis import restoring
+
+    _print(restoring(str(args.deck), args.axis, parse_offsets(args.offsets), **_mesh(args)),
+           args.json)
+    return 0
+
+
+def _dynamic(args) -> int:
+    from .analysis import dynamic
+
+    if args.duration < 2 * args.period:
+        raise RthmtError("--duration must cover at least two periods")
+    _print(dynamic(str(args.deck), args.axis, args.amplitude, args.period, args.ramp,
+                   args.duration, args.dt, **_mesh(args)), args.json)
+    return 0
+
+
+def _bench(args) -> int:
+    from . import analysis
+
+    ours = analysis.bench(str(args.deck), args.duration, args.dt, args.amplitude, args.period,
+                          **_mesh(args))
+    result = {"deck": str(args.deck), "fem": ours}
+    if args.vs_moordyn:
+        result["moordyn"] = _moordyn_bench(args, ours)
+        best = max((r for r in result["moordyn"]["runs"] if r.get("stable")),
+                   key=lambda r: r["dtM_s"], default=None)
+        if best:
+            result["moordyn"]["largest_stable_dtM_s"] = best["dtM_s"]
+            result["ratio_vs_moordyn_largest_stable_dtM"] = ours["real_time_factor"] / best["real_time_factor"]
+            result["max_fairlead_tension_deviation"] = best["max_fairlead_tension_deviation"]
+    ours.pop("fairlead_tension_N", None)
+    _print(result, True if args.json else False)
+    return 0
+
+
+def _moordyn_bench(args, ours: dict) -> dict:
+    """MoorDyn on the same deck, mesh and motion, at several dtM, in child processes."""
+    from . import moordyn_ref
+    from .system import MooringSystem
+    from .variants import write_variant
+
+    ms = MooringSystem.from_moordyn(str(args.deck), **_mesh(args))
+    counts = np.bincount(ms.mesh.deck_line_of_element, minlength=len(ms.deck.lines))
+    fairleads = []
+    for line in range(ms.n_lines):
+        node, _ = ms._end_nodes(line)
+        pid = int(ms.mesh.point_of_node[node])
+        fairleads.append([line, ms.mesh.coupled_points.index(pid)])
+    # our dynamic tension extremes for the comparison
+    from .analysis import dynamic
+
+    mine = dynamic(str(args.deck), "x", args.amplitude, args.period, args.period,
+                   args.duration, args.dt, **_mesh(args))
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for dtm in args.moordyn_dtm:
+            path = write_variant(args.deck, Path(tmp) / f"deck_{dtm}.txt", dtm_s=dtm,
+                                 segments={k: int(c) for k, c in enumerate(counts)})
+            task = {"deck": str(path), "x0": ms.coupled_x0.tolist(), "dt_s": args.dt,
+                    "duration_s": args.duration, "axis": "x", "amplitude_m": args.amplitude,
+                    "period_s": args.period, "ramp_s": args.period,
+                    "fairlead_lines": fairleads}
+            try:
+                ref = moordyn_ref.run(task)
+            except RthmtError as exc:
+                runs.append({"dtM_s": dtm, "stable": False, "error": str(exc)})
+                continue
+            values = ref["fairlead_tension_max_N"] + ref["fairlead_tension_min_N"]
+            stable = all(np.isfinite(values)) and max(values) < 1e9
+            dev = max(abs(a - b) / b for a, b in zip(
+                mine["fairlead_tension_max_N"] + mine["fairlead_tension_min_N"], values)) if stable else None
+            runs.append({"dtM_s": dtm, "stable": bool(stable),
+                         "real_time_factor": ref["real_time_factor"],
+                         "step_p50_ms": ref["step_p50_ms"], "step_p99_ms": ref["step_p99_ms"],
+                         "max_fairlead_tension_deviation": dev})
+    return {"runs": runs, "segments_per_deck_line": counts.tolist()}
 
 
 def register(sub) -> None:
-    return None
+    fem = sub.add_parser("fem", help="mooring FEM on a MoorDyn deck (full scale)")
+    fsub = fem.add_subparsers(dest="fem_command", required=True)
+
+    def common(p):
+        p.add_argument("deck", type=Path)
+        p.add_argument("--json", action="store_true", help="print JSON")
+        p.add_argument("--elements-per-line", type=int, default=None,
+                       help="mesh: elements per mooring line, shared by length")
+        p.add_argument("--segments-scale", type=float, default=None,
+                       help="mesh: scale on the deck's NumSegs")
+
+    p = fsub.add_parser("statics", help="fairlead and anchor tensions at equilibrium")
+    common(p)
+    p.set_defaults(func=_statics)
+
+    p = fsub.add_parser("restoring", help="static restoring force against offset")
+    common(p)
+    p.add_argument("--axis", choices=["x", "y", "z"], default="x")
+    p.add_argument("--offsets", default="-40:40:10", help="START:STOP:STEP (m) or a list")
+    p.set_defaults(func=_restoring)
+
+    p = fsub.add_parser("dynamic", help="prescribed ramped sine of all coupled points")
+    common(p)
+    p.add_argument("--axis", choices=["x", "y", "z"], default="x")
+    p.add_argument("--amplitude", type=float, required=True, help="m")
+    p.add_argument("--period", type=float, required=True, help="s")
+    p.add_argument("--ramp", type=float, default=0.0, help="s")
+    p.add_argument("--duration", type=float, required=True, help="s")
+    p.add_argument("--dt", type=float, default=0.05, help="FEM step (s)")
+    p.set_defaults(func=_dynamic)
+
+    p = fsub.add_parser("bench", help="real-time factor and step latency (optionally vs MoorDyn)")
+    common(p)
+    p.add_argument("--vs-moordyn", action="store_true")
+    p.add_argument("--duration", type=float, default=60.0)
+    p.add_argument("--dt", type=float, default=0.1, help="FEM step (s)")
+    p.add_argument("--amplitude", type=float, default=5.0)
+    p.add_argument("--period", type=float, default=20.0)
+    p.add_argument("--moordyn-dtm", type=float, nargs="+", default=[0.001, 0.002, 0.003])
+    p.set_defaults(func=_bench)

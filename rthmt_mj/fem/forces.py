@@ -84,6 +84,10 @@ class Evaluator:
                               + rho * m.node_volume * m.node_ca)
         self.has_point_drag = bool(np.any(m.node_cda > 0))
         self.broken = np.zeros(len(m.L0), dtype=bool)
+        # Along the chains every node is end a of at most one element and end b of at most
+        # one, so scattering element-end values to nodes is a plain indexed add.
+        if len(np.unique(m.a)) != len(m.a) or len(np.unique(m.b)) != len(m.b):
+            raise ValueError("mesh is not a set of chains")
 
     def damper_engagement(self, X: np.ndarray) -> np.ndarray:
         raw = -self.env.depth_m - X[:, 2]
@@ -119,8 +123,8 @@ class Evaluator:
         T = EA * elastic + ba * ldot / m.L0
         Tt = T[:, None] * t
         F = self.node_weight.copy()
-        F += m.Sa @ Tt
-        F -= m.Sb @ Tt
+        F[a] += Tt
+        F[b] -= Tt
 
         # drag and added mass on element halves, relative to the current
         U = current_at(env, X[:, 2])
@@ -131,13 +135,13 @@ class Evaluator:
         tt = t[:, :, None] * t[:, None, :]
         th = t if hydro_tangent is None else hydro_tangent
         tth = tt if hydro_tangent is None else th[:, :, None] * th[:, None, :]
-        for end, vr, S in (("a", vra, m.Sa), ("b", vrb, m.Sb)):
+        for end, vr, idx in (("a", vra, a), ("b", vrb, b)):
             vt_mag = np.einsum("ij,ij->i", vr, th)
             vt = vt_mag[:, None] * th
             vn = vr - vt
             vn_mag = np.sqrt(np.einsum("ij,ij->i", vn, vn))
             fd = (self.k_drag_n * vn_mag)[:, None] * vn + (self.k_drag_t * np.abs(vt_mag))[:, None] * vt
-            F += S @ fd
+            F[idx] += fd
             if jacobian:
                 # C = -dF/dV = dF/dvr
                 safe = np.where(vn_mag > 1e-9, vn_mag, 1.0)
@@ -189,9 +193,12 @@ class Evaluator:
         Ce = (ba / m.L0)[:, None, None] * tt
         Ma = self.madd_n[:, None, None] * (EYE - tth) + self.madd_t[:, None, None] * tth
         nn = len(X)
-        Mloc = (m.Sa @ Ma.reshape(-1, 9) + m.Sb @ Ma.reshape(-1, 9)).reshape(nn, 3, 3)
-        Mloc += self.node_mass_iso[:, None, None] * EYE
-        Cloc = (m.Sa @ blocks["Ca"].reshape(-1, 9) + m.Sb @ blocks["Cb"].reshape(-1, 9)).reshape(nn, 3, 3)
+        Mloc = self.node_mass_iso[:, None, None] * EYE
+        Mloc[a] += Ma
+        Mloc[b] += Ma
+        Cloc = np.zeros((nn, 3, 3))
+        Cloc[a] += blocks["Ca"]
+        Cloc[b] += blocks["Cb"]
         Cloc[:, 0, 0] += Cf
         Cloc[:, 1, 1] += Cf
         Cloc[:, 2, 2] += Cz

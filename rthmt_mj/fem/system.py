@@ -16,10 +16,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.linalg import solve_banded
 
 from ..errors import RthmtError
-from .banded import BW, BandedAssembler
+from .banded import DIAG, BandedAssembler, SolverError, factor, solve
 from .catenary import solve_catenary
 from .deck import Deck, read_deck
 from .forces import Environment, Evaluator
@@ -188,36 +187,42 @@ class MooringSystem:
             below = self.X[nodes, 2] < -depth
             self.X[nodes[below], 2] = -depth
 
-    def solve_statics(self, tolerance_n: float = 1e-3, max_iterations: int = 300) -> None:
-        """Newton-Levenberg iterations on the free nodes from the current positions."""
+    def solve_statics(self, tolerance_n: float = 1.0, max_iterations: int = 600) -> None:
+        """Newton iterations with a Levenberg shift (lambda * nodal mass) on the free nodes,
+        from the present positions; accepted when the residual's 2-norm falls. Converged
+        when that norm is below ``tolerance_n`` (N)."""
         ev, asm = self.evaluator, self.assembler
         free = self.free
         zeros = np.zeros_like(self.V)
+        self.V[:] = 0.0
         mass = ev.node_mass_iso[free].repeat(3)
         lam = 1.0
         F, T, blocks = ev.evaluate(self.X, zeros)
-        res = float(np.abs(F[free]).max())
+        res = float(np.linalg.norm(F[free]))
         for _ in range(max_iterations):
+            if res < tolerance_n:
+                break
             Ke, Ce, Kloc, Cloc, Mloc = blocks
             ab = asm.assemble(Ke, Kloc)
-            ab[BW] += lam * mass
-            dx = solve_banded((BW, BW), ab, F[free].ravel(), check_finite=False)
+            ab[DIAG] += lam * mass
+            try:
+                dx = solve(factor(ab), F[free].ravel())
+            except SolverError:
+                lam *= 4.0
+                continue
             trial = self.X.copy()
             trial[free] += dx.reshape(-1, 3)
             F2, T2, blocks2 = ev.evaluate(trial, zeros)
-            res2 = float(np.abs(F2[free]).max())
+            res2 = float(np.linalg.norm(F2[free]))
             if np.isfinite(res2) and res2 < res:
                 self.X, F, T, blocks, res = trial, F2, T2, blocks2, res2
-                lam = max(lam * 0.2, 1e-9)
-                scale = float(np.abs(dx).max())
-                if res < tolerance_n * max(1.0, 1e-6 * float(np.abs(T).max())) and scale < 1e-7:
-                    break
+                lam = max(lam * 0.2, 1e-12)
             else:
-                lam *= 10.0
-                if lam > 1e12:
+                lam *= 4.0
+                if lam > 1e14:
                     break
-        if not np.isfinite(res) or res > 1.0 * max(1.0, 1e-6 * float(np.abs(T).max())) * 10:
-            raise FEMDivergence(f"statics did not converge (largest residual {res:.3g} N)")
+        if not np.isfinite(res) or res > tolerance_n:
+            raise FEMDivergence(f"statics did not converge (residual {res:.3g} N)")
         self.T = T
         self.F = F
         self.statics_residual_n = res
@@ -261,41 +266,46 @@ class MooringSystem:
         hydro_t = ev.tangents(self.X)  # lagged over the step (see Evaluator.evaluate)
         engage = ev.damper_engagement(self.X)
         converged = False
+        lu = None
+        step_size = math.inf
         for k in range(it.max_iterations):
             Af = c0 * (Xf - Xn) - Vn / (beta * dt) - (0.5 / beta - 1.0) * An
             Vf = Vn + dt * ((1.0 - gamma) * An + gamma * Af)
             self.X[free] = Xf
             self.V[free] = Vf
-            F, T, (Ke, Ce, Kloc, Cloc, Mloc) = ev.evaluate(self.X, self.V, hydro_tangent=hydro_t,
-                                                           damper_engagement=engage)
-            Mfree = Mloc[free]
+            # modified Newton: the Jacobian is factored on the first iteration and again only
+            # when convergence is slow
+            refresh = lu is None or k % 4 == 3
+            F, T, blocks = ev.evaluate(self.X, self.V, jacobian=refresh, hydro_tangent=hydro_t,
+                                       damper_engagement=engage)
+            if refresh:
+                Ke, Ce, Kloc, Cloc, Mloc = blocks
+                Mfree = Mloc[free]
+                try:
+                    lu = factor(asm.assemble(Ke + cg * Ce, Kloc + cg * Cloc + c0 * Mloc))
+                except SolverError as exc:
+                    raise FEMDivergence(f"{exc} at t={t + dt:.3f} s") from None
             r = np.einsum("nij,nj->ni", Mfree, Af) - F[free]
-            ab = asm.assemble(Ke + cg * Ce, Kloc + cg * Cloc + c0 * Mloc)
-            dx = solve_banded((BW, BW), ab, -r.ravel(), check_finite=False).reshape(-1, 3)
-            if k >= 8:  # slow convergence: damp the correction (kinks, contact switching)
-                dx *= 0.5
-            Xf = Xf + dx
+            dx = solve(lu, -r.ravel()).reshape(-1, 3)
             step_size = float(np.abs(dx).max())
             if self.debug:
-                j = int(np.abs(r).max(axis=1).argmax())
-                node = free[j]
-                el = np.flatnonzero((self.mesh.a == node) | (self.mesh.b == node))
-                print(k, step_size, float(np.abs(r).max()), node, self.X[node], T[el],
-                      np.abs(dx).max(axis=1).argmax())
+                print(k, step_size, float(np.abs(r).max()))
             if not math.isfinite(step_size):
                 break
             if step_size < it.tolerance_m:
+                # this iterate is within tolerance of the solution: keep it, with the forces
+                # just evaluated for it
                 converged = True
                 break
+            if k >= 8:  # slow convergence: damp the correction (kinks, contact switching)
+                dx *= 0.5
+            Xf = Xf + dx
         self.iterations_last = k + 1
         if not converged:
             raise FEMDivergence(f"Newton did not converge at t={t + dt:.3f} s "
                                 f"(last correction {step_size:.3g} m)")
-        Af = c0 * (Xf - Xn) - Vn / (beta * dt) - (0.5 / beta - 1.0) * An
-        Vf = Vn + dt * ((1.0 - gamma) * An + gamma * Af)
-        self.X[free], self.V[free], self.A[free] = Xf, Vf, Af
-        self.F, self.T, _ = ev.evaluate(self.X, self.V, jacobian=False, hydro_tangent=hydro_t,
-                                          damper_engagement=engage)
+        self.A[free] = Af  # X and V of this iterate are in place already
+        self.F, self.T = F, T
         self.time_s = t + dt
         return self.coupled_forces()
 

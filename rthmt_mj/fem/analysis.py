@@ -1,0 +1,117 @@
+"""Analyses behind ``rthmt fem``: statics, restoring curve, prescribed-motion dynamics, bench.
+
+Plain functions of a deck path returning JSON-ready dicts (full scale, SI)."""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .system import MooringSystem
+
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def _system(deck: str, **mesh) -> MooringSystem:
+    return MooringSystem.from_moordyn(deck, **mesh)
+
+
+def statics(deck: str, **mesh) -> dict:
+    ms = _system(deck, **mesh)
+    ms.initialize()
+    return {"fairlead_tension_N": ms.fairlead_tensions().tolist(),
+            "anchor_tension_N": ms.anchor_tensions().tolist(),
+            "coupled_force_N": ms.coupled_forces().reshape(-1, 3).tolist()}
+
+
+def restoring(deck: str, axis: str, offsets_m: list[float], **mesh) -> dict:
+    """Static force on all coupled points together, moved rigidly by each offset. Each offset
+    starts from the equilibrium of the previous one (continuation, offsets in order)."""
+    ms = _system(deck, **mesh)
+    ms.initialize()
+    x0 = ms.coupled_x0.reshape(-1, 3)
+    k = AXES[axis]
+    order = np.argsort(offsets_m)
+    # start the sweep at the offset nearest zero and go outwards both ways
+    start = int(np.argmin(np.abs(np.asarray(offsets_m)[order])))
+    forces: dict[int, list[float]] = {}
+    state = (ms.X.copy(), ms.T.copy(), ms.F.copy())
+    for sweep in (order[start:], order[:start][::-1]):
+        ms.X, ms.T, ms.F = state[0].copy(), state[1].copy(), state[2].copy()
+        for i in sweep:
+            x = x0.copy()
+            x[:, k] += offsets_m[i]
+            f = ms.resolve_statics(x.ravel()).reshape(-1, 3).sum(axis=0)
+            forces[int(i)] = f.tolist()
+    return {"offsets_m": [float(o) for o in offsets_m],
+            "force_N": [forces[i] for i in range(len(offsets_m))]}
+
+
+def prescribed_motion(t: float, amplitude_m: float, period_s: float, ramp_s: float
+                      ) -> tuple[float, float]:
+    """x = A r(t) sin(2 pi t / T), r rising linearly 0 -> 1 over ramp_s; (x, dx/dt)."""
+    w = 2 * math.pi / period_s
+    if ramp_s > 0 and t < ramp_s:
+        r, dr = t / ramp_s, 1.0 / ramp_s
+    else:
+        r, dr = 1.0, 0.0
+    return (amplitude_m * r * math.sin(w * t),
+            amplitude_m * (dr * math.sin(w * t) + r * w * math.cos(w * t)))
+
+
+def dynamic(deck: str, axis: str, amplitude_m: float, period_s: float, ramp_s: float,
+            duration_s: float, dt_s: float = 0.05, **mesh) -> dict:
+    ms = _system(deck, **mesh)
+    ms.initialize()
+    x0 = ms.coupled_x0.reshape(-1, 3)
+    k = AXES[axis]
+    n = int(round(duration_s / dt_s))
+    keep_from = duration_s - 2 * period_s
+    tmax = np.full(ms.n_lines, -np.inf)
+    tmin = np.full(ms.n_lines, np.inf)
+    fmax, fmin = -np.inf, np.inf
+    for i in range(n):
+        t = i * dt_s
+        s, ds = prescribed_motion(t, amplitude_m, period_s, ramp_s)
+        x = x0.copy()
+        x[:, k] += s
+        v = np.zeros_like(x)
+        v[:, k] = ds
+        f = ms.step(x.ravel(), v.ravel(), t, dt_s).reshape(-1, 3)
+        if t + dt_s >= keep_from - 1e-9:
+            ten = ms.fairlead_tensions()
+            tmax = np.maximum(tmax, ten)
+            tmin = np.minimum(tmin, ten)
+            fx = float(f[:, 0].sum())
+            fmax, fmin = max(fmax, fx), min(fmin, fx)
+    return {"fairlead_tension_max_N": tmax.tolist(), "fairlead_tension_min_N": tmin.tolist(),
+            "force_x_max_N": fmax, "force_x_min_N": fmin}
+
+
+def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: float = 5.0,
+          period_s: float = 20.0, **mesh) -> dict:
+    """Real-time factor (simulated s per wall s) and step latency of our FEM under a ramped
+    surge sine."""
+    ms = _system(deck, **mesh)
+    ms.initialize()
+    x0 = ms.coupled_x0.reshape(-1, 3)
+    n = int(round(duration_s / dt_s))
+    lat = np.empty(n)
+    wall0 = time.perf_counter()
+    for i in range(n):
+        t = i * dt_s
+        s, ds = prescribed_motion(t, amplitude_m, period_s, period_s)
+        x = x0.copy()
+        x[:, 0] += s
+        v = np.zeros_like(x)
+        v[:, 0] = ds
+        t0 = time.perf_counter()
+        ms.step(x.ravel(), v.ravel(), t, dt_s)
+        lat[i] = time.perf_counter() - t0
+    wall = time.perf_counter() - wall0
+    return {"elements": int(len(ms.mesh.L0)), "lines": ms.n_lines, "dt_s": dt_s,
+            "simulated_s": duration_s, "real_time_factor": duration_s / wall,
+            "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
+            "step_p99_ms": float(np.percentile(lat, 99) * 1e3),
+            "fairlead_tension_N": ms.fairlead_tensions().tolist()}

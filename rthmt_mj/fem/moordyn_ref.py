@@ -1,0 +1,94 @@
+"""MoorDyn as a reference, run in a child process.
+
+MoorDyn's Python wheel prints every step to stdout and can segfault on a malformed deck; the
+child redirects fd 1 and a crash only fails the call. MoorDyn is a test extra, not a runtime
+dependency: ``run`` raises RthmtError when it is not installed.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+from ..errors import RthmtError
+
+
+def run(task: dict, timeout_s: float = 600.0) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "out.json")
+        task = dict(task, out=out)
+        proc = subprocess.run([sys.executable, "-m", "rthmt_mj.fem.moordyn_ref"],
+                              input=json.dumps(task), text=True, capture_output=True,
+                              timeout=timeout_s)
+        if proc.returncode != 0 or not os.path.exists(out):
+            tail = (proc.stderr or "").strip().splitlines()[-3:]
+            raise RthmtError(f"MoorDyn reference failed (exit {proc.returncode}): "
+                             + " | ".join(tail))
+        with open(out) as fh:
+            return json.load(fh)
+
+
+def _child(task: dict) -> dict:
+    import math
+    import time
+
+    import numpy as np
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    try:
+        import moordyn
+    except ImportError:
+        raise SystemExit("moordyn is not installed (pip install '.[test]')")
+    from rthmt_mj.fem.analysis import prescribed_motion
+
+    s = moordyn.Create(task["deck"])
+    x0 = np.array(task["x0"], float).reshape(-1, 3)
+    moordyn.Init(s, x0.ravel(), np.zeros(x0.size))
+    dt = task["dt_s"]
+    n = int(round(task["duration_s"] / dt))
+    k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
+    amp, period, ramp = task["amplitude_m"], task["period_s"], task["ramp_s"]
+    keep_from = task["duration_s"] - 2 * period
+    chains = task["fairlead_lines"]  # MoorDyn line numbers whose end B is a fairlead
+    nlines = len(chains)
+    tmax = [-math.inf] * nlines
+    tmin = [math.inf] * nlines
+    fmax, fmin = -math.inf, math.inf
+    lat = []
+    wall0 = time.perf_counter()
+    t = 0.0
+    for i in range(n):
+        t = i * dt
+        xs, vs = prescribed_motion(t, amp, period, ramp)
+        x = x0.copy()
+        x[:, k] += xs
+        v = np.zeros_like(x)
+        v[:, k] = vs
+        t0 = time.perf_counter()
+        f = np.array(moordyn.Step(s, x.ravel(), v.ravel(), t, dt)).reshape(-1, 3)
+        lat.append(time.perf_counter() - t0)
+        if t + dt >= keep_from - 1e-9:
+            fx = float(f[:, 0].sum())
+            fmax, fmin = max(fmax, fx), min(fmin, fx)
+            for j, (line_no, point) in enumerate(chains):
+                ten = float(np.linalg.norm(f[point]))
+                tmax[j] = max(tmax[j], ten)
+                tmin[j] = min(tmin[j], ten)
+    wall = time.perf_counter() - wall0
+    lat = np.array(lat)
+    moordyn.Close(s)
+    return {"fairlead_tension_max_N": tmax, "fairlead_tension_min_N": tmin,
+            "force_x_max_N": fmax, "force_x_min_N": fmin,
+            "real_time_factor": task["duration_s"] / wall,
+            "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
+            "step_p99_ms": float(np.percentile(lat, 99) * 1e3)}
+
+
+if __name__ == "__main__":
+    task = json.loads(sys.stdin.read())
+    result = _child(task)
+    with open(task["out"], "w") as fh:
+        json.dump(result, fh)
