@@ -1,0 +1,91 @@
+"""Front end: parse .st, .TcPOU and .TcGVL files with blark into its dataclass tree, and turn
+its errors into PLCCompileError with file:line:column and what was expected."""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import PLCCompileError
+
+SUFFIXES = {".st", ".tcpou", ".tcgvl", ".tcdut"}
+
+
+@dataclass
+class Unit:
+    """One parsed piece of source: a POU declaration, an implementation or a GVL."""
+    item: object  # blark.transform node
+    file: str
+    line_map: dict[int, int] | None  # section line -> file line (TwinCAT XML files)
+    identifier: str | None
+
+    def file_line(self, line: int | None) -> int | None:
+        if line is None:
+            return None
+        if self.line_map:
+            return self.line_map.get(line, line)
+        return line
+
+
+FRIENDLY = {"IDENTIFIER": "a name", "INTEGER": "a number", "SEMICOLON": "';'",
+            "ASSIGNMENT": "':='", "END_IF": "END_IF", "END_VAR": "END_VAR", "THEN": "THEN",
+            "DO": "DO", "OF": "OF", "LPAR": "'('", "RPAR": "')'", "COLON": "':'",
+            "TRUE_VALUE": "TRUE", "FALSE_VALUE": "FALSE", "UNARY_OPERATOR": "NOT or '-'"}
+
+
+def _expected(exc) -> str:
+    names = set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or [])
+    if not names:
+        return ""
+    if {"IDENTIFIER", "INTEGER"} <= names:
+        return "; expected an expression"
+    shown = sorted({FRIENDLY.get(n, n.lower().replace("_", " ")) for n in names
+                    if not n.startswith("_")})
+    if not shown:
+        return ""
+    if len(shown) > 6:
+        shown = shown[:6] + ["..."]
+    return "; expected " + ", ".join(shown)
+
+
+def parse_file(path: str | Path) -> list[Unit]:
+    from blark.parse import parse
+
+    path = Path(path)
+    if not path.exists():
+        raise PLCCompileError("file not found", str(path))
+    if path.suffix.lower() not in SUFFIXES:
+        raise PLCCompileError(f"unsupported file type '{path.suffix}' (expected .st, .TcPOU, "
+                              ".TcGVL)", str(path))
+    units = []
+    try:
+        results = list(parse(str(path)))
+    except Exception as exc:  # blark raises on unreadable XML
+        raise PLCCompileError(f"cannot read: {exc}", str(path)) from None
+    for res in results:
+        exc = res.exception
+        line_map = res.line_map or None
+        if exc is not None:
+            line = getattr(exc, "line", None)
+            col = getattr(exc, "column", None)
+            if line_map and line is not None:
+                line = line_map.get(line, line)
+            token = getattr(exc, "token", None)
+            near = f" near '{token}'" if token is not None and str(token) else ""
+            if getattr(exc, "char", None):
+                near = f" at '{exc.char}'"
+            raise PLCCompileError(f"syntax error{near}{_expected(exc)}", str(path), line, col)
+        try:
+            tree = res.transform()
+        except Exception as exc:  # noqa: BLE001 - blark's transformer on odd input
+            raise PLCCompileError(f"cannot transform: {exc}", str(path)) from None
+        for item in tree.items:
+            units.append(Unit(item, str(path), line_map, res.identifier))
+    return units
+
+
+def identifier_kind(identifier: str | None) -> str | None:
+    """'declaration' / 'implementation' for TwinCAT XML sections."""
+    if not identifier or "/" not in identifier:
+        return None
+    return re.split(r"/", identifier)[-1]

@@ -1,0 +1,204 @@
+"""The PLC runtime: tasks, the process image, symbol access by name, PLC exceptions.
+
+    plc = PLC.from_files(paths, iomap=load_iomap(...), cycle_s=0.001)
+    plc.write_inputs({"wStatusWord1": 8, ...})   # the %I* image, by twin signal name
+    plc.scan()                                   # one task cycle
+    plc.outputs                                  # the %Q* image, by twin signal name
+    plc.read("MAIN.DoubleFromJava"); plc.write("ReadSurgePos.PULLOUT", True)
+
+A PLC exception (division by zero, array bound violation) stops the PLC as TwinCAT does:
+``stopped`` is set, ``fault`` names the ST file and line, the outputs take their safe values
+(drives off) and further scans do nothing until ``reset()``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import stdlib
+from .compiler import ArrayT, CompiledProject, FBT, compile_files
+from .errors import PLCCompileError, PLCRuntimeError
+from .iomap import IOMap
+from .types import ELEMENTARY, Elementary, coerce
+
+
+@dataclass
+class Symbol:
+    owner: object
+    attr: str
+    type: object
+    display: str
+    index: int | None = None  # array element
+    location: str | None = None  # '%I*', '%Q*' or None
+
+    def get(self):
+        value = getattr(self.owner, self.attr)
+        return value if self.index is None else value[self.index]
+
+    def set(self, value) -> None:
+        if isinstance(self.type, Elementary):
+            value = coerce(value, self.type)
+        if self.index is None:
+            setattr(self.owner, self.attr, value)
+        else:
+            getattr(self.owner, self.attr)[self.index] = value
+
+
+class PLC:
+    def __init__(self, project: CompiledProject, task_programs: list[str] | None = None,
+                 cycle_s: float = 0.001, iomap: IOMap | None = None):
+        self.project = project
+        comp = project.compiler
+        programs = [n for n, p in comp.pous.items() if p.kind == "program"]
+        if not programs:
+            raise PLCCompileError("no PROGRAM in the sources")
+        if task_programs is None:
+            task_programs = [programs[0]]
+        self.task = []
+        for name in task_programs:
+            key = name.lower()
+            if key not in programs:
+                raise PLCCompileError(f"no PROGRAM named '{name}' (have: "
+                                      f"{', '.join(comp.pous[p].display for p in programs)})")
+            self.task.append(project.program(key))
+        self.task_names = [n.lower() for n in task_programs]
+        self.cycle_s = cycle_s
+        self.cycle_ms = cycle_s * 1e3
+        self.cycles = 0
+        self.stopped = False
+        self.fault: PLCRuntimeError | None = None
+        self.iomap = iomap or IOMap()
+        self._in = [(self.symbol(sym), sig) for sym, sig in self.iomap.inputs.items()]
+        self._out = [(self.symbol(sym), sig) for sym, sig in self.iomap.outputs.items()]
+        self._check_locations()
+        self.inputs: dict[str, object] = {}
+        self.outputs: dict[str, object] = {sig: sym.get() for sym, sig in self._out}
+        self._clock_ms = 0.0
+
+    @classmethod
+    def from_files(cls, paths, programs: list[str] | None = None, cycle_s: float = 0.001,
+                   iomap: IOMap | None = None) -> "PLC":
+        return cls(compile_files([Path(p) for p in paths]), programs, cycle_s, iomap)
+
+    def _check_locations(self) -> None:
+        """Inputs must be AT %I* (or unlocated) variables, outputs AT %Q*."""
+        for sym, _ in self._in:
+            if sym.location == "%Q*":
+                raise PLCCompileError(f"'{sym.display}' is an output (%Q*) but mapped as an "
+                                      "input", self.iomap.source)
+        for sym, _ in self._out:
+            if sym.location == "%I*":
+                raise PLCCompileError(f"'{sym.display}' is an input (%I*) but mapped as an "
+                                      "output", self.iomap.source)
+
+    # ------------------------------------------------------------------ symbols
+    def symbol(self, name: str) -> Symbol:
+        """'MAIN.x', 'GVL.x', 'x' (a global, or a variable of the task's first program),
+        'prog.inst.member', 'prog.arr[3]'."""
+        comp = self.project.compiler
+        parts = name.replace("]", "").split(".")
+        head = parts[0].lower()
+        index = None
+        if "[" in parts[-1]:
+            last, idx = parts[-1].split("[", 1)
+            parts[-1] = last
+            index = int(idx)
+        if len(parts) == 1:
+            if head in comp.globals:
+                return self._sym(self.project.globals, head, comp.globals[head].type, name, index,
+                                 comp.globals[head].location)
+            first = comp.pous[self.task_names[0]]
+            if head in first.vars:
+                return self._sym(self.project.program(first.name), head, first.vars[head].type,
+                                 name, index, first.vars[head].location)
+            raise PLCCompileError(f"unknown symbol '{name}'")
+        # a global list by its name; 'GVL' names any global (plain .st lists have no name)
+        if head in comp.gvls or (head == "gvl" and len(parts) == 2):
+            key = parts[1].lower()
+            if key not in comp.gvls.get(head, comp.globals):
+                raise PLCCompileError(f"unknown symbol '{name}'")
+            return self._sym(self.project.globals, key, comp.globals[key].type, name, index,
+                             comp.globals[key].location)
+        if head in comp.pous and comp.pous[head].kind == "program":
+            owner = self.project.program(head)
+            pou = comp.pous[head]
+            for k, part in enumerate(parts[1:], start=1):
+                key = part.lower()
+                var = pou.vars.get(key) if pou is not None else None
+                if var is None:
+                    std = None
+                    typ = None
+                    if pou is None and hasattr(owner, "TYPES"):
+                        std = owner.TYPES.get(key)
+                    if std is None:
+                        raise PLCCompileError(f"unknown symbol '{name}'")
+                    typ = ELEMENTARY[std]
+                    if k != len(parts) - 1:
+                        raise PLCCompileError(f"unknown symbol '{name}'")
+                    return self._sym(owner, key, typ, name, index, None)
+                if k == len(parts) - 1:
+                    return self._sym(owner, key, var.type, name, index, var.location)
+                if not isinstance(var.type, FBT):
+                    raise PLCCompileError(f"'{part}' in '{name}' has no members")
+                owner = getattr(owner, f"v_{key}")
+                pou = comp.pous.get(var.type.name)
+            raise PLCCompileError(f"unknown symbol '{name}'")
+        raise PLCCompileError(f"unknown symbol '{name}'")
+
+    @staticmethod
+    def _sym(owner, key, typ, display, index, location):
+        if index is not None:
+            if not isinstance(typ, ArrayT):
+                raise PLCCompileError(f"'{display}' is not an array")
+            if not typ.lo <= index <= typ.hi:
+                raise PLCCompileError(f"'{display}': index outside [{typ.lo}..{typ.hi}]")
+            sym = Symbol(owner, f"v_{key}", typ.elem, display, index - typ.lo)
+        else:
+            sym = Symbol(owner, f"v_{key}", typ, display)
+        sym.location = location
+        return sym
+
+    def read(self, name: str):
+        return self.symbol(name).get()
+
+    def write(self, name: str, value) -> None:
+        self.symbol(name).set(value)
+
+    # ------------------------------------------------------------------ cycle
+    def write_inputs(self, values: dict) -> None:
+        self.inputs.update(values)
+
+    def scan(self) -> dict:
+        """One task cycle: inputs -> programs -> outputs. Returns the output image."""
+        if self.stopped:
+            return self.outputs
+        for sym, sig in self._in:
+            if sig in self.inputs:
+                sym.set(self.inputs[sig])
+        self._clock_ms += self.cycle_ms
+        stdlib.CLOCK.now_ms = int(round(self._clock_ms))
+        try:
+            for prog in self.task:
+                prog.run()
+        except PLCRuntimeError as exc:
+            self._stop(exc, exc.__traceback__)
+            return self.outputs
+        except RecursionError as exc:
+            self._stop(PLCRuntimeError("stack overflow"), exc.__traceback__)
+            return self.outputs
+        out = self.outputs
+        for sym, sig in self._out:
+            out[sig] = sym.get()
+        self.cycles += 1
+        return out
+
+    def _stop(self, exc: PLCRuntimeError, tb) -> None:
+        file, line = self.project.locate(tb)
+        self.fault = exc.locate(file, line)
+        self.stopped = True
+        for sym, sig in self._out:
+            self.outputs[sig] = self.iomap.safe.get(sig, 0)
+
+    def reset(self) -> None:
+        self.stopped = False
+        self.fault = None

@@ -1,0 +1,283 @@
+"""Run-time helpers that compiled ST calls: arithmetic with PLC exceptions, shifts, the
+standard functions and the standard function blocks (TON, TOF, TP, R_TRIG, F_TRIG, CTU, CTD).
+
+Standard FBs read the PLC clock (``CLOCK.now_ms``), which the runtime advances by the task's
+cycle time at every scan, as TwinCAT's timers follow the task time.
+"""
+from __future__ import annotations
+
+import math
+
+from .errors import PLCRuntimeError
+from .types import round_half_away, to_real32
+
+
+class Clock:
+    __slots__ = ("now_ms",)
+
+    def __init__(self):
+        self.now_ms = 0
+
+
+CLOCK = Clock()
+
+
+def idiv(a: int, b: int) -> int:
+    if b == 0:
+        raise PLCRuntimeError("integer division by zero")
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b >= 0) else -q
+
+
+def imod(a: int, b: int) -> int:
+    if b == 0:
+        raise PLCRuntimeError("division by zero in MOD")
+    return a - b * idiv(a, b)
+
+
+def fdiv(a: float, b: float) -> float:
+    if b == 0:
+        raise PLCRuntimeError("floating point division by zero")
+    return a / b
+
+
+def index(i: int, lo: int, hi: int) -> int:
+    if not lo <= i <= hi:
+        raise PLCRuntimeError(f"array bound violation: index {i} outside [{lo}..{hi}]")
+    return i - lo
+
+
+def shl(x: int, n: int, bits: int) -> int:
+    return (x << n) & ((1 << bits) - 1) if n < bits else 0
+
+
+def shr(x: int, n: int, bits: int) -> int:
+    """Logical right shift of the operand's bit pattern (Beckhoff: left bits fill with 0)."""
+    return ((x & ((1 << bits) - 1)) >> n) if n < bits else 0
+
+
+def rol(x: int, n: int, bits: int) -> int:
+    x &= (1 << bits) - 1
+    n %= bits
+    return ((x << n) | (x >> (bits - n))) & ((1 << bits) - 1)
+
+
+def ror(x: int, n: int, bits: int) -> int:
+    x &= (1 << bits) - 1
+    n %= bits
+    return ((x >> n) | (x << (bits - n))) & ((1 << bits) - 1)
+
+
+def expt(a, b) -> float:
+    try:
+        return float(a) ** float(b)
+    except (ZeroDivisionError, OverflowError, ValueError):
+        raise PLCRuntimeError(f"EXPT({a}, {b}) is not defined") from None
+
+
+def sqrt(x) -> float:
+    if x < 0:
+        raise PLCRuntimeError(f"SQRT of a negative number ({x})")
+    return math.sqrt(x)
+
+
+def ln(x) -> float:
+    if x <= 0:
+        raise PLCRuntimeError(f"LN of a non-positive number ({x})")
+    return math.log(x)
+
+
+def log10(x) -> float:
+    if x <= 0:
+        raise PLCRuntimeError(f"LOG of a non-positive number ({x})")
+    return math.log10(x)
+
+
+def limit(mn, x, mx):
+    return mn if x < mn else mx if x > mx else x
+
+
+def sel(g, a, b):
+    return b if g else a
+
+
+def mux(k, *values):
+    if not 0 <= k < len(values):
+        raise PLCRuntimeError(f"MUX selector {k} outside 0..{len(values) - 1}")
+    return values[k]
+
+
+def trunc(x) -> int:
+    if not math.isfinite(x):
+        raise PLCRuntimeError("TRUNC of a non-finite REAL")
+    return int(x)
+
+
+REAL32 = to_real32
+ROUND = round_half_away
+
+
+# ---------------------------------------------------------------- standard function blocks
+class FB_TON:
+    """On-delay: Q rises when IN has been TRUE for PT; ET counts up to PT."""
+    __slots__ = ("v_in", "v_pt", "v_q", "v_et", "_start", "_prev")
+    INPUTS = ("in", "pt")
+    OUTPUTS = ("q", "et")
+    TYPES = {"in": "BOOL", "pt": "TIME", "q": "BOOL", "et": "TIME"}
+
+    def __init__(self):
+        self.v_in = False
+        self.v_pt = 0
+        self.v_q = False
+        self.v_et = 0
+        self._start = 0
+        self._prev = False
+
+    def run(self):
+        now = CLOCK.now_ms
+        if self.v_in:
+            if not self._prev:
+                self._start = now
+            et = now - self._start
+            if et >= self.v_pt:
+                self.v_q, self.v_et = True, self.v_pt
+            else:
+                self.v_q, self.v_et = False, et
+        else:
+            self.v_q, self.v_et = False, 0
+        self._prev = self.v_in
+
+
+class FB_TOF:
+    """Off-delay: Q follows IN up and falls PT after IN fell."""
+    __slots__ = ("v_in", "v_pt", "v_q", "v_et", "_start", "_prev")
+    INPUTS = ("in", "pt")
+    OUTPUTS = ("q", "et")
+    TYPES = {"in": "BOOL", "pt": "TIME", "q": "BOOL", "et": "TIME"}
+
+    def __init__(self):
+        self.v_in = False
+        self.v_pt = 0
+        self.v_q = False
+        self.v_et = 0
+        self._start = 0
+        self._prev = False
+
+    def run(self):
+        now = CLOCK.now_ms
+        if self.v_in:
+            self.v_q, self.v_et = True, 0
+        else:
+            if self._prev:
+                self._start = now
+            if self.v_q:
+                et = now - self._start
+                if et >= self.v_pt:
+                    self.v_q, self.v_et = False, self.v_pt
+                else:
+                    self.v_et = et
+        self._prev = self.v_in
+
+
+class FB_TP:
+    """Pulse: Q TRUE for PT from a rising edge of IN."""
+    __slots__ = ("v_in", "v_pt", "v_q", "v_et", "_start", "_prev")
+    INPUTS = ("in", "pt")
+    OUTPUTS = ("q", "et")
+    TYPES = {"in": "BOOL", "pt": "TIME", "q": "BOOL", "et": "TIME"}
+
+    def __init__(self):
+        self.v_in = False
+        self.v_pt = 0
+        self.v_q = False
+        self.v_et = 0
+        self._start = 0
+        self._prev = False
+
+    def run(self):
+        now = CLOCK.now_ms
+        if self.v_in and not self._prev and not self.v_q:
+            self.v_q, self._start = True, now
+        if self.v_q:
+            et = now - self._start
+            if et >= self.v_pt:
+                self.v_q, self.v_et = False, self.v_pt
+            else:
+                self.v_et = et
+        elif not self.v_in:
+            self.v_et = 0
+        self._prev = self.v_in
+
+
+class FB_R_TRIG:
+    __slots__ = ("v_clk", "v_q", "_m")
+    INPUTS = ("clk",)
+    OUTPUTS = ("q",)
+    TYPES = {"clk": "BOOL", "q": "BOOL"}
+
+    def __init__(self):
+        self.v_clk = False
+        self.v_q = False
+        self._m = False
+
+    def run(self):
+        self.v_q = self.v_clk and not self._m
+        self._m = self.v_clk
+
+
+class FB_F_TRIG:
+    __slots__ = ("v_clk", "v_q", "_m")
+    INPUTS = ("clk",)
+    OUTPUTS = ("q",)
+    TYPES = {"clk": "BOOL", "q": "BOOL"}
+
+    def __init__(self):
+        self.v_clk = False
+        self.v_q = False
+        self._m = False
+
+    def run(self):
+        self.v_q = (not self.v_clk) and self._m
+        self._m = self.v_clk
+
+
+class FB_CTU:
+    __slots__ = ("v_cu", "v_reset", "v_pv", "v_q", "v_cv", "_m")
+    INPUTS = ("cu", "reset", "pv")
+    OUTPUTS = ("q", "cv")
+    TYPES = {"cu": "BOOL", "reset": "BOOL", "pv": "WORD", "q": "BOOL", "cv": "WORD"}
+
+    def __init__(self):
+        self.v_cu = self.v_reset = self.v_q = self._m = False
+        self.v_pv = self.v_cv = 0
+
+    def run(self):
+        if self.v_reset:
+            self.v_cv = 0
+        elif self.v_cu and not self._m and self.v_cv < 0xFFFF:
+            self.v_cv += 1
+        self._m = self.v_cu
+        self.v_q = self.v_cv >= self.v_pv
+
+
+class FB_CTD:
+    __slots__ = ("v_cd", "v_load", "v_pv", "v_q", "v_cv", "_m")
+    INPUTS = ("cd", "load", "pv")
+    OUTPUTS = ("q", "cv")
+    TYPES = {"cd": "BOOL", "load": "BOOL", "pv": "WORD", "q": "BOOL", "cv": "WORD"}
+
+    def __init__(self):
+        self.v_cd = self.v_load = self.v_q = self._m = False
+        self.v_pv = self.v_cv = 0
+
+    def run(self):
+        if self.v_load:
+            self.v_cv = self.v_pv
+        elif self.v_cd and not self._m and self.v_cv > 0:
+            self.v_cv -= 1
+        self._m = self.v_cd
+        self.v_q = self.v_cv <= 0
+
+
+STANDARD_FBS = {"TON": FB_TON, "TOF": FB_TOF, "TP": FB_TP, "R_TRIG": FB_R_TRIG,
+                "F_TRIG": FB_F_TRIG, "CTU": FB_CTU, "CTD": FB_CTD}

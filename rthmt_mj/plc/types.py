@@ -1,0 +1,86 @@
+"""IEC 61131-3 elementary types as TwinCAT implements them: widths, wrap-around, conversions."""
+from __future__ import annotations
+
+import math
+import struct
+from dataclasses import dataclass
+
+from .errors import PLCRuntimeError
+
+
+@dataclass(frozen=True)
+class Elementary:
+    name: str
+    kind: str  # 'bool', 'int', 'bits', 'real', 'time', 'string'
+    bits: int = 0
+    signed: bool = False
+
+    @property
+    def is_integer(self) -> bool:
+        return self.kind in ("int", "bits", "time")
+
+    @property
+    def is_real(self) -> bool:
+        return self.kind == "real"
+
+
+ELEMENTARY = {t.name: t for t in [
+    Elementary("BOOL", "bool", 1),
+    Elementary("BYTE", "bits", 8), Elementary("WORD", "bits", 16),
+    Elementary("DWORD", "bits", 32), Elementary("LWORD", "bits", 64),
+    Elementary("SINT", "int", 8, True), Elementary("INT", "int", 16, True),
+    Elementary("DINT", "int", 32, True), Elementary("LINT", "int", 64, True),
+    Elementary("USINT", "int", 8), Elementary("UINT", "int", 16),
+    Elementary("UDINT", "int", 32), Elementary("ULINT", "int", 64),
+    Elementary("REAL", "real", 32), Elementary("LREAL", "real", 64),
+    # TIME counts milliseconds in a 32-bit unsigned value, as in TwinCAT
+    Elementary("TIME", "time", 32),
+    Elementary("STRING", "string"),
+]}
+# untyped literals adapt to where they go
+ANY_INT = Elementary("ANY_INT", "int", 64, True)
+ANY_REAL = Elementary("ANY_REAL", "real", 64)
+
+_F32 = struct.Struct("<f")
+
+
+def to_real32(x: float) -> float:
+    """Round to the nearest IEEE 754 single, as a REAL variable stores it."""
+    try:
+        return _F32.unpack(_F32.pack(x))[0]
+    except OverflowError:
+        return math.copysign(math.inf, x)
+
+
+def wrap_signed(x: int, bits: int) -> int:
+    half = 1 << (bits - 1)
+    return ((x + half) & ((1 << bits) - 1)) - half
+
+
+def wrap_unsigned(x: int, bits: int) -> int:
+    return x & ((1 << bits) - 1)
+
+
+def round_half_away(x: float) -> int:
+    """TwinCAT's REAL to integer conversion: to nearest, halves away from zero."""
+    if not math.isfinite(x):
+        raise PLCRuntimeError("conversion of a non-finite REAL to an integer")
+    return int(math.floor(x + 0.5)) if x >= 0 else -int(math.floor(-x + 0.5))
+
+
+def coerce(value, t: Elementary):
+    """Convert a Python value to what a variable of type ``t`` holds (wrap / round)."""
+    if t.kind == "bool":
+        return bool(value)
+    if t.kind == "real":
+        return to_real32(float(value)) if t.bits == 32 else float(value)
+    if t.kind == "string":
+        return str(value)
+    if isinstance(value, float):
+        value = round_half_away(value)
+    value = int(value)
+    return wrap_signed(value, t.bits) if t.signed else wrap_unsigned(value, t.bits)
+
+
+def default_value(t: Elementary):
+    return {"bool": False, "real": 0.0, "string": ""}.get(t.kind, 0)
