@@ -204,6 +204,8 @@ class Compiler:
                               unit.file, line)
 
     def _type_of_spec(self, spec, unit, line):
+        if isinstance(spec, T.IndirectSimpleSpecification) and spec.indirection is not None:
+            raise PLCCompileError("POINTER and REFERENCE are not supported", unit.file, line)
         if isinstance(spec, T.SimpleSpecification):
             return self._type_name(spec.type, unit, line)
         if isinstance(spec, T.ArraySpecification):

@@ -112,13 +112,6 @@ class PLC:
                 return self._sym(self.project.program(first.name), head, first.vars[head].type,
                                  name, index, first.vars[head].location)
             raise PLCCompileError(f"unknown symbol '{name}'")
-        # a global list by its name; 'GVL' names any global (plain .st lists have no name)
-        if head in comp.gvls or (head == "gvl" and len(parts) == 2):
-            key = parts[1].lower()
-            if key not in comp.gvls.get(head, comp.globals):
-                raise PLCCompileError(f"unknown symbol '{name}'")
-            return self._sym(self.project.globals, key, comp.globals[key].type, name, index,
-                             comp.globals[key].location)
         if head in comp.pous and comp.pous[head].kind == "program":
             owner = self.project.program(head)
             pou = comp.pous[head]
@@ -143,6 +136,13 @@ class PLC:
                 owner = getattr(owner, f"v_{key}")
                 pou = comp.pous.get(var.type.name)
             raise PLCCompileError(f"unknown symbol '{name}'")
+        # a global list by its name; 'GVL' names any global (plain .st lists have no name)
+        if head in comp.gvls or (head == "gvl" and len(parts) == 2):
+            key = parts[1].lower()
+            if key not in comp.gvls.get(head, comp.globals):
+                raise PLCCompileError(f"unknown symbol '{name}'")
+            return self._sym(self.project.globals, key, comp.globals[key].type, name, index,
+                             comp.globals[key].location)
         raise PLCCompileError(f"unknown symbol '{name}'")
 
     @staticmethod

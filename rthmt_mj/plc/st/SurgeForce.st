@@ -25,6 +25,9 @@ startEdge : R_TRIG;
 END_VAR
 
 //Force and spring calculations
+// Added: DriveCommandsRight runs after this program in MAIN, so the right drive's position
+// is taken from its process image here, not from last cycle's PosDrive2
+PosDrive2 := DriveCommandsRight.diPosActualValue2;
 // listing: x1 := (-0.5 * PosDrive1 * EXPT(10, -7) + Surgepos);
 //          x2 := (0.5 * PosDrive1 * EXPT(10, -7) - Surgepos);
 // both from PosDrive1, and with a factor 0.5 that the 1e-7 m per bit of the drives
