@@ -10,9 +10,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .config import ConfigError, apply_overrides, build, field, load_toml, non_negative, one_of, positive
+from .loop.link import LinkConfig
 from .rig.params import DriveConfig, RigConfig
 
-KINDS = ("decay", "friction_static", "friction_kinetic", "drive_sine", "drive_step")
+KINDS = ("decay", "friction_static", "friction_kinetic", "drive_sine", "drive_step", "rthmt",
+         "pullout", "stability_map")
+DRY_KINDS = KINDS[:5]
 
 
 @dataclass(frozen=True)
@@ -56,6 +59,60 @@ class StepConfig:
 
 
 @dataclass(frozen=True)
+class FEMConfig:
+    deck: str = field("decks/asgard_b_2line.txt", doc="MoorDyn deck, relative to scenarios/")
+    elements_per_line: int = field(0, doc="0: the deck's NumSegs")
+    seabed_friction: bool = field(True, doc="the deck's FrictionCoefficient")
+
+
+@dataclass(frozen=True)
+class RTHMTConfig:
+    # start-up procedure, appendix E (times in s from the start of the run)
+    drives_on_s: float = field(0.05, check=non_negative)
+    calibrate_s: float = field(0.3, check=non_negative, doc="spring offsets vs force rings")
+    start_s: float = field(0.5, check=non_negative, doc="startRTHMT")
+    run_s: float = field(0.6, check=non_negative, doc="runRTHMT")
+    waves_s: float = field(2.0, check=non_negative, doc="TurnOnWaves (diTime reset)")
+    waves: str = field("sine", check=one_of("sine", "series", "none"))
+    wave_amplitude_counts: float = field(3.0e6, doc="[C.7] fAmp, right drive counts")
+    wave_period_s: float = field(5.0, check=positive, doc="[C.7] fPeriod")
+    rampstep_cycles: int = field(10000, doc="[C.5] start ramp of the mooring drive")
+    stop_after_trip_s: float = field(1.0, check=non_negative)
+    friction_compensation: bool = field(False, doc="PLC feed-forward of Coulomb friction")
+    friction_compensation_n: float = field(3.40, check=non_negative, doc="[table 8.1] kinetic")
+    delay_compensation: bool = field(False, doc="PLC extrapolation of the surge to the FEM")
+    delay_compensation_s: float = field(0.0, check=non_negative, doc="0: link step + latency")
+    decay_release_m: float = field(0.0, doc="release the carriage from here at run_s (0: none)")
+    # irregular sea (waves = "series"): JONSWAP, full scale, first order + slow drift
+    hs_full_m: float = field(14.7, check=positive, doc="[table 4.2]")
+    tp_full_s: float = field(17.2, check=positive, doc="[table 4.2]")
+    jonswap_gamma: float = field(3.3, check=positive, doc="[assumption] DNV default")
+    env_force_amplitude_n: float = field(15.0, check=positive,
+                                         doc="rig force of a 1-sigma wave force [assumption]")
+
+
+@dataclass(frozen=True)
+class ReferenceConfig:
+    enabled: bool = field(True)
+    fem_step_s: float = field(0.004, check=positive, doc="model time")
+
+
+@dataclass(frozen=True)
+class PulloutConfig:
+    step_m: float = field(0.0002, check=positive, doc="surge increment per cycle (model)")
+    max_offset_m: float = field(1.0, check=positive, doc="model scale; 30 m full scale")
+    settle_cycles: int = field(50, doc="cycles held at each recorded offset")
+    record_every_m: float = field(0.1, check=positive, doc="model scale")
+
+
+@dataclass(frozen=True)
+class MapConfig:
+    masses_kg: list[float] = field([1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 15.0])
+    latencies_s: list[float] = field([0.0, 0.004, 0.008, 0.016, 0.024])
+    duration_s: float = field(8.0, check=positive)
+
+
+@dataclass(frozen=True)
 class Scenario:
     kind: str = field("decay", check=one_of(*KINDS))
     name: str = field("")
@@ -69,6 +126,12 @@ class Scenario:
     friction: FrictionTestConfig = field(FrictionTestConfig())
     sine: SineConfig = field(SineConfig())
     step: StepConfig = field(StepConfig())
+    fem: FEMConfig = field(FEMConfig())
+    link: LinkConfig = field(LinkConfig())
+    rthmt: RTHMTConfig = field(RTHMTConfig())
+    reference: ReferenceConfig = field(ReferenceConfig())
+    pullout: PulloutConfig = field(PulloutConfig())
+    map: MapConfig = field(MapConfig())
 
 
 def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None = None) -> Scenario:

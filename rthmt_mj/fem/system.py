@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import RthmtError
 from .banded import DIAG, BandedAssembler, SolverError, factor, solve
+from .kernels import residual_jacobian
 from .catenary import solve_catenary
 from .deck import Deck, read_deck
 from .forces import Environment, Evaluator
@@ -67,6 +68,30 @@ class MooringSystem:
                                    for node in nodes] for nodes in m.coupled_nodes]
         self.iterations_last = 0
         self.debug = False
+        self._setup_kernel()
+
+    def _setup_kernel(self) -> None:
+        ev, m, env = self.evaluator, self.mesh, self.env
+        from .forces import SEABED_BLEND_M, SLACK_STRAIN
+
+        nn, ne = len(m.X0), len(m.L0)
+        nfree = len(self.free)
+        self._kernel_args = (
+            m.a, m.b, m.L0, m.EA, ev.ba, ev.k_drag_n, ev.k_drag_t, ev.madd_n, ev.madd_t,
+            ev.node_weight, ev.contact_area, ev.node_mass_iso, m.node_cda,
+            self.assembler.dof_node, ev.broken, env.depth_m, env.rho_kg_m3,
+            env.kbot_pa_per_m, env.cbot_pa_s_per_m, env.friction_coefficient,
+            env.friction_velocity_m_per_s, env.rayleigh_mass_per_s, SLACK_STRAIN,
+            SEABED_BLEND_M)
+        self._work = (np.zeros((nn, 3)), np.zeros(ne), np.zeros((nfree, 3)),
+                      np.zeros((16, 3 * nfree)))
+        self._no_current = np.zeros((nn, 3))
+
+    def _current(self, X: np.ndarray) -> np.ndarray:
+        from .forces import current_at
+
+        U = current_at(self.env, X[:, 2])
+        return self._no_current if U is None else U
 
     @classmethod
     def from_moordyn(cls, path: str | Path, **kwargs) -> "MooringSystem":
@@ -262,34 +287,37 @@ class MooringSystem:
         Xn, Vn, An = self.X[free].copy(), self.V[free].copy(), self.A[free].copy()
         # predictor: constant acceleration
         Xf = Xn + dt * Vn + 0.5 * dt * dt * An
-        ev, asm = self.evaluator, self.assembler
+        ev = self.evaluator
         hydro_t = ev.tangents(self.X)  # lagged over the step (see Evaluator.evaluate)
         engage = ev.damper_engagement(self.X)
+        U = self._current(self.X)
         converged = False
         lu = None
         step_size = math.inf
+        X, V, A = self.X, self.V, self.A
+        F, T, R, ab = self._work
+        args = self._kernel_args
         for k in range(it.max_iterations):
             Af = c0 * (Xf - Xn) - Vn / (beta * dt) - (0.5 / beta - 1.0) * An
             Vf = Vn + dt * ((1.0 - gamma) * An + gamma * Af)
-            self.X[free] = Xf
-            self.V[free] = Vf
+            X[free] = Xf
+            V[free] = Vf
+            A[free] = Af
             # modified Newton: the Jacobian is factored on the first iteration and again only
             # when convergence is slow
             refresh = lu is None or k % 4 == 3
-            F, T, blocks = ev.evaluate(self.X, self.V, jacobian=refresh, hydro_tangent=hydro_t,
-                                       damper_engagement=engage)
+            R.fill(0.0)
+            residual_jacobian(X, V, A, hydro_t, engage, U, *args, refresh, 1.0, cg, c0,
+                              F, T, R, ab)
             if refresh:
-                Ke, Ce, Kloc, Cloc, Mloc = blocks
-                Mfree = Mloc[free]
                 try:
-                    lu = factor(asm.assemble(Ke + cg * Ce, Kloc + cg * Cloc + c0 * Mloc))
+                    lu = factor(ab.copy(order="F"))
                 except SolverError as exc:
                     raise FEMDivergence(f"{exc} at t={t + dt:.3f} s") from None
-            r = np.einsum("nij,nj->ni", Mfree, Af) - F[free]
-            dx = solve(lu, -r.ravel()).reshape(-1, 3)
+            dx = solve(lu, -R.ravel()).reshape(-1, 3)
             step_size = float(np.abs(dx).max())
             if self.debug:
-                print(k, step_size, float(np.abs(r).max()))
+                print(k, step_size, float(np.abs(R).max()))
             if not math.isfinite(step_size):
                 break
             if step_size < it.tolerance_m:
@@ -304,8 +332,7 @@ class MooringSystem:
         if not converged:
             raise FEMDivergence(f"Newton did not converge at t={t + dt:.3f} s "
                                 f"(last correction {step_size:.3g} m)")
-        self.A[free] = Af  # X and V of this iterate are in place already
-        self.F, self.T = F, T
+        self.F, self.T = F.copy(), T.copy()
         self.time_s = t + dt
         return self.coupled_forces()
 

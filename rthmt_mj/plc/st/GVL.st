@@ -12,7 +12,8 @@ VAR_GLOBAL
     runRHTMT : BOOL := FALSE;
     // Added: safety trip shared by both drives; TripCause 1 = left set point beyond its
     // software limit, 2 = right set point, 3 = left drive position, 4 = right drive position,
-    // 5 = carriage surge beyond +-SurgeLimit, 6 = link fault (MAIN.bLinkFault)
+    // 5 = carriage surge beyond +-SurgeLimit, 6 = link fault (MAIN.bLinkFault),
+    // 7 = link watchdog (no new force for MAIN.WatchdogCycles)
     bTrip : BOOL := FALSE;
     TripCause : INT := 0;
     // Added: monitor of the drive correction, GL.scopeDx in appendix E

@@ -4,27 +4,62 @@ VAR
     DoubleFromJava, HlATime, LRealFromPLC : LREAL;
     scaling : BOOL := TRUE;
     scaleForce : LREAL := 34; //34 during EMT and RHTMT
-    // Added: a fault reported by the numerical side (the ADS bridge sets it, issue 7)
+    // Added: a fault reported by the numerical side (the FEM or its link)
     bLinkFault : BOOL := FALSE;
+    // Added: delay compensation, a second-order polynomial extrapolation of the surge sent
+    // to the FEM over DelayComp_s, from samples 8 cycles apart
+    bDelayComp : BOOL := FALSE;
+    DelayComp_s : LREAL := 0.012;
+    hist : ARRAY[0..16] OF LREAL;
+    k : INT;
+    vPred, aPred, SurgeSent : LREAL;
+    // Added: link watchdog: the numerical side writes HlATime with every new force; if it
+    // stops changing for WatchdogCycles while RTHMT runs, the rig trips (0: off)
+    WatchdogCycles : INT := 50;
+    wdCount : INT;
+    lastHlATime : LREAL;
 END_VAR
+
+// Added: delay compensation (see bDelayComp)
+FOR k := 16 TO 1 BY -1 DO
+    hist[k] := hist[k - 1];
+END_FOR
+hist[0] := FromPlc;
+IF bDelayComp THEN
+    vPred := (hist[0] - hist[8]) / 0.008;
+    aPred := (hist[0] - 2.0 * hist[8] + hist[16]) / (0.008 * 0.008);
+    SurgeSent := FromPlc + vPred * DelayComp_s + 0.5 * aPred * DelayComp_s * DelayComp_s;
+ELSE
+    SurgeSent := FromPlc;
+END_IF
 
 //Scaling of parameters in Reflex
 IF scaling = TRUE THEN
-    LRealFromPLC := FromPlc * scaleDisp;
+    LRealFromPLC := SurgeSent * scaleDisp; // listing: FromPlc * scaleDisp
     FromJava := DoubleFromJava / (EXPT(scaleForce, 3));
     scopeForce := FromJava;
     scopeSurge := LRealFromPLC;
 ELSE
-    LRealFromPLC := FromPlc;
+    LRealFromPLC := SurgeSent; // listing: FromPlc
     FromJava := DoubleFromJava;
     scopeForce := -FromJava;
     scopeSurge := LRealFromPLC;
 END_IF
 
 // Added: a link fault trips the rig like a limit breach.
-IF bLinkFault AND runRHTMT AND NOT bTrip THEN
+IF bLinkFault AND startRHTMT AND NOT bTrip THEN
     bTrip := TRUE;
     TripCause := 6;
+END_IF
+IF HlATime <> lastHlATime THEN
+    wdCount := 0;
+    lastHlATime := HlATime;
+ELSIF runRHTMT AND WatchdogCycles > 0 THEN
+    wdCount := wdCount + 1;
+    IF wdCount >= WatchdogCycles AND NOT bTrip THEN
+        bTrip := TRUE;
+        TripCause := 7;
+    END_IF
 END_IF
 
 DriveCommandsLeft();

@@ -22,6 +22,12 @@ bCalibrate : BOOL := FALSE;
 EnvDrivePos0 : LREAL;
 Fx2Base, SumMooring : LREAL;
 startEdge : R_TRIG;
+// Added: friction compensation, a feed-forward of the carriage's measured Coulomb friction
+// (thesis 8.1 and 9 ask for a damping model); the springs pull along the motion by it
+bFrictionComp : BOOL := FALSE;
+FrictionComp : LREAL := 3.40; // N, kinetic friction at 15 kg (thesis table 8.1)
+vDeadband : LREAL := 0.005; // m/s: below this the carriage counts as still
+vSurge, surgePrev, FricFF, ForceTarget : LREAL;
 END_VAR
 
 //Force and spring calculations
@@ -59,10 +65,23 @@ Fx2Base := Fx2 - springstiff2 * (DINT_TO_LREAL(PosDrive2) * EXPT(10, -7) - EnvDr
 // cancelled the wave force of the environmental spring
 SumMooring := Fx2Base - Fx1;
 
+// carriage velocity from the encoder, low-passed over about 10 cycles
+vSurge := 0.9 * vSurge + 0.1 * (Surgepos - surgePrev) / 0.001;
+surgePrev := Surgepos;
+FricFF := 0;
+IF bFrictionComp THEN
+    IF vSurge > vDeadband THEN
+        FricFF := FrictionComp;
+    ELSIF vSurge < -vDeadband THEN
+        FricFF := -FrictionComp;
+    END_IF
+END_IF
+ForceTarget := FromJava + FricFF;
+
 // listing: dx := - (FromJava - SumForce) / springstiff; the twin's drives count towards +x
 // (the right drive), where a larger PosDrive1 shortens the left spring and raises SumForce;
 // the ramp (rampfactor, 6.3) was computed but never used
-dx := rampfactor * (FromJava - SumMooring) / springstiff;
+dx := rampfactor * (ForceTarget - SumMooring) / springstiff;
 scopeDx := dx;
 
 motorpos1 := (DINT_TO_LREAL(PosDrive1) * EXPT(10, -7) + dx) * EXPT(10, 7);

@@ -1,0 +1,187 @@
+"""Compiled (numba) kernel of the FEM: residual and banded Jacobian in one pass.
+
+The physics is that of forces.py (which stays as the readable numpy reference, and the tests
+check the two against each other): per element, tension-only axial stiffness with a C1
+slack blend, axial damping, geometric stiffness, Morison drag and added mass on each half
+(with lagged directions ``th``); per node, weight, seabed spring-damper (C1 blend, lagged
+damper engagement), regularized seabed friction, point drag, Rayleigh mass damping.
+
+numba is used because a step of the two-line deck must take well under a millisecond and
+numpy's per-call overhead alone was several times that (README, benchmarks).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+DIAG = 10  # LAPACK banded storage, kl = ku = 5: main diagonal row 2*5
+
+
+@njit(cache=True)
+def _add_block(ab, k1, k2, blk, scale):
+    """ab += scale * blk at block (k1, k2) of the free-DOF matrix."""
+    for r in range(3):
+        for c in range(3):
+            row = 3 * k1 + r
+            col = 3 * k2 + c
+            ab[DIAG + row - col, col] += scale * blk[r, c]
+
+
+@njit(cache=True)
+def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n, madd_t,
+                      node_weight, contact_area, mass_iso, node_cda, dof_node, broken,
+                      depth, rho, kbot, cbot, mu, vfric, ray_m, slack_strain, seabed_blend,
+                      want_jac, cK, cC, cM, F, T, R, ab):
+    """F (nn,3): net force on nodes (no inertia); T (ne,): tensions; R (nfree,3): the
+    residual M A - F on the free nodes; ab: cK K + cC C + cM M in banded storage."""
+    nn = X.shape[0]
+    ne = a.shape[0]
+    for n in range(nn):
+        for j in range(3):
+            F[n, j] = node_weight[n, j]
+    if want_jac:
+        ab[:, :] = 0.0
+    blk = np.empty((3, 3))
+    tt = np.empty((3, 3))
+    tth = np.empty((3, 3))
+    for e in range(ne):
+        ia = a[e]
+        ib = b[e]
+        dx0 = X[ib, 0] - X[ia, 0]
+        dx1 = X[ib, 1] - X[ia, 1]
+        dx2 = X[ib, 2] - X[ia, 2]
+        length = np.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+        t0 = dx0 / length
+        t1 = dx1 / length
+        t2 = dx2 / length
+        ldot = (V[ib, 0] - V[ia, 0]) * t0 + (V[ib, 1] - V[ia, 1]) * t1 + (V[ib, 2] - V[ia, 2]) * t2
+        strain = length / L0[e] - 1.0
+        ea = 0.0 if broken[e] else EA[e]
+        ba = 0.0 if broken[e] else BA[e]
+        e0 = slack_strain
+        if strain > e0:
+            elastic = strain
+            slope = 1.0
+        elif strain < -e0:
+            elastic = 0.0
+            slope = 0.0
+        else:
+            elastic = (strain + e0) ** 2 / (4 * e0)
+            slope = (strain + e0) / (2 * e0)
+        ten = ea * elastic + ba * ldot / L0[e]
+        T[e] = ten
+        F[ia, 0] += ten * t0
+        F[ia, 1] += ten * t1
+        F[ia, 2] += ten * t2
+        F[ib, 0] -= ten * t0
+        F[ib, 1] -= ten * t1
+        F[ib, 2] -= ten * t2
+        h0 = th[e, 0]
+        h1 = th[e, 1]
+        h2 = th[e, 2]
+        hv = (h0, h1, h2)
+        for r in range(3):
+            for c in range(3):
+                tth[r, c] = hv[r] * hv[c]
+        for end in range(2):
+            node = ia if end == 0 else ib
+            vr0 = U[node, 0] - V[node, 0]
+            vr1 = U[node, 1] - V[node, 1]
+            vr2 = U[node, 2] - V[node, 2]
+            vt = vr0 * h0 + vr1 * h1 + vr2 * h2
+            vn0 = vr0 - vt * h0
+            vn1 = vr1 - vt * h1
+            vn2 = vr2 - vt * h2
+            vn = np.sqrt(vn0 * vn0 + vn1 * vn1 + vn2 * vn2)
+            cn = kdn[e] * vn
+            ct = kdt[e] * abs(vt)
+            F[node, 0] += cn * vn0 + ct * vt * h0
+            F[node, 1] += cn * vn1 + ct * vt * h1
+            F[node, 2] += cn * vn2 + ct * vt * h2
+            k = dof_node[node]
+            if k >= 0:
+                # inertia of the added mass, in the residual
+                acc0 = A[node, 0]
+                acc1 = A[node, 1]
+                acc2 = A[node, 2]
+                at = acc0 * h0 + acc1 * h1 + acc2 * h2
+                R[k, 0] += madd_n[e] * (acc0 - at * h0) + madd_t[e] * at * h0
+                R[k, 1] += madd_n[e] * (acc1 - at * h1) + madd_t[e] * at * h1
+                R[k, 2] += madd_n[e] * (acc2 - at * h2) + madd_t[e] * at * h2
+                if want_jac:
+                    vnv = (vn0, vn1, vn2)
+                    inv = kdn[e] / vn if vn > 1e-9 else 0.0
+                    for r in range(3):
+                        for c in range(3):
+                            eye = 1.0 if r == c else 0.0
+                            cd = cn * (eye - tth[r, c]) + inv * vnv[r] * vnv[c] \
+                                + 2.0 * ct * tth[r, c]
+                            ma = madd_n[e] * (eye - tth[r, c]) + madd_t[e] * tth[r, c]
+                            blk[r, c] = cC * cd + cM * ma
+                    _add_block(ab, k, k, blk, 1.0)
+        if want_jac:
+            tv = (t0, t1, t2)
+            eal = ea * slope / L0[e]
+            geo = max(ten, 0.0) / length
+            cax = ba / L0[e]
+            for r in range(3):
+                for c in range(3):
+                    eye = 1.0 if r == c else 0.0
+                    tt[r, c] = tv[r] * tv[c]
+                    blk[r, c] = cK * (eal * tt[r, c] + geo * (eye - tt[r, c])) + cC * cax * tt[r, c]
+            ka = dof_node[ia]
+            kb = dof_node[ib]
+            if ka >= 0:
+                _add_block(ab, ka, ka, blk, 1.0)
+            if kb >= 0:
+                _add_block(ab, kb, kb, blk, 1.0)
+            if ka >= 0 and kb >= 0:
+                _add_block(ab, ka, kb, blk, -1.0)
+                _add_block(ab, kb, ka, blk, -1.0)
+    for n in range(nn):
+        # seabed
+        raw = -depth - X[n, 2]
+        p0 = seabed_blend
+        if raw > -p0 or engage[n] > 0:
+            if raw > p0:
+                pen = raw
+                dpen = 1.0
+            elif raw < -p0:
+                pen = 0.0
+                dpen = 0.0
+            else:
+                pen = (raw + p0) ** 2 / (4 * p0)
+                dpen = (raw + p0) / (2 * p0)
+            area = contact_area[n]
+            fz = (kbot * pen - cbot * engage[n] * V[n, 2]) * area
+            F[n, 2] += fz
+            cf = 0.0
+            if mu > 0 and fz > 0:
+                sp = np.sqrt(V[n, 0] ** 2 + V[n, 1] ** 2)
+                cf = mu * fz / max(sp, vfric)
+                F[n, 0] -= cf * V[n, 0]
+                F[n, 1] -= cf * V[n, 1]
+            k = dof_node[n]
+            if want_jac and k >= 0:
+                ab[DIAG, 3 * k + 2] += cK * kbot * area * dpen + cC * cbot * area * engage[n]
+                ab[DIAG, 3 * k] += cC * cf
+                ab[DIAG, 3 * k + 1] += cC * cf
+        if node_cda[n] > 0:
+            vr0 = U[n, 0] - V[n, 0]
+            vr1 = U[n, 1] - V[n, 1]
+            vr2 = U[n, 2] - V[n, 2]
+            sp = np.sqrt(vr0 * vr0 + vr1 * vr1 + vr2 * vr2)
+            cd = 0.5 * rho * node_cda[n] * sp
+            F[n, 0] += cd * vr0
+            F[n, 1] += cd * vr1
+            F[n, 2] += cd * vr2
+        if ray_m > 0:
+            for j in range(3):
+                F[n, j] -= ray_m * mass_iso[n] * V[n, j]
+        k = dof_node[n]
+        if k >= 0:
+            for j in range(3):
+                R[k, j] += mass_iso[n] * A[n, j] - F[n, j]
+            if want_jac:
+                for j in range(3):
+                    ab[DIAG, 3 * k + j] += cM * mass_iso[n] + cC * ray_m * mass_iso[n]

@@ -1,0 +1,232 @@
+"""The RTHMT co-simulation: MuJoCo rig (physics step), PLC (1 ms), link and FEM (link step).
+
+One PLC cycle: the rig's sensors fill the %I* image, the link hands the PLC the force that
+has arrived by now (zero-order hold), the PLC scans, every link step the surge goes to the FEM,
+and the %Q* image (control words, set points) drives the rig through one cycle of physics.
+The FEM runs at full scale; rthmt_mj.scaling converts its clock. Model scale elsewhere.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..fem.system import FEMDivergence, MooringSystem
+from ..rig.drive import STATUS_FOLLOWING
+from ..rig.rig import Commands, Rig
+from ..scaling import RIG as SCALES, check_plc_scales
+from ..scenario import Scenario
+from .environment import irregular_force_series
+from .link import Link
+from .plc_setup import TRIP_CAUSES, appendix_e, rig_plc
+
+SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
+
+CHANNELS = {
+    "t_s": "f8", "surge_m": "f8", "carriage_position_m": "f8", "carriage_velocity_m_per_s": "f8",
+    "drive_left_m": "f8", "drive_right_m": "f8", "target_left_m": "f8", "target_right_m": "f8",
+    "force_command_n": "f8", "force_achieved_n": "f8", "spring_left_n": "f8",
+    "spring_right_n": "f8", "ring_left_n": "f8", "ring_right_n": "f8",
+    "ring_mooring_n": "f8", "fem_force_full_n": "f8", "surge_sent_full_m": "f8",
+    "link_new": "u1", "link_delay_ms": "f8", "trip": "u1", "status_left": "u2",
+    "status_right": "u2", "friction_bound_n": "f8",
+}
+
+
+def deck_path(scenario: Scenario) -> Path:
+    path = Path(scenario.fem.deck)
+    return path if path.is_absolute() else SCENARIOS_DIR / path
+
+
+@dataclass
+class HybridResult:
+    outcome: str = "completed"
+    trip_cause: str | None = None
+    trip_time_s: float | None = None
+    end_stop_time_s: float | None = None
+    drives_off_time_s: float | None = None
+    fem_error: str | None = None
+    rows: list = field(default_factory=list)
+    sequence: list = field(default_factory=list)
+    start_time_s: float = 0.0
+    run_time_s: float = 0.0
+    fem_steps: int = 0
+    link_delays_s: list = field(default_factory=list)
+
+
+class HybridRun:
+    def __init__(self, scenario: Scenario, writer=None):
+        s = scenario
+        self.s = s
+        self.rng = np.random.default_rng(s.seed)
+        self.rig = Rig(s.rig, s.drive, s.cycle_s, rng=self.rng)
+        self.plc = rig_plc(s.cycle_s)
+        check_plc_scales(self.plc)
+        self.fem = MooringSystem.from_moordyn(
+            deck_path(s), elements_per_line=s.fem.elements_per_line or None,
+            friction=s.fem.seabed_friction)
+        self.x0_coupled = self.fem.coupled_x0.reshape(-1, 3).copy()
+        self.link = Link(s.link, s.cycle_s, self.rng)
+        self.writer = writer
+        self.sequence = appendix_e(s, s.rthmt)
+        p = self.plc
+        self.sym_force = p.symbol("MAIN.DoubleFromJava")
+        self.sym_time = p.symbol("MAIN.HlATime")
+        self.sym_surge_full = p.symbol("MAIN.LRealFromPLC")
+        self.sym_surge = p.symbol("GVL.Surgepos")
+        self.sym_cmd = p.symbol("GVL.FromJava")
+        self.sym_trip = p.symbol("GVL.bTrip")
+        self.sym_cause = p.symbol("GVL.TripCause")
+        self.sym_fault = p.symbol("MAIN.bLinkFault")
+        self.sym_series = p.symbol("EnvironmentalForcing.fSeriesPos")
+        self.sym_env0 = p.symbol("SurgeForce.EnvDrivePos0")
+        self.link_cycles = int(round(s.link.step_s / s.cycle_s))
+        if self.link_cycles < 1 or abs(self.link_cycles * s.cycle_s - s.link.step_s) > 1e-12:
+            raise ValueError("link.step_s must be a whole number of PLC cycles")
+        self.h_model = s.link.step_s / s.link.substeps
+        self.h_full = SCALES.time_to_full(self.h_model)
+        self.fem_active = False
+        self.prev_surge_full = 0.0
+        self.series = None
+        if s.rthmt.waves == "series":
+            _, force = irregular_force_series(s.duration_s, s.cycle_s, s.rthmt.hs_full_m,
+                                              s.rthmt.tp_full_s, s.rthmt.jonswap_gamma,
+                                              s.rthmt.env_force_amplitude_n, s.seed)
+            # the environmental drive's position (counts) that puts that force on its spring
+            self.series = force / s.rig.spring_stiffness_n_per_m / s.drive.position_bit_m
+        self.last_fem_fx = 0.0
+        self.env0_m = 0.0
+
+    # ------------------------------------------------------------------ FEM and link
+    def _start_fem(self, t_s: float) -> None:
+        """Static equilibrium at the surge the PLC sends now: the FEM starts where the
+        carriage is, so its first force asks for no jump (thesis 6.3)."""
+        x_full = self.sym_surge_full.get()
+        coupled = self.x0_coupled.copy()
+        coupled[:, 0] += x_full
+        force = self.fem.initialize(coupled.ravel()).reshape(-1, 3)
+        self.last_fem_fx = float(force[:, 0].sum())
+        self.link.reset(self.last_fem_fx)
+        self.sym_force.set(self.last_fem_fx)
+        self.sym_time.set(SCALES.time_to_full(t_s))
+        self.prev_surge_full = x_full
+        self.fem_time_full = 0.0
+        self.fem_active = True
+
+    def _exchange(self, t_s: float, result: HybridResult) -> None:
+        x_full = self.sym_surge_full.get()
+        v_full = (x_full - self.prev_surge_full) / SCALES.time_to_full(self.s.link.step_s)
+        self.prev_surge_full = x_full
+        for j in range(self.s.link.substeps):
+            coupled = self.x0_coupled.copy()
+            coupled[:, 0] += x_full + v_full * j * self.h_full
+            vel = np.zeros_like(coupled)
+            vel[:, 0] = v_full
+            try:
+                force = self.fem.step(coupled.ravel(), vel.ravel(), self.fem_time_full, self.h_full)
+            except FEMDivergence as exc:
+                self.fem_active = False
+                result.fem_error = str(exc)
+                self.sym_fault.set(True)  # the PLC trips the rig (cause 6)
+                return
+            self.fem_time_full += self.h_full
+            result.fem_steps += 1
+            fx = float(force.reshape(-1, 3)[:, 0].sum())
+            if not math.isfinite(fx):
+                self.fem_active = False
+                result.fem_error = "FEM returned a non-finite force"
+                self.sym_fault.set(True)
+                return
+            self.last_fem_fx = fx
+            self.link.publish(fx, t_s + (j + 1) * self.h_model)
+
+    # ------------------------------------------------------------------ the loop
+    def run(self) -> HybridResult:
+        s = self.s
+        rig, plc, link = self.rig, self.plc, self.link
+        result = HybridResult()
+        cmd = Commands()
+        n = int(round(s.duration_s / s.cycle_s))
+        bit = s.drive.position_bit_m
+        k_spring = s.rig.spring_stiffness_n_per_m
+        mdl = rig.model
+        d = mdl.data
+        q_c, q_l, q_r = mdl.q_carriage, mdl.q_left, mdl.q_right
+        dof_c = mdl.dof_carriage
+        stop_lo = -0.45 + 0.03  # carriage end stoppers' pistons start here (models/rig.xml)
+        stop_hi = 0.45 - 0.03
+        trip_seen = False
+        delay_ms = 0.0
+        for k in range(n):
+            t = k * s.cycle_s
+            conditions = {"drives_following": bool(rig.inputs.wStatusWord1 & STATUS_FOLLOWING
+                                                   and rig.inputs.wStatusWord2 & STATUS_FOLLOWING)}
+            for step in self.sequence.due(t, conditions):
+                for name, value in step.writes.items():
+                    plc.write(name, value)
+                if step.action == "start_fem":
+                    self._start_fem(t)
+                    result.start_time_s = t
+                elif step.action == "release":
+                    result.run_time_s = t
+                    if s.rthmt.decay_release_m:
+                        rig.place_carriage(mdl.carriage_position_m() + s.rthmt.decay_release_m)
+            new = False
+            if self.fem_active or link._queue:
+                value, new = link.deliver(k)
+                if new:
+                    self.sym_force.set(value)
+                    self.sym_time.set(SCALES.time_to_full(link.last_sent_s))
+                    delay_ms = link.delays_s[-1] * 1e3
+            plc.write_inputs(vars(rig.inputs))
+            if self.series is not None:
+                self.sym_series.set(float(self.series[k]))
+            out = plc.scan()
+            if self.fem_active and k % self.link_cycles == 0:
+                self._exchange(t, result)
+            cmd.ctrl_word_left = out["ctrl_word_left"]
+            cmd.target_left_counts = out["target_left_counts"]
+            cmd.ctrl_word_right = out["ctrl_word_right"]
+            cmd.target_right_counts = out["target_right_counts"]
+            inp = rig.cycle(cmd)
+            # record (model scale)
+            qp = d.qpos.tolist()
+            (_, _), (tl, tr) = mdl.spring_state()
+            env = qp[q_r] - self.sym_env0.get()
+            achieved = (tr - k_spring * env) - tl
+            ring_moor = (inp.HoyreKraftring - k_spring * env) - inp.VenstreKraftring
+            tripped = bool(self.sym_trip.get()) or plc.stopped
+            row = (d.time, self.sym_surge.get(), qp[q_c], float(d.qvel[dof_c]), qp[q_l], qp[q_r],
+                   cmd.target_left_counts * bit, cmd.target_right_counts * bit,
+                   self.sym_cmd.get(), achieved, tl, tr, inp.VenstreKraftring,
+                   inp.HoyreKraftring, ring_moor, self.last_fem_fx, self.sym_surge_full.get(),
+                   new, delay_ms, tripped, inp.wStatusWord1, inp.wStatusWord2,
+                   rig.stiction.bound_n)
+            if self.writer is not None:
+                self.writer.append(row)
+            else:
+                result.rows.append(row)
+            if result.end_stop_time_s is None and not stop_lo < qp[q_c] < stop_hi:
+                result.end_stop_time_s = d.time
+            if tripped and not trip_seen:
+                trip_seen = True
+                result.trip_time_s = d.time
+                if plc.stopped:
+                    result.outcome = "failed"
+                    result.trip_cause = f"PLC stopped: {plc.fault}"
+                else:
+                    result.outcome = "tripped"
+                    code = int(self.sym_cause.get())
+                    result.trip_cause = TRIP_CAUSES.get(code, f"trip cause {code}")
+                    if result.fem_error:
+                        result.trip_cause += f" ({result.fem_error})"
+            if trip_seen and result.drives_off_time_s is None and not (
+                    inp.wStatusWord1 & 2 or inp.wStatusWord2 & 2):
+                result.drives_off_time_s = d.time
+            if trip_seen and d.time - result.trip_time_s >= s.rthmt.stop_after_trip_s:
+                break
+        result.sequence = self.sequence.log
+        result.link_delays_s = list(link.delays_s)
+        return result
