@@ -17,11 +17,25 @@ from .experiments.harness import Bench
 from .record.run_dir import RunDir, new_run_dir
 from .record.timeseries import read_timeseries
 from .rig.rig import SpringRangeError
-from .scenario import Scenario, load_scenario
+from .scenario import DRY_KINDS, Scenario, load_scenario
 
 
 def _preflight(scenario: Scenario, source: str) -> None:
-    """Build the rig once and check its start state (springs inside their linear range)."""
+    """Build the rig once and check its start state (springs inside their linear range);
+    read the FEM deck of a hybrid run."""
+    if scenario.kind not in DRY_KINDS:
+        from .fem.deck import DeckError, read_deck
+        from .loop.hybrid import deck_path
+
+        try:
+            read_deck(deck_path(scenario))
+        except DeckError as exc:
+            raise ConfigError(str(exc), source, "fem.deck") from None
+        ratio = scenario.link.step_s / scenario.cycle_s
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ConfigError("must be a whole number of PLC cycles", source, "link.step_s")
+        if scenario.link.substeps < 1:
+            raise ConfigError("must be >= 1", source, "link.substeps")
     bench = Bench(scenario, None)
     try:
         bench.rig.check_springs_at_start()
@@ -46,26 +60,50 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
     if path.exists() and any(path.iterdir()):
         raise ConfigError(f"output folder {path} exists and is not empty", source, "--out")
     run = RunDir(path)
-    bench = Bench(scenario, run.timeseries)
     summary = {"scenario": dataclasses.asdict(scenario), "source": source,
                "outcome": "failed", "metrics": {}}
     wall = time.perf_counter()
-    try:
-        metrics = RUNNERS[scenario.kind](bench, read_timeseries)
-        summary["outcome"] = "completed"
-        summary["metrics"] = metrics
-    except RthmtError as exc:
-        summary["error"] = str(exc)
-        raise
-    finally:
-        bench.close()
-        elapsed = time.perf_counter() - wall
-        summary["wall_time_s"] = elapsed
-        summary["simulated_time_s"] = bench.rig.time_s
-        summary["real_time_factor"] = bench.rig.time_s / elapsed if elapsed > 0 else None
-        summary["warnings"] = [w for w in (bench.rig.spring_out_of_range,) if w]
-        summary["rows"] = bench.writer.rows_written
-        run.write_json("summary.json", summary)
+    if scenario.kind in DRY_KINDS:
+        bench = Bench(scenario, run.timeseries)
+        try:
+            metrics = RUNNERS[scenario.kind](bench, read_timeseries)
+            summary["outcome"] = "completed"
+            summary["metrics"] = metrics
+        except RthmtError as exc:
+            summary["error"] = str(exc)
+            raise
+        finally:
+            bench.close()
+            elapsed = time.perf_counter() - wall
+            summary["wall_time_s"] = elapsed
+            summary["simulated_time_s"] = bench.rig.time_s
+            summary["real_time_factor"] = bench.rig.time_s / elapsed if elapsed > 0 else None
+            summary["warnings"] = [w for w in (bench.rig.spring_out_of_range,) if w]
+            summary["rows"] = bench.writer.rows_written
+            run.write_json("summary.json", summary)
+    else:
+        from .loop import runs
+
+        runner = {"rthmt": runs.run_rthmt, "pullout": runs.run_pullout,
+                  "stability_map": runs.run_stability_map}[scenario.kind]
+        try:
+            metrics = runner(scenario, run)
+            summary["metrics"] = metrics
+            summary["outcome"] = metrics.get("outcome", "completed")
+            for key in ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
+                        "link_delay_ms", "damping_ratio"):
+                if key in metrics:
+                    summary[key] = metrics[key]
+        except RthmtError as exc:
+            summary["error"] = str(exc)
+            raise
+        finally:
+            elapsed = time.perf_counter() - wall
+            summary["wall_time_s"] = elapsed
+            sim = summary["metrics"].get("simulated_time_s")
+            summary["simulated_time_s"] = sim
+            summary["real_time_factor"] = sim / elapsed if sim and elapsed > 0 else None
+            run.write_json("summary.json", summary)
     if report:
         from .record.report import make_report
 

@@ -185,3 +185,25 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
             if want_jac:
                 for j in range(3):
                     ab[DIAG, 3 * k + j] += cM * mass_iso[n] + cC * ray_m * mass_iso[n]
+
+
+@njit(cache=True)
+def lagged_state(X, a, b, depth, seabed_blend, th, engage):
+    """Element directions and seabed damper engagement at the start of a step."""
+    for e in range(a.shape[0]):
+        d0 = X[b[e], 0] - X[a[e], 0]
+        d1 = X[b[e], 1] - X[a[e], 1]
+        d2 = X[b[e], 2] - X[a[e], 2]
+        inv = 1.0 / np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        th[e, 0] = d0 * inv
+        th[e, 1] = d1 * inv
+        th[e, 2] = d2 * inv
+    p0 = seabed_blend
+    for n in range(X.shape[0]):
+        raw = -depth - X[n, 2]
+        if raw > p0:
+            engage[n] = 1.0
+        elif raw < -p0:
+            engage[n] = 0.0
+        else:
+            engage[n] = (raw + p0) / (2 * p0)

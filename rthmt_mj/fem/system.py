@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import RthmtError
 from .banded import DIAG, BandedAssembler, SolverError, factor, solve
-from .kernels import residual_jacobian
+from .kernels import lagged_state, residual_jacobian
 from .catenary import solve_catenary
 from .deck import Deck, read_deck
 from .forces import Environment, Evaluator
@@ -86,6 +86,8 @@ class MooringSystem:
         self._work = (np.zeros((nn, 3)), np.zeros(ne), np.zeros((nfree, 3)),
                       np.zeros((16, 3 * nfree)))
         self._no_current = np.zeros((nn, 3))
+        self._lag = (np.zeros((ne, 3)), np.zeros(nn))
+        self._seabed_blend = SEABED_BLEND_M
 
     def _current(self, X: np.ndarray) -> np.ndarray:
         from .forces import current_at
@@ -288,8 +290,10 @@ class MooringSystem:
         # predictor: constant acceleration
         Xf = Xn + dt * Vn + 0.5 * dt * dt * An
         ev = self.evaluator
-        hydro_t = ev.tangents(self.X)  # lagged over the step (see Evaluator.evaluate)
-        engage = ev.damper_engagement(self.X)
+        # directions and seabed contact lagged over the step (see Evaluator.evaluate)
+        hydro_t, engage = self._lag
+        lagged_state(self.X, self.mesh.a, self.mesh.b, self.env.depth_m, self._seabed_blend,
+                     hydro_t, engage)
         U = self._current(self.X)
         converged = False
         lu = None

@@ -42,3 +42,22 @@ def hold_lengths(values: np.ndarray) -> np.ndarray:
     if change.size < 2:
         return np.array([], dtype=int)
     return np.diff(change)
+
+
+def damping_ratio(t_s: np.ndarray, x_m: np.ndarray, n_extremes: int = 4) -> float:
+    """Equivalent damping ratio of a decay from its first successive extremes (about the
+    mean of its last quarter): the logarithmic decrement per half cycle d gives
+    zeta = d / sqrt(pi^2 + d^2)."""
+    from ..experiments.metrics import turning_points
+
+    if len(x_m) < 10:
+        return float("nan")
+    centre = float(np.mean(x_m[int(0.75 * len(x_m)):]))
+    _, ext = turning_points(t_s, x_m, eps_m=2e-6)
+    ext = np.concatenate([[x_m[0]], ext])
+    amp = np.abs(ext - centre)[:n_extremes]
+    amp = amp[amp > 1e-4]
+    if len(amp) < 2:
+        return float("nan")
+    dec = float(np.mean(np.log(amp[:-1] / amp[1:])))
+    return dec / float(np.sqrt(np.pi ** 2 + dec ** 2))

@@ -98,6 +98,7 @@ class HybridRun:
             self.series = force / s.rig.spring_stiffness_n_per_m / s.drive.position_bit_m
         self.last_fem_fx = 0.0
         self.env0_m = 0.0
+        self.cycle_hook = None  # f(k, t) before each scan, for scripted modes (pull-out)
 
     # ------------------------------------------------------------------ FEM and link
     def _start_fem(self, t_s: float) -> None:
@@ -180,6 +181,8 @@ class HybridRun:
                     self.sym_force.set(value)
                     self.sym_time.set(SCALES.time_to_full(link.last_sent_s))
                     delay_ms = link.delays_s[-1] * 1e3
+            if self.cycle_hook is not None:
+                self.cycle_hook(k, t)
             plc.write_inputs(vars(rig.inputs))
             if self.series is not None:
                 self.sym_series.set(float(self.series[k]))

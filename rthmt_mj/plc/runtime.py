@@ -44,6 +44,26 @@ class Symbol:
             getattr(self.owner, self.attr)[self.index] = value
 
 
+def _converter(typ):
+    """A fast conversion of a twin value to what a variable of ``typ`` holds."""
+    if isinstance(typ, Elementary):
+        if typ.kind == "bool":
+            return bool
+        if typ.kind == "real":
+            if typ.bits == 32:
+                from .types import to_real32
+                return to_real32
+            return float
+        if typ.is_integer:
+            bits, signed = typ.bits, typ.signed
+            mask = (1 << bits) - 1
+            half = 1 << (bits - 1)
+            if signed:
+                return lambda v: ((int(v) + half) & mask) - half
+            return lambda v: int(v) & mask
+    return lambda v: v
+
+
 class PLC:
     def __init__(self, project: CompiledProject, task_programs: list[str] | None = None,
                  cycle_s: float = 0.001, iomap: IOMap | None = None):
@@ -71,6 +91,13 @@ class PLC:
         self._in = [(self.symbol(sym), sig) for sym, sig in self.iomap.inputs.items()]
         self._out = [(self.symbol(sym), sig) for sym, sig in self.iomap.outputs.items()]
         self._check_locations()
+        # inputs are copied every scan: bind owner, attribute and conversion once
+        self._in_fast = []
+        for sym, sig in self._in:
+            if sym.index is not None:
+                raise PLCCompileError(f"'{sym.display}': array elements cannot be mapped",
+                                      self.iomap.source)
+            self._in_fast.append((sym.owner, sym.attr, sig, _converter(sym.type)))
         self.inputs: dict[str, object] = {}
         self.outputs: dict[str, object] = {sig: sym.get() for sym, sig in self._out}
         self._clock_ms = 0.0
@@ -172,9 +199,10 @@ class PLC:
         """One task cycle: inputs -> programs -> outputs. Returns the output image."""
         if self.stopped:
             return self.outputs
-        for sym, sig in self._in:
-            if sig in self.inputs:
-                sym.set(self.inputs[sig])
+        inputs = self.inputs
+        for owner, attr, sig, conv in self._in_fast:
+            if sig in inputs:
+                setattr(owner, attr, conv(inputs[sig]))
         self._clock_ms += self.cycle_ms
         stdlib.CLOCK.now_ms = int(round(self._clock_ms))
         try:

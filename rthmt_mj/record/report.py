@@ -30,6 +30,103 @@ def _panels(kind: str):
     }.get(kind, [surge, rings, drives])
 
 
+def _rthmt_report(run_dir: Path, summary: dict, table, plt):
+    t = table.column("t_s").to_numpy()
+    col = lambda name: table.column(name).to_numpy()  # noqa: E731
+    m = summary["metrics"]
+    fig, axes = plt.subplots(5, 1, figsize=(11, 15),
+                             gridspec_kw={"height_ratios": [3, 3, 3, 2, 1.8]})
+    ax = axes[0]
+    ax.plot(t, col("surge_m"), lw=1, label="carriage surge (encoder)")
+    ref = run_dir / "reference.parquet"
+    if ref.exists():
+        import pyarrow.parquet as pq
+
+        r = pq.read_table(ref)
+        ax.plot(r.column("t_s").to_numpy(), r.column("surge_m").to_numpy(), lw=1, ls="--",
+                label="numerical reference (ideal actuators, no friction, no delay)")
+    ax.set_title("Surge, model scale")
+    ax.set_ylabel("m")
+    ax = axes[1]
+    ax.plot(t, col("force_command_n"), lw=1, label="FEM force / 34^3 (command)")
+    ax.plot(t, col("ring_mooring_n"), lw=1, label="spring force, force rings (mooring part)")
+    ax.plot(t, col("force_achieved_n"), lw=0.8, alpha=0.7, label="spring force, true")
+    ax.set_title("Mooring force on the carriage: FEM against springs")
+    ax.set_ylabel("N")
+    ax = axes[2]
+    ax.plot(t, col("target_left_m"), lw=1, label="mooring drive set point")
+    ax.plot(t, col("drive_left_m"), lw=1, label="mooring drive actual")
+    ax.plot(t, col("target_right_m"), lw=1, label="environmental drive set point")
+    ax.plot(t, col("drive_right_m"), lw=1, label="environmental drive actual")
+    ax.set_title("Drives: set point against actual position")
+    ax.set_ylabel("m")
+    ax = axes[3]
+    ax.plot(t, col("link_delay_ms"), lw=0.8, label="delay of the force in hand")
+    ax.set_title("Link: delay of each FEM force when it reached the PLC")
+    ax.set_ylabel("ms")
+    for a in axes[:4]:
+        a.grid(alpha=0.3)
+        a.legend(loc="upper right", fontsize=8)
+        if m.get("trip_time_s") is not None:
+            a.axvline(m["trip_time_s"], color="red", lw=1)
+    axes[3].set_xlabel("time [s], model scale")
+    ax = axes[4]
+    ax.axis("off")
+    keys = ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
+            "link_delay_ms", "link_hold_ms", "damping_ratio", "reference_damping_ratio",
+            "loop_real_time_factor")
+    lines = [f"{summary['scenario']['name']} ({summary['scenario']['kind']}), "
+             f"{summary['scenario']['rig']['carriage_mass_kg']} kg carriage"]
+    for key in keys:
+        if key in m and m[key] is not None:
+            v = m[key]
+            v = f"{v:.4g}" if isinstance(v, float) else v
+            lines.append(f"{key} = {v}")
+    lines.append("J1 delay commanded->achieved spring force; J2/J3 RMS/peak force error; "
+                 "J4/J5 RMS/peak surge error against the reference (normalized)")
+    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _table_report(run_dir: Path, summary: dict, plt):
+    import pyarrow.parquet as pq
+
+    kind = summary["scenario"]["kind"]
+    fig, ax = plt.subplots(figsize=(9, 6))
+    if kind == "pullout":
+        r = pq.read_table(run_dir / "restoring.parquet")
+        ax.plot(r.column("offset_full_m").to_numpy(), r.column("force_statics_full_n").to_numpy() / 1e3,
+                "o-", label="rthmt fem restoring (statics)")
+        ax.plot(r.column("offset_full_m").to_numpy(), r.column("force_pullout_full_n").to_numpy() / 1e3,
+                "x--", label="pull-out through the PLC")
+        ax.set_xlabel("surge offset, full scale [m]")
+        ax.set_ylabel("restoring force [kN]")
+        ax.set_title(f"Pull-out restoring curve (largest deviation "
+                     f"{100 * summary['metrics']['max_deviation']:.2f} %)")
+    else:
+        r = pq.read_table(run_dir / "stability_map.parquet").to_pydict()
+        for stable, pred, marker in ((True, True, "o"), (False, False, "x"), (True, False, "s"),
+                                     (False, True, "^")):
+            pts = [(m, l) for m, l, s_, p_ in zip(r["mass_kg"], r["latency_s"], r["stable"],
+                                                  r["predicted_stable"]) if s_ == stable and p_ == pred]
+            if pts:
+                ax.scatter([p[1] * 1e3 for p in pts], [p[0] for p in pts], marker=marker, s=60,
+                           label=f"twin {'stable' if stable else 'tripped'}, model "
+                                 f"{'stable' if pred else 'unstable'}")
+        boundary = summary["metrics"].get("boundary")
+        if boundary:
+            ax.plot([b[0] * 1e3 for b in boundary], [b[1] for b in boundary], "k-",
+                    label="linearized delay model: critical mass")
+        ax.set_xlabel("link latency [ms]")
+        ax.set_ylabel("carriage mass [kg]")
+        ax.set_title(f"Stability map (agreement {100 * summary['metrics']['agreement']:.0f} %)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def make_report(run_dir: str | Path) -> Path:
     import matplotlib
 
@@ -38,9 +135,13 @@ def make_report(run_dir: str | Path) -> Path:
 
     run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text())
-    table = read_timeseries(run_dir)
-    t = table.column("t_s").to_numpy()
     kind = summary["scenario"]["kind"]
+    if kind in ("pullout", "stability_map"):
+        return _save(_table_report(run_dir, summary, plt), run_dir, plt)
+    table = read_timeseries(run_dir)
+    if kind == "rthmt":
+        return _save(_rthmt_report(run_dir, summary, table, plt), run_dir, plt)
+    t = table.column("t_s").to_numpy()
     panels = _panels(kind)
     fig, axes = plt.subplots(len(panels) + 1, 1, figsize=(11, 3.0 * (len(panels) + 1)),
                              gridspec_kw={"height_ratios": [3] * len(panels) + [1.6]})
@@ -65,6 +166,10 @@ def make_report(run_dir: str | Path) -> Path:
         lines.append(f"warning: {warning}")
     ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
     fig.tight_layout()
+    return _save(fig, run_dir, plt)
+
+
+def _save(fig, run_dir: Path, plt) -> Path:
     out = run_dir / "report.png"
     tmp = run_dir / "report.tmp.png"
     fig.savefig(tmp, dpi=90)

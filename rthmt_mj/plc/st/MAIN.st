@@ -10,8 +10,8 @@ VAR
     // to the FEM over DelayComp_s, from samples 8 cycles apart
     bDelayComp : BOOL := FALSE;
     DelayComp_s : LREAL := 0.012;
-    hist : ARRAY[0..16] OF LREAL;
-    k : INT;
+    hist : ARRAY[0..16] OF LREAL; // ring buffer of FromPlc, newest at hist[iNew]
+    iNew : INT;
     vPred, aPred, SurgeSent : LREAL;
     // Added: link watchdog: the numerical side writes HlATime with every new force; if it
     // stops changing for WatchdogCycles while RTHMT runs, the rig trips (0: off)
@@ -21,13 +21,11 @@ VAR
 END_VAR
 
 // Added: delay compensation (see bDelayComp)
-FOR k := 16 TO 1 BY -1 DO
-    hist[k] := hist[k - 1];
-END_FOR
-hist[0] := FromPlc;
+iNew := (iNew + 1) MOD 17;
+hist[iNew] := FromPlc;
 IF bDelayComp THEN
-    vPred := (hist[0] - hist[8]) / 0.008;
-    aPred := (hist[0] - 2.0 * hist[8] + hist[16]) / (0.008 * 0.008);
+    vPred := (hist[iNew] - hist[(iNew + 9) MOD 17]) / 0.008;
+    aPred := (hist[iNew] - 2.0 * hist[(iNew + 9) MOD 17] + hist[(iNew + 1) MOD 17]) / (0.008 * 0.008);
     SurgeSent := FromPlc + vPred * DelayComp_s + 0.5 * aPred * DelayComp_s * DelayComp_s;
 ELSE
     SurgeSent := FromPlc;
