@@ -81,8 +81,11 @@ class RTHMTConfig:
     friction_compensation: bool = field(False, doc="PLC feed-forward of Coulomb friction")
     friction_compensation_n: float = field(3.40, check=non_negative, doc="[table 8.1] kinetic")
     delay_compensation: bool = field(False, doc="PLC extrapolation of the surge to the FEM")
-    delay_compensation_s: float = field(0.0, check=non_negative, doc="0: link step + latency")
-    decay_release_m: float = field(0.0, doc="release the carriage from here at run_s (0: none)")
+    delay_compensation_s: float = field(0.0, check=non_negative,
+                                        doc="0: the link's latency + half a sub-step")
+    decay_release_m: float = field(0.0, doc="pull the carriage out by this much from run_s, "
+                                             "hold 1 s, release (0: no decay)")
+    decay_pull_s: float = field(3.0, check=positive, doc="duration of the slow pull-out")
     # irregular sea (waves = "series"): JONSWAP, full scale, first order + slow drift
     hs_full_m: float = field(14.7, check=positive, doc="[table 4.2]")
     tp_full_s: float = field(17.2, check=positive, doc="[table 4.2]")

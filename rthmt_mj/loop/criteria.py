@@ -7,6 +7,8 @@ J5: peak surge error over the reference's peak.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..experiments.metrics import lag_ms
@@ -44,20 +46,29 @@ def hold_lengths(values: np.ndarray) -> np.ndarray:
     return np.diff(change)
 
 
-def damping_ratio(t_s: np.ndarray, x_m: np.ndarray, n_extremes: int = 4) -> float:
-    """Equivalent damping ratio of a decay from its first successive extremes (about the
-    mean of its last quarter): the logarithmic decrement per half cycle d gives
-    zeta = d / sqrt(pi^2 + d^2)."""
-    from ..experiments.metrics import turning_points
-
+def damping_ratio(t_s: np.ndarray, x_m: np.ndarray, rest_m: float | None = None) -> float:
+    """Equivalent damping ratio of a decay from its first overshoot, as for a second-order
+    system: O = |first overshoot| / |release offset| about the equilibrium ``rest_m`` (default:
+    the mean of the last fifth), zeta = -ln O / sqrt(pi^2 + ln^2 O). No overshoot reads as
+    1.0: critically damped or more. The same measure is applied to the twin and to the
+    reference. Under dry friction the carriage stops anywhere near the equilibrium, so the
+    equilibrium, not the final position, is the right centre."""
     if len(x_m) < 10:
         return float("nan")
-    centre = float(np.mean(x_m[int(0.75 * len(x_m)):]))
-    _, ext = turning_points(t_s, x_m, eps_m=2e-6)
-    ext = np.concatenate([[x_m[0]], ext])
-    amp = np.abs(ext - centre)[:n_extremes]
-    amp = amp[amp > 1e-4]
-    if len(amp) < 2:
+    final = float(np.mean(x_m[int(0.8 * len(x_m)):])) if rest_m is None else rest_m
+    d = x_m - final
+    d0 = d[0]
+    if abs(d0) < 1e-6:
         return float("nan")
-    dec = float(np.mean(np.log(amp[:-1] / amp[1:])))
-    return dec / float(np.sqrt(np.pi ** 2 + dec ** 2))
+    crossed = np.flatnonzero(np.sign(d) != np.sign(d0))
+    if crossed.size == 0:
+        return 1.0
+    after = d[crossed[0]:]
+    # the overshoot: the largest excursion past the rest before the next crossing back
+    back = np.flatnonzero(np.sign(after) == np.sign(d0))
+    seg = after[: back[0]] if back.size else after
+    overshoot = float(np.abs(seg).max()) / abs(d0)
+    if overshoot <= 0:
+        return 1.0
+    ln = math.log(min(overshoot, 1.0))
+    return -ln / math.sqrt(math.pi ** 2 + ln ** 2)

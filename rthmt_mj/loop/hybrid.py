@@ -40,6 +40,23 @@ def deck_path(scenario: Scenario) -> Path:
     return path if path.is_absolute() else SCENARIOS_DIR / path
 
 
+class _Hand:
+    """A hand that pulls the carriage out slowly (so the FEM follows), holds it and lets go:
+    the start of a decay test under RTHMT. A stiff, damped grip moving on a smooth ramp."""
+
+    def __init__(self, x0_m: float, offset_m: float, start_s: float, pull_s: float):
+        self.x0, self.offset, self.start, self.pull = x0_m, offset_m, start_s, pull_s
+        self.release_s = start_s + pull_s + 1.0  # held for 1 s
+
+    def force(self, t: float, x: float, v: float) -> float:
+        if t >= self.release_s:
+            return 0.0
+        u = min(max((t - self.start) / self.pull, 0.0), 1.0)
+        target = self.x0 + self.offset * (3 * u * u - 2 * u ** 3)  # smooth step
+        v_target = self.offset * 6 * u * (1 - u) / self.pull if u < 1 else 0.0
+        return 3000.0 * (target - x) + 300.0 * (v_target - v)
+
+
 @dataclass
 class HybridResult:
     outcome: str = "completed"
@@ -52,6 +69,7 @@ class HybridResult:
     sequence: list = field(default_factory=list)
     start_time_s: float = 0.0
     run_time_s: float = 0.0
+    release_time_s: float | None = None
     fem_steps: int = 0
     link_delays_s: list = field(default_factory=list)
 
@@ -160,6 +178,7 @@ class HybridRun:
         stop_hi = 0.45 - 0.03
         trip_seen = False
         delay_ms = 0.0
+        hand = None
         for k in range(n):
             t = k * s.cycle_s
             conditions = {"drives_following": bool(rig.inputs.wStatusWord1 & STATUS_FOLLOWING
@@ -173,7 +192,12 @@ class HybridRun:
                 elif step.action == "release":
                     result.run_time_s = t
                     if s.rthmt.decay_release_m:
-                        rig.place_carriage(mdl.carriage_position_m() + s.rthmt.decay_release_m)
+                        hand = _Hand(mdl.carriage_position_m(), s.rthmt.decay_release_m, t,
+                                     s.rthmt.decay_pull_s)
+                        result.release_time_s = hand.release_s
+            if hand is not None:
+                rig.external_force_n = hand.force(t, mdl.carriage_position_m(),
+                                                  mdl.carriage_velocity_m_per_s())
             new = False
             if self.fem_active or link._queue:
                 value, new = link.deliver(k)

@@ -58,6 +58,14 @@ class Sequence:
         return out
 
 
+def delay_compensation_horizon_s(cfg) -> float:
+    """rthmt.delay_compensation_s, or by default the link's own delay: its latency and half
+    a FEM sub-step of hold."""
+    if cfg.rthmt.delay_compensation_s:
+        return cfg.rthmt.delay_compensation_s
+    return cfg.link.latency_s + 0.5 * cfg.link.step_s / cfg.link.substeps
+
+
 def appendix_e(cfg, rthmt) -> Sequence:
     """Drives on, enable, reset/halt; spring-offset calibration against the force rings;
     startRTHMT; runRTHMT; TurnOnWaves (its clock restarts on the edge)."""
@@ -76,7 +84,7 @@ def appendix_e(cfg, rthmt) -> Sequence:
         "EnvironmentalForcing.bSeries": rthmt.waves == "series",
     }
     if rthmt.delay_compensation:
-        options["MAIN.DelayComp_s"] = rthmt.delay_compensation_s
+        options["MAIN.DelayComp_s"] = delay_compensation_horizon_s(cfg)
     steps = [
         Step(0.0, "options", options),
         Step(rthmt.drives_on_s, "drives on, enable, reset/halt", on),

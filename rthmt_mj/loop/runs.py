@@ -32,8 +32,17 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     end = result.trip_time_s if result.trip_time_s is not None else t[-1]
     window = (t >= ramp_end) & (t <= end)
     if window.sum() > 1000:
-        m.update(criteria.tracking(data["force_command_n"][window],
-                                   data["force_achieved_n"][window], dt))
+        # the force wanted now is the FEM's force for the carriage's present motion; with
+        # delay compensation the FEM sees the surge predicted delay_compensation_s ahead, so
+        # its force is that many cycles early (a time shift, for a time-invariant FEM)
+        command = data["force_command_n"]
+        if s.rthmt.delay_compensation:
+            from .plc_setup import delay_compensation_horizon_s
+
+            shift = int(round(delay_compensation_horizon_s(s) / dt))
+            if shift:
+                command = np.concatenate([np.full(shift, command[0]), command[:-shift]])
+        m.update(criteria.tracking(command[window], data["force_achieved_n"][window], dt))
         holds = criteria.hold_lengths(data["force_command_n"][window])
         if len(holds):
             m["link_hold_ms"] = {"mean": float(holds.mean() * dt * 1e3),
@@ -44,7 +53,8 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     delays = np.array(result.link_delays_s)
     m["link_delay_ms"] = float(delays.mean() * 1e3) if len(delays) else None
     reference = {}
-    i0 = int(np.searchsorted(t, result.run_time_s + 0.5 * dt))
+    start = result.release_time_s if result.release_time_s is not None else result.run_time_s
+    i0 = int(np.searchsorted(t, start + 0.5 * dt))
     if s.reference.enabled and i0 < len(t) - 10:
         fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
                                          friction=s.fem.seabed_friction)
@@ -58,8 +68,12 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         if stop > 100:
             m.update(criteria.response(data["surge_m"][i0:i0 + stop], ref[:stop]))
         if s.rthmt.decay_release_m:
-            m["damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], data["surge_m"][i0:i0 + stop])
-            m["reference_damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], ref[:stop])
+            # equilibrium: where the carriage stood before the pull-out (zero mooring force)
+            rest = float(data["surge_m"][int(np.searchsorted(t, result.run_time_s))])
+            m["damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop],
+                                                        data["surge_m"][i0:i0 + stop], rest)
+            m["reference_damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], ref[:stop],
+                                                                  rest)
     for key in ("J1_ms", "J2", "J3", "J4", "J5"):
         m.setdefault(key, None)
     return m, reference
@@ -148,7 +162,7 @@ def run_stability_map(s: Scenario, run_dir) -> dict:
     beside the boundary of the linearized delay model (rthmt_mj.loop.stability)."""
     import dataclasses
 
-    from .stability import identify_fem, predicted_stable
+    from .stability import critical_mass, identify_fem, predicted_stable
 
     cells = []
     for mass in s.map.masses_kg:
@@ -166,8 +180,11 @@ def run_stability_map(s: Scenario, run_dir) -> dict:
     for cell in cells:
         cell["predicted_stable"] = predicted_stable(s, fem_model, cell["mass_kg"], cell["latency_s"])
     agree = sum(c["stable"] == c["predicted_stable"] for c in cells)
+    lat_max = max(s.map.latencies_s)
+    boundary = [(lat, critical_mass(s, fem_model, lat))
+                for lat in np.linspace(0.0, lat_max, 25)]
     pq.write_table(pa.table({k: [c[k] for c in cells] for k in
                              ("mass_kg", "latency_s", "stable", "predicted_stable")}),
                    run_dir.path / "stability_map.parquet")
     return {"outcome": "completed", "cells": cells, "fem_linear_model": fem_model,
-            "agreement": agree / len(cells), "simulated_time_s": None}
+            "boundary": boundary, "agreement": agree / len(cells), "simulated_time_s": None}

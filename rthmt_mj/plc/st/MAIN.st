@@ -9,7 +9,7 @@ VAR
     // Added: delay compensation, a second-order polynomial extrapolation of the surge sent
     // to the FEM over DelayComp_s, from samples 8 cycles apart
     bDelayComp : BOOL := FALSE;
-    DelayComp_s : LREAL := 0.012;
+    DelayComp_s : LREAL := 0.004; // s: the link's latency and hold (the twin sets it)
     hist : ARRAY[0..16] OF LREAL; // ring buffer of FromPlc, newest at hist[iNew]
     iNew : INT;
     vPred, aPred, SurgeSent : LREAL;

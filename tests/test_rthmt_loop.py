@@ -1,0 +1,118 @@
+"""The RTHMT loop: link model, start-up, stability, faults, criteria, remedies."""
+import math
+
+import numpy as np
+import pytest
+
+from rthmt_mj.loop.criteria import hold_lengths
+from rthmt_mj.loop.link import Link, LinkConfig
+from rthmt_mj.scaling import RIG, Scales
+from tests.rthmt_helpers import hybrid
+
+RAMP = {"rampstep_cycles": 1000}
+
+
+def test_scaling_owns_the_factors():
+    s = Scales()
+    assert s.length_to_full(0.1) == pytest.approx(3.0)
+    assert s.force_to_model(34.0 ** 3) == pytest.approx(1.0)
+    assert s.time_to_full(0.008) == pytest.approx(0.008 * math.sqrt(30))
+    # a stiffness felt on the rig: force scale over length scale
+    assert s.stiffness_to_model(34.0 ** 3 / 30.0) == pytest.approx(1.0)
+    assert RIG.mass_to_model(34.0 ** 3) == pytest.approx(1.0)
+
+
+def test_link_holds_the_force_3_to_6_cycles_4_on_average():
+    # thesis 8.2.3: stepwise force in the PLC, 3-6 ms per value, 4 on average
+    link = Link(LinkConfig(), 0.001, np.random.default_rng(0))
+    held = []
+    for k in range(20000):
+        if k % 8 == 0:
+            for j in range(2):
+                link.publish(float(k * 10 + j), (k + 4 * (j + 1)) * 0.001)
+        value, _ = link.deliver(k)
+        held.append(value)
+    holds = hold_lengths(np.array(held[100:]))
+    assert 3 <= holds.min() and holds.max() <= 6
+    assert holds.mean() == pytest.approx(4.0, abs=0.1)
+
+
+def test_regular_run_completes_with_a_tracked_force():
+    result, data, m = hybrid({"duration_s": 12.0, "rthmt": RAMP})
+    assert result.outcome == "completed" and result.trip_time_s is None
+    assert [name for _, name in result.sequence] == [
+        "options", "drives on, enable, reset/halt", "calibrate spring offsets", "startRTHMT",
+        "runRTHMT", "TurnOnWaves"]
+    assert m["J2"] < 0.1 and 0 < m["J1_ms"] < 30
+    assert m["link_hold_ms"]["mean"] == pytest.approx(4.0, abs=0.2)
+    # the carriage moves, inside its +-0.4 m
+    surge = data["surge_m"][data["t_s"] > 5]
+    assert 0.05 < np.abs(surge).max() < 0.4
+    assert m["J4"] is not None and m["J5"] is not None
+
+
+def test_light_carriage_runs_away_and_trips_15_kg_does_not():
+    light, ldata, lm = hybrid({"duration_s": 15.0, "rig": {"carriage_mass_kg": 2.0},
+                               "rthmt": RAMP})
+    assert light.outcome == "tripped"
+    assert light.trip_time_s < 10.0  # within seconds of the waves (2 s)
+    assert "software limit" in light.trip_cause
+    # both drives are off, and before any end stop was reached
+    assert light.drives_off_time_s is not None
+    assert light.drives_off_time_s - light.trip_time_s < 0.005
+    assert light.end_stop_time_s is None or light.end_stop_time_s > light.drives_off_time_s
+    # the runaway is an oscillation that grows, not a drift: the command flips sign fast
+    t = ldata["t_s"]
+    window = (t > light.trip_time_s - 1.0) & (t < light.trip_time_s)
+    cmd = ldata["force_command_n"][window] - ldata["force_command_n"][window].mean()
+    crossings = np.count_nonzero(np.diff(np.sign(cmd)) != 0)
+    assert crossings > 6
+    heavy, _, _ = hybrid({"duration_s": 15.0, "rig": {"carriage_mass_kg": 15.0}, "rthmt": RAMP})
+    assert heavy.outcome == "completed"
+
+
+def test_lost_link_trips_on_the_watchdog_with_drives_off():
+    result, data, m = hybrid({"duration_s": 6.0, "rthmt": RAMP,
+                              "link": {"fault": "lost", "fault_time_s": 3.0}})
+    assert result.outcome == "tripped" and "watchdog" in result.trip_cause
+    assert 3.0 < result.trip_time_s < 3.1
+    assert result.drives_off_time_s is not None
+    # the recording runs past the trip
+    assert data["t_s"][-1] >= result.trip_time_s + 0.9
+
+
+def test_nan_from_the_fem_link_is_a_fault_not_a_crash():
+    result, data, _ = hybrid({"duration_s": 5.0, "rthmt": RAMP,
+                              "link": {"fault": "nan", "fault_time_s": 3.0}})
+    assert result.outcome in ("tripped", "failed")
+    assert result.drives_off_time_s is not None
+    assert np.isfinite(data["surge_m"]).all()
+
+
+def test_delay_compensation_lowers_force_tracking_error():
+    base = hybrid({"duration_s": 20.0, "rthmt": RAMP})[2]
+    comp = hybrid({"duration_s": 20.0, "rthmt": {**RAMP, "delay_compensation": True}})[2]
+    assert comp["J2"] < base["J2"]
+    assert comp["J1_ms"] < base["J1_ms"]
+
+
+def test_friction_compensation_moves_decay_damping_towards_the_reference():
+    table = {"duration_s": 16.0, "rthmt": {**RAMP, "waves": "none", "decay_release_m": 0.15}}
+    plain = hybrid(table)[2]
+    comp = hybrid({**table, "rthmt": {**table["rthmt"], "friction_compensation": True}})[2]
+    ref = plain["reference_damping_ratio"]
+    # the dry rig is near critically damped (thesis 8.1), the reference is not
+    assert plain["damping_ratio"] > 0.6 > ref
+    assert abs(comp["damping_ratio"] - ref) < abs(plain["damping_ratio"] - ref)
+
+
+def test_linear_model_boundary_lies_between_the_thesis_masses():
+    from rthmt_mj.config import build
+    from rthmt_mj.loop.stability import critical_mass, identify_fem
+    from rthmt_mj.scenario import Scenario
+
+    s = build(Scenario, {"kind": "rthmt"})
+    model = identify_fem(s)
+    m_crit = critical_mass(s, model)
+    assert 2.0 < m_crit < 15.0  # 2 kg runs away in the twin, 15 kg does not (thesis 8.1.2)
+    assert critical_mass(s, model, 0.032) > m_crit  # more delay asks more mass
