@@ -116,3 +116,18 @@ def test_linear_model_boundary_lies_between_the_thesis_masses():
     m_crit = critical_mass(s, model)
     assert 2.0 < m_crit < 15.0  # 2 kg runs away in the twin, 15 kg does not (thesis 8.1.2)
     assert critical_mass(s, model, 0.032) > m_crit  # more delay asks more mass
+
+
+def test_pullout_matches_the_static_restoring_curve(tmp_path):
+    from rthmt_mj.record.run_dir import RunDir
+    from rthmt_mj.loop.runs import run_pullout
+    from rthmt_mj.scenario import load_scenario
+    from tests.fem_helpers import ROOT
+
+    s = load_scenario(ROOT / "scenarios" / "pullout.toml",
+                      ["pullout.max_offset_m=0.25", "duration_s=72"])
+    m = run_pullout(s, RunDir(tmp_path / "run"))
+    assert m["outcome"] == "completed"
+    assert m["offsets_full_m"] == pytest.approx([7.5, 0.0, -7.5], abs=0.01)
+    # issue: the restoring curve the pull-out records matches `rthmt fem restoring` within 1 %
+    assert m["max_deviation"] < 0.01

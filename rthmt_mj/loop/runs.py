@@ -113,7 +113,7 @@ def run_pullout(s: Scenario, run_dir) -> dict:
     sym_from = plc.symbol("GVL.FromPlc")
     targets = [i * p.record_every_m for i in range(1, int(round(p.max_offset_m / p.record_every_m)) + 1)]
     targets += [-x for x in [0.0] + targets]
-    state = {"i": 0, "hold": 0, "records": [(0.0, None)]}
+    state = {"i": 0, "hold": 0, "records": [(0.0, None)], "acc": []}
 
     def hook(k, t):
         if k == 0:
@@ -124,8 +124,12 @@ def run_pullout(s: Scenario, run_dir) -> dict:
         x = sym_from.get()
         if state["hold"] > 0:
             state["hold"] -= 1
+            # the lines' slowest modes ring on lightly damped: average the last quarter
+            if state["hold"] < p.settle_cycles // 4:
+                state["acc"].append(hybrid.last_fem_fx)
             if state["hold"] == 0:
-                state["records"].append((x, hybrid.last_fem_fx))
+                state["records"].append((x, float(np.mean(state["acc"]))))
+                state["acc"] = []
                 state["i"] += 1
             return
         if abs(target - x) <= p.step_m / 2:

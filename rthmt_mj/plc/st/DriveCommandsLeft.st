@@ -71,7 +71,9 @@ END_IF
 
 //Emergency check Turn off position controll
 IF startRHTMT THEN
-    IF motorpos1 > MaxlimitLeftDrive OR motorpos1 < MinlimitLeftDrive THEN
+    // listing: the set point was checked from startRHTMT on; it reaches the drive only once
+    // runRHTMT is set (a pull-out with the carriage held asks for far set points unused)
+    IF runRHTMT AND (motorpos1 > MaxlimitLeftDrive OR motorpos1 < MinlimitLeftDrive) THEN
         // listing: turned off this drive only; a breach now trips both (bTrip)
         IF NOT bTrip THEN
             TripCause := 1;
