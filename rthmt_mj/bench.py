@@ -41,4 +41,48 @@ def bench_rig(args) -> dict:
     return out
 
 
-BENCHES = {"rig": bench_rig}
+def bench_plc(args) -> dict:
+    """The rig's ST program set (MAIN and the six programs it calls) on one core."""
+    from .loop.plc_setup import rig_plc
+
+    plc = rig_plc()
+    plc.write_inputs({"wStatusWord1": 8, "wStatusWord2": 8, "LM10": 12345,
+                      "diPosActualValue1": 1000, "diPosActualValue2": -1000})
+    plc.write("GVL.startRHTMT", True)
+    plc.write("GVL.runRHTMT", True)
+    plc.write("EnvironmentalForcing.TurnOnWaves", True)
+    n = int(args.seconds * 1000)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        plc.scan()
+    wall = time.perf_counter() - t0
+    return {"scans": n, "scans_per_s": round(n / wall), "us_per_scan": round(wall / n * 1e6, 2),
+            "real_time_factor_at_1ms": round(n / wall / 1000, 1)}
+
+
+def bench_rthmt(args) -> dict:
+    """rthmt_regular (two-line deck, 15 kg, 5 s sine): the hybrid loop alone, in memory, and
+    the whole run with recording and the numerical reference."""
+    import tempfile
+    from pathlib import Path
+
+    from .loop.hybrid import HybridRun
+    from .run import run_scenario
+    from .scenario import load_scenario
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    scenario = load_scenario(path, [f"duration_s={args.seconds}"])
+    t0 = time.perf_counter()
+    HybridRun(scenario).run()
+    loop_wall = time.perf_counter() - t0
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        _, summary = run_scenario(scenario, Path(tmp) / "run", source=str(path), report=False)
+        full_wall = time.perf_counter() - t0
+    return {"simulated_s": args.seconds,
+            "loop_real_time_factor": round(args.seconds / loop_wall, 1),
+            "run_with_recording_and_reference_real_time_factor": round(args.seconds / full_wall, 1),
+            "outcome": summary["outcome"]}
+
+
+BENCHES = {"rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt}

@@ -51,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_cmd_run)
 
     bench = sub.add_parser("bench", help="speed benchmarks")
-    bench.add_argument("what", choices=["rig"])
+    bench.add_argument("what", choices=["rig", "plc", "rthmt"])
     bench.add_argument("--seconds", type=float, default=20.0, help="simulated seconds")
     bench.add_argument("--json", action="store_true")
     bench.set_defaults(func=_cmd_bench)

@@ -67,6 +67,7 @@ class MooringSystem:
         self._coupled_elements = [[int(np.flatnonzero((m.a == node) | (m.b == node))[0])
                                    for node in nodes] for nodes in m.coupled_nodes]
         self.iterations_last = 0
+        self.substeps_taken = 0  # steps that were split for Newton's sake
         self.debug = False
         self._setup_kernel()
 
@@ -271,11 +272,24 @@ class MooringSystem:
         return self.coupled_forces()
 
     # ---------------------------------------------------------------- dynamics
-    def step(self, x, v, t: float, dt: float) -> np.ndarray:
+    def step(self, x, v, t: float, dt: float, _depth: int = 0) -> np.ndarray:
         """Advance from t to t + dt with the coupled points moving from ``x`` at velocity ``v``
-        (MoorDyn's convention); returns the forces on the coupled points (N, 3 per point)."""
+        (MoorDyn's convention); returns the forces on the coupled points (N, 3 per point).
+        A step whose Newton iterations fail is retried as two half steps (up to 3 times)."""
         x = np.asarray(x, float)
         v = np.asarray(v, float)
+        saved = (self.X.copy(), self.V.copy(), self.A.copy())
+        try:
+            return self._step(x, v, t, dt)
+        except FEMDivergence:
+            if _depth >= 3:
+                raise
+            self.X, self.V, self.A = saved
+            self.substeps_taken += 1
+            self.step(x, v, t, dt / 2, _depth + 1)
+            return self.step(x + v * dt / 2, v, t + dt / 2, dt / 2, _depth + 1)
+
+    def _step(self, x, v, t: float, dt: float) -> np.ndarray:
         for line, when in self._breaks:
             if t + dt >= when:
                 self.evaluator.broken[self.mesh.chains[line].elements[

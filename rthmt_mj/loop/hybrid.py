@@ -181,9 +181,13 @@ class HybridRun:
         hand = None
         for k in range(n):
             t = k * s.cycle_s
-            conditions = {"drives_following": bool(rig.inputs.wStatusWord1 & STATUS_FOLLOWING
-                                                   and rig.inputs.wStatusWord2 & STATUS_FOLLOWING)}
-            for step in self.sequence.due(t, conditions):
+            steps = ()
+            if not self.sequence.finished:
+                conditions = {"drives_following": bool(
+                    rig.inputs.wStatusWord1 & STATUS_FOLLOWING
+                    and rig.inputs.wStatusWord2 & STATUS_FOLLOWING)}
+                steps = self.sequence.due(t, conditions)
+            for step in steps:
                 for name, value in step.writes.items():
                     plc.write(name, value)
                 if step.action == "start_fem":

@@ -57,6 +57,10 @@ class Sequence:
             out.append(step)
         return out
 
+    @property
+    def finished(self) -> bool:
+        return self.steps[-1].done
+
 
 def delay_compensation_horizon_s(cfg) -> float:
     """rthmt.delay_compensation_s, or by default the link's own delay: its latency and half

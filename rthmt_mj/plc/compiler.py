@@ -993,15 +993,28 @@ class CompiledProject:
         return found
 
 
+_CACHE: dict = {}
+
+
 def compile_files(paths) -> CompiledProject:
-    compiler = Compiler()
-    compiler.add_files([Path(p) for p in paths])
-    source, origin = compiler.generate()
+    """Parse and compile once per set of files (keyed by path, size and mtime); every call
+    gets fresh PLC state: the generated module is executed anew."""
+    paths = [Path(p) for p in paths]
+    key = tuple((str(p.resolve()), p.stat().st_size, p.stat().st_mtime_ns) if p.exists()
+                else (str(p), None, None) for p in paths)
+    cached = _CACHE.get(key)
+    if cached is None:
+        compiler = Compiler()
+        compiler.add_files(paths)
+        source, origin = compiler.generate()
+        try:
+            code = compile(source, "<plc>", "exec")
+        except SyntaxError as exc:  # a fault of ours, not of the ST
+            file, line = origin[exc.lineno - 1] if exc.lineno and exc.lineno <= len(origin) else (None, None)
+            raise PLCCompileError(f"internal compiler error: {exc.msg}", file, line) from None
+        cached = (compiler, source, origin, code)
+        _CACHE[key] = cached
+    compiler, source, origin, code = cached
     namespace = {"STD": stdlib, "math": math}
-    try:
-        code = compile(source, "<plc>", "exec")
-    except SyntaxError as exc:  # a fault of ours, not of the ST
-        file, line = origin[exc.lineno - 1] if exc.lineno and exc.lineno <= len(origin) else (None, None)
-        raise PLCCompileError(f"internal compiler error: {exc.msg}", file, line) from None
     exec(code, namespace)
     return CompiledProject(namespace, source, origin, compiler)
