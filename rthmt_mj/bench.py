@@ -85,4 +85,30 @@ def bench_rthmt(args) -> dict:
             "outcome": summary["outcome"]}
 
 
-BENCHES = {"rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt}
+def bench_sweep(args) -> dict:
+    """A 16-run campaign (dry-rig decays, 4 masses x 4 seeds) with 1 and with 2 workers."""
+    import tempfile
+    from pathlib import Path
+
+    from .campaign.runner import run_campaign
+    from .campaign.spec import load_campaign
+
+    root = Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = Path(tmp) / "bench.toml"
+        spec.write_text(f'name = "bench"\nscenario = "{root / "scenarios" / "decay.toml"}"\n'
+                        f'overrides = ["duration_s={args.seconds}"]\nseeds = 4\n'
+                        'metrics = ["natural_period_s"]\n[grid]\n'
+                        '"rig.carriage_mass_kg" = [10.0, 15.0, 20.0, 25.0]\n')
+        campaign = load_campaign(spec)
+        out = {}
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            run_campaign(campaign, Path(tmp) / f"w{workers}", workers)
+            out[f"wall_s_{workers}_worker{'s' if workers > 1 else ''}"] = round(time.perf_counter() - t0, 2)
+    out["ratio_2_to_1"] = round(out["wall_s_2_workers"] / out["wall_s_1_worker"], 3)
+    out["runs"] = 16
+    return out
+
+
+BENCHES = {"rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt, "sweep": bench_sweep}

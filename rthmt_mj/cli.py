@@ -36,6 +36,34 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def _cmd_sweep(args) -> int:
+    import os
+
+    from .campaign.runner import run_campaign
+    from .campaign.spec import load_campaign
+
+    campaign = load_campaign(args.campaign)
+    out = args.out or Path("runs") / f"campaign-{campaign.name}"
+    show = sys.stdout.isatty() and not os.environ.get("CI")
+
+    def progress(done, total, wall):
+        if show:
+            left = wall / done * (total - done)
+            print(f"\r{done}/{total} runs, {wall:.0f} s, about {left:.0f} s left", end="",
+                  flush=True)
+
+    table, rows = run_campaign(campaign, out, args.workers, args.scheduler, progress)
+    if show:
+        print()
+    failed = [r for r in rows if r["status"] == "failed"]
+    print(f"campaign folder: {out}")
+    print(f"table: {table} ({len(rows)} runs, {len(failed)} failed, "
+          f"{sum(1 for r in rows if r.get('reused'))} reused)")
+    for r in failed:
+        print(f"  failed {r['run_id']}: {r['error']}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rthmt", description="Twin of a real-time hybrid "
                                      "model testing rig for deep-water moored floaters.")
@@ -50,8 +78,16 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--no-report", action="store_true", help="skip report.png")
     run.set_defaults(func=_cmd_run)
 
+    sweep = sub.add_parser("sweep", help="run a campaign (scenarios/campaigns/*.toml)")
+    sweep.add_argument("campaign", type=Path)
+    sweep.add_argument("--workers", type=int, default=1, help="local process pool size")
+    sweep.add_argument("--scheduler", default=None, help="Dask scheduler, tcp://HOST:PORT")
+    sweep.add_argument("--out", type=Path, default=None, help="campaign folder "
+                       "(default runs/campaign-NAME; rerunning resumes it)")
+    sweep.set_defaults(func=_cmd_sweep)
+
     bench = sub.add_parser("bench", help="speed benchmarks")
-    bench.add_argument("what", choices=["rig", "plc", "rthmt"])
+    bench.add_argument("what", choices=["rig", "plc", "rthmt", "sweep"])
     bench.add_argument("--seconds", type=float, default=20.0, help="simulated seconds")
     bench.add_argument("--json", action="store_true")
     bench.set_defaults(func=_cmd_bench)

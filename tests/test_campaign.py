@@ -1,0 +1,103 @@
+"""Campaigns on a process pool and on a Dask LocalCluster; resume after a kill; failures."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from rthmt_mj.campaign.runner import run_campaign
+from rthmt_mj.campaign.spec import load_campaign
+from rthmt_mj.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [10.0, 15.0]', seeds=2, duration=3):
+    path = tmp_path / "c.toml"
+    path.write_text(f'name = "t"\nscenario = "{ROOT / "scenarios" / "decay.toml"}"\n'
+                    f'overrides = ["duration_s={duration}"]\nseeds = {seeds}\n'
+                    'metrics = ["natural_period_s", "rest_position_m"]\n'
+                    f'[grid]\n{grid}\n')
+    return path
+
+
+METRICS = ["metric:natural_period_s", "metric:rest_position_m"]
+
+
+def test_dask_local_cluster_and_process_pool_give_the_same_table(tmp_path):
+    from distributed import LocalCluster
+
+    campaign = load_campaign(_campaign(tmp_path))
+    pool_table, _ = run_campaign(campaign, tmp_path / "pool", workers=2)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        dask_table, _ = run_campaign(campaign, tmp_path / "dask",
+                                     scheduler=cluster.scheduler_address)
+    a, b = pd.read_parquet(pool_table), pd.read_parquet(dask_table)
+    assert len(a) == len(b) == 4 and (a["status"] == "done").all()
+    pd.testing.assert_frame_equal(a[["run_id", "seed", *METRICS]], b[["run_id", "seed", *METRICS]])
+    # one swept key: no heat map; two seeds: distributions
+    assert not (tmp_path / "pool" / "heatmap.png").exists()
+    assert (tmp_path / "pool" / "distributions.png").exists()
+
+
+def test_two_swept_keys_give_a_heat_map(tmp_path):
+    spec = _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [10.0, 15.0]\n'
+                     '"rig.friction_kinetic_n" = [2.0, 3.4]', seeds=1, duration=2)
+    run_campaign(load_campaign(spec), tmp_path / "h", workers=2)
+    assert (tmp_path / "h" / "heatmap.png").stat().st_size > 5000
+
+
+def test_killed_campaign_resumes_without_redoing_finished_runs(tmp_path):
+    spec = _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [10.0, 12.0, 15.0, 20.0]',
+                     seeds=2, duration=4)
+    out = tmp_path / "camp"
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.cli", "sweep", str(spec), "--out",
+                             str(out)], cwd=ROOT, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        done = list(out.glob("runs/*/summary.json"))
+        if len(done) >= 3:
+            break
+        time.sleep(0.1)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    finished = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("runs/*/summary.json")}
+    assert 3 <= len(finished) < 8
+    table, rows = run_campaign(load_campaign(spec), out)
+    assert len(rows) == 8 and all(r["status"] == "done" for r in rows)
+    reused = {r["run_id"] for r in rows if r["reused"]}
+    assert reused == set(finished)
+    for run_id, mtime in finished.items():
+        assert (out / "runs" / run_id / "summary.json").stat().st_mtime_ns == mtime
+
+
+def test_a_failing_run_is_recorded_and_the_campaign_goes_on(tmp_path):
+    spec = _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [15.0, -1.0, 10.0]', seeds=1)
+    table, rows = run_campaign(load_campaign(spec), tmp_path / "c")
+    status = [r["status"] for r in rows]
+    assert status == ["done", "failed", "done"]
+    assert "must be > 0" in rows[1]["error"]
+    frame = pd.read_parquet(table)
+    assert frame["error"].notna().sum() == 1
+
+
+def test_bad_campaign_file_names_the_key(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('scenario = "x.toml"\nsweep = 3\n')
+    with pytest.raises(ConfigError, match="key 'sweep'"):
+        load_campaign(path)
+
+
+def test_shipped_campaigns_load():
+    for name in ("stability_map", "irregular_seeds"):
+        campaign = load_campaign(ROOT / "scenarios" / "campaigns" / f"{name}.toml")
+        assert campaign.runs
+    assert len(load_campaign(ROOT / "scenarios" / "campaigns" / "stability_map.toml").runs) == 35
+    assert len(load_campaign(ROOT / "scenarios" / "campaigns" / "irregular_seeds.toml").runs) == 20
