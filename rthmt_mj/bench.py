@@ -111,4 +111,35 @@ def bench_sweep(args) -> dict:
     return out
 
 
-BENCHES = {"rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt, "sweep": bench_sweep}
+def bench_rerun(args) -> dict:
+    """rthmt_regular's hybrid loop with and without the Rerun recording (same machine, same
+    run, alternating)."""
+    import tempfile
+    from pathlib import Path
+
+    from .loop.hybrid import CHANNELS, HybridRun
+    from .record.rerun_log import RerunLogger
+    from .scenario import load_scenario
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    scenario = load_scenario(path, [f"duration_s={args.seconds}"])
+    walls = {"without": [], "with": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(2):
+            for mode in ("without", "with"):
+                run = HybridRun(scenario)
+                if mode == "with":
+                    run.observer = RerunLogger(list(CHANNELS), "bench",
+                                               save_path=Path(tmp) / f"r{i}.rrd")
+                t0 = time.perf_counter()
+                run.run()
+                if run.observer is not None:
+                    run.observer.close()
+                walls[mode].append(time.perf_counter() - t0)
+    rtf = {m: args.seconds / min(w) for m, w in walls.items()}
+    return {"real_time_factor_without": round(rtf["without"], 1),
+            "real_time_factor_with_rerun": round(rtf["with"], 1),
+            "ratio": round(rtf["with"] / rtf["without"], 3)}
+
+
+BENCHES = {"rerun": bench_rerun, "rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt, "sweep": bench_sweep}

@@ -13,14 +13,40 @@ from .errors import RthmtError
 def _cmd_run(args) -> int:
     from .run import run_file
 
+    from .run import Viewer
+
+    viewer = Viewer(save=args.rerun, spawn=args.rerun_spawn, connect=args.rerun_connect)
     path, summary = run_file(args.scenario, args.set, args.seed, args.out,
-                             report=not args.no_report)
+                             report=not args.no_report, viewer=viewer)
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
     for key, value in summary["metrics"].items():
         print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
+    return 0
+
+
+def _cmd_view(args) -> int:
+    import shutil
+    import subprocess
+
+    rrd = args.run_dir / "recording.rrd"
+    if not rrd.exists():
+        raise RthmtError(f"{rrd}: no recording (run the scenario with --rerun)")
+    exe = shutil.which("rerun")
+    if exe is None:
+        raise RthmtError("the Rerun viewer ('rerun', from rerun-sdk) is not on PATH")
+    return subprocess.call([exe, str(rrd)])
+
+
+def _cmd_report(args) -> int:
+    from .record.report import make_html, make_report
+
+    if not (args.run_dir / "summary.json").exists():
+        raise RthmtError(f"{args.run_dir}: not a run folder (no summary.json)")
+    print(make_report(args.run_dir))
+    print(make_html(args.run_dir))
     return 0
 
 
@@ -75,8 +101,20 @@ def build_parser() -> argparse.ArgumentParser:
                      help="override a scenario key, e.g. rig.carriage_mass_kg=5 (repeatable)")
     run.add_argument("--seed", type=int, default=None)
     run.add_argument("--out", type=Path, default=None, help="run folder (default: runs/...)")
-    run.add_argument("--no-report", action="store_true", help="skip report.png")
+    run.add_argument("--no-report", action="store_true", help="skip report.png/.html")
+    run.add_argument("--rerun", action="store_true", help="write recording.rrd in the run folder")
+    run.add_argument("--rerun-spawn", action="store_true", help="open the Rerun viewer live")
+    run.add_argument("--rerun-connect", default=None, metavar="ADDR",
+                     help="stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy")
     run.set_defaults(func=_cmd_run)
+
+    view = sub.add_parser("view", help="open a finished run's Rerun recording")
+    view.add_argument("run_dir", type=Path)
+    view.set_defaults(func=_cmd_view)
+
+    report = sub.add_parser("report", help="make report.png and report.html of a run again")
+    report.add_argument("run_dir", type=Path)
+    report.set_defaults(func=_cmd_report)
 
     sweep = sub.add_parser("sweep", help="run a campaign (scenarios/campaigns/*.toml)")
     sweep.add_argument("campaign", type=Path)
@@ -87,7 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.set_defaults(func=_cmd_sweep)
 
     bench = sub.add_parser("bench", help="speed benchmarks")
-    bench.add_argument("what", choices=["rig", "plc", "rthmt", "sweep"])
+    bench.add_argument("what", choices=["rig", "plc", "rthmt", "sweep", "rerun"])
     bench.add_argument("--seconds", type=float, default=20.0, help="simulated seconds")
     bench.add_argument("--json", action="store_true")
     bench.set_defaults(func=_cmd_bench)

@@ -53,8 +53,40 @@ def _preflight(scenario: Scenario, source: str) -> None:
         raise ConfigError(str(exc), source, "rig") from None
 
 
+@dataclasses.dataclass(frozen=True)
+class Viewer:
+    """Where a run's Rerun recording goes: recording.rrd in the run folder, a spawned
+    viewer, a running viewer at an address."""
+    save: bool = False
+    spawn: bool = False
+    connect: str | None = None
+
+    @property
+    def wanted(self) -> bool:
+        return self.save or self.spawn or bool(self.connect)
+
+
+def _progress_printer():
+    """Simulated time, real-time factor and time left on a terminal; silent otherwise."""
+    import os
+    import sys
+
+    if not sys.stderr.isatty() or os.environ.get("CI"):
+        return None
+    start = time.perf_counter()
+
+    def show(sim_s: float, total_s: float) -> None:
+        wall = time.perf_counter() - start
+        rtf = sim_s / wall if wall > 0 else 0.0
+        left = (total_s - sim_s) / rtf if rtf > 0 else float("nan")
+        print(f"\r  t = {sim_s:6.1f} / {total_s:.0f} s, {rtf:5.1f}x real time, "
+              f"{left:5.0f} s left", end="", file=sys.stderr, flush=True)
+    return show
+
+
 def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Path = Path("runs"),
-                 source: str = "<scenario>", report: bool = True) -> tuple[Path, dict]:
+                 source: str = "<scenario>", report: bool = True,
+                 viewer: Viewer = Viewer()) -> tuple[Path, dict]:
     _preflight(scenario, source)
     path = Path(out_dir) if out_dir else new_run_dir(runs_root, scenario.name or scenario.kind)
     if path.exists() and any(path.iterdir()):
@@ -63,8 +95,21 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
     summary = {"scenario": dataclasses.asdict(scenario), "source": source,
                "outcome": "failed", "metrics": {}}
     wall = time.perf_counter()
+    logger = None
+    if viewer.wanted:
+        from .record.rerun_log import RerunLogger
+
+        if scenario.kind in DRY_KINDS:
+            from .experiments.harness import CHANNELS as channels
+        else:
+            from .loop.hybrid import CHANNELS as channels
+        logger = RerunLogger(list(channels), scenario.name,
+                             save_path=path / "recording.rrd" if viewer.save else None,
+                             spawn=viewer.spawn, connect=viewer.connect, cycle_s=scenario.cycle_s)
+    progress = _progress_printer()
     if scenario.kind in DRY_KINDS:
         bench = Bench(scenario, run.timeseries)
+        bench.observer = logger
         try:
             metrics = RUNNERS[scenario.kind](bench, read_timeseries)
             summary["outcome"] = "completed"
@@ -80,6 +125,9 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
             summary["real_time_factor"] = bench.rig.time_s / elapsed if elapsed > 0 else None
             summary["warnings"] = [w for w in (bench.rig.spring_out_of_range,) if w]
             summary["rows"] = bench.writer.rows_written
+            if logger is not None:
+                logger.close()
+                summary["rerun_samples"] = logger.counts
             run.write_json("summary.json", summary)
     else:
         from .loop import runs
@@ -87,7 +135,10 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
         runner = {"rthmt": runs.run_rthmt, "pullout": runs.run_pullout,
                   "stability_map": runs.run_stability_map}[scenario.kind]
         try:
-            metrics = runner(scenario, run)
+            if scenario.kind == "rthmt":
+                metrics = runner(scenario, run, observer=logger, progress=progress)
+            else:
+                metrics = runner(scenario, run)
             summary["metrics"] = metrics
             summary["outcome"] = metrics.get("outcome", "completed")
             for key in ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
@@ -103,15 +154,24 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
             sim = summary["metrics"].get("simulated_time_s")
             summary["simulated_time_s"] = sim
             summary["real_time_factor"] = sim / elapsed if sim and elapsed > 0 else None
+            if logger is not None:
+                logger.close()
+                summary["rerun_samples"] = logger.counts
             run.write_json("summary.json", summary)
+            if progress is not None:
+                import sys
+
+                print(file=sys.stderr)
     if report:
-        from .record.report import make_report
+        from .record.report import make_html, make_report
 
         make_report(path)
+        make_html(path)
     return path, summary
 
 
-def run_file(path: str | Path, overrides=(), seed=None, out_dir=None, report=True):
+def run_file(path: str | Path, overrides=(), seed=None, out_dir=None, report=True,
+             viewer: Viewer = Viewer()):
     scenario = load_scenario(path, overrides, seed)
     source = str(path)
-    return run_scenario(scenario, out_dir, source=source, report=report)
+    return run_scenario(scenario, out_dir, source=source, report=report, viewer=viewer)

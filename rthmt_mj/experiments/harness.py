@@ -50,6 +50,10 @@ class Bench:
         self.cmd = Commands(DRIVE_ON, 0, DRIVE_ON, 0)
         self.writer = TimeSeriesWriter(timeseries_dir, CHANNELS) if timeseries_dir else None
         self.bit = scenario.drive.position_bit_m
+        self.observer = None  # e.g. a RerunLogger
+        self._k = 0
+        m = self.rig.model.model
+        self._home = [float(m.body_pos[m.body(n).id, 0]) for n in ("drive_left", "carriage", "drive_right")]
         # without a folder (tests, pre-flight) rows stay in memory
         self.rows: list[tuple] | None = [] if timeseries_dir is None else None
 
@@ -76,6 +80,11 @@ class Bench:
             self.writer.append(row)
         else:
             self.rows.append(row)
+        if self.observer is not None:
+            self.observer.cycle(self._k, row, (self._home[0] + qp[mdl.q_left],
+                                               self._home[1] + qp[mdl.q_carriage],
+                                               self._home[2] + qp[mdl.q_right]), (tl, tr))
+        self._k += 1
 
     def run_for(self, seconds: float) -> None:
         for _ in range(int(round(seconds / self.scenario.cycle_s))):

@@ -171,7 +171,10 @@ class MooringSystem:
         return self.X[nodes].copy()
 
     def node_tensions(self, line: int) -> np.ndarray:
-        return self.T[self.mesh.chains[line].elements].copy()
+        """Element tensions (N) of mooring line ``line``, anchor to fairlead."""
+        chain = self.mesh.chains[line]
+        ten = self.T[chain.elements]
+        return (ten if self._fairlead_is_last(line) else ten[::-1]).copy()
 
     def break_line(self, line: int, at_time_s: float) -> None:
         """Cut mooring line ``line`` at its fairlead at ``at_time_s``."""

@@ -117,6 +117,8 @@ class HybridRun:
         self.last_fem_fx = 0.0
         self.env0_m = 0.0
         self.cycle_hook = None  # f(k, t) before each scan, for scripted modes (pull-out)
+        self.observer = None  # e.g. a RerunLogger: .cycle(k, row, ...), .event(t, text)
+        self.progress = None  # f(simulated_s, total_s), called once a simulated second
 
     # ------------------------------------------------------------------ FEM and link
     def _start_fem(self, t_s: float) -> None:
@@ -161,6 +163,16 @@ class HybridRun:
             self.last_fem_fx = fx
             self.link.publish(fx, t_s + (j + 1) * self.h_model)
 
+    def _mooring_state(self):
+        """Node positions and tensions of every line, full scale, for the viewer."""
+        fem = self.fem
+        lines, tensions = [], []
+        for i in range(fem.n_lines):
+            lines.append(fem.node_positions(i))
+            ten = fem.node_tensions(i)
+            tensions.append(np.append(ten, ten[-1]))
+        return lines, tensions, 2.0 * max(float(np.max(fem.fairlead_tensions())), 1.0)
+
     # ------------------------------------------------------------------ the loop
     def run(self) -> HybridResult:
         s = self.s
@@ -179,6 +191,8 @@ class HybridRun:
         trip_seen = False
         delay_ms = 0.0
         hand = None
+        bodies = [mdl.model.body(n).id for n in ("drive_left", "carriage", "drive_right")]
+        home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
         for k in range(n):
             t = k * s.cycle_s
             steps = ()
@@ -239,6 +253,9 @@ class HybridRun:
                 self.writer.append(row)
             else:
                 result.rows.append(row)
+            if self.observer is not None:
+                self.observer.cycle(k, row, (home[0] + qp[q_l], home[1] + qp[q_c], home[2] + qp[q_r]),
+                                    (tl, tr), self._mooring_state if self.fem_active else None)
             if result.end_stop_time_s is None and not stop_lo < qp[q_c] < stop_hi:
                 result.end_stop_time_s = d.time
             if tripped and not trip_seen:
@@ -253,11 +270,15 @@ class HybridRun:
                     result.trip_cause = TRIP_CAUSES.get(code, f"trip cause {code}")
                     if result.fem_error:
                         result.trip_cause += f" ({result.fem_error})"
+                if self.observer is not None:
+                    self.observer.event(d.time, f"trip: {result.trip_cause}")
             if trip_seen and result.drives_off_time_s is None and not (
                     inp.wStatusWord1 & 2 or inp.wStatusWord2 & 2):
                 result.drives_off_time_s = d.time
             if trip_seen and d.time - result.trip_time_s >= s.rthmt.stop_after_trip_s:
                 break
+            if self.progress is not None and k % 1000 == 999:
+                self.progress(d.time, s.duration_s)
         result.sequence = self.sequence.log
         result.link_delays_s = list(link.delays_s)
         return result

@@ -79,9 +79,13 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     return m, reference
 
 
-def run_rthmt(s: Scenario, run_dir) -> dict:
+def run_rthmt(s: Scenario, run_dir, observer=None, progress=None) -> dict:
     writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS)
     hybrid = HybridRun(s, writer)
+    hybrid.observer = observer
+    hybrid.progress = progress
+    if observer is not None:
+        observer.seabed(hybrid.fem.env.depth_m, 1500.0)
     import time
 
     wall = time.perf_counter()

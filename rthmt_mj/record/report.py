@@ -176,3 +176,53 @@ def _save(fig, run_dir: Path, plt) -> Path:
     plt.close(fig)
     tmp.replace(out)
     return out
+
+
+def make_html(run_dir: str | Path) -> Path:
+    """report.html: the plots and the summary table on one self-contained page (the PNG is
+    embedded), to mail to a colleague."""
+    import base64
+    import html
+
+    run_dir = Path(run_dir)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    png = run_dir / "report.png"
+    if not png.exists():
+        make_report(run_dir)
+    image = base64.b64encode(png.read_bytes()).decode("ascii")
+    rows = []
+    flat = {k: v for k, v in summary.items() if k not in ("scenario", "metrics")}
+    flat.update(summary.get("metrics", {}))
+    for key, value in flat.items():
+        if isinstance(value, float):
+            value = f"{value:.6g}"
+        elif isinstance(value, (list, dict)):
+            value = json.dumps(value)[:300]
+        rows.append(f"<tr><th>{html.escape(str(key))}</th><td>{html.escape(str(value))}</td></tr>")
+    sc = summary["scenario"]
+    params = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(json.dumps(v))}</td></tr>"
+                     for k, v in sc.items() if not isinstance(v, dict))
+    title = html.escape(f"{sc.get('name') or sc['kind']} — {summary.get('outcome', '')}")
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1100px}}
+table{{border-collapse:collapse}}th,td{{border:1px solid #ccc;padding:3px 8px;text-align:left;
+font-size:13px}}th{{background:#f3f3f3}}img{{max-width:100%}}</style></head>
+<body><h1>{title}</h1>
+<p>{html.escape(sc.get('description', ''))}</p>
+<h2>Plots</h2><img id="plots" alt="report plots" src="data:image/png;base64,{image}">
+<h2>Summary</h2><table>{''.join(rows)}</table>
+<h2>Scenario</h2><table>{params}</table>
+<script>
+window.addEventListener("load", function () {{
+  var img = document.getElementById("plots");
+  document.body.setAttribute("data-plots-shown", img.complete && img.naturalWidth > 0 ? "1" : "0");
+}});
+</script>
+</body></html>
+"""
+    out = run_dir / "report.html"
+    tmp = run_dir / "report.tmp.html"
+    tmp.write_text(page, encoding="utf-8")
+    tmp.replace(out)
+    return out

@@ -1,0 +1,141 @@
+"""Rerun recording of a run: the rig in 3D, the mooring lines at full scale, the time series.
+
+Logging must not slow the loop: time series are buffered in the loop (decimated to
+``series_hz``) and sent as columns in blocks; the 3D scene is logged at ``scene_hz``. The
+full 1 ms series stays in the run's Parquet parts.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+SERIES = {  # channel -> (entity, label)
+    "surge_m": ("series/surge/carriage", "surge [m]"),
+    "force_command_n": ("series/force/fem_command", "FEM force / 34^3 [N]"),
+    "ring_mooring_n": ("series/force/springs_rings", "spring force, rings [N]"),
+    "force_achieved_n": ("series/force/springs_true", "spring force, true [N]"),
+    "target_left_m": ("series/drive/mooring_set_point", "mooring drive set point [m]"),
+    "drive_left_m": ("series/drive/mooring_actual", "mooring drive actual [m]"),
+    "target_right_m": ("series/drive/environment_set_point", "environmental set point [m]"),
+    "drive_right_m": ("series/drive/environment_actual", "environmental actual [m]"),
+    "link_delay_ms": ("series/link/delay_ms", "link delay [ms]"),
+    "spring_left_n": ("series/force/spring_left", "left spring [N]"),
+    "spring_right_n": ("series/force/spring_right", "right spring [N]"),
+    "external_force_n": ("series/force/hand", "hand / tow force [N]"),
+}
+
+
+def _tension_colour(t: np.ndarray, t_max: float) -> np.ndarray:
+    u = np.clip(t / max(t_max, 1e-9), 0.0, 1.0)
+    return (np.stack([u, 0.3 * (1 - u), 1 - u], axis=-1) * 255).astype(np.uint8)
+
+
+class RerunLogger:
+    def __init__(self, channels: list[str], name: str, save_path=None, spawn: bool = False,
+                 connect: str | None = None, cycle_s: float = 0.001, series_hz: float = 200.0,
+                 scene_hz: float = 50.0, mooring_hz: float = 25.0, block_s: float = 1.0):
+        import rerun as rr
+        import rerun.blueprint as rrb
+
+        self.rr = rr
+        self.rec = rr.RecordingStream("rthmt_mj", recording_id=None)
+        if save_path is not None:
+            self.rec.save(str(save_path))
+        if spawn:
+            self.rec.spawn()
+        if connect:
+            self.rec.connect_grpc(connect)
+        self.channels = channels
+        self.index = {c: i for i, c in enumerate(channels)}
+        self.series = [(self.index[c], ent) for c, (ent, _) in SERIES.items() if c in self.index]
+        self.every = max(1, int(round(1 / (series_hz * cycle_s))))
+        self.scene_every = max(1, int(round(1 / (scene_hz * cycle_s))))
+        self.mooring_every = max(1, int(round(1 / (mooring_hz * cycle_s))))
+        self.block = max(1, int(round(block_s / (cycle_s * self.every))))
+        self._t: list[float] = []
+        self._v: list[list[float]] = [[] for _ in self.series]
+        self.counts = {ent: 0 for _, ent in self.series}
+        self.rec.send_blueprint(rrb.Blueprint(
+            rrb.Horizontal(
+                rrb.Vertical(rrb.Spatial3DView(origin="rig", name="rig (model scale)"),
+                             rrb.Spatial3DView(origin="mooring", name="mooring lines (full scale)"),
+                             rrb.TextLogView(origin="events", name="events")),
+                rrb.Vertical(rrb.TimeSeriesView(origin="series/surge", name="surge"),
+                             rrb.TimeSeriesView(origin="series/force", name="forces"),
+                             rrb.TimeSeriesView(origin="series/drive", name="drives"),
+                             rrb.TimeSeriesView(origin="series/link", name="link delay"))),
+            collapse_panels=True))
+        for col, ent in self.series:
+            label = next(lbl for c, (e, lbl) in SERIES.items() if e == ent)
+            self.rec.log(ent, rr.SeriesLines(names=label), static=True)
+        self._static_rig()
+        self.trips = 0
+
+    def _static_rig(self):
+        rr = self.rr
+        self.rec.log("rig/rail", rr.Boxes3D(centers=[[0, 0, -0.05]], half_sizes=[[1.5, 0.03, 0.02]],
+                                            colors=[[128, 128, 140]]), static=True)
+        self.rec.log("rig/end_stops", rr.Boxes3D(centers=[[-1.52, 0, 0], [1.52, 0, 0]],
+                                                 half_sizes=[[0.02, 0.05, 0.05]] * 2,
+                                                 colors=[[180, 30, 30]] * 2), static=True)
+
+    def seabed(self, depth_m: float, extent_m: float) -> None:
+        self.rec.log("mooring/seabed", self.rr.Boxes3D(
+            centers=[[0, 0, -depth_m - 0.5]], half_sizes=[[extent_m, extent_m, 0.5]],
+            colors=[[150, 120, 80, 80]]), static=True)
+
+    def cycle(self, k: int, row: tuple, rig_positions=None, spring_tensions=None,
+              mooring=None) -> None:
+        """Called every PLC cycle with the recorder's row; decimates itself."""
+        if k % self.every == 0:
+            self._t.append(row[0])
+            for buf, (col, _) in zip(self._v, self.series):
+                buf.append(row[col])
+            if len(self._t) >= self.block:
+                self.flush()
+        if rig_positions is not None and k % self.scene_every == 0:
+            self._scene(row[0], rig_positions, spring_tensions)
+        if mooring is not None and k % self.mooring_every == 0:
+            self._mooring(row[0], *mooring())
+
+    def _scene(self, t, pos, tensions):
+        rr, rec = self.rr, self.rec
+        rec.set_time("time", duration=t)
+        left, carriage, right = pos
+        rec.log("rig/wagons", rr.Boxes3D(
+            centers=[[left, 0, 0], [carriage, 0, 0], [right, 0, 0]],
+            half_sizes=[[0.1, 0.06, 0.03], [0.1, 0.08, 0.04], [0.1, 0.06, 0.03]],
+            colors=[[30, 80, 200], [230, 130, 30], [30, 150, 80]]))
+        tl, tr = tensions
+        colours = _tension_colour(np.array([tl, tr]), 45.0)
+        rec.log("rig/springs", rr.LineStrips3D(
+            [[[left + 0.1, 0, 0.04], [carriage - 0.1, 0, 0.04]],
+             [[carriage + 0.1, 0, 0.04], [right - 0.1, 0, 0.04]]],
+            colors=colours, radii=0.006))
+
+    def _mooring(self, t, lines, tensions, t_max):
+        rr, rec = self.rr, self.rec
+        rec.set_time("time", duration=t)
+        for i, (nodes, ten) in enumerate(zip(lines, tensions)):
+            rec.log(f"mooring/line_{i + 1}", rr.Points3D(nodes, colors=_tension_colour(ten, t_max),
+                                                         radii=2.0))
+
+    def event(self, t: float, text: str) -> None:
+        self.rec.set_time("time", duration=t)
+        self.rec.log("events/trip", self.rr.TextLog(text, level=self.rr.TextLogLevel.WARN))
+        self.trips += 1
+
+    def flush(self) -> None:
+        if not self._t:
+            return
+        rr = self.rr
+        times = rr.TimeColumn("time", duration=np.asarray(self._t))
+        for buf, (_, ent) in zip(self._v, self.series):
+            self.rec.send_columns(ent, indexes=[times], columns=rr.Scalars.columns(scalars=np.asarray(buf, float)))
+            self.counts[ent] += len(buf)
+        self._t = []
+        self._v = [[] for _ in self.series]
+
+    def close(self) -> None:
+        self.flush()
+        self.rec.flush()
+        self.rec.disconnect()
