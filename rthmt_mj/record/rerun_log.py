@@ -53,6 +53,10 @@ class RerunLogger:
         self.block = max(1, int(round(block_s / (cycle_s * self.every))))
         self._t: list[float] = []
         self._v: list[list[float]] = [[] for _ in self.series]
+        self._scene_t: list[float] = []
+        self._scene: list = []
+        self._moor_t: list[float] = []
+        self._moor: list = []
         self.counts = {ent: 0 for _, ent in self.series}
         self.rec.send_blueprint(rrb.Blueprint(
             rrb.Horizontal(
@@ -85,39 +89,60 @@ class RerunLogger:
 
     def cycle(self, k: int, row: tuple, rig_positions=None, spring_tensions=None,
               mooring=None) -> None:
-        """Called every PLC cycle with the recorder's row; decimates itself."""
+        """Called every PLC cycle with the recorder's row; decimates and buffers itself (the
+        3D scene too: one rr.log per sample would cost ~75 us in the loop)."""
         if k % self.every == 0:
             self._t.append(row[0])
             for buf, (col, _) in zip(self._v, self.series):
                 buf.append(row[col])
-            if len(self._t) >= self.block:
-                self.flush()
         if rig_positions is not None and k % self.scene_every == 0:
-            self._scene(row[0], rig_positions, spring_tensions)
+            self._scene_t.append(row[0])
+            self._scene.append((rig_positions, spring_tensions))
         if mooring is not None and k % self.mooring_every == 0:
-            self._mooring(row[0], *mooring())
+            lines, tensions, t_max = mooring()
+            self._moor_t.append(row[0])
+            self._moor.append(([ln.copy() for ln in lines], [t.copy() for t in tensions], t_max))
+        if len(self._t) >= self.block:
+            self.flush()
 
-    def _scene(self, t, pos, tensions):
+    def _send_scene(self):
         rr, rec = self.rr, self.rec
-        rec.set_time("time", duration=t)
-        left, carriage, right = pos
-        rec.log("rig/wagons", rr.Boxes3D(
-            centers=[[left, 0, 0], [carriage, 0, 0], [right, 0, 0]],
-            half_sizes=[[0.1, 0.06, 0.03], [0.1, 0.08, 0.04], [0.1, 0.06, 0.03]],
-            colors=[[30, 80, 200], [230, 130, 30], [30, 150, 80]]))
-        tl, tr = tensions
-        colours = _tension_colour(np.array([tl, tr]), 45.0)
-        rec.log("rig/springs", rr.LineStrips3D(
-            [[[left + 0.1, 0, 0.04], [carriage - 0.1, 0, 0.04]],
-             [[carriage + 0.1, 0, 0.04], [right - 0.1, 0, 0.04]]],
-            colors=colours, radii=0.006))
+        n = len(self._scene_t)
+        if not n:
+            return
+        times = [rr.TimeColumn("time", duration=np.asarray(self._scene_t))]
+        pos = np.array([p for p, _ in self._scene])  # (n, 3)
+        centers = np.zeros((n, 3, 3))
+        centers[:, :, 0] = pos
+        half = np.tile(np.array([[0.1, 0.06, 0.03], [0.1, 0.08, 0.04], [0.1, 0.06, 0.03]]), (n, 1))
+        colours = np.tile(np.array([[30, 80, 200], [230, 130, 30], [30, 150, 80]], np.uint8), (n, 1))
+        rec.send_columns("rig/wagons", indexes=times, columns=rr.Boxes3D.columns(
+            centers=centers.reshape(-1, 3), half_sizes=half, colors=colours).partition([3] * n))
+        strips = []
+        for left, carriage, right in pos:
+            strips.append([[left + 0.1, 0, 0.04], [carriage - 0.1, 0, 0.04]])
+            strips.append([[carriage + 0.1, 0, 0.04], [right - 0.1, 0, 0.04]])
+        ten = np.array([t for _, t in self._scene]).reshape(-1)
+        rec.send_columns("rig/springs", indexes=times, columns=rr.LineStrips3D.columns(
+            strips=strips, colors=_tension_colour(ten, 45.0), radii=np.full(2 * n, 0.006)
+        ).partition([2] * n))
+        self.counts["/rig/wagons"] = self.counts.get("/rig/wagons", 0) + n
+        self._scene_t, self._scene = [], []
 
-    def _mooring(self, t, lines, tensions, t_max):
+    def _send_mooring(self):
         rr, rec = self.rr, self.rec
-        rec.set_time("time", duration=t)
-        for i, (nodes, ten) in enumerate(zip(lines, tensions)):
-            rec.log(f"mooring/line_{i + 1}", rr.Points3D(nodes, colors=_tension_colour(ten, t_max),
-                                                         radii=2.0))
+        n = len(self._moor_t)
+        if not n:
+            return
+        times = [rr.TimeColumn("time", duration=np.asarray(self._moor_t))]
+        for i in range(len(self._moor[0][0])):
+            nodes = [m[0][i] for m in self._moor]
+            ten = np.concatenate([m[1][i] for m in self._moor])
+            t_max = self._moor[0][2]
+            rec.send_columns(f"mooring/line_{i + 1}", indexes=times, columns=rr.Points3D.columns(
+                positions=np.concatenate(nodes), colors=_tension_colour(ten, t_max),
+                radii=np.full(len(ten), 2.0)).partition([len(x) for x in nodes]))
+        self._moor_t, self._moor = [], []
 
     def event(self, t: float, text: str) -> None:
         self.rec.set_time("time", duration=t)
@@ -125,6 +150,8 @@ class RerunLogger:
         self.trips += 1
 
     def flush(self) -> None:
+        self._send_scene()
+        self._send_mooring()
         if not self._t:
             return
         rr = self.rr
