@@ -27,6 +27,48 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _cmd_twin(args) -> int:
+    from .bridge.symbols import load_symbols
+    from .run import run_scenario
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, args.set, args.seed)
+    if scenario.kind != "rthmt":
+        raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
+    path, summary = run_scenario(scenario, args.out, source=str(args.scenario),
+                                 report=not args.no_report,
+                                 ads=(args.ip, args.ads_port, load_symbols(args.symbols)))
+    print(f"run folder: {path}")
+    print(f"outcome: {summary['outcome']}")
+    return 0 if summary["outcome"] == "completed" else 1
+
+
+def _cmd_bridge(args) -> int:
+    from .bridge.client import BridgeConfig, BridgeFault, roundtrip_bench, run_bridge, write_json
+    from .bridge.symbols import load_symbols
+
+    cfg = BridgeConfig(args.ams_net_id, args.ip, args.port, str(args.deck) if args.deck else "",
+                       args.steps, args.step_s, args.substeps, args.max_late_steps,
+                       args.inject_nan_at, args.inject_late_at,
+                       symbols=load_symbols(args.symbols))
+    try:
+        if args.roundtrip_bench:
+            result = roundtrip_bench(cfg, args.steps)
+        else:
+            if not args.deck:
+                raise RthmtError("--deck is required")
+            result = run_bridge(cfg)
+    except BridgeFault as exc:
+        print(f"rthmt bridge: fault: {exc}", file=sys.stderr)
+        if args.json_out:
+            write_json(args.json_out, {"fault": str(exc), "exit_code": exc.code})
+        return exc.code
+    if args.json_out:
+        write_json(args.json_out, result)
+    print(json.dumps(result, indent=2))
+    return 0
+
+
 def _cmd_view(args) -> int:
     import shutil
     import subprocess
@@ -107,6 +149,36 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--rerun-connect", default=None, metavar="ADDR",
                      help="stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy")
     run.set_defaults(func=_cmd_run)
+
+    twin = sub.add_parser("twin", help="run the twin (rig + PLC) in real time, serving its "
+                          "PLC over ADS for `rthmt bridge`")
+    twin.add_argument("scenario", type=Path)
+    twin.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    twin.add_argument("--seed", type=int, default=None)
+    twin.add_argument("--out", type=Path, default=None)
+    twin.add_argument("--ip", default="127.0.0.1")
+    twin.add_argument("--ads-port", type=int, default=48898, help="AMS/TCP port")
+    twin.add_argument("--symbols", type=Path, default=None, help="symbol names (TOML)")
+    twin.add_argument("--no-report", action="store_true")
+    twin.set_defaults(func=_cmd_twin)
+
+    bridge = sub.add_parser("bridge", help="the FEM as the numerical side of a PLC over ADS")
+    bridge.add_argument("--ams-net-id", required=True)
+    bridge.add_argument("--ip", default="127.0.0.1")
+    bridge.add_argument("--port", type=int, default=851, help="AMS port of the PLC runtime")
+    bridge.add_argument("--deck", type=Path, default=None)
+    bridge.add_argument("--symbols", type=Path, default=None)
+    bridge.add_argument("--steps", type=int, default=0, help="0: until the PLC ends the run")
+    bridge.add_argument("--step-s", type=float, default=0.008, help="link step, model time")
+    bridge.add_argument("--substeps", type=int, default=2)
+    bridge.add_argument("--max-late-steps", type=int, default=25)
+    bridge.add_argument("--inject-nan-at", type=int, default=None, help="fault test: NaN from step N")
+    bridge.add_argument("--inject-late-at", type=int, default=None,
+                        help="fault test: every step from N misses the link step")
+    bridge.add_argument("--roundtrip-bench", action="store_true",
+                        help="measure the read/write round trip over --steps steps, no FEM")
+    bridge.add_argument("--json-out", type=Path, default=None)
+    bridge.set_defaults(func=_cmd_bridge)
 
     view = sub.add_parser("view", help="open a finished run's Rerun recording")
     view.add_argument("run_dir", type=Path)

@@ -86,7 +86,7 @@ def _progress_printer():
 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Path = Path("runs"),
                  source: str = "<scenario>", report: bool = True,
-                 viewer: Viewer = Viewer()) -> tuple[Path, dict]:
+                 viewer: Viewer = Viewer(), ads=None) -> tuple[Path, dict]:
     _preflight(scenario, source)
     path = Path(out_dir) if out_dir else new_run_dir(runs_root, scenario.name or scenario.kind)
     if path.exists() and any(path.iterdir()):
@@ -136,7 +136,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
                   "stability_map": runs.run_stability_map}[scenario.kind]
         try:
             if scenario.kind == "rthmt":
-                metrics = runner(scenario, run, observer=logger, progress=progress)
+                metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads)
             else:
                 metrics = runner(scenario, run)
             summary["metrics"] = metrics

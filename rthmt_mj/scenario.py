@@ -78,6 +78,8 @@ class RTHMTConfig:
     wave_period_s: float = field(5.0, check=positive, doc="[C.7] fPeriod")
     rampstep_cycles: int = field(10000, doc="[C.5] start ramp of the mooring drive")
     stop_after_trip_s: float = field(1.0, check=non_negative)
+    watchdog_cycles: int = field(50, doc="MAIN.WatchdogCycles: trip after so many cycles "
+                                      "without a new force (0: off) [assumption]")
     friction_compensation: bool = field(False, doc="PLC feed-forward of Coulomb friction")
     friction_compensation_n: float = field(3.40, check=non_negative, doc="[table 8.1] kinetic")
     delay_compensation: bool = field(False, doc="PLC extrapolation of the surge to the FEM")

@@ -8,6 +8,7 @@ The FEM runs at full scale; rthmt_mj.scaling converts its clock. Model scale els
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -75,7 +76,11 @@ class HybridResult:
 
 
 class HybridRun:
-    def __init__(self, scenario: Scenario, writer=None):
+    """``external``: an object with sync_in() -> bool and sync_out(), the numerical side over
+    ADS (rthmt_mj.bridge.server) instead of the in-process link and FEM; ``realtime`` paces
+    the loop to the wall clock, one PLC cycle per cycle_s."""
+
+    def __init__(self, scenario: Scenario, writer=None, external=None, realtime: bool = False):
         s = scenario
         self.s = s
         self.rng = np.random.default_rng(s.seed)
@@ -116,6 +121,9 @@ class HybridRun:
             self.series = force / s.rig.spring_stiffness_n_per_m / s.drive.position_bit_m
         self.last_fem_fx = 0.0
         self.env0_m = 0.0
+        self.external = external
+        self.realtime = realtime
+        self.external_ready = False
         self.cycle_hook = None  # f(k, t) before each scan, for scripted modes (pull-out)
         self.observer = None  # e.g. a RerunLogger: .cycle(k, row, ...), .event(t, text)
         self.progress = None  # f(simulated_s, total_s), called once a simulated second
@@ -191,6 +199,7 @@ class HybridRun:
         trip_seen = False
         delay_ms = 0.0
         hand = None
+        wall0 = time.perf_counter()
         bodies = [mdl.model.body(n).id for n in ("drive_left", "carriage", "drive_right")]
         home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
         for k in range(n):
@@ -199,13 +208,15 @@ class HybridRun:
             if not self.sequence.finished:
                 conditions = {"drives_following": bool(
                     rig.inputs.wStatusWord1 & STATUS_FOLLOWING
-                    and rig.inputs.wStatusWord2 & STATUS_FOLLOWING)}
+                    and rig.inputs.wStatusWord2 & STATUS_FOLLOWING),
+                    "numerical_side_ready": self.external is None or self.external_ready}
                 steps = self.sequence.due(t, conditions)
             for step in steps:
                 for name, value in step.writes.items():
                     plc.write(name, value)
                 if step.action == "start_fem":
-                    self._start_fem(t)
+                    if self.external is None:
+                        self._start_fem(t)
                     result.start_time_s = t
                 elif step.action == "release":
                     result.run_time_s = t
@@ -217,7 +228,10 @@ class HybridRun:
                 rig.external_force_n = hand.force(t, mdl.carriage_position_m(),
                                                   mdl.carriage_velocity_m_per_s())
             new = False
-            if self.fem_active or link._queue:
+            if self.external is not None:
+                new = self.external.sync_in()
+                self.external_ready = self.external_ready or new
+            elif self.fem_active or link._queue:
                 value, new = link.deliver(k)
                 if new:
                     self.sym_force.set(value)
@@ -229,6 +243,8 @@ class HybridRun:
             if self.series is not None:
                 self.sym_series.set(float(self.series[k]))
             out = plc.scan()
+            if self.external is not None:
+                self.external.sync_out()
             if self.fem_active and k % self.link_cycles == 0:
                 self._exchange(t, result)
             cmd.ctrl_word_left = out["ctrl_word_left"]
@@ -279,6 +295,18 @@ class HybridRun:
                 break
             if self.progress is not None and k % 1000 == 999:
                 self.progress(d.time, s.duration_s)
+            if self.realtime:
+                deadline = wall0 + (k + 1) * s.cycle_s
+                now = time.perf_counter()
+                if now - deadline > 2 * s.cycle_s:
+                    # fell behind (the machine paused us): carry on at real time from here
+                    # rather than racing to catch up, as a PLC task would
+                    wall0 += now - deadline
+                    deadline = now
+                # sleep, never spin: an ADS server thread shares this process's GIL
+                left = deadline - time.perf_counter()
+                if left > 0:
+                    time.sleep(left)
         result.sequence = self.sequence.log
         result.link_delays_s = list(link.delays_s)
         return result

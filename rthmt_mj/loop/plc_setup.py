@@ -80,6 +80,7 @@ def appendix_e(cfg, rthmt) -> Sequence:
                    f"{prog}.bDrive2RstHalt{side}": True})
     options = {
         "ReadSurgePos.rampstep": rthmt.rampstep_cycles,
+        "MAIN.WatchdogCycles": rthmt.watchdog_cycles,
         "SurgeForce.bFrictionComp": rthmt.friction_compensation,
         "SurgeForce.FrictionComp": rthmt.friction_compensation_n,
         "MAIN.bDelayComp": rthmt.delay_compensation,
@@ -94,7 +95,8 @@ def appendix_e(cfg, rthmt) -> Sequence:
         Step(rthmt.drives_on_s, "drives on, enable, reset/halt", on),
         Step(rthmt.calibrate_s, "calibrate spring offsets", {"SurgeForce.bCalibrate": True},
              wait_for="drives_following"),
-        Step(rthmt.start_s, "startRTHMT", {"GVL.startRHTMT": True}, action="start_fem"),
+        Step(rthmt.start_s, "startRTHMT", {"GVL.startRHTMT": True}, action="start_fem",
+             wait_for="numerical_side_ready"),
         Step(rthmt.run_s, "runRTHMT", {"GVL.runRHTMT": True}, action="release"),
     ]
     if rthmt.waves != "none":

@@ -79,11 +79,22 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     return m, reference
 
 
-def run_rthmt(s: Scenario, run_dir, observer=None, progress=None) -> dict:
+def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> dict:
+    """``ads``: (ip, port, Symbols) to serve the PLC over ADS and run in real time, the FEM
+    being an external `rthmt bridge`."""
     writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS)
     hybrid = HybridRun(s, writer)
     hybrid.observer = observer
     hybrid.progress = progress
+    server = None
+    if ads is not None:
+        from ..bridge.server import TwinADSServer
+
+        ip, port, symbols = ads
+        server = TwinADSServer(hybrid.plc, symbols, ip, port)
+        hybrid.external = server
+        hybrid.realtime = True
+        server.start()
     if observer is not None:
         observer.seabed(hybrid.fem.env.depth_m, 1500.0)
     import time
@@ -91,9 +102,12 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None) -> dict:
     wall = time.perf_counter()
     try:
         result = hybrid.run()
+        loop_wall = time.perf_counter() - wall
     finally:
         writer.close()
-    loop_wall = time.perf_counter() - wall
+        if server is not None:
+            server.end_run()
+            server.stop()
     data = _columns(read_timeseries(run_dir.path))
     metrics, reference = rthmt_metrics(s, result, data)
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall

@@ -6,6 +6,11 @@ VAR
     scaleForce : LREAL := 34; //34 during EMT and RHTMT
     // Added: a fault reported by the numerical side (the FEM or its link)
     bLinkFault : BOOL := FALSE;
+    // Added: set when the test is over; the numerical side (rthmt bridge) then stops
+    bRunEnded : BOOL := FALSE;
+    // Added: the PLC's clock (s, model time), read with the surge so that the numerical
+    // side knows when the surge was taken (its reads are paced, not exact)
+    PlcTime : LREAL;
     // Added: delay compensation, a second-order polynomial extrapolation of the surge sent
     // to the FEM over DelayComp_s, from samples 8 cycles apart
     bDelayComp : BOOL := FALSE;
@@ -30,6 +35,8 @@ IF bDelayComp THEN
 ELSE
     SurgeSent := FromPlc;
 END_IF
+
+PlcTime := PlcTime + 0.001; // the 1 ms task
 
 //Scaling of parameters in Reflex
 IF scaling = TRUE THEN

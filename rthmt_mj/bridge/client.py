@@ -1,0 +1,246 @@
+"""``rthmt bridge``: the FEM as the numerical side of a PLC over ADS, the job of the thesis'
+HlaToTwinCat (appendix D), against a real TwinCAT PLC or the twin. It stops cleanly after
+``steps`` steps (0: no limit) or when the PLC sets its end symbol (MAIN.bRunEnded).
+
+Every link step (model time, paced to the wall clock) it reads the surge (already full scale),
+steps the FEM (full-scale time runs sqrt(lambda) slower), writes the summed horizontal force
+and the FEM time. Faults end with a non-zero exit: a lost connection (exit 3; the PLC's
+watchdog then trips the rig), a NaN or diverging FEM (exit 4: the safe force and the fault
+symbol are written first), too many late steps in a row (exit 5, likewise).
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import RthmtError
+from ..fem.system import FEMDivergence, MooringSystem
+from ..scaling import RIG as SCALES
+from .symbols import Symbols
+
+EXIT_LOST, EXIT_FEM, EXIT_LATE = 3, 4, 5
+
+
+class BridgeFault(RthmtError):
+    def __init__(self, message: str, code: int):
+        super().__init__(message)
+        self.code = code
+
+
+@dataclass
+class BridgeConfig:
+    ams_net_id: str
+    ip: str = "127.0.0.1"
+    port: int = 851
+    deck: str = ""
+    steps: int = 1000
+    step_s: float = 0.008  # model time, as the rig's HLA/Java link
+    substeps: int = 2
+    max_late_steps: int = 25
+    inject_nan_at: int | None = None
+    inject_late_at: int | None = None  # fault test: each step from here takes 3 link steps
+    local_ams_net_id: str = "127.0.0.1.1.2"
+    connect_timeout_s: float = 30.0
+    symbols: Symbols = Symbols()
+
+
+class Connection:
+    """pyads with symbol handles, as the Java program accessed them."""
+
+    def __init__(self, cfg: BridgeConfig):
+        import pyads
+
+        self.pyads = pyads
+        pyads.open_port()
+        try:
+            pyads.set_local_address(cfg.local_ams_net_id)
+        except Exception:  # noqa: BLE001 - Windows' TwinCAT router owns the local address
+            pass
+        pyads.add_route(cfg.ams_net_id, cfg.ip)
+        self.conn = pyads.Connection(cfg.ams_net_id, cfg.port, cfg.ip)
+        self.conn.open()
+        s = cfg.symbols
+        self.h = {name: self.conn.get_handle(name)
+                  for name in (s.surge, s.force, s.time, s.fault, s.end, s.clock)}
+        self.s = s
+
+    def read_surge(self) -> float:
+        return self.conn.read_by_name("", self.pyads.PLCTYPE_LREAL, handle=self.h[self.s.surge])
+
+    def read_clock(self) -> float:
+        return self.conn.read_by_name("", self.pyads.PLCTYPE_LREAL, handle=self.h[self.s.clock])
+
+    def read_sample(self) -> tuple[float, float]:
+        """(clock, surge) in one ADS sum-read, so both come from the same PLC cycle."""
+        values = self.conn.read_list_by_name([self.s.clock, self.s.surge])
+        return float(values[self.s.clock]), float(values[self.s.surge])
+
+    def ended(self) -> bool:
+        return bool(self.conn.read_by_name("", self.pyads.PLCTYPE_BOOL, handle=self.h[self.s.end]))
+
+    def write(self, force: float, fem_time: float) -> None:
+        """Force and FEM time in one ADS sum-write: the PLC never sees one without the other."""
+        self.conn.write_list_by_name({self.s.force: float(force), self.s.time: float(fem_time)})
+
+    def fault(self, safe_force: float) -> None:
+        self.conn.write_by_name("", float(safe_force), self.pyads.PLCTYPE_LREAL,
+                                handle=self.h[self.s.force])
+        self.conn.write_by_name("", True, self.pyads.PLCTYPE_BOOL, handle=self.h[self.s.fault])
+
+    def close(self) -> None:
+        try:
+            for handle in self.h.values():
+                self.conn.release_handle(handle)
+            self.conn.close()
+        except Exception:  # noqa: BLE001 - closing a dead link
+            pass
+
+
+def connect(cfg: BridgeConfig) -> Connection:
+    """Connect, retrying for ``connect_timeout_s`` (the PLC may still be starting)."""
+    give_up = time.monotonic() + cfg.connect_timeout_s
+    while True:
+        try:
+            return Connection(cfg)
+        except Exception as exc:  # noqa: BLE001 - any failure to connect
+            if time.monotonic() > give_up:
+                raise BridgeFault(f"cannot connect to {cfg.ams_net_id} at {cfg.ip}:{cfg.port}: "
+                                  f"{exc}", EXIT_LOST) from None
+            time.sleep(0.25)
+
+
+def _ads_errors(pyads):
+    return (pyads.ADSError, OSError, ConnectionError, RuntimeError)
+
+
+def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
+    """Returns the step statistics; raises BridgeFault (with an exit code) on a fault."""
+    fem = MooringSystem.from_moordyn(cfg.deck)
+    x0 = fem.coupled_x0.reshape(-1, 3).copy()
+    # warm up before the first real step: the compiled kernel loads on its first call
+    fem.initialize(x0.ravel())
+    fem.step(x0.ravel(), np.zeros(x0.size), 0.0, 0.01)
+    link = connect(cfg)
+    errors = _ads_errors(link.pyads)
+    lat, overruns, late_run = [], 0, 0
+    fem_t = 0.0
+    try:
+        c_prev, x_prev = link.read_sample()
+        coupled = x0.copy()
+        coupled[:, 0] += x_prev
+        f0 = fem.initialize(coupled.ravel()).reshape(-1, 3)
+        link.write(float(f0[:, 0].sum()), 0.0)
+        deadline = time.perf_counter()
+        ended = False
+        for n in range(cfg.steps if cfg.steps > 0 else 10 ** 12):
+            deadline += cfg.step_s
+            t_start = time.perf_counter()
+            if link.ended():
+                ended = True
+                break
+            clock, x = link.read_sample()
+            # the FEM follows the PLC's clock: the surge was taken at `clock`, and the step
+            # lasts as long as the PLC time since the last one (the reads are paced, not
+            # exact; a velocity off by the jitter would be a drag force off by it)
+            dt_model = clock - c_prev
+            if dt_model <= 0:  # the PLC has not scanned since: nothing new to step
+                time.sleep(0.0005)
+                deadline = time.perf_counter()
+                continue
+            c_prev = clock
+            dt_full = SCALES.time_to_full(dt_model)
+            v = (x - x_prev) / dt_full
+            x_prev = x
+            h = dt_full / cfg.substeps
+            fx = math.nan
+            try:
+                for j in range(cfg.substeps):
+                    coupled = x0.copy()
+                    coupled[:, 0] += x + v * j * h
+                    vel = np.zeros_like(coupled)
+                    vel[:, 0] = v
+                    f = fem.step(coupled.ravel(), vel.ravel(), fem_t, h).reshape(-1, 3)
+                    fem_t += h
+                    fx = float(f[:, 0].sum())
+                if cfg.inject_nan_at is not None and n >= cfg.inject_nan_at:
+                    fx = math.nan
+                if cfg.inject_late_at is not None and n >= cfg.inject_late_at:
+                    time.sleep(3 * cfg.step_s)
+                if not math.isfinite(fx):
+                    raise FEMDivergence(f"FEM force is {fx} at step {n}")
+            except FEMDivergence as exc:
+                link.fault(cfg.symbols.safe_force_n)
+                raise BridgeFault(f"FEM fault: {exc}; wrote the safe force "
+                                  f"{cfg.symbols.safe_force_n} N and {cfg.symbols.fault} = TRUE",
+                                  EXIT_FEM) from None
+            link.write(fx, fem_t)
+            t_end = time.perf_counter()
+            if trace is not None:
+                trace.append((t_start, clock, x, dt_model, fx, fem.substeps_taken))
+            lat.append(t_end - t_start)
+            if t_end > deadline:
+                overruns += 1
+                late_run += 1
+                if late_run >= cfg.max_late_steps:
+                    link.fault(cfg.symbols.safe_force_n)
+                    raise BridgeFault(f"{late_run} FEM steps in a row missed the "
+                                      f"{cfg.step_s * 1e3:.0f} ms link step", EXIT_LATE)
+                deadline = t_end  # resynchronize rather than burst
+            else:
+                late_run = 0
+                while True:
+                    left = deadline - time.perf_counter()
+                    if left <= 0:
+                        break
+                    if left > 0.0004:
+                        time.sleep(left - 0.0003)
+    except errors as exc:
+        raise BridgeFault(f"lost the connection to {cfg.ams_net_id}: {exc}", EXIT_LOST) from None
+    finally:
+        link.close()
+    lat = np.array(lat) if lat else np.zeros(1)
+    return {"steps": len(lat), "overruns": overruns, "run_ended_by_plc": ended,
+            "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
+            "step_p99_ms": float(np.percentile(lat, 99) * 1e3)}
+
+
+def roundtrip_bench(cfg: BridgeConfig, steps: int = 10000) -> dict:
+    """Per-step round trip (read clock and surge, write force and time: one sum-read and one
+    sum-write, as a bridge step does) p50/p99 over ``steps``, paced at ``step_s``, counting
+    steps that miss it. Run it against a twin that is not running RTHMT (it writes 0 N)."""
+    link = connect(cfg)
+    rtt, overruns = [], 0
+    errors = _ads_errors(link.pyads)
+    try:
+        deadline = time.perf_counter()
+        for n in range(steps):
+            deadline += cfg.step_s
+            t0 = time.perf_counter()
+            clock, x = link.read_sample()
+            link.write(0.0, clock)
+            t1 = time.perf_counter()
+            rtt.append(t1 - t0)
+            if t1 > deadline:
+                overruns += 1
+                deadline = t1
+            else:
+                while time.perf_counter() < deadline - 0.0004:
+                    time.sleep(max(deadline - time.perf_counter() - 0.0003, 0))
+                while time.perf_counter() < deadline:
+                    pass
+    except errors as exc:
+        raise BridgeFault(f"lost the connection after {len(rtt)} steps: {exc}", EXIT_LOST) from None
+    finally:
+        link.close()
+    rtt = np.array(rtt)
+    return {"steps": steps, "roundtrip_p50_ms": float(np.percentile(rtt, 50) * 1e3),
+            "roundtrip_p99_ms": float(np.percentile(rtt, 99) * 1e3), "overruns": overruns}
+
+
+def write_json(path: str | Path, data: dict) -> None:
+    Path(path).write_text(json.dumps(data, indent=2) + "\n")

@@ -1,0 +1,104 @@
+"""The ADS bridge against the twin over loopback TCP: two processes, pyads on one side, the
+twin's PLC on the other. The twin runs in real time, so these take seconds each."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rthmt_mj.run import run_file
+
+ROOT = Path(__file__).resolve().parents[1]
+DECK = ROOT / "scenarios" / "decks" / "asgard_b_2line.txt"
+REGULAR = ROOT / "scenarios" / "rthmt_regular.toml"
+CLI = [sys.executable, "-m", "rthmt_mj.cli"]
+
+
+def _twin(out: Path, *sets):
+    args = [*CLI, "twin", str(REGULAR), "--out", str(out), "--no-report"]
+    # two processes in real time on a shared machine: 200 ms of watchdog, not the rig's 50
+    for item in ("duration_s=6", "reference.enabled=false", "rthmt.watchdog_cycles=200", *sets):
+        args += ["--set", item]
+    return subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def _bridge(*extra, json_out=None):
+    args = [*CLI, "bridge", "--ams-net-id", "127.0.0.1.1.1", "--ip", "127.0.0.1", "--deck",
+            str(DECK), *extra]
+    if json_out:
+        args += ["--json-out", str(json_out)]
+    return subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def _summary(out: Path) -> dict:
+    return json.loads((out / "summary.json").read_text())
+
+
+def test_bridge_and_twin_complete_rthmt_regular_over_tcp(tmp_path):
+    twin = _twin(tmp_path / "twin")
+    bridge = _bridge(json_out=tmp_path / "bridge.json")
+    assert bridge.wait(timeout=120) == 0, bridge.stderr.read()[-2000:]
+    assert twin.wait(timeout=60) == 0, twin.stderr.read()[-2000:]
+    stats = json.loads((tmp_path / "bridge.json").read_text())
+    assert stats["run_ended_by_plc"] and stats["steps"] > 500
+    summary = _summary(tmp_path / "twin")
+    assert summary["outcome"] == "completed"
+    # the same scenario and seed in one process, with the modelled link
+    ref_out = tmp_path / "inproc"
+    run_file(REGULAR, ["duration_s=6", "reference.enabled=false"], out_dir=ref_out, report=False)
+    a = pd.read_parquet(tmp_path / "twin" / "timeseries")
+    b = pd.read_parquet(ref_out / "timeseries")
+    late_a, late_b = a["t_s"] > 3.0, b["t_s"] > 3.0
+    # The surge and the FEM force follow the same 5 s wave. They cannot match sample by
+    # sample: the link latency is real here (the bridge's FEM step, ADS over TCP, two
+    # processes on a shared machine pausing now and then) where the in-process link models
+    # 2 +- 1 ms. Their RMS over the last 3 s must agree within 3 % (surge) and 5 % (force).
+    for col, tol in (("surge_m", 0.03), ("force_command_n", 0.05)):
+        rms_a = float(np.sqrt(np.mean(a.loc[late_a, col] ** 2)))
+        rms_b = float(np.sqrt(np.mean(b.loc[late_b, col] ** 2)))
+        assert rms_a == pytest.approx(rms_b, rel=tol), col
+
+
+def test_lost_connection_trips_the_watchdog_and_keeps_the_recording(tmp_path):
+    twin = _twin(tmp_path / "twin", "duration_s=8")
+    bridge = _bridge()
+    # let the run get going, then kill the numerical side
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(list((tmp_path / "twin" / "timeseries").glob("*.parquet"))) < 4:
+        time.sleep(0.05)
+    bridge.send_signal(signal.SIGKILL)
+    bridge.wait()
+    twin.wait(timeout=60)
+    summary = _summary(tmp_path / "twin")
+    assert summary["outcome"] == "tripped"
+    assert "watchdog" in summary["trip_cause"]
+    m = summary["metrics"]
+    assert m["drives_off_time_s"] is not None and m["drives_off_time_s"] - m["trip_time_s"] < 0.005
+    data = pd.read_parquet(tmp_path / "twin" / "timeseries")
+    assert data["t_s"].iloc[-1] >= m["trip_time_s"] + 0.9  # recorded past the trip
+    assert (data["trip"].astype(bool) == (data["t_s"] >= m["trip_time_s"] - 1e-9)).all()
+
+
+@pytest.mark.parametrize("flag, code, cause", [("--inject-nan-at", 4, "link fault"),
+                                               ("--inject-late-at", 5, "link fault")])
+def test_fem_faults_write_the_safe_value_and_the_fault_symbol(tmp_path, flag, code, cause):
+    twin = _twin(tmp_path / "twin")
+    bridge = _bridge(flag, "200", json_out=tmp_path / "bridge.json")
+    assert bridge.wait(timeout=120) == code
+    twin.wait(timeout=60)
+    summary = _summary(tmp_path / "twin")
+    assert summary["outcome"] == "tripped" and cause in summary["trip_cause"]
+    assert summary["metrics"]["drives_off_time_s"] is not None
+    data = pd.read_parquet(tmp_path / "twin" / "timeseries")
+    tripped = data[data["t_s"] >= summary["trip_time_s"]]
+    # the safe force (0 N) is what the PLC holds after the fault
+    assert (tripped["force_command_n"].iloc[5:] == 0.0).all()
+    assert "fault" in json.loads((tmp_path / "bridge.json").read_text())
