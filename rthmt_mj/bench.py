@@ -1,6 +1,7 @@
 """Speed benchmarks (not timed tests): numbers for the README, measured as ratios in one run."""
 from __future__ import annotations
 
+import functools
 import time
 
 from .config import build
@@ -25,10 +26,7 @@ def bench_rig(args) -> dict:
             if record:
                 cycle = bench.cycle
             else:
-                rig, cmd = bench.rig, bench.cmd
-
-                def cycle():
-                    rig.cycle(cmd)
+                cycle = functools.partial(bench.rig.cycle, bench.cmd)
             t0 = time.perf_counter()
             for _ in range(n):
                 cycle()

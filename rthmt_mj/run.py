@@ -7,7 +7,6 @@ says what happened.
 from __future__ import annotations
 
 import dataclasses
-import shutil
 import time
 from pathlib import Path
 
@@ -43,11 +42,11 @@ def _preflight(scenario: Scenario, source: str) -> None:
             c = scenario.rig
             for length in bench.rig.model.spring_lengths_m():
                 for sign in (1, -1):
-                    l = length + sign * scenario.decay.release_offset_m
-                    if not c.spring_linear_min_m <= l <= c.spring_linear_max_m:
+                    stretched = length + sign * scenario.decay.release_offset_m
+                    if not c.spring_linear_min_m <= stretched <= c.spring_linear_max_m:
                         raise SpringRangeError(
                             f"a release from {scenario.decay.release_offset_m} m puts a spring at "
-                            f"{l:.3f} m, outside its linear range "
+                            f"{stretched:.3f} m, outside its linear range "
                             f"{c.spring_linear_min_m}-{c.spring_linear_max_m} m")
     except SpringRangeError as exc:
         raise ConfigError(str(exc), source, "rig") from None

@@ -1,7 +1,6 @@
 """The ADS bridge against the twin over loopback TCP: two processes, pyads on one side, the
 twin's PLC on the other. The twin runs in real time, so these take seconds each."""
 import json
-import os
 import signal
 import subprocess
 import sys

@@ -1,5 +1,4 @@
 """Campaigns on a process pool and on a Dask LocalCluster; resume after a kill; failures."""
-import json
 import os
 import signal
 import subprocess

@@ -1,5 +1,4 @@
 """IEC 61131-3 / TwinCAT semantics of the compiled Structured Text."""
-import math
 import struct
 
 import pytest

@@ -218,7 +218,7 @@ def roundtrip_bench(cfg: BridgeConfig, steps: int = 10000) -> dict:
     errors = _ads_errors(link.pyads)
     try:
         deadline = time.perf_counter()
-        for n in range(steps):
+        for _ in range(steps):
             deadline += cfg.step_s
             t0 = time.perf_counter()
             clock, x = link.read_sample()

@@ -28,9 +28,10 @@ class _LockedHandler(AdvancedHandler):
 
 
 class TwinADSServer:
-    def __init__(self, plc, symbols: Symbols = Symbols(), ip: str = "127.0.0.1",
+    def __init__(self, plc, symbols: Symbols | None = None, ip: str = "127.0.0.1",
                  port: int = 48898):
         self.plc = plc
+        symbols = symbols or Symbols()
         self.symbols = symbols
         self.lock = threading.Lock()
         self.handler = _LockedHandler(self.lock)

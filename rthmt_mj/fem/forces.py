@@ -130,7 +130,6 @@ class Evaluator:
         U = current_at(env, X[:, 2])
         Vr = -V if U is None else U - V
         vra, vrb = Vr[a], Vr[b]
-        out = [F]
         blocks = {}
         tt = t[:, :, None] * t[:, None, :]
         th = t if hydro_tangent is None else hydro_tangent

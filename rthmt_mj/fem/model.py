@@ -80,7 +80,7 @@ def _chains(deck: Deck) -> list[tuple[list[int], list[bool]]]:
                 if deck.points[start].kind != pass_kind:
                     continue
                 order, revs = [], []
-                j, r, here = i, rev, start
+                j, r = i, rev
                 while True:
                     used[j] = True
                     order.append(j)
@@ -95,7 +95,6 @@ def _chains(deck: Deck) -> list[tuple[list[int], list[bool]]]:
                                         f"free point {other} ends a line without another")
                     j = nxt[0]
                     r = deck.lines[j].point_b == other
-                    here = other
                 chains.append((order, revs))
                 break
     for i, flag in enumerate(used):

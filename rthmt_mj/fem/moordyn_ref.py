@@ -41,7 +41,7 @@ def _child(task: dict) -> dict:
     try:
         import moordyn
     except ImportError:
-        raise SystemExit("moordyn is not installed (pip install '.[test]')")
+        raise SystemExit("moordyn is not installed (pip install '.[test]')") from None
     from rthmt_mj.fem.analysis import prescribed_motion
 
     s = moordyn.Create(task["deck"])
@@ -73,7 +73,7 @@ def _child(task: dict) -> dict:
         if t + dt >= keep_from - 1e-9:
             fx = float(f[:, 0].sum())
             fmax, fmin = max(fmax, fx), min(fmin, fx)
-            for j, (line_no, point) in enumerate(chains):
+            for j, (_line, point) in enumerate(chains):
                 ten = float(np.linalg.norm(f[point]))
                 tmax[j] = max(tmax[j], ten)
                 tmin[j] = min(tmin[j], ten)

@@ -306,7 +306,6 @@ class MooringSystem:
         Xn, Vn, An = self.X[free].copy(), self.V[free].copy(), self.A[free].copy()
         # predictor: constant acceleration
         Xf = Xn + dt * Vn + 0.5 * dt * dt * An
-        ev = self.evaluator
         # directions and seabed contact lagged over the step (see Evaluator.evaluate)
         hydro_t, engage = self._lag
         lagged_state(self.X, self.mesh.a, self.mesh.b, self.env.depth_m, self._seabed_blend,

@@ -2,7 +2,6 @@
 the pull-out and the stability map. Each returns the metrics for summary.json."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pyarrow as pa

@@ -18,7 +18,7 @@ import blark.transform as T
 
 from . import stdlib
 from .errors import PLCCompileError
-from .frontend import Unit, identifier_kind, parse_file
+from .frontend import Unit, parse_file
 from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary
 
 BOOL, LREAL, REAL, TIME, DINT = (ELEMENTARY[n] for n in ("BOOL", "LREAL", "REAL", "TIME", "DINT"))

@@ -224,7 +224,7 @@ class PLC:
         file, line = self.project.locate(tb)
         self.fault = exc.locate(file, line)
         self.stopped = True
-        for sym, sig in self._out:
+        for _sym, sig in self._out:
             self.outputs[sig] = self.iomap.safe.get(sig, 0)
 
     def reset(self) -> None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import numpy as np
 
 from .timeseries import read_timeseries
 
@@ -115,7 +114,7 @@ def _table_report(run_dir: Path, summary: dict, plt):
         r = pq.read_table(run_dir / "stability_map.parquet").to_pydict()
         for stable, pred, marker in ((True, True, "o"), (False, False, "x"), (True, False, "s"),
                                      (False, True, "^")):
-            pts = [(m, l) for m, l, s_, p_ in zip(r["mass_kg"], r["latency_s"], r["stable"],
+            pts = [(m, lat) for m, lat, s_, p_ in zip(r["mass_kg"], r["latency_s"], r["stable"],
                                                   r["predicted_stable"]) if s_ == stable and p_ == pred]
             if pts:
                 ax.scatter([p[1] * 1e3 for p in pts], [p[0] for p in pts], marker=marker, s=60,

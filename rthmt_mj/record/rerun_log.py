@@ -68,8 +68,8 @@ class RerunLogger:
                              rrb.TimeSeriesView(origin="series/drive", name="drives"),
                              rrb.TimeSeriesView(origin="series/link", name="link delay"))),
             collapse_panels=True))
-        for col, ent in self.series:
-            label = next(lbl for c, (e, lbl) in SERIES.items() if e == ent)
+        for _col, ent in self.series:
+            label = next(lbl for _c, (e, lbl) in SERIES.items() if e == ent)
             self.rec.log(ent, rr.SeriesLines(names=label), static=True)
         self._static_rig()
         self.trips = 0

@@ -4,7 +4,6 @@ from __future__ import annotations
 import math
 import warnings
 
-import numpy as np
 from scipy import signal
 
 UDINT_MOD = 1 << 32

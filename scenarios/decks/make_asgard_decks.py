@@ -70,7 +70,7 @@ def deck_text(title: str, lines: list[tuple[tuple, tuple, list]], extra_options:
     out += ["---------------------- POINTS --------------------------------",
             "ID  Attachment  X         Y         Z        Mass  Volume  CdA  Ca",
             "(#) (-)         (m)       (m)       (m)      (kg)  (m^3)   (m2) (-)"]
-    rows, pid, lid = [], 1, 1
+    pid, lid = 1, 1
     line_rows = []
     for anchor, fairlead, segs in lines:
         total = sum(length for _, length in segs)
@@ -137,7 +137,7 @@ def _pretension(anchor, fair, segs) -> float:
 
 def sixteen_line() -> str:
     lines = []
-    for (heading, dist, north, east), target_kn in zip(TABLE_B2, TABLE_B5_KN):
+    for (_heading, dist, north, east), target_kn in zip(TABLE_B2, TABLE_B5_KN):
         x, y = east, north  # x east, y north
         r = math.hypot(x, y)
         ux, uy = x / r, y / r
@@ -146,7 +146,7 @@ def sixteen_line() -> str:
         anchor = (x, y, -DEPTH)
         # first bottom chain length so that the pretension matches table B.5 (secant)
         target = target_kn * 1e3
-        def pret(l1):
+        def pret(l1, anchor=anchor, fair=fair):
             segs = [("bottom_chain", l1)] + MAKEUP[1:]
             return _pretension(anchor, fair, segs)
         a = dist - 640.0 + 100.0
