@@ -118,8 +118,8 @@ ROUND = round_half_away
 
 
 # ---------------------------------------------------------------- standard function blocks
-class FB_TON:
-    """On-delay: Q rises when IN has been TRUE for PT; ET counts up to PT."""
+class _Timer:
+    """IN, PT -> Q, ET: the state the three IEC timers share."""
     __slots__ = ("v_in", "v_pt", "v_q", "v_et", "_start", "_prev")
     INPUTS = ("in", "pt")
     OUTPUTS = ("q", "et")
@@ -132,6 +132,11 @@ class FB_TON:
         self.v_et = 0
         self._start = 0
         self._prev = False
+
+
+class FB_TON(_Timer):
+    """On-delay: Q rises when IN has been TRUE for PT; ET counts up to PT."""
+    __slots__ = ()
 
     def run(self):
         now = CLOCK.now_ms
@@ -148,20 +153,9 @@ class FB_TON:
         self._prev = self.v_in
 
 
-class FB_TOF:
+class FB_TOF(_Timer):
     """Off-delay: Q follows IN up and falls PT after IN fell."""
-    __slots__ = ("v_in", "v_pt", "v_q", "v_et", "_start", "_prev")
-    INPUTS = ("in", "pt")
-    OUTPUTS = ("q", "et")
-    TYPES = {"in": "BOOL", "pt": "TIME", "q": "BOOL", "et": "TIME"}
-
-    def __init__(self):
-        self.v_in = False
-        self.v_pt = 0
-        self.v_q = False
-        self.v_et = 0
-        self._start = 0
-        self._prev = False
+    __slots__ = ()
 
     def run(self):
         now = CLOCK.now_ms
@@ -179,20 +173,9 @@ class FB_TOF:
         self._prev = self.v_in
 
 
-class FB_TP:
+class FB_TP(_Timer):
     """Pulse: Q TRUE for PT from a rising edge of IN."""
-    __slots__ = ("v_in", "v_pt", "v_q", "v_et", "_start", "_prev")
-    INPUTS = ("in", "pt")
-    OUTPUTS = ("q", "et")
-    TYPES = {"in": "BOOL", "pt": "TIME", "q": "BOOL", "et": "TIME"}
-
-    def __init__(self):
-        self.v_in = False
-        self.v_pt = 0
-        self.v_q = False
-        self.v_et = 0
-        self._start = 0
-        self._prev = False
+    __slots__ = ()
 
     def run(self):
         now = CLOCK.now_ms
