@@ -90,6 +90,14 @@ class MooringSystem:
         self._lag = (np.zeros((ne, 3)), np.zeros(nn))
         self._seabed_blend = SEABED_BLEND_M
 
+    def warm_up(self) -> None:
+        """Load (or compile, the first time on a machine) the kernel before a timed loop;
+        leaves the system at the deck's equilibrium."""
+        x0 = self.coupled_x0
+        self.initialize(x0)
+        self.step(x0, np.zeros_like(x0), 0.0, 0.01)
+        self.initialize(x0)
+
     def _current(self, X: np.ndarray) -> np.ndarray:
         from .forces import current_at
 

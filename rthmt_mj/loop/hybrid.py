@@ -90,6 +90,7 @@ class HybridRun:
         self.fem = MooringSystem.from_moordyn(
             deck_path(s), elements_per_line=s.fem.elements_per_line or None,
             friction=s.fem.seabed_friction)
+        self.fem.warm_up()  # the kernel's first call must not land inside the 1 ms loop
         self.x0_coupled = self.fem.coupled_x0.reshape(-1, 3).copy()
         self.link = Link(s.link, s.cycle_s, self.rng)
         self.writer = writer
