@@ -193,12 +193,9 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
                 deadline = t_end  # resynchronize rather than burst
             else:
                 late_run = 0
-                while True:
-                    left = deadline - time.perf_counter()
-                    if left <= 0:
-                        break
-                    if left > 0.0004:
-                        time.sleep(left - 0.0003)
+                left = deadline - time.perf_counter()
+                if left > 0:
+                    time.sleep(left)
     except errors as exc:
         raise BridgeFault(f"lost the connection to {cfg.ams_net_id}: {exc}", EXIT_LOST) from None
     finally:
@@ -229,10 +226,10 @@ def roundtrip_bench(cfg: BridgeConfig, steps: int = 10000) -> dict:
                 overruns += 1
                 deadline = t1
             else:
-                while time.perf_counter() < deadline - 0.0004:
-                    time.sleep(max(deadline - time.perf_counter() - 0.0003, 0))
-                while time.perf_counter() < deadline:
-                    pass
+                # sleep, not spin: on two cores a spinning client starves the server
+                left = deadline - time.perf_counter()
+                if left > 0:
+                    time.sleep(left)
     except errors as exc:
         raise BridgeFault(f"lost the connection after {len(rtt)} steps: {exc}", EXIT_LOST) from None
     finally:

@@ -1,87 +1,138 @@
-"""The twin's PLC as an ADS device on loopback: pyads' test server (AMS/TCP on port 48898)
-with a handler whose variables mirror the PLC symbols the bridge uses. The twin's loop copies
-them into the PLC before each scan and out of it after, as TwinCAT's ADS router serves a
-running PLC's memory between cycles."""
+"""The twin's PLC as an ADS device on loopback.
+
+The ADS side runs in a process of its own — pyads' test server (AMS/TCP, port 48898) with a
+handler whose variables live in a small shared-memory block — so that answering a request
+never waits for the twin's 1 ms loop (in one process they share a GIL). The twin copies the
+block into the PLC before each scan and out of it after, as TwinCAT serves a running PLC's
+memory between cycles. A sequence counter makes the clock and the surge one consistent pair.
+
+Layout (little-endian doubles): seq, clock, surge, force, time, fault, end.
+"""
 from __future__ import annotations
 
 import struct
-import threading
-
-from pyads import constants
-from pyads.testserver import AdsTestServer, AdvancedHandler, PLCVariable
+import subprocess
+import sys
+import time
+from multiprocessing import shared_memory
 
 from .symbols import Symbols
 
-_ADS_TYPES = {"LREAL": (constants.ADST_REAL64, "<d"), "BOOL": (constants.ADST_BIT, "<?")}
+SLOTS = ("seq", "clock", "surge", "force", "time", "fault", "end")
+_D = struct.Struct("<d")
+SIZE = 8 * len(SLOTS)
 
 
-class _LockedHandler(AdvancedHandler):
-    """Each ADS request is answered whole while the PLC's image is not being copied."""
+def _off(slot: str) -> int:
+    return 8 * SLOTS.index(slot)
 
-    def __init__(self, lock):
-        super().__init__()
-        self._lock = lock
 
-    def handle_request(self, request):
-        with self._lock:
-            return super().handle_request(request)
+class SharedImage:
+    def __init__(self, name: str | None = None):
+        if name is None:
+            self.shm = shared_memory.SharedMemory(create=True, size=SIZE)
+            self.shm.buf[:SIZE] = bytes(SIZE)
+            self.owner = True
+        else:
+            self.shm = shared_memory.SharedMemory(name=name)
+            self.owner = False
+            # Python < 3.13 registers an attached block with this process's resource tracker,
+            # which would unlink it when this (server) process ends; the twin owns it
+            from multiprocessing import resource_tracker
+
+            try:
+                resource_tracker.unregister(self.shm._name, "shared_memory")
+            except Exception:  # noqa: BLE001 - newer Pythons do not register it
+                pass
+        self.buf = self.shm.buf
+
+    @property
+    def name(self) -> str:
+        return self.shm.name
+
+    def get(self, slot: str) -> float:
+        return _D.unpack_from(self.buf, _off(slot))[0]
+
+    def set(self, slot: str, value: float) -> None:
+        _D.pack_into(self.buf, _off(slot), float(value))
+
+    def publish(self, clock: float, surge: float) -> None:
+        """Seqlock write of the (clock, surge) pair."""
+        seq = self.get("seq") + 1.0
+        self.set("seq", seq)  # odd: writing
+        self.set("clock", clock)
+        self.set("surge", surge)
+        self.set("seq", seq + 1.0)
+
+    def sample(self) -> tuple[float, float]:
+        while True:
+            seq = self.get("seq")
+            if int(seq) % 2 == 0:
+                clock, surge = self.get("clock"), self.get("surge")
+                if self.get("seq") == seq:
+                    return clock, surge
+
+    def close(self) -> None:
+        self.buf = None
+        self.shm.close()
+        if self.owner:
+            try:
+                self.shm.unlink()
+            except FileNotFoundError:
+                pass
 
 
 class TwinADSServer:
+    """In the twin's process: owns the shared image and the server process."""
+
     def __init__(self, plc, symbols: Symbols | None = None, ip: str = "127.0.0.1",
                  port: int = 48898):
         self.plc = plc
-        symbols = symbols or Symbols()
-        self.symbols = symbols
-        self.lock = threading.Lock()
-        self.handler = _LockedHandler(self.lock)
-        self._vars = {}
-        for name, typ in ((symbols.surge, "LREAL"), (symbols.force, "LREAL"),
-                          (symbols.time, "LREAL"), (symbols.fault, "BOOL"),
-                          (symbols.end, "BOOL"), (symbols.clock, "LREAL")):
-            ads_type, fmt = _ADS_TYPES[typ]
-            var = PLCVariable(name, plc.read(name), ads_type, typ)
-            self.handler.add_variable(var)
-            self._vars[name] = (var, struct.Struct(fmt), plc.symbol(name))
-        self.server = AdsTestServer(handler=self.handler, ip_address=ip, port=port, logging=False)
+        self.symbols = symbols or Symbols()
+        s = self.symbols
+        self.image = SharedImage()
+        self._sym = {slot: plc.symbol(name) for slot, name in (
+            ("clock", s.clock), ("surge", s.surge), ("force", s.force), ("time", s.time),
+            ("fault", s.fault), ("end", s.end))}
+        for slot in ("force", "time", "fault", "end"):
+            self.image.set(slot, float(self._sym[slot].get()))
+        self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
+        self.ip, self.port = ip, port
+        self.proc = None
 
     def start(self) -> None:
-        import sys
-
-        # the server thread shares the GIL with the 1 ms loop: let it in within 0.2 ms,
-        # not Python's default 5 ms
-        sys.setswitchinterval(0.0002)
-        self.server.start()
+        s = self.symbols
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "rthmt_mj.bridge.ads_process", self.image.name, self.ip,
+             str(self.port), s.clock, s.surge, s.force, s.time, s.fault, s.end],
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        line = self.proc.stdout.readline()  # "ready" once the socket listens
+        if "ready" not in line:
+            raise RuntimeError("the ADS server process did not start")
 
     def stop(self) -> None:
-        self.server.stop()
+        if self.proc is not None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+        self.image.close()
 
     def sync_in(self) -> bool:
         """Written values (force, time, fault) into the PLC; True when a new time arrived."""
-        s = self.symbols
-        new = False
-        for name in (s.force, s.time, s.fault):
-            var, fmt, sym = self._vars[name]
-            value = fmt.unpack(var.value[: fmt.size])[0]
-            if name == s.time and value != sym.get():
-                new = True
-            sym.set(value)
+        img, sym = self.image, self._sym
+        new = img.get("time") != sym["time"].get()
+        sym["force"].set(img.get("force"))
+        sym["time"].set(img.get("time"))
+        sym["fault"].set(bool(img.get("fault")))
         return new
 
     def sync_out(self) -> None:
-        # under the lock that every ADS request holds: a sum-read sees the clock and the
-        # surge of one and the same cycle
-        with self.lock:
-            for name in (self.symbols.clock, self.symbols.surge):
-                var, fmt, sym = self._vars[name]
-                var.value = fmt.pack(sym.get())
+        self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
 
     def end_run(self, linger_s: float = 1.0) -> None:
-        """Tell the numerical side the test is over and keep serving a moment, so that it
-        reads that and stops cleanly."""
-        import time
-
-        var, fmt, sym = self._vars[self.symbols.end]
-        sym.set(True)
-        var.value = fmt.pack(True)
+        """Tell the numerical side the test is over; keep serving a moment so it reads it."""
+        self._sym["end"].set(True)
+        self.image.set("end", 1.0)
         time.sleep(linger_s)
