@@ -42,37 +42,57 @@ def _summary(out: Path) -> dict:
 
 
 def test_bridge_and_twin_complete_rthmt_regular_over_tcp(tmp_path):
-    twin = _twin(tmp_path / "twin")
+    # 10 s: the twin starts RTHMT when the bridge's first force arrives (seconds, on a
+    # loaded machine); the comparison uses the last 3 s
+    twin = _twin(tmp_path / "twin", "duration_s=10")
     bridge = _bridge(json_out=tmp_path / "bridge.json")
     assert bridge.wait(timeout=120) == 0, bridge.stderr.read()[-2000:]
     assert twin.wait(timeout=60) == 0, twin.stderr.read()[-2000:]
     stats = json.loads((tmp_path / "bridge.json").read_text())
-    assert stats["run_ended_by_plc"] and stats["steps"] > 500
+    assert stats["run_ended_by_plc"] and stats["steps"] > 300
     summary = _summary(tmp_path / "twin")
     assert summary["outcome"] == "completed"
     # the same scenario and seed in one process, with the modelled link
     ref_out = tmp_path / "inproc"
-    run_file(REGULAR, ["duration_s=6", "reference.enabled=false"], out_dir=ref_out, report=False)
+    run_file(REGULAR, ["duration_s=10", "reference.enabled=false"], out_dir=ref_out, report=False)
     a = pd.read_parquet(tmp_path / "twin" / "timeseries")
     b = pd.read_parquet(ref_out / "timeseries")
-    late_a, late_b = a["t_s"] > 3.0, b["t_s"] > 3.0
+    late_a, late_b = a["t_s"] > 7.0, b["t_s"] > 7.0
     # The surge and the FEM force follow the same 5 s wave. They cannot match sample by
     # sample: the link latency is real here (the bridge's FEM step, ADS over TCP, two
     # processes on a shared machine pausing now and then) where the in-process link models
     # 2 +- 1 ms. Their RMS over the last 3 s must agree within 3 % (surge) and 5 % (force).
+    assert summary["metrics"]["start_up"][3].endswith("startRTHMT")
+    assert float(summary["metrics"]["start_up"][3].split()[0]) < 6.0
     for col, tol in (("surge_m", 0.03), ("force_command_n", 0.05)):
         rms_a = float(np.sqrt(np.mean(a.loc[late_a, col] ** 2)))
         rms_b = float(np.sqrt(np.mean(b.loc[late_b, col] ** 2)))
         assert rms_a == pytest.approx(rms_b, rel=tol), col
 
 
+def _wait_for_forces(folder: Path, seconds_after_start: float, timeout_s: float = 90) -> bool:
+    """True once the twin's recording shows new forces arriving for ``seconds_after_start``."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        parts = sorted(folder.glob("part-*.parquet"))
+        if parts:
+            try:
+                data = pd.concat([pd.read_parquet(p) for p in parts])
+            except Exception:  # noqa: BLE001 - a part being renamed into place
+                time.sleep(0.1)
+                continue
+            arrived = data.loc[data["link_new"].astype(bool), "t_s"]
+            if len(arrived) and data["t_s"].iloc[-1] - arrived.iloc[0] >= seconds_after_start:
+                return True
+        time.sleep(0.1)
+    return False
+
+
 def test_lost_connection_trips_the_watchdog_and_keeps_the_recording(tmp_path):
-    twin = _twin(tmp_path / "twin", "duration_s=8")
+    twin = _twin(tmp_path / "twin", "duration_s=12")
     bridge = _bridge()
-    # let the run get going, then kill the numerical side
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and len(list((tmp_path / "twin" / "timeseries").glob("*.parquet"))) < 4:
-        time.sleep(0.05)
+    # wait until the bridge's forces arrive and RTHMT runs, then kill the numerical side
+    assert _wait_for_forces(tmp_path / "twin" / "timeseries", seconds_after_start=1.0)
     bridge.send_signal(signal.SIGKILL)
     bridge.wait()
     twin.wait(timeout=60)
@@ -89,7 +109,7 @@ def test_lost_connection_trips_the_watchdog_and_keeps_the_recording(tmp_path):
 @pytest.mark.parametrize("flag, code, cause", [("--inject-nan-at", 4, "link fault"),
                                                ("--inject-late-at", 5, "link fault")])
 def test_fem_faults_write_the_safe_value_and_the_fault_symbol(tmp_path, flag, code, cause):
-    twin = _twin(tmp_path / "twin")
+    twin = _twin(tmp_path / "twin", "duration_s=10")
     bridge = _bridge(flag, "200", json_out=tmp_path / "bridge.json")
     assert bridge.wait(timeout=120) == code
     twin.wait(timeout=60)

@@ -100,15 +100,27 @@ class TwinADSServer:
         self.ip, self.port = ip, port
         self.proc = None
 
-    def start(self) -> None:
+    def start(self, timeout_s: float = 15.0) -> None:
+        """Start the server process; retry while the port is still held by a server that is
+        shutting down."""
         s = self.symbols
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "rthmt_mj.bridge.ads_process", self.image.name, self.ip,
-             str(self.port), s.clock, s.surge, s.force, s.time, s.fault, s.end],
-            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-        line = self.proc.stdout.readline()  # "ready" once the socket listens
-        if "ready" not in line:
-            raise RuntimeError("the ADS server process did not start")
+        give_up = time.monotonic() + timeout_s
+        while True:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-m", "rthmt_mj.bridge.ads_process", self.image.name, self.ip,
+                 str(self.port), s.clock, s.surge, s.force, s.time, s.fault, s.end],
+                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            line = self.proc.stdout.readline()  # "ready" once the socket listens
+            if "ready" in line:
+                return
+            error = self.proc.stderr.read().strip().splitlines()[-1:] or ["no output"]
+            self.proc.wait()
+            if time.monotonic() > give_up:
+                from ..errors import RthmtError
+
+                raise RthmtError(f"the ADS server on {self.ip}:{self.port} did not start: "
+                                 f"{error[0]}")
+            time.sleep(0.5)
 
     def stop(self) -> None:
         if self.proc is not None:
