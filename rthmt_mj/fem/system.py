@@ -68,7 +68,6 @@ class MooringSystem:
                                    for node in nodes] for nodes in m.coupled_nodes]
         self.iterations_last = 0
         self.substeps_taken = 0  # steps that were split for Newton's sake
-        self.debug = False
         self._setup_kernel()
 
     def _setup_kernel(self) -> None:
@@ -136,18 +135,6 @@ class MooringSystem:
                 if not broken[element]:
                     out[k] += self.F[node]
         return out.ravel()
-
-    def _end_elements(self):
-        """(fairlead element, sign), (anchor element) per chain: the chain's ends."""
-        ends = []
-        for chain in self.mesh.chains:
-            first, last = chain.elements[0], chain.elements[-1]
-            kind_first = self.mesh.kind[chain.nodes[0]]
-            if kind_first == COUPLED and self.mesh.kind[chain.nodes[-1]] != COUPLED:
-                ends.append((first, last))
-            else:
-                ends.append((last, first))
-        return ends
 
     def _end_nodes(self, line: int) -> tuple[int, int]:
         """(fairlead node, anchor node) of mooring line ``line``."""
@@ -344,8 +331,6 @@ class MooringSystem:
                     raise FEMDivergence(f"{exc} at t={t + dt:.3f} s") from None
             dx = solve(lu, -R.ravel()).reshape(-1, 3)
             step_size = float(np.abs(dx).max())
-            if self.debug:
-                print(k, step_size, float(np.abs(R).max()))
             if not math.isfinite(step_size):
                 break
             if step_size < it.tolerance_m:
