@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RthmtError
-from ..fem.system import FEMDivergence, MooringSystem
+from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..scaling import RIG as SCALES
 from .symbols import Symbols
 
@@ -131,8 +131,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
     fem_t = 0.0
     try:
         c_prev, x_prev = link.read_sample()
-        coupled = x0.copy()
-        coupled[:, 0] += x_prev
+        coupled, _ = translate(x0, x_prev)
         f0 = fem.initialize(coupled.ravel()).reshape(-1, 3)
         link.write(float(f0[:, 0].sum()), 0.0)
         deadline = time.perf_counter()
@@ -160,10 +159,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
             fx = math.nan
             try:
                 for j in range(cfg.substeps):
-                    coupled = x0.copy()
-                    coupled[:, 0] += x + v * j * h
-                    vel = np.zeros_like(coupled)
-                    vel[:, 0] = v
+                    coupled, vel = translate(x0, x + v * j * h, v, 0)
                     f = fem.step(coupled.ravel(), vel.ravel(), fem_t, h).reshape(-1, 3)
                     fem_t += h
                     fx = float(f[:, 0].sum())

@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from .system import MooringSystem
+from .system import MooringSystem, translate
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -40,8 +40,7 @@ def restoring(deck: str, axis: str, offsets_m: list[float], **mesh) -> dict:
     for sweep in (order[start:], order[:start][::-1]):
         ms.X, ms.T, ms.F = state[0].copy(), state[1].copy(), state[2].copy()
         for i in sweep:
-            x = x0.copy()
-            x[:, k] += offsets_m[i]
+            x, _ = translate(x0, offsets_m[i], axis=k)
             f = ms.resolve_statics(x.ravel()).reshape(-1, 3).sum(axis=0)
             forces[int(i)] = f.tolist()
     return {"offsets_m": [float(o) for o in offsets_m],
@@ -74,10 +73,7 @@ def dynamic(deck: str, axis: str, amplitude_m: float, period_s: float, ramp_s: f
     for i in range(n):
         t = i * dt_s
         s, ds = prescribed_motion(t, amplitude_m, period_s, ramp_s)
-        x = x0.copy()
-        x[:, k] += s
-        v = np.zeros_like(x)
-        v[:, k] = ds
+        x, v = translate(x0, s, ds, k)
         f = ms.step(x.ravel(), v.ravel(), t, dt_s).reshape(-1, 3)
         if t + dt_s >= keep_from - 1e-9:
             ten = ms.fairlead_tensions()
@@ -102,10 +98,7 @@ def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: f
     for i in range(n):
         t = i * dt_s
         s, ds = prescribed_motion(t, amplitude_m, period_s, period_s)
-        x = x0.copy()
-        x[:, 0] += s
-        v = np.zeros_like(x)
-        v[:, 0] = ds
+        x, v = translate(x0, s, ds, 0)
         t0 = time.perf_counter()
         ms.step(x.ravel(), v.ravel(), t, dt_s)
         lat[i] = time.perf_counter() - t0

@@ -43,6 +43,7 @@ def _child(task: dict) -> dict:
     except ImportError:
         raise SystemExit("moordyn is not installed (pip install '.[test]')") from None
     from rthmt_mj.fem.analysis import prescribed_motion
+    from rthmt_mj.fem.system import translate
 
     s = moordyn.Create(task["deck"])
     x0 = np.array(task["x0"], float).reshape(-1, 3)
@@ -63,10 +64,7 @@ def _child(task: dict) -> dict:
     for i in range(n):
         t = i * dt
         xs, vs = prescribed_motion(t, amp, period, ramp)
-        x = x0.copy()
-        x[:, k] += xs
-        v = np.zeros_like(x)
-        v[:, k] = vs
+        x, v = translate(x0, xs, vs, k)
         t0 = time.perf_counter()
         f = np.array(moordyn.Step(s, x.ravel(), v.ravel(), t, dt)).reshape(-1, 3)
         lat.append(time.perf_counter() - t0)

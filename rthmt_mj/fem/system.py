@@ -26,6 +26,16 @@ from .forces import Environment, Evaluator
 from .model import COUPLED, FREE, build_mesh
 
 
+def translate(x0: np.ndarray, offset: float, velocity: float = 0.0, axis: int = 0):
+    """Coupled points ``x0`` (n, 3) moved rigidly by ``offset`` along ``axis`` and their
+    velocity (n, 3): the prescribed motion of the analyses, the loop and the bridge."""
+    x = np.array(x0, dtype=float).reshape(-1, 3)
+    x[:, axis] += offset
+    v = np.zeros_like(x)
+    v[:, axis] = velocity
+    return x, v
+
+
 class FEMDivergence(RthmtError):
     """Newton did not converge, or the state became non-finite."""
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fem.system import FEMDivergence, MooringSystem
+from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..rig.drive import STATUS_FOLLOWING
 from ..rig.rig import Commands, Rig
 from ..scaling import RIG as SCALES, check_plc_scales
@@ -134,8 +134,7 @@ class HybridRun:
         """Static equilibrium at the surge the PLC sends now: the FEM starts where the
         carriage is, so its first force asks for no jump (thesis 6.3)."""
         x_full = self.sym_surge_full.get()
-        coupled = self.x0_coupled.copy()
-        coupled[:, 0] += x_full
+        coupled, _ = translate(self.x0_coupled, x_full)
         force = self.fem.initialize(coupled.ravel()).reshape(-1, 3)
         self.last_fem_fx = float(force[:, 0].sum())
         self.link.reset(self.last_fem_fx)
@@ -150,10 +149,7 @@ class HybridRun:
         v_full = (x_full - self.prev_surge_full) / SCALES.time_to_full(self.s.link.step_s)
         self.prev_surge_full = x_full
         for j in range(self.s.link.substeps):
-            coupled = self.x0_coupled.copy()
-            coupled[:, 0] += x_full + v_full * j * self.h_full
-            vel = np.zeros_like(coupled)
-            vel[:, 0] = v_full
+            coupled, vel = translate(self.x0_coupled, x_full + v_full * j * self.h_full, v_full)
             try:
                 force = self.fem.step(coupled.ravel(), vel.ravel(), self.fem_time_full, self.h_full)
             except FEMDivergence as exc:

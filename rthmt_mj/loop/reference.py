@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fem.system import MooringSystem
+from ..fem.system import MooringSystem, translate
 from ..scaling import RIG as SCALES
 
 
@@ -20,8 +20,7 @@ def simulate(fem: MooringSystem, mass_kg: float, surge0_m: float, env_force_n: n
     h_model = ratio * dt_s
     h_full = SCALES.time_to_full(h_model)
     x0 = fem.coupled_x0.reshape(-1, 3).copy()
-    coupled = x0.copy()
-    coupled[:, 0] += SCALES.length_to_full(surge0_m)
+    coupled, _ = translate(x0, SCALES.length_to_full(surge0_m))
     f_prev = SCALES.force_to_model(float(fem.initialize(coupled.ravel()).reshape(-1, 3)[:, 0].sum()))
     f_next = f_prev
     x, v = surge0_m, 0.0
@@ -30,10 +29,7 @@ def simulate(fem: MooringSystem, mass_kg: float, surge0_m: float, env_force_n: n
     for k in range(n):
         j = k % ratio
         if j == 0:
-            coupled = x0.copy()
-            coupled[:, 0] += SCALES.length_to_full(x)
-            vel = np.zeros_like(coupled)
-            vel[:, 0] = SCALES.velocity_to_full(v)
+            coupled, vel = translate(x0, SCALES.length_to_full(x), SCALES.velocity_to_full(v), 0)
             f_prev = f_next
             force = fem.step(coupled.ravel(), vel.ravel(), t_full, h_full).reshape(-1, 3)
             t_full += h_full

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from ..fem.system import MooringSystem
+from ..fem.system import MooringSystem, translate
 from ..scaling import RIG as SCALES
 from .hybrid import deck_path
 
@@ -43,10 +43,7 @@ def dynamic_stiffness(s, f_model_hz: float, amplitude_full_m: float = 0.1) -> co
     ts, fs = [], []
     for i in range(n):
         t = i * dt
-        x = x0.copy()
-        x[:, 0] += amplitude_full_m * math.sin(w * t)
-        v = np.zeros_like(x)
-        v[:, 0] = amplitude_full_m * w * math.cos(w * t)
+        x, v = translate(x0, amplitude_full_m * math.sin(w * t), amplitude_full_m * w * math.cos(w * t), 0)
         force = ms.step(x.ravel(), v.ravel(), t, dt).reshape(-1, 3)
         ts.append(t + dt)
         fs.append(force[:, 0].sum())
