@@ -20,6 +20,7 @@ import numpy as np
 
 from ..errors import RthmtError
 from ..fem.system import FEMDivergence, MooringSystem, translate
+from ..pacing import Pacer
 from ..scaling import RIG as SCALES
 from .symbols import Symbols
 
@@ -134,10 +135,9 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
         coupled, _ = translate(x0, x_prev)
         f0 = fem.initialize(coupled.ravel()).reshape(-1, 3)
         link.write(float(f0[:, 0].sum()), 0.0)
-        deadline = time.perf_counter()
+        pacer = Pacer(cfg.step_s)
         ended = False
         for n in range(cfg.steps if cfg.steps > 0 else 10 ** 12):
-            deadline += cfg.step_s
             t_start = time.perf_counter()
             if link.ended():
                 ended = True
@@ -148,8 +148,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
             # exact; a velocity off by the jitter would be a drag force off by it)
             dt_model = clock - c_prev
             if dt_model <= 0:  # the PLC has not scanned since: nothing new to step
-                time.sleep(0.0005)
-                deadline = time.perf_counter()
+                pacer.tick()
                 continue
             c_prev = clock
             dt_full = SCALES.time_to_full(dt_model)
@@ -175,23 +174,18 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
                                   f"{cfg.symbols.safe_force_n} N and {cfg.symbols.fault} = TRUE",
                                   EXIT_FEM) from None
             link.write(fx, fem_t)
-            t_end = time.perf_counter()
+            lat.append(time.perf_counter() - t_start)
             if trace is not None:
                 trace.append((t_start, clock, x, dt_model, fx, fem.substeps_taken))
-            lat.append(t_end - t_start)
-            if t_end > deadline:
+            if pacer.tick():
                 overruns += 1
                 late_run += 1
                 if late_run >= cfg.max_late_steps:
                     link.fault(cfg.symbols.safe_force_n)
                     raise BridgeFault(f"{late_run} FEM steps in a row missed the "
                                       f"{cfg.step_s * 1e3:.0f} ms link step", EXIT_LATE)
-                deadline = t_end  # resynchronize rather than burst
             else:
                 late_run = 0
-                left = deadline - time.perf_counter()
-                if left > 0:
-                    time.sleep(left)
     except errors as exc:
         raise BridgeFault(f"lost the connection to {cfg.ams_net_id}: {exc}", EXIT_LOST) from None
     finally:
@@ -210,22 +204,13 @@ def roundtrip_bench(cfg: BridgeConfig, steps: int = 10000) -> dict:
     rtt, overruns = [], 0
     errors = _ads_errors(link.pyads)
     try:
-        deadline = time.perf_counter()
+        pacer = Pacer(cfg.step_s)
         for _ in range(steps):
-            deadline += cfg.step_s
             t0 = time.perf_counter()
-            clock, x = link.read_sample()
+            clock, _ = link.read_sample()
             link.write(0.0, clock)
-            t1 = time.perf_counter()
-            rtt.append(t1 - t0)
-            if t1 > deadline:
-                overruns += 1
-                deadline = t1
-            else:
-                # sleep, not spin: on two cores a spinning client starves the server
-                left = deadline - time.perf_counter()
-                if left > 0:
-                    time.sleep(left)
+            rtt.append(time.perf_counter() - t0)
+            overruns += pacer.tick()
     except errors as exc:
         raise BridgeFault(f"lost the connection after {len(rtt)} steps: {exc}", EXIT_LOST) from None
     finally:

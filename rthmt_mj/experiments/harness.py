@@ -68,7 +68,7 @@ class Bench:
         d = mdl.data
         qp = d.qpos.tolist()
         force = d.actuator_force.tolist()
-        (_, _), (tl, tr) = mdl.spring_state()
+        tl, tr = rig.spring_tensions_n
         bit = self.bit
         row = (d.time, surge_from_counts(inp.LM10), qp[mdl.q_carriage],
                float(d.qvel[mdl.dof_carriage]), inp.LM10, qp[mdl.q_left], qp[mdl.q_right],

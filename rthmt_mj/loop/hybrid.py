@@ -8,13 +8,13 @@ The FEM runs at full scale; rthmt_mj.scaling converts its clock. Model scale els
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..fem.system import FEMDivergence, MooringSystem, translate
+from ..pacing import Pacer
 from ..rig.drive import STATUS_FOLLOWING
 from ..rig.rig import Commands, Rig
 from ..scaling import RIG as SCALES, check_plc_scales
@@ -196,7 +196,8 @@ class HybridRun:
         trip_seen = False
         delay_ms = 0.0
         hand = None
-        wall0 = time.perf_counter()
+        # a run paused by the machine carries on at real time rather than racing
+        pacer = Pacer(s.cycle_s, slack_s=2 * s.cycle_s) if self.realtime else None
         bodies = [mdl.model.body(n).id for n in ("drive_left", "carriage", "drive_right")]
         home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
         for k in range(n):
@@ -251,7 +252,7 @@ class HybridRun:
             inp = rig.cycle(cmd)
             # record (model scale)
             qp = d.qpos.tolist()
-            (_, _), (tl, tr) = mdl.spring_state()
+            tl, tr = rig.spring_tensions_n
             env = qp[q_r] - self.sym_env0.get()
             achieved = (tr - k_spring * env) - tl
             ring_moor = (inp.HoyreKraftring - k_spring * env) - inp.VenstreKraftring
@@ -292,18 +293,8 @@ class HybridRun:
                 break
             if self.progress is not None and k % 1000 == 999:
                 self.progress(d.time, s.duration_s)
-            if self.realtime:
-                deadline = wall0 + (k + 1) * s.cycle_s
-                now = time.perf_counter()
-                if now - deadline > 2 * s.cycle_s:
-                    # fell behind (the machine paused us): carry on at real time from here
-                    # rather than racing to catch up, as a PLC task would
-                    wall0 += now - deadline
-                    deadline = now
-                # sleep, never spin: an ADS server thread shares this process's GIL
-                left = deadline - time.perf_counter()
-                if left > 0:
-                    time.sleep(left)
+            if pacer is not None:
+                pacer.tick()
         result.sequence = self.sequence.log
         result.link_delays_s = list(link.delays_s)
         return result

@@ -192,7 +192,8 @@ class FB_TP(_Timer):
         self._prev = self.v_in
 
 
-class FB_R_TRIG:
+class _Edge:
+    """CLK -> Q: the state both edge detectors share."""
     __slots__ = ("v_clk", "v_q", "_m")
     INPUTS = ("clk",)
     OUTPUTS = ("q",)
@@ -202,22 +203,18 @@ class FB_R_TRIG:
         self.v_clk = False
         self.v_q = False
         self._m = False
+
+
+class FB_R_TRIG(_Edge):
+    __slots__ = ()
 
     def run(self):
         self.v_q = self.v_clk and not self._m
         self._m = self.v_clk
 
 
-class FB_F_TRIG:
-    __slots__ = ("v_clk", "v_q", "_m")
-    INPUTS = ("clk",)
-    OUTPUTS = ("q",)
-    TYPES = {"clk": "BOOL", "q": "BOOL"}
-
-    def __init__(self):
-        self.v_clk = False
-        self.v_q = False
-        self._m = False
+class FB_F_TRIG(_Edge):
+    __slots__ = ()
 
     def run(self):
         self.v_q = (not self.v_clk) and self._m

@@ -86,23 +86,6 @@ class RigModel:
     def spring_lengths_m(self) -> tuple[float, float]:
         return float(self.data.ten_length[self.ten_left]), float(self.data.ten_length[self.ten_right])
 
-    def spring_tensions_n(self) -> tuple[float, float]:
-        """Tension of each spring (positive when stretched), as its force ring sees it."""
-        m, d = self.model, self.data
-        return (float(m.tendon_stiffness[self.ten_left]
-                      * (d.ten_length[self.ten_left] - m.tendon_lengthspring[self.ten_left, 0])),
-                float(m.tendon_stiffness[self.ten_right]
-                      * (d.ten_length[self.ten_right] - m.tendon_lengthspring[self.ten_right, 0])))
-
-    def spring_state(self) -> tuple[tuple[float, float], tuple[float, float]]:
-        """((length_left, length_right), (tension_left, tension_right)) in m and N."""
-        length = self.data.ten_length
-        ll, lr = float(length[self.ten_left]), float(length[self.ten_right])
-        k = self.model.tendon_stiffness
-        rest = self.model.tendon_lengthspring
-        return (ll, lr), (float(k[self.ten_left] * (ll - rest[self.ten_left, 0])),
-                          float(k[self.ten_right] * (lr - rest[self.ten_right, 0])))
-
     def set_qpos(self, carriage_m: float, left_m: float = 0.0, right_m: float = 0.0) -> None:
         d = self.data
         d.qpos[self.q_carriage] = carriage_m

@@ -170,8 +170,10 @@ class Rig:
         length = self._ten_length.tolist()
         len_l, len_r = length[mdl.ten_left], length[mdl.ten_right]
         k_l, k_r, rest_l, rest_r = self._spring_consts
-        inp.VenstreKraftring = self.ring_left.update(k_l * (len_l - rest_l))
-        inp.HoyreKraftring = self.ring_right.update(k_r * (len_r - rest_r))
+        tension_l, tension_r = k_l * (len_l - rest_l), k_r * (len_r - rest_r)
+        self.spring_tensions_n = (tension_l, tension_r)  # true tensions, for the recorders
+        inp.VenstreKraftring = self.ring_left.update(tension_l)
+        inp.HoyreKraftring = self.ring_right.update(tension_r)
         c = self.rig_cfg
         if c.springs_attached and not self.spring_out_of_range:
             lo, hi = c.spring_linear_min_m, c.spring_linear_max_m
