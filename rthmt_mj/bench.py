@@ -70,8 +70,9 @@ def bench_rthmt(args) -> dict:
 
     path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
     scenario = load_scenario(path, [f"duration_s={args.seconds}"])
+    run = HybridRun(scenario)  # compiling the PLC and loading the FEM kernel are not the loop
     t0 = time.perf_counter()
-    HybridRun(scenario).run()
+    run.run()
     loop_wall = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
