@@ -123,13 +123,13 @@ def to_dict(obj) -> dict:
     return dataclasses.asdict(obj)
 
 
-def load_toml(path: str | Path) -> dict:
+def load_toml(path: str | Path, what: str = "scenario file") -> dict:
     """Read a TOML file; a missing file or a syntax error names the file (and line)."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ConfigError("scenario file not found", str(path)) from None
+        raise ConfigError(f"{what} not found", str(path)) from None
     except OSError as exc:
         raise ConfigError(f"cannot read: {exc.strerror}", str(path)) from None
     try:

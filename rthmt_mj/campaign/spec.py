@@ -54,7 +54,7 @@ def _fmt(value) -> str:
 
 def load_campaign(path: str | Path) -> Campaign:
     path = Path(path)
-    table = load_toml(path)
+    table = load_toml(path, "campaign file")
     src = str(path)
     for key in table:
         if key not in KEYS:
