@@ -36,6 +36,17 @@ def _preflight(scenario: Scenario, source: str) -> None:
         if scenario.link.substeps < 1:
             raise ConfigError("must be >= 1", source, "link.substeps")
     bench = Bench(scenario, None)
+    hydro = bench.rig.model.hydro
+    if hydro is not None:
+        # the hydrostatics need the columns to pierce the surface
+        mb, rho = hydro.members, hydro.rho
+        low = rho * float(mb.volume_m3[~mb.is_column].sum())
+        high = rho * float(mb.volume_m3.sum())
+        mass = scenario.rig.carriage_mass_kg
+        if not low < mass < high:
+            raise ConfigError(f"a {mass} kg hull {'sinks' if mass >= high else 'floats on its pontoons'}"
+                              f": it floats on its columns between {low:.0f} and {high:.0f} kg",
+                              source, "rig.carriage_mass_kg")
     try:
         bench.rig.check_springs_at_start()
         if scenario.kind == "decay":

@@ -58,6 +58,17 @@ class Scales:
 RIG = Scales()
 
 
+def froude(length: float, density_ratio: float) -> Scales:
+    """Froude scaling of a model in water of another density: forces scale with
+    (rho_full / rho_model) lambda^3, so the force scale is lambda (rho ratio)^(1/3)."""
+    return Scales(length=length, force=length * density_ratio ** (1.0 / 3.0))
+
+
+def for_scenario(scenario) -> Scales:
+    """The scales of a scenario's ``[scale]`` section (the dry rig's 30 / 34 by default)."""
+    return Scales(length=scenario.scale.length, force=scenario.scale.force)
+
+
 def check_plc_scales(plc, scales: Scales = RIG) -> None:
     """The ST program's scaleDisp / scaleForce must equal this module's."""
     disp = plc.read("GVL.scaleDisp")

@@ -12,6 +12,7 @@ from pathlib import Path
 from .config import ConfigError, apply_overrides, build, field, load_toml, non_negative, one_of, positive
 from .loop.link import LinkConfig
 from .rig.params import DriveConfig, RigConfig
+from .water.params import WaterConfig
 
 KINDS = ("decay", "friction_static", "friction_kinetic", "drive_sine", "drive_step", "rthmt",
          "pullout", "stability_map")
@@ -118,6 +119,16 @@ class MapConfig:
 
 
 @dataclass(frozen=True)
+class ScaleConfig:
+    """Model to full scale (rthmt_mj.scaling does the converting). The dry rig's PLC uses the
+    thesis' non-physical pair [5.2.3, C.1]; a Froude-scaled hull in fresh water uses lambda
+    and lambda (1025 / 1000)^(1/3). The twin writes both into the PLC (scaleDisp,
+    scaleForce) at start-up."""
+    length: float = field(30.0, check=positive, doc="[C.1] scaleDisp")
+    force: float = field(34.0, check=positive, doc="[C.1] scaleForce")
+
+
+@dataclass(frozen=True)
 class Scenario:
     kind: str = field("decay", check=one_of(*KINDS))
     name: str = field("")
@@ -137,6 +148,8 @@ class Scenario:
     reference: ReferenceConfig = field(ReferenceConfig())
     pullout: PulloutConfig = field(PulloutConfig())
     map: MapConfig = field(MapConfig())
+    scale: ScaleConfig = field(ScaleConfig())
+    water: WaterConfig = field(WaterConfig())
 
 
 def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None = None) -> Scenario:
@@ -159,6 +172,9 @@ def _check(s: Scenario, source: str) -> None:
         raise ConfigError("the PLC cycle must be an integer multiple of rig.physics_step_s",
                           source, "cycle_s")
     r = s.rig
+    if s.water.waves != "none" and r.model != "hull_in_water.xml":
+        raise ConfigError("waves in the basin need a hull: rig.model = \"hull_in_water.xml\"",
+                          source, "water.waves")
     if r.spring_linear_min_m >= r.spring_linear_max_m:
         raise ConfigError("must be below rig.spring_linear_max_m", source, "rig.spring_linear_min_m")
 

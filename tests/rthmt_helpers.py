@@ -13,3 +13,14 @@ def hybrid(table: dict):
     data = {k: np.asarray(v) for k, v in zip(CHANNELS, zip(*result.rows))}
     metrics, _ = rthmt_metrics(s, result, data)
     return result, data, metrics
+
+
+def hybrid_file(path, overrides=()):
+    """Run a scenario file (with --set overrides) in memory: (result, columns, metrics)."""
+    from rthmt_mj.scenario import load_scenario
+
+    s = load_scenario(path, list(overrides))
+    result = HybridRun(s).run()
+    data = {k: np.asarray(v) for k, v in zip(CHANNELS, zip(*result.rows))}
+    metrics, _ = rthmt_metrics(s, result, data)
+    return result, data, metrics

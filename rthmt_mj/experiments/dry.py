@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from ..loop import criteria
 from . import metrics
 from .harness import CHANNELS, Bench
 
@@ -42,7 +43,17 @@ def run_decay(bench: Bench, read) -> dict:
         result["decrement_per_period_m"] = float(np.mean(ext[:-2] - ext[2:]))
     k_total = 2 * s.rig.spring_stiffness_n_per_m
     result["coulomb_decrement_per_period_m"] = 4 * s.rig.friction_kinetic_n / k_total
-    result["analytic_period_s"] = 2 * math.pi * math.sqrt(s.rig.carriage_mass_kg / k_total)
+    mass = s.rig.carriage_mass_kg
+    hydro = rig.model.hydro
+    if hydro is not None:  # a hull: its surge added mass moves with it
+        mass += hydro.added_mass_surge_kg
+        result["added_mass_surge_kg"] = hydro.added_mass_surge_kg
+    result["analytic_period_s"] = 2 * math.pi * math.sqrt(mass / k_total)
+    # the same measure as for the RTHMT decays (rthmt_mj.loop.criteria), about the springs'
+    # equilibrium
+    after = data["t_s"] > t_release
+    result["damping_ratio"] = criteria.damping_ratio(
+        data["t_s"][after], data["carriage_position_m"][after], rig.spring_equilibrium_m())
     return result
 
 

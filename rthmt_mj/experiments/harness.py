@@ -13,6 +13,7 @@ from ..record.timeseries import TimeSeriesWriter
 from ..rig.drive import BIT_ENABLE, BIT_ON, BIT_RUN
 from ..rig.rig import Commands, Rig
 from ..rig.sensors import surge_from_counts
+from ..scaling import for_scenario
 from ..scenario import Scenario
 
 DRIVE_ON = BIT_ON | BIT_ENABLE | BIT_RUN
@@ -39,6 +40,8 @@ CHANNELS = {
     "status_left": "u2",
     "status_right": "u2",
     "friction_bound_n": "f8",
+    "heave_m": "f8",  # the hull's (0 for the carriage)
+    "pitch_rad": "f8",
 }
 
 
@@ -46,14 +49,15 @@ class Bench:
     def __init__(self, scenario: Scenario, timeseries_dir: Path | None):
         self.scenario = scenario
         self.rng = np.random.default_rng(scenario.seed)
-        self.rig = Rig(scenario.rig, scenario.drive, scenario.cycle_s, rng=self.rng)
+        self.rig = Rig(scenario.rig, scenario.drive, scenario.cycle_s, rng=self.rng,
+                       water=scenario.water, scales=for_scenario(scenario), seed=scenario.seed)
         self.cmd = Commands(DRIVE_ON, 0, DRIVE_ON, 0)
         self.writer = TimeSeriesWriter(timeseries_dir, CHANNELS) if timeseries_dir else None
         self.bit = scenario.drive.position_bit_m
         self.observer = None  # e.g. a RerunLogger
         self._k = 0
         m = self.rig.model.model
-        self._home = [float(m.body_pos[m.body(n).id, 0]) for n in ("drive_left", "carriage", "drive_right")]
+        self._home = [float(m.body_pos[m.body(n).id, 0]) for n in ("drive_left", self.rig.model.floater_body, "drive_right")]
         # without a folder (tests, pre-flight) rows stay in memory
         self.rows: list[tuple] | None = [] if timeseries_dir is None else None
 
@@ -75,7 +79,9 @@ class Bench:
                self.cmd.target_left_counts * bit, self.cmd.target_right_counts * bit,
                inp.diPosActualValue1, inp.diPosActualValue2, force[mdl.act_left],
                force[mdl.act_right], tl, tr, inp.VenstreKraftring, inp.HoyreKraftring,
-               rig.external_force_n, inp.wStatusWord1, inp.wStatusWord2, rig.stiction.bound_n)
+               rig.external_force_n, inp.wStatusWord1, inp.wStatusWord2, rig.stiction.bound_n,
+               qp[mdl.q_heave] if mdl.q_heave is not None else 0.0,
+               qp[mdl.q_pitch] if mdl.q_pitch is not None else 0.0)
         if self.writer is not None:
             self.writer.append(row)
         else:

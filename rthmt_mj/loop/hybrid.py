@@ -17,7 +17,7 @@ from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..pacing import Pacer
 from ..rig.drive import STATUS_FOLLOWING
 from ..rig.rig import Commands, Rig
-from ..scaling import RIG as SCALES, check_plc_scales
+from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
 from .environment import irregular_force_series
 from .link import Link
@@ -33,6 +33,7 @@ CHANNELS = {
     "ring_mooring_n": "f8", "fem_force_full_n": "f8", "surge_sent_full_m": "f8",
     "link_new": "u1", "link_delay_ms": "f8", "trip": "u1", "status_left": "u2",
     "status_right": "u2", "friction_bound_n": "f8",
+    "heave_m": "f8", "pitch_rad": "f8", "water_surge_n": "f8",  # the hull's (0 for the carriage)
 }
 
 
@@ -45,9 +46,13 @@ class _Hand:
     """A hand that pulls the carriage out slowly (so the FEM follows), holds it and lets go:
     the start of a decay test under RTHMT. A stiff, damped grip moving on a smooth ramp."""
 
-    def __init__(self, x0_m: float, offset_m: float, start_s: float, pull_s: float):
+    def __init__(self, x0_m: float, offset_m: float, start_s: float, pull_s: float,
+                 mass_kg: float):
         self.x0, self.offset, self.start, self.pull = x0_m, offset_m, start_s, pull_s
         self.release_s = start_s + pull_s + 1.0  # held for 1 s
+        # grip 200 N/m and 20 N s/m per kg of floater (3000 N/m, 300 N s/m at 15 kg): the
+        # same stiff, well damped hold for the carriage and for the hull
+        self.k, self.c = 200.0 * mass_kg, 20.0 * mass_kg
 
     def force(self, t: float, x: float, v: float) -> float:
         if t >= self.release_s:
@@ -55,7 +60,7 @@ class _Hand:
         u = min(max((t - self.start) / self.pull, 0.0), 1.0)
         target = self.x0 + self.offset * (3 * u * u - 2 * u ** 3)  # smooth step
         v_target = self.offset * 6 * u * (1 - u) / self.pull if u < 1 else 0.0
-        return 3000.0 * (target - x) + 300.0 * (v_target - v)
+        return self.k * (target - x) + self.c * (v_target - v)
 
 
 @dataclass
@@ -84,9 +89,14 @@ class HybridRun:
         s = scenario
         self.s = s
         self.rng = np.random.default_rng(s.seed)
-        self.rig = Rig(s.rig, s.drive, s.cycle_s, rng=self.rng)
+        self.scales = for_scenario(s)
+        self.rig = Rig(s.rig, s.drive, s.cycle_s, rng=self.rng, water=s.water,
+                       scales=self.scales, seed=s.seed)
         self.plc = rig_plc(s.cycle_s)
-        check_plc_scales(self.plc)
+        # the scenario's scales go into the PLC, as an operator sets them in TwinCAT
+        self.plc.write("GVL.scaleDisp", self.scales.length)
+        self.plc.write("MAIN.scaleForce", self.scales.force)
+        check_plc_scales(self.plc, self.scales)
         self.fem = MooringSystem.from_moordyn(
             deck_path(s), elements_per_line=s.fem.elements_per_line or None,
             friction=s.fem.seabed_friction)
@@ -110,14 +120,15 @@ class HybridRun:
         if self.link_cycles < 1 or abs(self.link_cycles * s.cycle_s - s.link.step_s) > 1e-12:
             raise ValueError("link.step_s must be a whole number of PLC cycles")
         self.h_model = s.link.step_s / s.link.substeps
-        self.h_full = SCALES.time_to_full(self.h_model)
+        self.h_full = self.scales.time_to_full(self.h_model)
         self.fem_active = False
         self.prev_surge_full = 0.0
         self.series = None
         if s.rthmt.waves == "series":
             _, force = irregular_force_series(s.duration_s, s.cycle_s, s.rthmt.hs_full_m,
                                               s.rthmt.tp_full_s, s.rthmt.jonswap_gamma,
-                                              s.rthmt.env_force_amplitude_n, s.seed)
+                                              s.rthmt.env_force_amplitude_n, s.seed,
+                                              scales=self.scales)
             # the environmental drive's position (counts) that puts that force on its spring
             self.series = force / s.rig.spring_stiffness_n_per_m / s.drive.position_bit_m
         self.last_fem_fx = 0.0
@@ -139,14 +150,14 @@ class HybridRun:
         self.last_fem_fx = float(force[:, 0].sum())
         self.link.reset(self.last_fem_fx)
         self.sym_force.set(self.last_fem_fx)
-        self.sym_time.set(SCALES.time_to_full(t_s))
+        self.sym_time.set(self.scales.time_to_full(t_s))
         self.prev_surge_full = x_full
         self.fem_time_full = 0.0
         self.fem_active = True
 
     def _exchange(self, t_s: float, result: HybridResult) -> None:
         x_full = self.sym_surge_full.get()
-        v_full = (x_full - self.prev_surge_full) / SCALES.time_to_full(self.s.link.step_s)
+        v_full = (x_full - self.prev_surge_full) / self.scales.time_to_full(self.s.link.step_s)
         self.prev_surge_full = x_full
         for j in range(self.s.link.substeps):
             coupled, vel = translate(self.x0_coupled, x_full + v_full * j * self.h_full, v_full)
@@ -191,14 +202,16 @@ class HybridRun:
         d = mdl.data
         q_c, q_l, q_r = mdl.q_carriage, mdl.q_left, mdl.q_right
         dof_c = mdl.dof_carriage
-        stop_lo = -0.45 + 0.03  # carriage end stoppers' pistons start here (models/rig.xml)
-        stop_hi = 0.45 - 0.03
+        # the carriage's end stoppers' pistons start here (models/rig.xml); the hull has none
+        stop_lo, stop_hi = mdl.floater_stops_m or (-math.inf, math.inf)
+        q_h, q_p = mdl.q_heave, mdl.q_pitch
+        hydro = mdl.hydro
         trip_seen = False
         delay_ms = 0.0
         hand = None
         # a run paused by the machine carries on at real time rather than racing
         pacer = Pacer(s.cycle_s, slack_s=2 * s.cycle_s) if self.realtime else None
-        bodies = [mdl.model.body(n).id for n in ("drive_left", "carriage", "drive_right")]
+        bodies = [mdl.model.body(n).id for n in ("drive_left", mdl.floater_body, "drive_right")]
         home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
         for k in range(n):
             t = k * s.cycle_s
@@ -220,7 +233,7 @@ class HybridRun:
                     result.run_time_s = t
                     if s.rthmt.decay_release_m:
                         hand = _Hand(mdl.carriage_position_m(), s.rthmt.decay_release_m, t,
-                                     s.rthmt.decay_pull_s)
+                                     s.rthmt.decay_pull_s, s.rig.carriage_mass_kg)
                         result.release_time_s = hand.release_s
             if hand is not None:
                 rig.external_force_n = hand.force(t, mdl.carriage_position_m(),
@@ -233,7 +246,7 @@ class HybridRun:
                 value, new = link.deliver(k)
                 if new:
                     self.sym_force.set(value)
-                    self.sym_time.set(SCALES.time_to_full(link.last_sent_s))
+                    self.sym_time.set(self.scales.time_to_full(link.last_sent_s))
                     delay_ms = link.delays_s[-1] * 1e3
             if self.cycle_hook is not None:
                 self.cycle_hook(k, t)
@@ -262,7 +275,9 @@ class HybridRun:
                    self.sym_cmd.get(), achieved, tl, tr, inp.VenstreKraftring,
                    inp.HoyreKraftring, ring_moor, self.last_fem_fx, self.sym_surge_full.get(),
                    new, delay_ms, tripped, inp.wStatusWord1, inp.wStatusWord2,
-                   rig.stiction.bound_n)
+                   rig.stiction.bound_n, qp[q_h] if q_h is not None else 0.0,
+                   qp[q_p] if q_p is not None else 0.0,
+                   hydro.last_loads[0] if hydro is not None else 0.0)
             if self.writer is not None:
                 self.writer.append(row)
             else:

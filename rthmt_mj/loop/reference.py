@@ -8,13 +8,17 @@ from __future__ import annotations
 import numpy as np
 
 from ..fem.system import MooringSystem, translate
-from ..scaling import RIG as SCALES
+from ..scaling import RIG, Scales
 
 
 def simulate(fem: MooringSystem, mass_kg: float, surge0_m: float, env_force_n: np.ndarray,
-             dt_s: float, fem_step_s: float) -> np.ndarray:
+             dt_s: float, fem_step_s: float, scales: Scales = RIG, water_force=None,
+             t0_s: float = 0.0) -> np.ndarray:
     """Surge (model scale, m) at each cycle, from ``surge0_m`` at rest, under the environmental
-    force series ``env_force_n`` (N, one value per cycle)."""
+    force series ``env_force_n`` (N, one value per cycle). A hull in water: ``mass_kg``
+    includes its surge added mass and ``water_force(t_s, x_m, v_m_per_s)`` gives the water's
+    surge load (rthmt_mj.water.hydro), with the run's clock starting at ``t0_s``."""
+    SCALES = scales
     n = len(env_force_n)
     ratio = max(1, int(round(fem_step_s / dt_s)))
     h_model = ratio * dt_s
@@ -35,6 +39,8 @@ def simulate(fem: MooringSystem, mass_kg: float, surge0_m: float, env_force_n: n
             t_full += h_full
             f_next = SCALES.force_to_model(float(force[:, 0].sum()))
         f = f_prev + (f_next - f_prev) * (j + 0.5) / ratio
+        if water_force is not None:
+            f += water_force(t0_s + k * dt_s, x, v)
         v += (f + env_force_n[k]) / mass_kg * dt_s
         x += v * dt_s
         out[k] = x

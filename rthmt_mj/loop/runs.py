@@ -9,7 +9,7 @@ import pyarrow.parquet as pq
 
 from ..fem.system import MooringSystem
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
-from ..scaling import RIG as SCALES
+from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
 from .hybrid import CHANNELS, HybridRun, deck_path
@@ -61,7 +61,17 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
         surge0 = float(data["surge_m"][i0])
-        ref = simulate(fem, s.rig.carriage_mass_kg, surge0, env[i0:], dt, s.reference.fem_step_s)
+        mass, water_force = s.rig.carriage_mass_kg, None
+        scales = for_scenario(s)
+        if s.rig.model == "hull_in_water.xml":
+            from ..rig.model import RigModel
+
+            # the same hull in the same waves (same seed), held level at its draught
+            hydro = RigModel(s.rig, water=s.water, scales=scales, seed=s.seed).hydro
+            mass += hydro.added_mass_surge_kg
+            water_force = hydro.surge_force_n
+        ref = simulate(fem, mass, surge0, env[i0:], dt, s.reference.fem_step_s, scales,
+                       water_force, float(t[i0]))
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
         if stop > 100:
@@ -162,7 +172,7 @@ def run_pullout(s: Scenario, run_dir) -> dict:
     finally:
         writer.close()
     recs = [(x, f) for x, f in state["records"] if f is not None]
-    offsets_full = [SCALES.length_to_full(x) for x, _ in recs]
+    offsets_full = [for_scenario(s).length_to_full(x) for x, _ in recs]
     forces = [f for _, f in recs]
     from ..fem.analysis import restoring
 

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from ..fem.system import MooringSystem, translate
-from ..scaling import RIG as SCALES
+from ..scaling import for_scenario
 from .hybrid import deck_path
 
 DEFAULT_FREQS_HZ = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0)
@@ -34,6 +34,7 @@ def dynamic_stiffness(s, f_model_hz: float, amplitude_full_m: float = 0.1) -> co
     ms = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
                                     friction=s.fem.seabed_friction)
     ms.initialize()
+    SCALES = for_scenario(s)
     x0 = ms.coupled_x0.reshape(-1, 3)
     f_full = f_model_hz / SCALES.time
     w = 2 * math.pi * f_full

@@ -12,7 +12,12 @@ from ..config import field, non_negative, one_of, positive
 
 @dataclass(frozen=True)
 class RigConfig:
-    carriage_mass_kg: float = field(15.0, check=positive, doc="[8.1.2] the most it could carry")
+    # The MJCF in models/: the dry rig, or the same springs and drives on a hull in a basin
+    # (the in-water scenarios set the hull's mass, carriage_mass_kg, and zero friction).
+    model: str = field("rig.xml", check=one_of("rig.xml", "hull_in_water.xml"),
+                       doc="models/rig.xml or models/hull_in_water.xml")
+    carriage_mass_kg: float = field(15.0, check=positive, doc="[8.1.2] the most it could carry; "
+                                    "the floater's mass (the hull's: 406 kg, table 5.1)")
     spring_stiffness_n_per_m: float = field(60.9, check=positive, doc="both springs [6]")
     # Both springs are alike [6]; at home (drives at zero, carriage at the springs' equilibrium)
     # each is stretched by the mean of the PLC's springOffset1 = 0.312 m and springOffset2 =

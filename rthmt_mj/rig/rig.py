@@ -46,14 +46,14 @@ class SpringRangeError(Exception):
 
 class Rig:
     def __init__(self, rig: RigConfig, drive: DriveConfig, cycle_s: float = 0.001,
-                 rng: np.random.Generator | None = None):
+                 rng: np.random.Generator | None = None, water=None, scales=None, seed: int = 0):
         if abs(cycle_s / rig.physics_step_s - round(cycle_s / rig.physics_step_s)) > 1e-9:
             raise ValueError("the PLC cycle must be an integer multiple of the physics step")
         self.rig_cfg = rig
         self.drive_cfg = drive
         self.cycle_s = cycle_s
         self.nsub = int(round(cycle_s / rig.physics_step_s))
-        self.model = RigModel(rig)
+        self.model = RigModel(rig, water=water, scales=scales, seed=seed)
         self.rng = rng if rng is not None else np.random.default_rng(0)
         m = self.model.model
         self.drive_left = Drive(drive, rig.end_switch_m)
