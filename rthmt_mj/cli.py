@@ -132,6 +132,17 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _cmd_compare(args) -> int:
+    from .compare import load_comparison, markdown_table, run_comparison
+
+    name, _, metrics, _ = load_comparison(args.comparison)  # all cases checked first
+    out = args.out or Path("runs") / f"compare-{name}"
+    rows = run_comparison(args.comparison, out)
+    print(f"comparison folder: {out}")
+    print(markdown_table(rows, metrics), end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rthmt", description="Twin of a real-time hybrid "
                                      "model testing rig for deep-water moored floaters.")
@@ -195,6 +206,13 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--out", type=Path, default=None, help="campaign folder "
                        "(default runs/campaign-NAME; rerunning resumes it)")
     sweep.set_defaults(func=_cmd_sweep)
+
+    compare = sub.add_parser("compare", help="run the cases of a comparison "
+                             "(scenarios/comparisons/*.toml): one table, one plot")
+    compare.add_argument("comparison", type=Path)
+    compare.add_argument("--out", type=Path, default=None,
+                         help="folder (default runs/compare-NAME); finished cases are reused")
+    compare.set_defaults(func=_cmd_compare)
 
     bench = sub.add_parser("bench", help="speed benchmarks")
     bench.add_argument("what", choices=["rig", "plc", "rthmt", "sweep", "rerun"])

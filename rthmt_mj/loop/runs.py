@@ -13,7 +13,7 @@ from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
 from .hybrid import CHANNELS, HybridRun, deck_path
-from .reference import simulate
+from .reference import FloatingHull, PointMass, simulate
 
 
 def _columns(table) -> dict:
@@ -61,17 +61,14 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
         surge0 = float(data["surge_m"][i0])
-        mass, water_force = s.rig.carriage_mass_kg, None
         scales = for_scenario(s)
         if s.rig.model == "hull_in_water.xml":
-            from ..rig.model import RigModel
-
-            # the same hull in the same waves (same seed), held level at its draught
-            hydro = RigModel(s.rig, water=s.water, scales=scales, seed=s.seed).hydro
-            mass += hydro.added_mass_surge_kg
-            water_force = hydro.surge_force_n
-        ref = simulate(fem, mass, surge0, env[i0:], dt, s.reference.fem_step_s, scales,
-                       water_force, float(t[i0]))
+            # the same hull in the same waves (same seed), the force at its deck hooks
+            floater = FloatingHull(s, scales, surge0, float(data["heave_m"][i0]),
+                                   float(data["pitch_rad"][i0]), float(t[i0]))
+        else:
+            floater = PointMass(s.rig.carriage_mass_kg, surge0)
+        ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales)
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
         if stop > 100:
