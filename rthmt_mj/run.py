@@ -111,6 +111,8 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
 
         if scenario.kind in DRY_KINDS:
             from .experiments.harness import CHANNELS as channels
+        elif scenario.kind == "rthmt_2dof":
+            from .loop.hybrid2d import CHANNELS_2DOF as channels
         else:
             from .loop.hybrid import CHANNELS as channels
         logger = RerunLogger(list(channels), scenario.name,
@@ -142,11 +144,16 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
     else:
         from .loop import runs
 
+        from .loop.hybrid2d import run_rthmt_2dof
+
         runner = {"rthmt": runs.run_rthmt, "pullout": runs.run_pullout,
-                  "stability_map": runs.run_stability_map}[scenario.kind]
+                  "stability_map": runs.run_stability_map,
+                  "rthmt_2dof": run_rthmt_2dof}[scenario.kind]
         try:
             if scenario.kind == "rthmt":
                 metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads)
+            elif scenario.kind == "rthmt_2dof":
+                metrics = runner(scenario, run, observer=logger)
             else:
                 metrics = runner(scenario, run)
             summary["metrics"] = metrics

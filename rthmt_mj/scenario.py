@@ -15,7 +15,7 @@ from .rig.params import DriveConfig, RigConfig
 from .water.params import WaterConfig
 
 KINDS = ("decay", "friction_static", "friction_kinetic", "drive_sine", "drive_step", "rthmt",
-         "pullout", "stability_map")
+         "pullout", "stability_map", "rthmt_2dof")
 DRY_KINDS = KINDS[:5]
 
 
@@ -77,6 +77,8 @@ class RTHMTConfig:
     waves: str = field("sine", check=one_of("sine", "series", "none"))
     wave_amplitude_counts: float = field(3.0e6, doc="[C.7] fAmp, right drive counts")
     wave_period_s: float = field(5.0, check=positive, doc="[C.7] fPeriod")
+    # 2-DOF rig only (kind rthmt_2dof): the direction the waves travel, from +x towards +y
+    wave_heading_deg: float = field(0.0, doc="2-DOF rig: wave direction off the surge axis")
     rampstep_cycles: int = field(10000, doc="[C.5] start ramp of the mooring drive")
     stop_after_trip_s: float = field(1.0, check=non_negative)
     watchdog_cycles: int = field(50, doc="MAIN.WatchdogCycles: trip after so many cycles "

@@ -47,6 +47,34 @@ def restoring(deck: str, axis: str, offsets_m: list[float], **mesh) -> dict:
             "force_N": [forces[i] for i in range(len(offsets_m))]}
 
 
+def horizontal_equilibrium(fem: MooringSystem, tol_n: float = 100.0, step_m: float = 0.5,
+                           max_iterations: int = 12) -> tuple[float, float]:
+    """The (dx, dy) offset of the coupled points (full scale, m) at which the lines' net
+    horizontal force vanishes: where an unloaded floater rests on its mooring. Newton with a
+    finite-difference Jacobian; each evaluation is a static solve."""
+    x0 = fem.coupled_x0.reshape(-1, 3).copy()
+
+    def force(d):
+        x = x0.copy()
+        x[:, 0] += d[0]
+        x[:, 1] += d[1]
+        f = fem.initialize(x.ravel()).reshape(-1, 3)
+        return np.array([f[:, 0].sum(), f[:, 1].sum()])
+
+    d = np.zeros(2)
+    f = force(d)
+    for _ in range(max_iterations):
+        if np.abs(f).max() < tol_n:
+            break
+        jac = np.column_stack([(force(d + step_m * e) - f) / step_m for e in np.eye(2)])
+        d = d - np.linalg.solve(jac, f)
+        f = force(d)
+    else:
+        raise RuntimeError(f"no horizontal equilibrium within {max_iterations} iterations "
+                           f"(net force {f} N)")
+    return float(d[0]), float(d[1])
+
+
 def prescribed_motion(t: float, amplitude_m: float, period_s: float, ramp_s: float
                       ) -> tuple[float, float]:
     """x = A r(t) sin(2 pi t / T), r rising linearly 0 -> 1 over ramp_s; (x, dx/dt)."""

@@ -42,6 +42,16 @@ def deck_path(scenario: Scenario) -> Path:
     return path if path.is_absolute() else SCENARIOS_DIR / path
 
 
+def mooring_state(fem: MooringSystem):
+    """Node positions and tensions of every line, full scale, for the viewer."""
+    lines, tensions = [], []
+    for i in range(fem.n_lines):
+        lines.append(fem.node_positions(i))
+        ten = fem.node_tensions(i)
+        tensions.append(np.append(ten, ten[-1]))
+    return lines, tensions, 2.0 * max(float(np.max(fem.fairlead_tensions())), 1.0)
+
+
 class _Hand:
     """A hand that pulls the carriage out slowly (so the FEM follows), holds it and lets go:
     the start of a decay test under RTHMT. A stiff, damped grip moving on a smooth ramp."""
@@ -180,14 +190,7 @@ class HybridRun:
             self.link.publish(fx, t_s + (j + 1) * self.h_model)
 
     def _mooring_state(self):
-        """Node positions and tensions of every line, full scale, for the viewer."""
-        fem = self.fem
-        lines, tensions = [], []
-        for i in range(fem.n_lines):
-            lines.append(fem.node_positions(i))
-            ten = fem.node_tensions(i)
-            tensions.append(np.append(ten, ten[-1]))
-        return lines, tensions, 2.0 * max(float(np.max(fem.fairlead_tensions())), 1.0)
+        return mooring_state(self.fem)
 
     # ------------------------------------------------------------------ the loop
     def run(self) -> HybridResult:

@@ -26,6 +26,12 @@ def _panels(kind: str):
         "friction_kinetic": [surge, ("Carriage velocity", [("carriage_velocity_m_per_s", "velocity")], "m/s"), pull],
         "drive_sine": [drives, force],
         "drive_step": [drives, force],
+        "rthmt_2dof": [("Carriage (encoders)", [("surge_m", "surge"), ("sway_m", "sway")], "m"),
+                       ("Mooring force: FEM command and springs", [
+                           ("force_command_x_n", "x command"), ("force_achieved_x_n", "x springs"),
+                           ("force_command_y_n", "y command"), ("force_achieved_y_n", "y springs")], "N"),
+                       ("Drives", [("drive_left_m", "left"), ("drive_right_m", "right"),
+                                   ("drive_front_m", "front"), ("drive_back_m", "back")], "m")],
     }.get(kind, [surge, rings, drives])
 
 
@@ -164,7 +170,8 @@ def make_report(run_dir: str | Path) -> Path:
     lines = [f"{summary['scenario']['name']} ({kind}): {summary['outcome']}"]
     for key, value in summary["metrics"].items():
         if isinstance(value, list):
-            value = "[" + ", ".join(f"{v:.4f}" for v in value[:8]) + (" ..." if len(value) > 8 else "") + "]"
+            value = "[" + ", ".join(f"{v:.4f}" if isinstance(v, float) else str(v)
+                                    for v in value[:8]) + (" ..." if len(value) > 8 else "") + "]"
         elif isinstance(value, float):
             value = f"{value:.4g}"
         lines.append(f"{key} = {value}")

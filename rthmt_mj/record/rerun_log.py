@@ -21,6 +21,14 @@ SERIES = {  # channel -> (entity, label)
     "spring_left_n": ("series/force/spring_left", "left spring [N]"),
     "spring_right_n": ("series/force/spring_right", "right spring [N]"),
     "external_force_n": ("series/force/hand", "hand / tow force [N]"),
+    # the 2-DOF rig (rthmt_mj.loop.hybrid2d)
+    "sway_m": ("series/surge/sway", "sway [m]"),
+    "force_command_x_n": ("series/force/fem_command_x", "FEM force x, model scale [N]"),
+    "force_command_y_n": ("series/force/fem_command_y", "FEM force y, model scale [N]"),
+    "force_achieved_x_n": ("series/force/springs_x", "springs x [N]"),
+    "force_achieved_y_n": ("series/force/springs_y", "springs y [N]"),
+    "drive_front_m": ("series/drive/sway_mooring_actual", "sway mooring drive [m]"),
+    "drive_back_m": ("series/drive/sway_environment_actual", "sway environmental drive [m]"),
 }
 
 

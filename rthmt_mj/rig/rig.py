@@ -44,6 +44,20 @@ class SpringRangeError(Exception):
     pass
 
 
+def drive_to_actuator(drive: Drive, a: int, dt: float, act, ctrl, gain, bias, forcerange) -> None:
+    """One cycle of a drive into its MuJoCo actuator ``a`` (models/rig.xml: the reference
+    position as the actuator state, its rate as ctrl, the loop gains as gain and bias)."""
+    limit = drive.force_limit_n
+    forcerange[a, 0] = -limit
+    forcerange[a, 1] = limit
+    ref, rate, K, C = drive.actuator(dt)
+    act[a] = ref
+    ctrl[a] = rate
+    gain[a, 0] = K
+    bias[a, 1] = -K
+    bias[a, 2] = -C
+
+
 class Rig:
     def __init__(self, rig: RigConfig, drive: DriveConfig, cycle_s: float = 0.001,
                  rng: np.random.Generator | None = None, water=None, scales=None, seed: int = 0):
@@ -141,17 +155,8 @@ class Rig:
         return self.inputs
 
     def _drive_to_actuator(self, drive: Drive, a: int, dt: float) -> None:
-        limit = drive.force_limit_n
-        forcerange = self._forcerange
-        forcerange[a, 0] = -limit
-        forcerange[a, 1] = limit
-        ref, rate, K, C = drive.actuator(dt)
-        self._act[a] = ref
-        self._ctrl[a] = rate
-        self._gain[a, 0] = K
-        bias = self._bias
-        bias[a, 1] = -K
-        bias[a, 2] = -C
+        drive_to_actuator(drive, a, dt, self._act, self._ctrl, self._gain, self._bias,
+                          self._forcerange)
 
     def _update_inputs(self) -> None:
         mdl = self.model

@@ -1,0 +1,274 @@
+"""RTHMT on the 2-DOF rig (models/rig_2dof.xml, rthmt_mj/plc/st_2dof): surge and sway of
+the carriage to the FEM, its horizontal force (x, y) back to the two mooring drives.
+
+The same loop as rthmt_mj.loop.hybrid for one DOF (physics 0.5 ms, PLC 1 ms, link step in FEM
+sub-steps, the link model), with the coupled points moved in x and y. Waves come off the
+line direction: both environmental drives run the sine of appendix C.7, the surge one with
+cos(heading), the sway one with sin(heading) of its amplitude.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..fem.system import FEMDivergence, MooringSystem
+from ..plc.iomap import load_iomap
+from ..plc.runtime import PLC
+from ..rig.drive import STATUS_FOLLOWING
+from ..rig.rig2d import Rig2D
+from ..scaling import check_plc_scales, for_scenario
+from ..scenario import Scenario
+from .hybrid import HybridResult, deck_path, mooring_state
+from .link import Link
+from .plc_setup import Sequence, Step
+
+ST_2DOF = Path(__file__).resolve().parents[1] / "plc" / "st_2dof"
+
+TRIP_CAUSES_2DOF = {
+    1: "surge mooring drive set point beyond its software limit",
+    2: "surge environmental drive set point beyond its software limit",
+    5: "carriage surge beyond +-0.4 m",
+    11: "sway mooring drive set point beyond its software limit",
+    12: "sway environmental drive set point beyond its software limit",
+    15: "carriage sway beyond +-0.4 m",
+    6: "link fault",
+    7: "link watchdog: no new force",
+}
+
+CHANNELS_2DOF = {
+    "t_s": "f8", "surge_m": "f8", "sway_m": "f8", "force_command_x_n": "f8",
+    "force_command_y_n": "f8", "force_achieved_x_n": "f8", "force_achieved_y_n": "f8",
+    "fem_force_x_full_n": "f8", "fem_force_y_full_n": "f8", "drive_left_m": "f8",
+    "drive_right_m": "f8", "drive_front_m": "f8", "drive_back_m": "f8", "link_new": "u1",
+    "trip": "u1",
+}
+
+
+def plc_2dof(cycle_s: float = 0.001) -> PLC:
+    return PLC.from_files(sorted(ST_2DOF.glob("*.st")), ["MAIN"], cycle_s=cycle_s,
+                          iomap=load_iomap(ST_2DOF / "rig_io.toml"))
+
+
+def move(x0: np.ndarray, dx: float, dy: float, vx: float = 0.0, vy: float = 0.0):
+    """Coupled points moved rigidly by (dx, dy) and their velocity."""
+    x = np.array(x0, dtype=float).reshape(-1, 3)
+    x[:, 0] += dx
+    x[:, 1] += dy
+    v = np.zeros_like(x)
+    v[:, 0], v[:, 1] = vx, vy
+    return x, v
+
+
+def start_up(s: Scenario) -> Sequence:
+    r = s.rthmt
+    heading = math.radians(r.wave_heading_deg)
+    options = {"MAIN.rampstep": r.rampstep_cycles, "MAIN.WatchdogCycles": r.watchdog_cycles,
+               "MAIN.fAmpSurge": r.wave_amplitude_counts * math.cos(heading),
+               "MAIN.fAmpSway": r.wave_amplitude_counts * math.sin(heading),
+               "MAIN.fPeriod": r.wave_period_s}
+    steps = [Step(0.0, "options", options),
+             Step(r.drives_on_s, "drives on, enable, reset/halt", {"GVL.bDrivesOn": True}),
+             Step(r.calibrate_s, "calibrate spring offsets", {"MAIN.bCalibrate": True},
+                  wait_for="drives_following"),
+             Step(r.start_s, "startRTHMT", {"GVL.startRTHMT": True}, action="start_fem"),
+             Step(r.run_s, "runRTHMT", {"GVL.runRTHMT": True})]
+    if r.waves != "none":
+        steps.append(Step(r.waves_s, "TurnOnWaves", {"MAIN.TurnOnWaves": True}))
+    return Sequence(steps)
+
+
+class HybridRun2D:
+    def __init__(self, scenario: Scenario, writer=None):
+        s = self.s = scenario
+        if s.rthmt.waves == "series":
+            raise ValueError("the 2-DOF rig runs the sine or no waves (rthmt.waves)")
+        self.rng = np.random.default_rng(s.seed)
+        self.scales = for_scenario(s)
+        self.rig = Rig2D(s.rig, s.drive, s.cycle_s)
+        self.plc = p = plc_2dof(s.cycle_s)
+        p.write("GVL.scaleDisp", self.scales.length)
+        p.write("MAIN.scaleForce", self.scales.force)
+        check_plc_scales(p, self.scales)
+        self.fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
+                                              friction=s.fem.seabed_friction)
+        self.fem.warm_up()
+        # the carriage at rest on its springs is the platform at rest on its mooring: the
+        # coupled points start from the lines' horizontal equilibrium (an as-built 16-line
+        # mooring does not balance at its nominal fairleads)
+        from ..fem.analysis import horizontal_equilibrium
+
+        self.equilibrium_full_m = horizontal_equilibrium(self.fem)
+        self.x0, _ = move(self.fem.coupled_x0, *self.equilibrium_full_m)
+        self.link = Link(s.link, s.cycle_s, self.rng)
+        self.writer = writer
+        self.sequence = start_up(s)
+        self.sym = {n: p.symbol(n) for n in (
+            "MAIN.SurgeFromPLC", "MAIN.SwayFromPLC", "MAIN.ForceXFromFEM", "MAIN.ForceYFromFEM",
+            "MAIN.FEMTime", "MAIN.Surge", "MAIN.Sway", "MAIN.ForceX", "MAIN.ForceY",
+            "GVL.bTrip", "GVL.TripCause", "MAIN.bLinkFault", "MAIN.fbSurge.SumMooring",
+            "MAIN.fbSway.SumMooring")}
+        self.link_cycles = int(round(s.link.step_s / s.cycle_s))
+        self.h_model = s.link.step_s / s.link.substeps
+        self.h_full = self.scales.time_to_full(self.h_model)
+        self.fem_active = False
+        self.last_force = (0.0, 0.0)
+        self.observer = None  # a RerunLogger: the series and the mooring lines
+
+    def _read_surge_sway(self):
+        return self.sym["MAIN.SurgeFromPLC"].get(), self.sym["MAIN.SwayFromPLC"].get()
+
+    def _force(self, f: np.ndarray) -> tuple[float, float]:
+        f = f.reshape(-1, 3)
+        return float(f[:, 0].sum()), float(f[:, 1].sum())
+
+    def _start_fem(self, t_s: float) -> None:
+        """Static equilibrium where the carriage is (thesis 6.3: no jump at the start)."""
+        x, y = self._read_surge_sway()
+        coupled, _ = move(self.x0, x, y)
+        self.last_force = self._force(self.fem.initialize(coupled.ravel()))
+        self.link.reset(self.last_force)
+        self.sym["MAIN.ForceXFromFEM"].set(self.last_force[0])
+        self.sym["MAIN.ForceYFromFEM"].set(self.last_force[1])
+        self.sym["MAIN.FEMTime"].set(self.scales.time_to_full(t_s))
+        self.prev = (x, y)
+        self.fem_time_full = 0.0
+        self.fem_active = True
+
+    def _exchange(self, t_s: float, result: HybridResult) -> None:
+        x, y = self._read_surge_sway()
+        dt_full = self.scales.time_to_full(self.s.link.step_s)
+        vx, vy = (x - self.prev[0]) / dt_full, (y - self.prev[1]) / dt_full
+        self.prev = (x, y)
+        for j in range(self.s.link.substeps):
+            lead = j * self.h_full
+            coupled, vel = move(self.x0, x + vx * lead, y + vy * lead, vx, vy)
+            try:
+                f = self.fem.step(coupled.ravel(), vel.ravel(), self.fem_time_full, self.h_full)
+            except FEMDivergence as exc:
+                self.fem_active = False
+                result.fem_error = str(exc)
+                self.sym["MAIN.bLinkFault"].set(True)
+                return
+            self.fem_time_full += self.h_full
+            result.fem_steps += 1
+            fx, fy = self._force(f)
+            if not (math.isfinite(fx) and math.isfinite(fy)):
+                self.fem_active = False
+                result.fem_error = "FEM returned a non-finite force"
+                self.sym["MAIN.bLinkFault"].set(True)
+                return
+            self.last_force = (fx, fy)
+            self.link.publish(self.last_force, t_s + (j + 1) * self.h_model)
+
+    def run(self) -> HybridResult:
+        s, rig, plc, link, sym = self.s, self.rig, self.plc, self.link, self.sym
+        result = HybridResult()
+        n = int(round(s.duration_s / s.cycle_s))
+        k_spring = s.rig.spring_stiffness_n_per_m
+        trip_seen = False
+        env0 = None
+        for k in range(n):
+            t = k * s.cycle_s
+            if not self.sequence.finished:
+                following = all(rig.inputs[f"status_{i}"] & STATUS_FOLLOWING for i in range(1, 5))
+                for step in self.sequence.due(t, {"drives_following": following}):
+                    for name, value in step.writes.items():
+                        plc.write(name, value)
+                    if step.action == "start_fem":
+                        self._start_fem(t)
+                        result.start_time_s = t
+                        env0 = rig.drive_positions_m()
+                    if step.name == "runRTHMT":
+                        result.run_time_s = t
+            new = False
+            if self.fem_active or link._queue:
+                value, new = link.deliver(k)
+                if new:
+                    fx, fy = value if isinstance(value, tuple) else (value, value)
+                    sym["MAIN.ForceXFromFEM"].set(fx)
+                    sym["MAIN.ForceYFromFEM"].set(fy)
+                    sym["MAIN.FEMTime"].set(self.scales.time_to_full(link.last_sent_s))
+            plc.write_inputs(rig.inputs)
+            out = plc.scan()
+            if self.fem_active and k % self.link_cycles == 0:
+                self._exchange(t, result)
+            rig.cycle(out)
+            drives = rig.drive_positions_m()
+            tl, tr, tf, tb = rig.spring_tensions_n
+            e = env0 or (0.0, 0.0, 0.0, 0.0)
+            ach_x = (tr - k_spring * (drives[1] - e[1])) - tl
+            ach_y = (tb - k_spring * (drives[3] - e[3])) - tf
+            tripped = bool(sym["GVL.bTrip"].get()) or plc.stopped
+            x, y = rig.position_m()
+            row = (rig.time_s, sym["MAIN.Surge"].get(), sym["MAIN.Sway"].get(),
+                   sym["MAIN.ForceX"].get(), sym["MAIN.ForceY"].get(), ach_x, ach_y,
+                   self.last_force[0], self.last_force[1], *drives, new, tripped)
+            if self.writer is not None:
+                self.writer.append(row)
+            else:
+                result.rows.append(row)
+            if self.observer is not None:
+                self.observer.cycle(k, row, None, None,
+                                    (lambda: mooring_state(self.fem)) if self.fem_active else None)
+            if tripped and not trip_seen:
+                trip_seen = True
+                result.trip_time_s = rig.time_s
+                if plc.stopped:
+                    result.outcome, result.trip_cause = "failed", f"PLC stopped: {plc.fault}"
+                else:
+                    code = int(sym["GVL.TripCause"].get())
+                    result.outcome = "tripped"
+                    result.trip_cause = TRIP_CAUSES_2DOF.get(code, f"trip cause {code}")
+                    if result.fem_error:
+                        result.trip_cause += f" ({result.fem_error})"
+                if self.observer is not None:
+                    self.observer.event(rig.time_s, f"trip: {result.trip_cause}")
+            if trip_seen and result.drives_off_time_s is None and not any(
+                    rig.inputs[f"status_{i}"] & 2 for i in range(1, 5)):
+                result.drives_off_time_s = rig.time_s
+            if trip_seen and rig.time_s - result.trip_time_s >= s.rthmt.stop_after_trip_s:
+                break
+        result.sequence = self.sequence.log
+        result.link_delays_s = list(link.delays_s)
+        return result
+
+
+def metrics_2dof(s: Scenario, result: HybridResult, data: dict) -> dict:
+    t = data["t_s"]
+    m = {"outcome": result.outcome, "trip_cause": result.trip_cause,
+         "trip_time_s": result.trip_time_s, "drives_off_time_s": result.drives_off_time_s,
+         "fem_error": result.fem_error, "fem_steps": result.fem_steps,
+         "wave_heading_deg": s.rthmt.wave_heading_deg,
+         "start_up": [f"{ts:.3f} s {name}" for ts, name in result.sequence]}
+    ramp_end = result.run_time_s + s.rthmt.rampstep_cycles * s.cycle_s
+    end = result.trip_time_s if result.trip_time_s is not None else t[-1]
+    w = (t >= ramp_end) & (t <= end)
+    if w.sum() > 100:
+        for axis, name in (("x", "surge"), ("y", "sway")):
+            cmd = data[f"force_command_{axis}_n"][w]
+            ach = data[f"force_achieved_{axis}_n"][w]
+            m[f"{name}_rms_m"] = float(np.std(data[f"{name}_m"][w]))
+            m[f"fem_force_{axis}_rms_full_n"] = float(np.std(data[f"fem_force_{axis}_full_n"][w]))
+            rms = float(np.sqrt(np.mean(cmd ** 2)))
+            m[f"J2_{axis}"] = float(np.sqrt(np.mean((ach - cmd) ** 2)) / rms) if rms > 0 else None
+    m["simulated_time_s"] = float(t[-1])
+    return m
+
+
+def run_rthmt_2dof(s: Scenario, run_dir, observer=None) -> dict:
+    from ..record.timeseries import TimeSeriesWriter, read_timeseries
+
+    writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS_2DOF)
+    hybrid = HybridRun2D(s, writer)
+    hybrid.observer = observer
+    if observer is not None:
+        observer.seabed(hybrid.fem.env.depth_m, 1500.0)
+    try:
+        result = hybrid.run()
+    finally:
+        writer.close()
+    table = read_timeseries(run_dir.path)
+    data = {k: table.column(k).to_numpy() for k in table.column_names}
+    return metrics_2dof(s, result, data)

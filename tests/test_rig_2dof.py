@@ -1,0 +1,77 @@
+"""The 2-DOF rig (models/rig_2dof.xml, rthmt_mj/plc/st_2dof, rthmt_mj/loop/hybrid2d.py)."""
+import math
+
+import numpy as np
+import pytest
+
+from rthmt_mj.fem.analysis import horizontal_equilibrium
+from rthmt_mj.fem.system import MooringSystem
+from rthmt_mj.loop.hybrid2d import CHANNELS_2DOF, HybridRun2D, metrics_2dof
+from rthmt_mj.rig.params import DriveConfig, RigConfig
+from rthmt_mj.rig.rig2d import Rig2D
+from rthmt_mj.scenario import load_scenario
+
+from conftest import SCENARIOS
+
+DRIVE_ON = 0b1110_0000_0000_0000
+
+
+def run_2dof(*overrides):
+    s = load_scenario(SCENARIOS / "rthmt_2dof.toml", list(overrides))
+    result = HybridRun2D(s).run()
+    data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}
+    return result, data, metrics_2dof(s, result, data)
+
+
+def test_cross_table_keeps_each_spring_pair_on_its_axis():
+    """Pulled in sway, the surge springs neither stretch nor tilt: no surge force."""
+    rig = Rig2D(RigConfig(friction_static_n=0.0, friction_kinetic_n=0.0), DriveConfig())
+    cmd = {**{f"ctrl_{i}": DRIVE_ON for i in range(1, 5)}, **{f"target_{i}": 0 for i in range(1, 5)}}
+    cmd["target_3"] = int(0.1 / 1e-7)  # sway mooring drive 0.1 m towards +y
+    for _ in range(4000):
+        rig.cycle(cmd)
+    x, y = rig.position_m()
+    fx, fy = rig.force_on_carriage_n()
+    assert y > 0.01  # the carriage followed in sway (it rings, undamped)
+    assert abs(x) < 1e-6 and abs(fx) < 1e-6
+    tl, tr, _, _ = rig.spring_tensions_n
+    assert tl == pytest.approx(tr, abs=1e-9)
+
+
+def test_mooring_equilibrium_balances_the_as_built_lines():
+    fem = MooringSystem.from_moordyn(SCENARIOS / "decks" / "asgard_b_16line.txt",
+                                     elements_per_line=20)
+    x0 = fem.coupled_x0.reshape(-1, 3)
+    f_nominal = fem.initialize(x0.ravel()).reshape(-1, 3)
+    dx, dy = horizontal_equilibrium(fem, tol_n=100.0)
+    x = x0.copy()
+    x[:, 0] += dx
+    x[:, 1] += dy
+    f = fem.initialize(x.ravel()).reshape(-1, 3)
+    assert abs(f_nominal[:, 0].sum()) > 1e5  # the as-built lines pull the platform off
+    assert abs(f[:, 0].sum()) < 100.0 and abs(f[:, 1].sum()) < 100.0
+
+
+def test_2dof_run_off_axis_completes_with_a_sway_force():
+    result, data, m = run_2dof("duration_s=20")
+    assert m["outcome"] == "completed", m["trip_cause"]
+    assert not data["trip"].any()
+    ratio = m["fem_force_y_rms_full_n"] / m["fem_force_x_rms_full_n"]
+    assert ratio > 0.25  # tan 30 deg = 0.58 for a mooring alike in x and y
+    assert m["sway_rms_m"] > 0.005
+    assert m["J2_x"] < 0.2 and m["J2_y"] < 0.2
+
+
+def test_2dof_head_on_waves_leave_sway_nearly_unloaded():
+    m = run_2dof("duration_s=12", "rthmt.wave_heading_deg=0")[2]
+    assert m["outcome"] == "completed"
+    assert m["fem_force_y_rms_full_n"] < 0.02 * m["fem_force_x_rms_full_n"]
+
+
+def test_2dof_set_point_limit_trips_all_four_drives():
+    # 8e6 counts of environmental sine: 0.69 m on the surge drive, past its 0.35 m limit
+    result, data, m = run_2dof("duration_s=5", "rthmt.wave_amplitude_counts=8e6")
+    assert m["outcome"] == "tripped"
+    assert "environmental drive set point" in m["trip_cause"]
+    assert m["drives_off_time_s"] == pytest.approx(m["trip_time_s"], abs=0.0011)
+    assert math.isfinite(data["surge_m"][-1])
