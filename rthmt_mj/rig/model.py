@@ -36,11 +36,10 @@ class RigModel:
         self.model = mujoco.MjModel.from_xml_path(str(xml_path))
         self.data = mujoco.MjData(self.model)
         m = self.model
-        for body, joint, friction in FLOATERS:
-            if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body) >= 0:
-                break
-        else:
+        found = [f for f in FLOATERS if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f[0]) >= 0]
+        if not found:
             raise RthmtError(f"{xml_path}: no floater body ({' or '.join(f[0] for f in FLOATERS)})")
+        body, joint, friction = found[0]
         self.floater_body, self.floater_joint = body, joint
         self.JOINTS = ("drive_left_slide", joint, "drive_right_slide")
         jid = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in self.JOINTS}

@@ -62,7 +62,7 @@ class Rig2D:
         mujoco.mj_forward(m, d)
         self.drives = [Drive(drive, rig.end_switch_m) for _ in DRIVES]
         self.stiction = []
-        for (joint, act, yoke), dof in zip(AXES, self.dof_axis):
+        for (_, act, yoke), dof in zip(AXES, self.dof_axis):
             mass = rig.carriage_mass_kg + float(m.body_mass[m.body(yoke).id])
             m.dof_frictionloss[dof] = rig.friction_kinetic_n
             self.stiction.append(Stiction(m, d, m.actuator(act).id, dof, rig.friction_static_n,
