@@ -141,4 +141,46 @@ def bench_rerun(args) -> dict:
             "ratio": round(rtf["with"] / rtf["without"], 3)}
 
 
-BENCHES = {"rerun": bench_rerun, "rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt, "sweep": bench_sweep}
+def bench_ads(args) -> dict:
+    """ADS round trip on loopback against the running twin, per configuration: rthmt_mj's
+    AMS server or pyads' test server, with the twin's loop on one CPU and the ADS server and
+    the bridge together on the other, or unpinned. Each: `rthmt twin` (RTHMT not started, the
+    force 0 N) and `rthmt bridge --roundtrip-bench` over ``args.steps`` 1 ms steps."""
+    import json
+    import os
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    scenario = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    exe = [sys.executable, "-m", "rthmt_mj.cli"]
+    two = (os.cpu_count() or 1) >= 2
+    configs = [("rthmt", True), ("pyads", True), ("rthmt", False)] if two else [("rthmt", False), ("pyads", False)]
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for engine, pinned in configs:
+            name = f"{engine}_{'pinned' if pinned else 'unpinned'}"
+            duration = args.steps * 0.001 + 12.0
+            twin = subprocess.Popen(
+                exe + ["twin", str(scenario), "--set", f"duration_s={duration}", "--set",
+                       "reference.enabled=false", "--set", "rthmt.run_s=1e9", "--set",
+                       "rthmt.waves=\"none\"", "--out", f"{tmp}/{name}", "--no-report",
+                       "--ads-server", engine] + (["--cpu", "0", "--ads-cpu", "1"] if pinned else []),
+                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            result = Path(tmp) / f"{name}.json"
+            bridge = subprocess.run(
+                exe + ["bridge", "--ams-net-id", "127.0.0.1.1.1", "--roundtrip-bench", "--steps",
+                       str(args.steps), "--step-s", "0.001", "--json-out", str(result)]
+                + (["--cpu", "1"] if pinned else []), capture_output=True, text=True)
+            twin.wait()
+            if bridge.returncode != 0 or not result.exists():
+                out[name] = {"error": (bridge.stderr.strip().splitlines() or ["?"])[-1]}
+                continue
+            r = json.loads(result.read_text())
+            out[name] = {"p50_ms": round(r["roundtrip_p50_ms"], 3),
+                         "p99_ms": round(r["roundtrip_p99_ms"], 3), "late_steps": r["overruns"]}
+    return out
+
+
+BENCHES = {"ads": bench_ads, "rerun": bench_rerun, "rig": bench_rig, "plc": bench_plc, "rthmt": bench_rthmt, "sweep": bench_sweep}

@@ -32,12 +32,16 @@ def _cmd_twin(args) -> int:
     from .run import run_scenario
     from .scenario import load_scenario
 
+    from .pacing import pin_cpu
+
     scenario = load_scenario(args.scenario, args.set, args.seed)
     if scenario.kind != "rthmt":
         raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
+    pin_cpu(args.cpu)
     path, summary = run_scenario(scenario, args.out, source=str(args.scenario),
                                  report=not args.no_report,
-                                 ads=(args.ip, args.ads_port, load_symbols(args.symbols)))
+                                 ads=(args.ip, args.ads_port, load_symbols(args.symbols),
+                                      args.ads_server, args.ads_cpu))
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
     return 0 if summary["outcome"] == "completed" else 1
@@ -46,7 +50,9 @@ def _cmd_twin(args) -> int:
 def _cmd_bridge(args) -> int:
     from .bridge.client import BridgeConfig, BridgeFault, roundtrip_bench, run_bridge, write_json
     from .bridge.symbols import load_symbols
+    from .pacing import pin_cpu
 
+    pin_cpu(args.cpu)  # before pyads starts its receive thread, which inherits it
     cfg = BridgeConfig(args.ams_net_id, args.ip, args.port, str(args.deck) if args.deck else "",
                        args.steps, args.step_s, args.substeps, args.max_late_steps,
                        args.inject_nan_at, args.inject_late_at,
@@ -170,6 +176,11 @@ def build_parser() -> argparse.ArgumentParser:
     twin.add_argument("--ip", default="127.0.0.1")
     twin.add_argument("--ads-port", type=int, default=48898, help="AMS/TCP port")
     twin.add_argument("--symbols", type=Path, default=None, help="symbol names (TOML)")
+    twin.add_argument("--ads-server", choices=["rthmt", "pyads"], default="rthmt",
+                      help="the AMS/TCP server: rthmt_mj's (default) or pyads' test server")
+    twin.add_argument("--cpu", type=int, default=None, help="run the twin's loop on this CPU")
+    twin.add_argument("--ads-cpu", type=int, default=None,
+                      help="run the ADS server on this CPU (the bridge's, on loopback)")
     twin.add_argument("--no-report", action="store_true")
     twin.set_defaults(func=_cmd_twin)
 
@@ -189,6 +200,8 @@ def build_parser() -> argparse.ArgumentParser:
     bridge.add_argument("--roundtrip-bench", action="store_true",
                         help="measure the read/write round trip over --steps steps, no FEM")
     bridge.add_argument("--json-out", type=Path, default=None)
+    bridge.add_argument("--cpu", type=int, default=None,
+                        help="run the bridge on this CPU (on loopback: the twin's --ads-cpu)")
     bridge.set_defaults(func=_cmd_bridge)
 
     view = sub.add_parser("view", help="open a finished run's Rerun recording")
@@ -215,7 +228,8 @@ def build_parser() -> argparse.ArgumentParser:
     compare.set_defaults(func=_cmd_compare)
 
     bench = sub.add_parser("bench", help="speed benchmarks")
-    bench.add_argument("what", choices=["rig", "plc", "rthmt", "sweep", "rerun"])
+    bench.add_argument("what", choices=["rig", "plc", "rthmt", "sweep", "rerun", "ads"])
+    bench.add_argument("--steps", type=int, default=10000, help="ads: round trips per configuration")
     bench.add_argument("--seconds", type=float, default=20.0, help="simulated seconds")
     bench.add_argument("--json", action="store_true")
     bench.set_defaults(func=_cmd_bench)

@@ -1,7 +1,10 @@
 """Pacing a loop to the wall clock: the real-time twin and the ADS bridge."""
 from __future__ import annotations
 
+import os
 import time
+
+from .errors import ConfigError
 
 
 class Pacer:
@@ -24,3 +27,17 @@ class Pacer:
             time.sleep(self.deadline - now)
         self.deadline += self.period_s
         return late
+
+
+def pin_cpu(cpu: int | None, what: str = "--cpu") -> None:
+    """Run this process (and the threads it starts from now on) on one CPU. Processes that
+    answer each other over loopback on the same CPU hand over in ~20 us; across CPUs every
+    wake-up is an inter-processor interrupt, ~100 us on a virtual machine (README,
+    Benchmarks)."""
+    if cpu is None:
+        return
+    try:
+        os.sched_setaffinity(0, {cpu})
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"cannot run on CPU {cpu} (this machine has {os.cpu_count()}): {exc}",
+                          "<command line>", what) from None

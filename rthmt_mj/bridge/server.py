@@ -1,8 +1,9 @@
 """The twin's PLC as an ADS device on loopback.
 
-The ADS side runs in a process of its own — pyads' test server (AMS/TCP, port 48898) with a
-handler whose variables live in a small shared-memory block — so that answering a request
-never waits for the twin's 1 ms loop (in one process they share a GIL). The twin copies the
+The ADS side runs in a process of its own — an AMS/TCP server (port 48898,
+rthmt_mj.bridge.ams_server, or pyads' test server for comparison) whose variables live in a
+small shared-memory block — so that answering a request never waits for the twin's 1 ms loop
+(in one process they share a GIL). The twin copies the
 block into the PLC before each scan and out of it after, as TwinCAT serves a running PLC's
 memory between cycles. A sequence counter makes the clock and the surge one consistent pair.
 
@@ -86,7 +87,7 @@ class TwinADSServer:
     """In the twin's process: owns the shared image and the server process."""
 
     def __init__(self, plc, symbols: Symbols | None = None, ip: str = "127.0.0.1",
-                 port: int = 48898):
+                 port: int = 48898, engine: str = "rthmt", cpu: int | None = None):
         self.plc = plc
         self.symbols = symbols or Symbols()
         s = self.symbols
@@ -98,6 +99,10 @@ class TwinADSServer:
             self.image.set(slot, float(self._sym[slot].get()))
         self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
         self.ip, self.port = ip, port
+        if engine not in ("rthmt", "pyads"):
+            raise ValueError(f"unknown ADS server engine {engine!r} (rthmt or pyads)")
+        self.engine = engine
+        self.cpu = cpu  # pin the server process to this CPU (rthmt_mj.pacing.pin_cpu)
         self.proc = None
 
     def start(self, timeout_s: float = 15.0) -> None:
@@ -107,8 +112,11 @@ class TwinADSServer:
         give_up = time.monotonic() + timeout_s
         while True:
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "rthmt_mj.bridge.ads_process", self.image.name, self.ip,
-                 str(self.port), s.clock, s.surge, s.force, s.time, s.fault, s.end],
+                [sys.executable, "-m", "rthmt_mj.bridge.ads_process"]
+                + (["--cpu", str(self.cpu)] if self.cpu is not None else [])
+                + (["--pyads-testserver"] if self.engine == "pyads" else [])
+                + [self.image.name, self.ip, str(self.port), s.clock, s.surge, s.force, s.time,
+                   s.fault, s.end],
                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
             line = self.proc.stdout.readline()  # "ready" once the socket listens
             if "ready" in line:

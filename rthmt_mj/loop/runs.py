@@ -86,7 +86,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
 
 
 def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> dict:
-    """``ads``: (ip, port, Symbols) to serve the PLC over ADS and run in real time, the FEM
+    """``ads``: (ip, port, Symbols[, engine, cpu]) to serve the PLC over ADS and run in real time, the FEM
     being an external `rthmt bridge`."""
     writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS)
     hybrid = HybridRun(s, writer)
@@ -96,8 +96,8 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
     if ads is not None:
         from ..bridge.server import TwinADSServer
 
-        ip, port, symbols = ads
-        server = TwinADSServer(hybrid.plc, symbols, ip, port)
+        ip, port, symbols, *options = ads  # options: engine, server CPU
+        server = TwinADSServer(hybrid.plc, symbols, ip, port, *options)
         hybrid.external = server
         hybrid.realtime = True
         server.start()

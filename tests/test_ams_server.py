@@ -1,0 +1,127 @@
+"""rthmt_mj's AMS/TCP server (rthmt_mj/bridge/ams_server.py) against pyads, the client the
+bridge uses: handles, symbol info, reads and writes by handle, sum read and sum write, errors."""
+import socket
+import struct
+import subprocess
+import sys
+import time
+
+import pyads
+import pytest
+
+from rthmt_mj.bridge.server import SharedImage
+
+NAMES = ["MAIN.PlcTime", "MAIN.LRealFromPLC", "MAIN.DoubleFromJava", "MAIN.HlATime",
+         "MAIN.bLinkFault", "MAIN.bRunEnded"]
+PORT = 48911  # not the twin's 48898, so a twin test running beside does not collide
+
+
+@pytest.fixture
+def served():
+    image = SharedImage()
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.bridge.ads_process", image.name,
+                             "127.0.0.1", str(PORT), *NAMES], stdout=subprocess.PIPE, text=True)
+    assert "ready" in proc.stdout.readline()
+    yield image
+    proc.terminate()
+    proc.wait(timeout=5)
+    image.close()
+
+
+def _request(sock, cmd, data, invoke=7):
+    ams = struct.pack("<6sH6sHHHIII", bytes([127, 0, 0, 1, 1, 1]), 851,
+                      bytes([127, 0, 0, 1, 1, 2]), 32905, cmd, 4, len(data), 0, invoke)
+    sock.sendall(struct.pack("<HI", 0, 32 + len(data)) + ams + data)
+    head = b""
+    while len(head) < 6:
+        head += sock.recv(6 - len(head))
+    n = struct.unpack("<HI", head)[1]
+    body = b""
+    while len(body) < n:
+        body += sock.recv(n - len(body))
+    target, tport, source, sport, rcmd, flags, length, error, rinvoke = \
+        struct.unpack_from("<6sH6sHHHIII", body)
+    assert (rcmd, rinvoke, flags & 1) == (cmd, invoke, 1)  # the response to this request
+    assert (target, tport) == (bytes([127, 0, 0, 1, 1, 2]), 32905)  # back to the sender
+    return body[32:32 + length]
+
+
+def _read_write(sock, group, offset, read_len, data):
+    return _request(sock, 9, struct.pack("<IIII", group, offset, read_len, len(data)) + data)
+
+
+def test_raw_protocol_handles_sums_and_errors(served):
+    served.publish(12.5, -3.25)
+    served.set("force", 7.0)
+    with socket.create_connection(("127.0.0.1", PORT)) as s:
+        # a handle by name (case-insensitive, as TwinCAT), then the value by handle
+        r = _read_write(s, 0xF003, 0, 4, b"main.lrealfromplc\x00")
+        result, length, handle = struct.unpack("<III", r)
+        assert (result, length) == (0, 4)
+        r = _request(s, 2, struct.pack("<III", 0xF005, handle, 8))
+        assert struct.unpack("<IId", r) == (0, 8, -3.25)
+        # symbol info: group/offset/size/type, then a sum read of clock and surge
+        info = _read_write(s, 0xF009, 0, 0xFFFF, b"MAIN.PlcTime\x00")
+        _, _, _, group, offset, size, ads_type = struct.unpack_from("<IIIIIII", info)
+        assert (size, ads_type) == (8, 5)
+        subs = struct.pack("<IIIIII", group, offset, 8, 0xF005, handle, 8)
+        r = _read_write(s, 0xF080, 2, 2 * 12, subs)
+        assert struct.unpack("<IIIIdd", r) == (0, 24, 0, 0, 12.5, -3.25)
+        # sum write of force and time
+        h_force = struct.unpack("<III", _read_write(s, 0xF003, 0, 4, b"MAIN.DoubleFromJava"))[2]
+        h_time = struct.unpack("<III", _read_write(s, 0xF003, 0, 4, b"MAIN.HlATime"))[2]
+        subs = struct.pack("<IIIIII", 0xF005, h_force, 8, 0xF005, h_time, 8) + struct.pack("<dd", 1.5, 2.5)
+        r = _read_write(s, 0xF081, 2, 8, subs)
+        assert struct.unpack("<IIII", r) == (0, 8, 0, 0)
+        assert (served.get("force"), served.get("time")) == (1.5, 2.5)
+        # errors: an unknown symbol, an unknown index group, an unsupported command
+        assert struct.unpack_from("<I", _read_write(s, 0xF003, 0, 4, b"MAIN.nope"))[0] == 0x710
+        assert struct.unpack_from("<I", _request(s, 2, struct.pack("<III", 0x1234, 0, 8)))[0] == 0x702
+        assert struct.unpack_from("<I", _request(s, 6, b"\x00" * 24))[0] == 0x701
+        # state: RUN
+        assert struct.unpack("<IHH", _request(s, 4, b"")) == (0, 5, 0)
+
+
+def test_pyads_client_reaches_the_symbols():
+    """The calls the bridge makes (rthmt_mj/bridge/client.py), through pyads itself; its
+    adslib always dials the AMS router port, 48898, and connects when the route is added."""
+    probe = socket.socket()
+    probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the server binds it
+    try:
+        probe.bind(("127.0.0.1", 48898))
+    except OSError:
+        pytest.skip("port 48898 is taken (a twin is running)")
+    finally:
+        probe.close()
+    image = SharedImage()
+    image.publish(4.0, 0.125)
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.bridge.ads_process", image.name,
+                             "127.0.0.1", "48898", *NAMES], stdout=subprocess.PIPE, text=True)
+    try:
+        assert "ready" in proc.stdout.readline()
+        pyads.open_port()
+        pyads.set_local_address("127.0.0.1.1.2")
+        pyads.add_route("127.0.0.1.1.1", "127.0.0.1")
+        conn = pyads.Connection("127.0.0.1.1.1", 851, "127.0.0.1")
+        conn.open()
+        handles = {n: conn.get_handle(n) for n in NAMES}
+        values = conn.read_list_by_name(["MAIN.PlcTime", "MAIN.LRealFromPLC"])
+        assert values == {"MAIN.PlcTime": 4.0, "MAIN.LRealFromPLC": 0.125}
+        conn.write_list_by_name({"MAIN.DoubleFromJava": -2.0e6, "MAIN.HlATime": 9.0})
+        assert (image.get("force"), image.get("time")) == (-2.0e6, 9.0)
+        conn.write_by_name("", True, pyads.PLCTYPE_BOOL, handle=handles["MAIN.bLinkFault"])
+        assert image.get("fault") == 1.0
+        assert conn.read_by_name("", pyads.PLCTYPE_BOOL, handle=handles["MAIN.bRunEnded"]) is False
+        assert conn.read_state()[0] == pyads.ADSSTATE_RUN
+        with pytest.raises(pyads.ADSError):
+            conn.get_handle("MAIN.NoSuchSymbol")
+        for h in handles.values():
+            conn.release_handle(h)
+        conn.close()
+        pyads.delete_route(pyads.AmsAddr("127.0.0.1.1.1", 851))
+        pyads.close_port()
+    finally:
+        proc.terminate()
+        proc.wait(timeout=5)
+        image.close()
+        time.sleep(0.1)
