@@ -24,19 +24,28 @@ def jonswap(omega: np.ndarray, hs_m: float, tp_s: float, gamma: float) -> np.nda
     return alpha * s_pm * gamma ** np.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
 
 
+def jonswap_components(hs_m: float, tp_s: float, gamma: float, n: int,
+                       rng: np.random.Generator, low: float = 0.3, high: float = 3.0):
+    """(omega, amplitude, phase) of ``n`` components between ``low`` and ``high`` times the
+    peak frequency, each frequency jittered within its bin (no period repeats), random
+    phases."""
+    wp = 2 * math.pi / tp_s
+    omega = np.linspace(low * wp, high * wp, n)
+    dw = omega[1] - omega[0]
+    omega = omega + rng.uniform(-0.5, 0.5, n) * dw
+    amp = np.sqrt(2 * jonswap(omega, hs_m, tp_s, gamma) * dw)
+    phase = rng.uniform(0, 2 * math.pi, n)
+    return omega, amp, phase
+
+
 def irregular_force_series(duration_model_s: float, dt_model_s: float, hs_m: float, tp_s: float,
                            gamma: float, force_std_model_n: float, seed: int,
                            drift_fraction: float = 0.3, scales: Scales = RIG,
                            n_components: int = 200) -> tuple[np.ndarray, np.ndarray]:
     """(t_model, force_model) at ``dt_model_s``: first-order plus slow-drift force, the drift
     carrying ``drift_fraction`` of the variance [assumption]."""
-    rng = np.random.default_rng(seed)
-    wp = 2 * math.pi / tp_s
-    omega = np.linspace(0.3 * wp, 3.0 * wp, n_components)
-    dw = omega[1] - omega[0]
-    omega = omega + rng.uniform(-0.5, 0.5, n_components) * dw  # no period repeats
-    amp = np.sqrt(2 * jonswap(omega, hs_m, tp_s, gamma) * dw)
-    phase = rng.uniform(0, 2 * math.pi, n_components)
+    omega, amp, phase = jonswap_components(hs_m, tp_s, gamma, n_components,
+                                           np.random.default_rng(seed), 0.3)
     t_model = np.arange(0.0, duration_model_s + dt_model_s / 2, dt_model_s)
     t_full = scales.time_to_full(1.0) * t_model
     arg = np.outer(t_full, omega) + phase

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..loop.environment import jonswap
+from ..loop.environment import jonswap_components
 from ..scaling import Scales
 
 G_M_PER_S2 = 9.81
@@ -59,13 +59,8 @@ class WaveField:
     @classmethod
     def jonswap(cls, hs_full_m: float, tp_full_s: float, gamma: float, n: int, seed: int,
                 scales: Scales, depth_m: float, start_s: float, ramp_s: float) -> "WaveField":
-        rng = np.random.default_rng(seed)
-        wp = 2 * math.pi / tp_full_s
-        omega = np.linspace(0.5 * wp, 3.0 * wp, n)
-        dw = omega[1] - omega[0]
-        omega = omega + rng.uniform(-0.5, 0.5, n) * dw  # no period repeats
-        amp = np.sqrt(2 * jonswap(omega, hs_full_m, tp_full_s, gamma) * dw)
-        phase = rng.uniform(0, 2 * math.pi, n)
+        omega, amp, phase = jonswap_components(hs_full_m, tp_full_s, gamma, n,
+                                               np.random.default_rng(seed), 0.5)
         return cls(scales.length_to_model(1.0) * amp, omega * scales.time_to_full(1.0), depth_m,
                    phase, start_s, ramp_s)
 
