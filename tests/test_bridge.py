@@ -47,7 +47,9 @@ def test_bridge_and_twin_complete_rthmt_regular_over_tcp(tmp_path):
     twin = _twin(tmp_path / "twin", "duration_s=10")
     bridge = _bridge(json_out=tmp_path / "bridge.json")
     assert bridge.wait(timeout=120) == 0, bridge.stderr.read()[-2000:]
-    assert twin.wait(timeout=60) == 0, twin.stderr.read()[-2000:]
+    code = twin.wait(timeout=60)
+    assert code == 0, (twin.stderr.read()[-2000:], {k: v for k, v in _summary(
+        tmp_path / "twin").items() if k in ("outcome", "trip_cause", "trip_time_s", "error")})
     stats = json.loads((tmp_path / "bridge.json").read_text())
     assert stats["run_ended_by_plc"] and stats["steps"] > 300
     summary = _summary(tmp_path / "twin")

@@ -134,7 +134,15 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
         c_prev, x_prev = link.read_sample()
         coupled, _ = translate(x0, x_prev)
         f0 = fem.initialize(coupled.ravel()).reshape(-1, 3)
-        link.write(float(f0[:, 0].sum()), 0.0)
+        # The FEM keeps one step length, h, and follows the PLC's clock: each exchange steps
+        # it to the PLC time of the sample plus the usual lead (substeps - 1) h, in as many
+        # steps of h as that takes. A late read is caught up in more steps, an early one in
+        # fewer; a step of another length rings the lines (a 3x longer one swung the force
+        # by 1 MN through Newmark's velocity update and tripped the rig).
+        h = SCALES.time_to_full(cfg.step_s / cfg.substeps)
+        lead = (cfg.substeps - 1) * h
+        fem_t = SCALES.time_to_full(c_prev) + lead
+        link.write(float(f0[:, 0].sum()), fem_t)
         pacer = Pacer(cfg.step_s)
         ended = False
         for n in range(cfg.steps if cfg.steps > 0 else 10 ** 12):
@@ -143,25 +151,27 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
                 ended = True
                 break
             clock, x = link.read_sample()
-            # the FEM follows the PLC's clock: the surge was taken at `clock`, and the step
-            # lasts as long as the PLC time since the last one (the reads are paced, not
-            # exact; a velocity off by the jitter would be a drag force off by it)
             dt_model = clock - c_prev
             if dt_model <= 0:  # the PLC has not scanned since: nothing new to step
                 pacer.tick()
                 continue
             c_prev = clock
-            dt_full = SCALES.time_to_full(dt_model)
-            v = (x - x_prev) / dt_full
+            clock_full = SCALES.time_to_full(clock)
+            v = (x - x_prev) / SCALES.time_to_full(dt_model)
             x_prev = x
-            h = dt_full / cfg.substeps
             fx = math.nan
             try:
-                for j in range(cfg.substeps):
-                    coupled, vel = translate(x0, x + v * j * h, v, 0)
+                steps = 0
+                while fem_t + 0.5 * h < clock_full + lead:
+                    # the coupled points at the step's end time, from the surge at `clock`
+                    coupled, vel = translate(x0, x + v * (fem_t + h - clock_full), v, 0)
                     f = fem.step(coupled.ravel(), vel.ravel(), fem_t, h).reshape(-1, 3)
                     fem_t += h
+                    steps += 1
                     fx = float(f[:, 0].sum())
+                if not steps:  # less than half a step of PLC time: keep the last force
+                    pacer.tick()
+                    continue
                 if cfg.inject_nan_at is not None and n >= cfg.inject_nan_at:
                     fx = math.nan
                 if cfg.inject_late_at is not None and n >= cfg.inject_late_at:
