@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .errors import RthmtError
+from .errors import ConfigError, RthmtError
 
 
 def _cmd_run(args) -> int:
@@ -53,10 +53,12 @@ def _cmd_bridge(args) -> int:
     from .pacing import pin_cpu
 
     pin_cpu(args.cpu)  # before pyads starts its receive thread, which inherits it
+    if not args.length_scale > 0:
+        raise ConfigError("must be > 0", "<command line>", "--length-scale")
     cfg = BridgeConfig(args.ams_net_id, args.ip, args.port, str(args.deck) if args.deck else "",
                        args.steps, args.step_s, args.substeps, args.max_late_steps,
                        args.inject_nan_at, args.inject_late_at,
-                       symbols=load_symbols(args.symbols))
+                       symbols=load_symbols(args.symbols), length_scale=args.length_scale)
     try:
         if args.roundtrip_bench:
             result = roundtrip_bench(cfg, args.steps)
@@ -200,6 +202,8 @@ def build_parser() -> argparse.ArgumentParser:
     bridge.add_argument("--roundtrip-bench", action="store_true",
                         help="measure the read/write round trip over --steps steps, no FEM")
     bridge.add_argument("--json-out", type=Path, default=None)
+    bridge.add_argument("--length-scale", type=float, default=30.0,
+                        help="the PLC's scaleDisp (lambda): 30 for the dry rig, 60 in water")
     bridge.add_argument("--cpu", type=int, default=None,
                         help="run the bridge on this CPU (on loopback: the twin's --ads-cpu)")
     bridge.set_defaults(func=_cmd_bridge)

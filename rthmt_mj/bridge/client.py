@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import RthmtError
 from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..pacing import Pacer
-from ..scaling import RIG as SCALES
+from ..scaling import RIG, Scales
 from .symbols import Symbols
 
 EXIT_LOST, EXIT_FEM, EXIT_LATE = 3, 4, 5
@@ -48,6 +48,9 @@ class BridgeConfig:
     local_ams_net_id: str = "127.0.0.1.1.2"
     connect_timeout_s: float = 30.0
     symbols: Symbols = Symbols()
+    # the PLC's length scale (its scaleDisp): full-scale time runs sqrt(lambda) slower; the
+    # surge and force cross the link at full scale, so time is all the bridge scales
+    length_scale: float = RIG.length
 
 
 class Connection:
@@ -139,6 +142,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
         # steps of h as that takes. A late read is caught up in more steps, an early one in
         # fewer; a step of another length rings the lines (a 3x longer one swung the force
         # by 1 MN through Newmark's velocity update and tripped the rig).
+        SCALES = Scales(length=cfg.length_scale)
         h = SCALES.time_to_full(cfg.step_s / cfg.substeps)
         lead = (cfg.substeps - 1) * h
         fem_t = SCALES.time_to_full(c_prev) + lead
