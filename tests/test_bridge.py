@@ -123,3 +123,25 @@ def test_fem_faults_write_the_safe_value_and_the_fault_symbol(tmp_path, flag, co
     # the safe force (0 N) is what the PLC holds after the fault
     assert (tripped["force_command_n"].iloc[5:] == 0.0).all()
     assert "fault" in json.loads((tmp_path / "bridge.json").read_text())
+
+
+def test_a_late_read_is_caught_up_in_steps_of_the_same_length():
+    """The bridge's FEM follows the PLC clock in fixed steps: three link steps of PLC time
+    at once give the same force as three on time (a longer step would ring the lines)."""
+    from rthmt_mj.bridge.client import step_to
+    from rthmt_mj.fem.system import MooringSystem
+
+    h, lead, v = 0.004 * 30 ** 0.5, 0.004 * 30 ** 0.5, 0.5  # full scale, 0.5 m/s surge
+    forces = []
+    for reads in ([1, 2, 3], [3]):  # on time, or one late read of three link steps
+        fem = MooringSystem.from_moordyn(DECK)
+        x0 = fem.coupled_x0.reshape(-1, 3).copy()
+        fem.initialize(x0.ravel())
+        fem_t, taken = lead, []
+        for k in reads:
+            clock = 2 * k * h
+            fem_t, steps, fx = step_to(fem, x0, fem_t, h, clock, lead, v * clock, v)
+            taken.append(steps)
+        forces.append(fx)
+        assert sum(taken) == 6
+    assert forces[1] == pytest.approx(forces[0], rel=1e-6)

@@ -122,6 +122,21 @@ def _ads_errors(pyads):
     return (pyads.ADSError, OSError, ConnectionError, RuntimeError)
 
 
+def step_to(fem, x0, fem_t: float, h: float, clock_full: float, lead: float, x: float,
+            v: float, fx: float = math.nan) -> tuple[float, int, float]:
+    """Step the FEM in steps of ``h`` from ``fem_t`` to ``clock_full + lead`` (full scale),
+    the coupled points at each step's end time moved from the surge ``x`` taken at
+    ``clock_full`` with velocity ``v``. Returns (FEM time, steps taken, last force x)."""
+    steps = 0
+    while fem_t + 0.5 * h < clock_full + lead:
+        coupled, vel = translate(x0, x + v * (fem_t + h - clock_full), v, 0)
+        f = fem.step(coupled.ravel(), vel.ravel(), fem_t, h).reshape(-1, 3)
+        fem_t += h
+        steps += 1
+        fx = float(f[:, 0].sum())
+    return fem_t, steps, fx
+
+
 def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
     """Returns the step statistics; raises BridgeFault (with an exit code) on a fault."""
     fem = MooringSystem.from_moordyn(cfg.deck)
@@ -165,14 +180,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
             x_prev = x
             fx = math.nan
             try:
-                steps = 0
-                while fem_t + 0.5 * h < clock_full + lead:
-                    # the coupled points at the step's end time, from the surge at `clock`
-                    coupled, vel = translate(x0, x + v * (fem_t + h - clock_full), v, 0)
-                    f = fem.step(coupled.ravel(), vel.ravel(), fem_t, h).reshape(-1, 3)
-                    fem_t += h
-                    steps += 1
-                    fx = float(f[:, 0].sum())
+                fem_t, steps, fx = step_to(fem, x0, fem_t, h, clock_full, lead, x, v, fx)
                 if not steps:  # less than half a step of PLC time: keep the last force
                     pacer.tick()
                     continue
