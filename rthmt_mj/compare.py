@@ -19,7 +19,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from .config import load_toml
+from .config import check_keys, load_toml
 from .errors import ConfigError
 from .scenario import load_scenario
 
@@ -38,19 +38,14 @@ def load_comparison(path: str | Path):
     path = Path(path)
     table = load_toml(path, "comparison file")
     src = str(path)
-    for key in table:
-        if key not in KEYS:
-            raise ConfigError(f"unknown key (known: {', '.join(sorted(KEYS))})", src, key)
+    check_keys(table, KEYS, src)
     cases = []
     raw = table.get("case")
     if not isinstance(raw, list) or not raw:
         raise ConfigError("needs at least one [[case]]", src, "case")
     for i, c in enumerate(raw):
         where = f"case[{i}]"
-        for key in c:
-            if key not in CASE_KEYS:
-                raise ConfigError(f"unknown key (known: {', '.join(sorted(CASE_KEYS))})", src,
-                                  f"{where}.{key}")
+        check_keys(c, CASE_KEYS, src, f"{where}.")
         for key in ("label", "scenario"):
             if not isinstance(c.get(key), str):
                 raise ConfigError("missing (a string)", src, f"{where}.{key}")
@@ -89,7 +84,7 @@ def run_comparison(path: str | Path, out: Path) -> list[dict]:
             summary = json.loads(summary_path.read_text())
         m = summary.get("metrics", summary)
         rows.append({"label": case.label, "folder": folder.name,
-                     **{k: m.get(k) for k in metrics}})
+                     **{k: m.get(k, summary.get(k)) for k in metrics}})
     (out / "comparison.json").write_text(json.dumps({"name": name, "description": description,
                                                      "rows": rows}, indent=2))
     (out / "comparison.md").write_text(markdown_table(rows, metrics))

@@ -139,6 +139,14 @@ def load_toml(path: str | Path, what: str = "scenario file") -> dict:
         raise ConfigError(f"TOML syntax error: {exc}", str(path)) from None
 
 
+def check_keys(table: dict, known, source: str, prefix: str = "") -> None:
+    """Every key of ``table`` is one of ``known``, or a ConfigError names it."""
+    for key in table:
+        if key not in known:
+            raise ConfigError(f"unknown key (known: {', '.join(sorted(known))})", source,
+                              f"{prefix}{key}")
+
+
 def parse_value(text: str) -> Any:
     """Parse an override's value as TOML (numbers, booleans, quoted strings, arrays); a bare
     word that is no TOML value is taken as a string (``drive.tuning=rthmt``)."""

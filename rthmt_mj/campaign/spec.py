@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import load_toml
+from ..config import check_keys, load_toml
 from ..errors import ConfigError
 from ..scenario import load_scenario
 
@@ -56,9 +56,7 @@ def load_campaign(path: str | Path) -> Campaign:
     path = Path(path)
     table = load_toml(path, "campaign file")
     src = str(path)
-    for key in table:
-        if key not in KEYS:
-            raise ConfigError(f"unknown key (known: {', '.join(sorted(KEYS))})", src, key)
+    check_keys(table, KEYS, src)
     if "scenario" not in table:
         raise ConfigError("missing", src, "scenario")
     scenario = (path.parent / table["scenario"]).resolve()
