@@ -39,10 +39,13 @@ def _rthmt_report(run_dir: Path, summary: dict, table, plt):
     t = table.column("t_s").to_numpy()
     col = lambda name: table.column(name).to_numpy()  # noqa: E731
     m = summary["metrics"]
+    sc = summary["scenario"]
+    floater = "hull" if sc["rig"].get("model") == "hull_in_water.xml" else "carriage"
+    force_scale = sc.get("scale", {}).get("force", 34.0)
     fig, axes = plt.subplots(5, 1, figsize=(11, 15),
                              gridspec_kw={"height_ratios": [3, 3, 3, 2, 1.8]})
     ax = axes[0]
-    ax.plot(t, col("surge_m"), lw=1, label="carriage surge (encoder)")
+    ax.plot(t, col("surge_m"), lw=1, label=f"{floater} surge (encoder)")
     ref = run_dir / "reference.parquet"
     if ref.exists():
         import pyarrow.parquet as pq
@@ -53,10 +56,10 @@ def _rthmt_report(run_dir: Path, summary: dict, table, plt):
     ax.set_title("Surge, model scale")
     ax.set_ylabel("m")
     ax = axes[1]
-    ax.plot(t, col("force_command_n"), lw=1, label="FEM force / 34^3 (command)")
+    ax.plot(t, col("force_command_n"), lw=1, label=f"FEM force / {force_scale:g}^3 (command)")
     ax.plot(t, col("ring_mooring_n"), lw=1, label="spring force, force rings (mooring part)")
     ax.plot(t, col("force_achieved_n"), lw=0.8, alpha=0.7, label="spring force, true")
-    ax.set_title("Mooring force on the carriage: FEM against springs")
+    ax.set_title(f"Mooring force on the {floater}: FEM against springs")
     ax.set_ylabel("N")
     ax = axes[2]
     ax.plot(t, col("target_left_m"), lw=1, label="mooring drive set point")
@@ -81,7 +84,7 @@ def _rthmt_report(run_dir: Path, summary: dict, table, plt):
             "link_delay_ms", "link_hold_ms", "damping_ratio", "reference_damping_ratio",
             "loop_real_time_factor")
     lines = [f"{summary['scenario']['name']} ({summary['scenario']['kind']}), "
-             f"{summary['scenario']['rig']['carriage_mass_kg']} kg carriage"]
+             f"{summary['scenario']['rig']['carriage_mass_kg']} kg {floater}"]
     for key in keys:
         if key in m and m[key] is not None:
             v = m[key]

@@ -10,7 +10,7 @@ import numpy as np
 
 SERIES = {  # channel -> (entity, label)
     "surge_m": ("series/surge/carriage", "surge [m]"),
-    "force_command_n": ("series/force/fem_command", "FEM force / 34^3 [N]"),
+    "force_command_n": ("series/force/fem_command", "FEM force, model scale [N]"),
     "ring_mooring_n": ("series/force/springs_rings", "spring force, rings [N]"),
     "force_achieved_n": ("series/force/springs_true", "spring force, true [N]"),
     "target_left_m": ("series/drive/mooring_set_point", "mooring drive set point [m]"),
