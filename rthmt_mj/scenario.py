@@ -174,6 +174,13 @@ def _check(s: Scenario, source: str) -> None:
         raise ConfigError("the PLC cycle must be an integer multiple of rig.physics_step_s",
                           source, "cycle_s")
     r = s.rig
+    if s.kind == "rthmt_2dof":
+        if r.model != "rig.xml":
+            raise ConfigError("the 2-DOF rig has its own model (models/rig_2dof.xml); leave "
+                              "rig.model at \"rig.xml\"", source, "rig.model")
+        if s.rthmt.waves == "series":
+            raise ConfigError("the 2-DOF rig runs the environmental sine or no waves", source,
+                              "rthmt.waves")
     if s.water.waves != "none" and r.model != "hull_in_water.xml":
         raise ConfigError("waves in the basin need a hull: rig.model = \"hull_in_water.xml\"",
                           source, "water.waves")

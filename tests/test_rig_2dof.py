@@ -75,3 +75,14 @@ def test_2dof_set_point_limit_trips_all_four_drives():
     assert "environmental drive set point" in m["trip_cause"]
     assert m["drives_off_time_s"] == pytest.approx(m["trip_time_s"], abs=0.0011)
     assert math.isfinite(data["surge_m"][-1])
+
+
+@pytest.mark.parametrize("override, key", [
+    ('rig.model="hull_in_water.xml"', "rig.model"),
+    ('rthmt.waves="series"', "rthmt.waves"),
+])
+def test_2dof_scenario_refuses_what_it_cannot_run(override, key):
+    from rthmt_mj.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=key):
+        load_scenario(SCENARIOS / "rthmt_2dof.toml", [override])
