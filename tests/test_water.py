@@ -168,3 +168,20 @@ def test_bad_water_input_names_the_key(tmp_path):
         scenario = load_scenario(SCENARIOS / "decay_in_water.toml", ["rig.carriage_mass_kg=600"])
         run_scenario(scenario, out_dir=out)
     assert not out.exists()
+
+
+def test_recording_draws_the_hull_from_its_model(tmp_path):
+    from rerun.chunk import RrdReader
+
+    from rthmt_mj.run import Viewer
+
+    s = load_scenario(SCENARIOS / "decay_in_water.toml", ["duration_s=2"])
+    run_scenario(s, out_dir=tmp_path / "run", report=False, viewer=Viewer(save=True))
+    counts = {}
+    for chunk in RrdReader(tmp_path / "run" / "recording.rrd").stream():
+        counts[chunk.entity_path] = counts.get(chunk.entity_path, 0) + chunk.num_rows
+    assert counts["/rig/model/hull"] == 2 * 50  # its pose at 50 Hz
+    assert counts["/rig/model/springs"] == 2 * 50
+    for geom in ("column_fl", "pontoon_port", "deck"):
+        assert counts[f"/rig/model/hull/{geom}"] == 1  # drawn once, in the hull's frame
+    assert "/rig/wagons" not in counts  # not rig.xml's three wagons

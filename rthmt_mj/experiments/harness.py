@@ -87,9 +87,11 @@ class Bench:
         else:
             self.rows.append(row)
         if self.observer is not None:
-            self.observer.cycle(self._k, row, (self._home[0] + qp[mdl.q_left],
-                                               self._home[1] + qp[mdl.q_carriage],
-                                               self._home[2] + qp[mdl.q_right]), (tl, tr))
+            if self._k == 0 and mdl.hydro is not None:  # the hull: its own model drawn
+                self.observer.attach(mdl.model, d)
+            self.observer.cycle(self._k, row, None if mdl.hydro is not None else (
+                self._home[0] + qp[mdl.q_left], self._home[1] + qp[mdl.q_carriage],
+                self._home[2] + qp[mdl.q_right]), (tl, tr))
         self._k += 1
 
     def run_for(self, seconds: float) -> None:

@@ -215,6 +215,9 @@ class HybridRun:
         # a run paused by the machine carries on at real time rather than racing
         pacer = Pacer(s.cycle_s, slack_s=2 * s.cycle_s) if self.realtime else None
         bodies = [mdl.model.body(n).id for n in ("drive_left", mdl.floater_body, "drive_right")]
+        generic_scene = self.observer is not None and mdl.hydro is not None
+        if generic_scene:  # the hull: its own model drawn, not rig.xml's wagons
+            self.observer.attach(mdl.model, d)
         home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
         for k in range(n):
             t = k * s.cycle_s
@@ -286,8 +289,9 @@ class HybridRun:
             else:
                 result.rows.append(row)
             if self.observer is not None:
-                self.observer.cycle(k, row, (home[0] + qp[q_l], home[1] + qp[q_c], home[2] + qp[q_r]),
-                                    (tl, tr), self._mooring_state if self.fem_active else None)
+                self.observer.cycle(k, row, None if generic_scene else (
+                    home[0] + qp[q_l], home[1] + qp[q_c], home[2] + qp[q_r]),
+                    (tl, tr), self._mooring_state if self.fem_active else None)
             if result.end_stop_time_s is None and not stop_lo < qp[q_c] < stop_hi:
                 result.end_stop_time_s = d.time
             if tripped and not trip_seen:

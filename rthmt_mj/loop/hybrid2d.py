@@ -169,6 +169,8 @@ class HybridRun2D:
         k_spring = s.rig.spring_stiffness_n_per_m
         trip_seen = False
         env0 = None
+        if self.observer is not None:
+            self.observer.attach(rig.model, rig.data)
         for k in range(n):
             t = k * s.cycle_s
             if not self.sequence.finished:

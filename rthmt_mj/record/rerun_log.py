@@ -81,6 +81,18 @@ class RerunLogger:
             self.rec.log(ent, rr.SeriesLines(names=label), static=True)
         self._static_rig()
         self.trips = 0
+        self.scene = None  # an MjcfScene, for models other than rig.xml (attach)
+        self._data = None
+
+    def attach(self, model, data) -> None:
+        """Draw this MuJoCo model (the hull in its basin, the 2-DOF rig) from its bodies'
+        poses instead of rig.xml's three wagons."""
+        from .mjcf_scene import MjcfScene
+
+        self.rec.log("rig/rail", self.rr.Clear(recursive=False), static=True)
+        self.rec.log("rig/end_stops", self.rr.Clear(recursive=False), static=True)
+        self.scene = MjcfScene(self.rr, self.rec, model, root="rig/model")
+        self._data = data
 
     def _static_rig(self):
         rr = self.rr
@@ -103,7 +115,9 @@ class RerunLogger:
             self._t.append(row[0])
             for buf, (col, _) in zip(self._v, self.series):
                 buf.append(row[col])
-        if rig_positions is not None and k % self.scene_every == 0:
+        if self.scene is not None and k % self.scene_every == 0:
+            self.scene.sample(row[0], self._data)
+        elif rig_positions is not None and k % self.scene_every == 0:
             self._scene_t.append(row[0])
             self._scene.append((rig_positions, spring_tensions))
         if mooring is not None and k % self.mooring_every == 0:
@@ -158,6 +172,9 @@ class RerunLogger:
         self.trips += 1
 
     def flush(self) -> None:
+        if self.scene is not None:
+            n = self.scene.flush()
+            self.counts["/rig/model"] = self.counts.get("/rig/model", 0) + n
         self._send_scene()
         self._send_mooring()
         if not self._t:
