@@ -6,7 +6,7 @@ import pytest
 
 from rthmt_mj.fem.analysis import horizontal_equilibrium
 from rthmt_mj.fem.system import MooringSystem
-from rthmt_mj.loop.hybrid2d import CHANNELS_2DOF, HybridRun2D, metrics_2dof
+from rthmt_mj.loop.hybrid2d import CHANNELS_2DOF, HybridRun2D, metrics_2dof, reference_2dof
 from rthmt_mj.rig.params import DriveConfig, RigConfig
 from rthmt_mj.rig.rig2d import Rig2D
 from rthmt_mj.scenario import load_scenario
@@ -16,11 +16,15 @@ from conftest import SCENARIOS
 DRIVE_ON = 0b1110_0000_0000_0000
 
 
-def run_2dof(*overrides):
+def run_2dof(*overrides, reference=False):
     s = load_scenario(SCENARIOS / "rthmt_2dof.toml", list(overrides))
-    result = HybridRun2D(s).run()
+    hybrid = HybridRun2D(s)
+    result = hybrid.run()
     data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}
-    return result, data, metrics_2dof(s, result, data)
+    m = metrics_2dof(s, result, data)
+    if reference:
+        m.update(reference_2dof(s, hybrid, result, data)["metrics"])
+    return result, data, m
 
 
 def test_cross_table_keeps_each_spring_pair_on_its_axis():
@@ -53,13 +57,22 @@ def test_mooring_equilibrium_balances_the_as_built_lines():
 
 
 def test_2dof_run_off_axis_completes_with_a_sway_force():
-    result, data, m = run_2dof("duration_s=20")
+    result, data, m = run_2dof("duration_s=20", reference=True)
     assert m["outcome"] == "completed", m["trip_cause"]
     assert not data["trip"].any()
     ratio = m["fem_force_y_rms_full_n"] / m["fem_force_x_rms_full_n"]
     assert ratio > 0.25  # tan 30 deg = 0.58 for a mooring alike in x and y
     assert m["sway_rms_m"] > 0.005
     assert m["J2_x"] < 0.2 and m["J2_y"] < 0.2
+    # dry friction holds the carriage off the reference, the more on the less loaded axis
+    assert 0.05 < m["J4_x"] < m["J4_y"]
+
+
+def test_2dof_reference_is_what_the_rig_does_without_friction():
+    m = run_2dof("duration_s=20", "rig.friction_static_n=0", "rig.friction_kinetic_n=0",
+                 reference=True)[2]
+    assert m["outcome"] == "completed"
+    assert m["J4_x"] < 0.05 and m["J4_y"] < 0.05
 
 
 def test_2dof_head_on_waves_leave_sway_nearly_unloaded():

@@ -237,6 +237,35 @@ class HybridRun2D:
         return result
 
 
+def reference_2dof(s: Scenario, hybrid: HybridRun2D, result: HybridResult, data: dict) -> dict:
+    """The numerical reference from the start of RTHMT (rthmt_mj.loop.reference.simulate_2d)
+    and J4/J5 per axis against it; the environmental forces are the springs' share that the
+    environmental drives put on the carriage (k times their displacement)."""
+    from . import criteria
+    from .reference import simulate_2d
+
+    t = data["t_s"]
+    i0 = int(np.searchsorted(t, result.run_time_s + 0.5 * s.cycle_s))
+    end = result.trip_time_s if result.trip_time_s is not None else t[-1]
+    stop = int(np.searchsorted(t, end)) - i0
+    if not s.reference.enabled or stop < 100:
+        return {}
+    k = s.rig.spring_stiffness_n_per_m
+    env_x = k * (data["drive_right_m"][i0:] - data["drive_right_m"][i0])
+    env_y = k * (data["drive_back_m"][i0:] - data["drive_back_m"][i0])
+    fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
+                                     friction=s.fem.seabed_friction)
+    start = (float(data["surge_m"][i0]), float(data["sway_m"][i0]))
+    ref = simulate_2d(fem, hybrid.x0, tuple(hybrid.rig.axis_mass_kg), start, env_x, env_y,
+                      s.cycle_s, s.reference.fem_step_s, hybrid.scales)
+    out = {"t_s": t[i0:], "surge_m": ref[:, 0], "sway_m": ref[:, 1]}
+    m = {}
+    for axis, name in ((0, "surge"), (1, "sway")):
+        r = criteria.response(data[f"{name}_m"][i0:i0 + stop], ref[:stop, axis])
+        m[f"J4_{'xy'[axis]}"], m[f"J5_{'xy'[axis]}"] = r["J4"], r["J5"]
+    return {"metrics": m, "series": out}
+
+
 def metrics_2dof(s: Scenario, result: HybridResult, data: dict) -> dict:
     t = data["t_s"]
     m = {"outcome": result.outcome, "trip_cause": result.trip_cause,
@@ -273,4 +302,12 @@ def run_rthmt_2dof(s: Scenario, run_dir, observer=None) -> dict:
         writer.close()
     table = read_timeseries(run_dir.path)
     data = {k: table.column(k).to_numpy() for k in table.column_names}
-    return metrics_2dof(s, result, data)
+    metrics = metrics_2dof(s, result, data)
+    ref = reference_2dof(s, hybrid, result, data)
+    if ref:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        metrics.update(ref["metrics"])
+        pq.write_table(pa.table(ref["series"]), run_dir.path / "reference.parquet")
+    return metrics

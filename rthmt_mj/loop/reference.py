@@ -88,3 +88,37 @@ def simulate(fem: MooringSystem, floater, surge0_m: float, env_force_n: np.ndarr
         x, v = floater.step(f + env_force_n[k], dt_s)
         out[k] = x
     return out
+
+
+def simulate_2d(fem: MooringSystem, x0: np.ndarray, masses_kg: tuple[float, float],
+                start_m: tuple[float, float], env_x_n: np.ndarray, env_y_n: np.ndarray,
+                dt_s: float, fem_step_s: float, scales: Scales = RIG) -> np.ndarray:
+    """The 2-DOF rig's reference: the carriage as a point mass in surge and sway (each axis
+    with its yoke's mass), the FEM's coupled points ``x0`` (n, 3) moved in x and y, the
+    environmental forces per cycle. Returns (n, 2) surge and sway, model scale."""
+    from .hybrid2d import move
+
+    n = len(env_x_n)
+    ratio = max(1, int(round(fem_step_s / dt_s)))
+    h_full = scales.time_to_full(ratio * dt_s)
+    floaters = [PointMass(masses_kg[0], start_m[0]), PointMass(masses_kg[1], start_m[1])]
+    coupled, _ = move(x0, scales.length_to_full(start_m[0]), scales.length_to_full(start_m[1]))
+    f = fem.initialize(coupled.ravel()).reshape(-1, 3)
+    f_prev = f_next = scales.force_to_model(1.0) * np.array([f[:, 0].sum(), f[:, 1].sum()])
+    out = np.empty((n, 2))
+    t_full = 0.0
+    pos, vel = list(start_m), [0.0, 0.0]
+    for k in range(n):
+        j = k % ratio
+        if j == 0:
+            coupled, v = move(x0, scales.length_to_full(pos[0]), scales.length_to_full(pos[1]),
+                              scales.velocity_to_full(vel[0]), scales.velocity_to_full(vel[1]))
+            f_prev = f_next
+            f = fem.step(coupled.ravel(), v.ravel(), t_full, h_full).reshape(-1, 3)
+            t_full += h_full
+            f_next = scales.force_to_model(1.0) * np.array([f[:, 0].sum(), f[:, 1].sum()])
+        force = f_prev + (f_next - f_prev) * (j + 0.5) / ratio
+        for axis, env in ((0, env_x_n[k]), (1, env_y_n[k])):
+            pos[axis], vel[axis] = floaters[axis].step(float(force[axis]) + env, dt_s)
+        out[k] = pos
+    return out

@@ -62,8 +62,10 @@ class Rig2D:
         mujoco.mj_forward(m, d)
         self.drives = [Drive(drive, rig.end_switch_m) for _ in DRIVES]
         self.stiction = []
+        self.axis_mass_kg = []  # what moves along each axis: the carriage and that axis' yoke
         for (_, act, yoke), dof in zip(AXES, self.dof_axis):
             mass = rig.carriage_mass_kg + float(m.body_mass[m.body(yoke).id])
+            self.axis_mass_kg.append(mass)
             m.dof_frictionloss[dof] = rig.friction_kinetic_n
             self.stiction.append(Stiction(m, d, m.actuator(act).id, dof, rig.friction_static_n,
                                           rig.friction_kinetic_n, rig.stick_velocity_m_per_s,
