@@ -37,7 +37,7 @@ class WaterConfig:
     hs_full_m: float = field(14.7, check=positive, doc="[table 4.2] ULS")
     tp_full_s: float = field(17.2, check=positive, doc="[table 4.2] ULS")
     jonswap_gamma: float = field(3.3, check=positive, doc="[assumption] DNV default")
-    components: int = field(100, doc="JONSWAP components (random phases from the seed)")
+    components: int = field(100, check=positive, doc="JONSWAP components (random phases from the seed)")
     waves_start_s: float = field(2.0, check=non_negative, doc="model time the waves start")
     ramp_s: float = field(10.0, check=non_negative, doc="smooth start of the waves")
     # Slow drift, Newman's approximation: F(t) = C 0.5 rho g B |A(t)|^2, A the complex wave
