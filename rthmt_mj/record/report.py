@@ -160,9 +160,19 @@ def make_report(run_dir: str | Path) -> Path:
     panels = _panels(kind)
     fig, axes = plt.subplots(len(panels) + 1, 1, figsize=(11, 3.0 * (len(panels) + 1)),
                              gridspec_kw={"height_ratios": [3] * len(panels) + [1.6]})
-    for ax, (title, columns, unit) in zip(axes, panels):
+    ref_path = run_dir / "reference.parquet"
+    ref = None
+    if kind == "rthmt_2dof" and ref_path.exists():
+        import pyarrow.parquet as pq
+
+        ref = pq.read_table(ref_path)
+    for i, (ax, (title, columns, unit)) in enumerate(zip(axes, panels)):
         for column, label in columns:
             ax.plot(t, table.column(column).to_numpy(), label=label, lw=1)
+        if ref is not None and i == 0:  # the carriage against its numerical reference
+            for column in ("surge_m", "sway_m"):
+                ax.plot(ref.column("t_s").to_numpy(), ref.column(column).to_numpy(), lw=0.8,
+                        ls="--", label=f"{column[:-2]}, numerical reference")
         ax.set_title(title)
         ax.set_ylabel(unit)
         ax.grid(alpha=0.3)
