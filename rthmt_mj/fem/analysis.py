@@ -55,10 +55,7 @@ def horizontal_equilibrium(fem: MooringSystem, tol_n: float = 100.0, step_m: flo
     x0 = fem.coupled_x0.reshape(-1, 3).copy()
 
     def force(d):
-        x = x0.copy()
-        x[:, 0] += d[0]
-        x[:, 1] += d[1]
-        f = fem.initialize(x.ravel()).reshape(-1, 3)
+        f = fem.initialize(translate(x0, d)[0].ravel()).reshape(-1, 3)
         return np.array([f[:, 0].sum(), f[:, 1].sum()])
 
     d = np.zeros(2)

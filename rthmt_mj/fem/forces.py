@@ -43,6 +43,14 @@ class Environment:
     rayleigh_stiffness_s: float = 0.0
 
 
+def soft_ramp(x: np.ndarray, e0: float) -> tuple[np.ndarray, np.ndarray]:
+    """max(x, 0) with a C1 blend over +-e0, so Newton sees no kink: (value, slope). Used for
+    tension-only strain and seabed penetration; rthmt_mj.fem.kernels has the scalar twin."""
+    value = np.where(x > e0, x, np.where(x < -e0, 0.0, np.clip(x + e0, 0.0, None) ** 2 / (4 * e0)))
+    slope = np.where(x > e0, 1.0, np.where(x < -e0, 0.0, (x + e0) / (2 * e0)))
+    return value, slope
+
+
 def current_at(env: Environment, z: np.ndarray) -> np.ndarray | None:
     """Current velocity (n, 3) at heights ``z`` (negative below the surface), or None."""
     if not env.current_profile:
@@ -91,8 +99,7 @@ class Evaluator:
 
     def damper_engagement(self, X: np.ndarray) -> np.ndarray:
         raw = -self.env.depth_m - X[:, 2]
-        p0 = SEABED_BLEND_M
-        return np.where(raw > p0, 1.0, np.where(raw < -p0, 0.0, (raw + p0) / (2 * p0)))
+        return soft_ramp(raw, SEABED_BLEND_M)[1]
 
     def tangents(self, X: np.ndarray) -> np.ndarray:
         dX = X[self.mesh.b] - X[self.mesh.a]
@@ -117,9 +124,7 @@ class Evaluator:
         EA = np.where(self.broken, 0.0, m.EA)
         ba = np.where(self.broken, 0.0, self.ba)
         # tension-only, with a C1 blend over +-SLACK_STRAIN so that Newton sees no kink
-        e0 = SLACK_STRAIN
-        blend = np.clip(strain + e0, 0.0, None) ** 2 / (4 * e0)
-        elastic = np.where(strain > e0, strain, np.where(strain < -e0, 0.0, blend))
+        elastic, slope = soft_ramp(strain, SLACK_STRAIN)
         T = EA * elastic + ba * ldot / m.L0
         Tt = T[:, None] * t
         F = self.node_weight.copy()
@@ -156,10 +161,8 @@ class Evaluator:
         # seabed: spring-damper normal force, regularized Coulomb friction
         # seabed penetration, C1-blended over +-SEABED_BLEND_M
         raw = -env.depth_m - X[:, 2]
-        p0 = SEABED_BLEND_M
-        pen = np.where(raw > p0, raw, np.where(raw < -p0, 0.0, (raw + p0) ** 2 / (4 * p0)))
-        dpen = np.where(raw > p0, 1.0, np.where(raw < -p0, 0.0, (raw + p0) / (2 * p0)))
-        contact = raw > -p0
+        pen, dpen = soft_ramp(raw, SEABED_BLEND_M)
+        contact = raw > -SEABED_BLEND_M
         if damper_engagement is not None:
             contact = contact | (damper_engagement > 0)
         Kz = np.zeros(len(X))
@@ -185,7 +188,6 @@ class Evaluator:
             return F, T, None
 
         # tangent blocks
-        slope = np.where(strain > e0, 1.0, np.where(strain < -e0, 0.0, (strain + e0) / (2 * e0)))
         EAL = EA * slope / m.L0
         geo = np.maximum(T, 0.0) / length
         Ke = EAL[:, None, None] * tt + geo[:, None, None] * (EYE - tt)

@@ -28,6 +28,16 @@ def _add_block(ab, k1, k2, blk, scale):
 
 
 @njit(cache=True)
+def _soft_ramp(x, e0):
+    """max(x, 0) with a C1 blend over +-e0: (value, slope), as forces.soft_ramp."""
+    if x > e0:
+        return x, 1.0
+    if x < -e0:
+        return 0.0, 0.0
+    return (x + e0) ** 2 / (4 * e0), (x + e0) / (2 * e0)
+
+
+@njit(cache=True)
 def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n, madd_t,
                       node_weight, contact_area, mass_iso, node_cda, dof_node, broken,
                       depth, rho, kbot, cbot, mu, vfric, ray_m, slack_strain, seabed_blend,
@@ -58,16 +68,7 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
         strain = length / L0[e] - 1.0
         ea = 0.0 if broken[e] else EA[e]
         ba = 0.0 if broken[e] else BA[e]
-        e0 = slack_strain
-        if strain > e0:
-            elastic = strain
-            slope = 1.0
-        elif strain < -e0:
-            elastic = 0.0
-            slope = 0.0
-        else:
-            elastic = (strain + e0) ** 2 / (4 * e0)
-            slope = (strain + e0) / (2 * e0)
+        elastic, slope = _soft_ramp(strain, slack_strain)
         ten = ea * elastic + ba * ldot / L0[e]
         T[e] = ten
         F[ia, 0] += ten * t0
@@ -143,15 +144,7 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
         raw = -depth - X[n, 2]
         p0 = seabed_blend
         if raw > -p0 or engage[n] > 0:
-            if raw > p0:
-                pen = raw
-                dpen = 1.0
-            elif raw < -p0:
-                pen = 0.0
-                dpen = 0.0
-            else:
-                pen = (raw + p0) ** 2 / (4 * p0)
-                dpen = (raw + p0) / (2 * p0)
+            pen, dpen = _soft_ramp(raw, p0)
             area = contact_area[n]
             fz = (kbot * pen - cbot * engage[n] * V[n, 2]) * area
             F[n, 2] += fz

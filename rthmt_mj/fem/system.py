@@ -26,13 +26,19 @@ from .forces import Environment, Evaluator
 from .model import COUPLED, FREE, build_mesh
 
 
-def translate(x0: np.ndarray, offset: float, velocity: float = 0.0, axis: int = 0):
+def translate(x0: np.ndarray, offset, velocity=0.0, axis: int = 0):
     """Coupled points ``x0`` (n, 3) moved rigidly by ``offset`` along ``axis`` and their
-    velocity (n, 3): the prescribed motion of the analyses, the loop and the bridge."""
+    velocity (n, 3): the prescribed motion of the analyses, the loops and the bridge. A
+    sequence ``offset`` (and ``velocity``) moves along x, y[, z] from ``axis`` on."""
     x = np.array(x0, dtype=float).reshape(-1, 3)
-    x[:, axis] += offset
     v = np.zeros_like(x)
-    v[:, axis] = velocity
+    if np.ndim(offset):
+        k = len(offset)
+        x[:, axis:axis + k] += offset
+        v[:, axis:axis + k] = velocity
+    else:
+        x[:, axis] += offset
+        v[:, axis] = velocity
     return x, v
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..pacing import Pacer
-from ..rig.drive import STATUS_FOLLOWING
+from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.rig import Commands, Rig
 from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
@@ -88,6 +88,22 @@ class HybridResult:
     release_time_s: float | None = None
     fem_steps: int = 0
     link_delays_s: list = field(default_factory=list)
+
+
+def note_trip(result: HybridResult, plc, cause_code: int, causes: dict, t_s: float,
+              observer=None) -> None:
+    """The first trip of a run into its result: failed (the PLC stopped on an exception) or
+    tripped (the ST program's TripCause, with the FEM's error if it had one)."""
+    result.trip_time_s = t_s
+    if plc.stopped:
+        result.outcome, result.trip_cause = "failed", f"PLC stopped: {plc.fault}"
+    else:
+        result.outcome = "tripped"
+        result.trip_cause = causes.get(cause_code, f"trip cause {cause_code}")
+        if result.fem_error:
+            result.trip_cause += f" ({result.fem_error})"
+    if observer is not None:
+        observer.event(t_s, f"trip: {result.trip_cause}")
 
 
 class HybridRun:
@@ -296,20 +312,10 @@ class HybridRun:
                 result.end_stop_time_s = d.time
             if tripped and not trip_seen:
                 trip_seen = True
-                result.trip_time_s = d.time
-                if plc.stopped:
-                    result.outcome = "failed"
-                    result.trip_cause = f"PLC stopped: {plc.fault}"
-                else:
-                    result.outcome = "tripped"
-                    code = int(self.sym_cause.get())
-                    result.trip_cause = TRIP_CAUSES.get(code, f"trip cause {code}")
-                    if result.fem_error:
-                        result.trip_cause += f" ({result.fem_error})"
-                if self.observer is not None:
-                    self.observer.event(d.time, f"trip: {result.trip_cause}")
+                note_trip(result, plc, int(self.sym_cause.get()), TRIP_CAUSES, d.time,
+                          self.observer)
             if trip_seen and result.drives_off_time_s is None and not (
-                    inp.wStatusWord1 & 2 or inp.wStatusWord2 & 2):
+                    inp.wStatusWord1 & STATUS_TORQUE or inp.wStatusWord2 & STATUS_TORQUE):
                 result.drives_off_time_s = d.time
             if trip_seen and d.time - result.trip_time_s >= s.rthmt.stop_after_trip_s:
                 break

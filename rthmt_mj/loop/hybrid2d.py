@@ -13,14 +13,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fem.system import FEMDivergence, MooringSystem
+from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..plc.iomap import load_iomap
 from ..plc.runtime import PLC
-from ..rig.drive import STATUS_FOLLOWING
+from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.rig2d import Rig2D
 from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
-from .hybrid import HybridResult, deck_path, mooring_state
+from .hybrid import HybridResult, deck_path, mooring_state, note_trip
 from .link import Link
 from .plc_setup import Sequence, Step
 
@@ -49,16 +49,6 @@ CHANNELS_2DOF = {
 def plc_2dof(cycle_s: float = 0.001) -> PLC:
     return PLC.from_files(sorted(ST_2DOF.glob("*.st")), ["MAIN"], cycle_s=cycle_s,
                           iomap=load_iomap(ST_2DOF / "rig_io.toml"))
-
-
-def move(x0: np.ndarray, dx: float, dy: float, vx: float = 0.0, vy: float = 0.0):
-    """Coupled points moved rigidly by (dx, dy) and their velocity."""
-    x = np.array(x0, dtype=float).reshape(-1, 3)
-    x[:, 0] += dx
-    x[:, 1] += dy
-    v = np.zeros_like(x)
-    v[:, 0], v[:, 1] = vx, vy
-    return x, v
 
 
 def start_up(s: Scenario) -> Sequence:
@@ -100,7 +90,7 @@ class HybridRun2D:
         from ..fem.analysis import horizontal_equilibrium
 
         self.equilibrium_full_m = horizontal_equilibrium(self.fem)
-        self.x0, _ = move(self.fem.coupled_x0, *self.equilibrium_full_m)
+        self.x0, _ = translate(self.fem.coupled_x0, self.equilibrium_full_m)
         self.link = Link(s.link, s.cycle_s, self.rng)
         self.writer = writer
         self.sequence = start_up(s)
@@ -126,7 +116,7 @@ class HybridRun2D:
     def _start_fem(self, t_s: float) -> None:
         """Static equilibrium where the carriage is (thesis 6.3: no jump at the start)."""
         x, y = self._read_surge_sway()
-        coupled, _ = move(self.x0, x, y)
+        coupled, _ = translate(self.x0, (x, y))
         self.last_force = self._force(self.fem.initialize(coupled.ravel()))
         self.link.reset(self.last_force)
         self.sym["MAIN.ForceXFromFEM"].set(self.last_force[0])
@@ -143,7 +133,7 @@ class HybridRun2D:
         self.prev = (x, y)
         for j in range(self.s.link.substeps):
             lead = j * self.h_full
-            coupled, vel = move(self.x0, x + vx * lead, y + vy * lead, vx, vy)
+            coupled, vel = translate(self.x0, (x + vx * lead, y + vy * lead), (vx, vy))
             try:
                 f = self.fem.step(coupled.ravel(), vel.ravel(), self.fem_time_full, self.h_full)
             except FEMDivergence as exc:
@@ -174,7 +164,7 @@ class HybridRun2D:
         for k in range(n):
             t = k * s.cycle_s
             if not self.sequence.finished:
-                following = all(rig.inputs[f"status_{i}"] & STATUS_FOLLOWING for i in range(1, 5))
+                following = all(rig.inputs[key] & STATUS_FOLLOWING for key in rig.status_keys)
                 for step in self.sequence.due(t, {"drives_following": following}):
                     for name, value in step.writes.items():
                         plc.write(name, value)
@@ -216,19 +206,10 @@ class HybridRun2D:
                                     (lambda: mooring_state(self.fem)) if self.fem_active else None)
             if tripped and not trip_seen:
                 trip_seen = True
-                result.trip_time_s = rig.time_s
-                if plc.stopped:
-                    result.outcome, result.trip_cause = "failed", f"PLC stopped: {plc.fault}"
-                else:
-                    code = int(sym["GVL.TripCause"].get())
-                    result.outcome = "tripped"
-                    result.trip_cause = TRIP_CAUSES_2DOF.get(code, f"trip cause {code}")
-                    if result.fem_error:
-                        result.trip_cause += f" ({result.fem_error})"
-                if self.observer is not None:
-                    self.observer.event(rig.time_s, f"trip: {result.trip_cause}")
+                note_trip(result, plc, int(sym["GVL.TripCause"].get()), TRIP_CAUSES_2DOF,
+                          rig.time_s, self.observer)
             if trip_seen and result.drives_off_time_s is None and not any(
-                    rig.inputs[f"status_{i}"] & 2 for i in range(1, 5)):
+                    rig.inputs[key] & STATUS_TORQUE for key in rig.status_keys):
                 result.drives_off_time_s = rig.time_s
             if trip_seen and rig.time_s - result.trip_time_s >= s.rthmt.stop_after_trip_s:
                 break

@@ -96,13 +96,11 @@ def simulate_2d(fem: MooringSystem, x0: np.ndarray, masses_kg: tuple[float, floa
     """The 2-DOF rig's reference: the carriage as a point mass in surge and sway (each axis
     with its yoke's mass), the FEM's coupled points ``x0`` (n, 3) moved in x and y, the
     environmental forces per cycle. Returns (n, 2) surge and sway, model scale."""
-    from .hybrid2d import move
-
     n = len(env_x_n)
     ratio = max(1, int(round(fem_step_s / dt_s)))
     h_full = scales.time_to_full(ratio * dt_s)
     floaters = [PointMass(masses_kg[0], start_m[0]), PointMass(masses_kg[1], start_m[1])]
-    coupled, _ = move(x0, scales.length_to_full(start_m[0]), scales.length_to_full(start_m[1]))
+    coupled, _ = translate(x0, [scales.length_to_full(x) for x in start_m])
     f = fem.initialize(coupled.ravel()).reshape(-1, 3)
     f_prev = f_next = scales.force_to_model(1.0) * np.array([f[:, 0].sum(), f[:, 1].sum()])
     out = np.empty((n, 2))
@@ -111,8 +109,8 @@ def simulate_2d(fem: MooringSystem, x0: np.ndarray, masses_kg: tuple[float, floa
     for k in range(n):
         j = k % ratio
         if j == 0:
-            coupled, v = move(x0, scales.length_to_full(pos[0]), scales.length_to_full(pos[1]),
-                              scales.velocity_to_full(vel[0]), scales.velocity_to_full(vel[1]))
+            coupled, v = translate(x0, [scales.length_to_full(x) for x in pos],
+                                   [scales.velocity_to_full(u) for u in vel])
             f_prev = f_next
             f = fem.step(coupled.ravel(), v.ravel(), t_full, h_full).reshape(-1, 3)
             t_full += h_full

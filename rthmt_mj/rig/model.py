@@ -25,6 +25,39 @@ FLOATERS = (("carriage", "carriage_slide", "carriage_stiction"),
             ("hull", "hull_surge", "hull_stiction"))
 
 
+def configure(m: mujoco.MjModel, d: mujoco.MjData, c: RigConfig, floater: str,
+              drives: list[tuple[str, int, int, float]]) -> None:
+    """A RigConfig into a loaded rig model (1-DOF, hull or 2-DOF): physics step, the floater's
+    mass (inertia scaled with it), the drive wagons' mass and friction, the drives placed so
+    that each spring spans ``spring_length_home_m`` at home, the springs' stiffness and rest
+    length. ``drives``: (drive body, its spring's tendon id, the axis it moves along, the
+    side it sits on: -1 or +1)."""
+    m.opt.timestep = c.physics_step_s
+    for body, mass in [(floater, c.carriage_mass_kg)] + [(n, c.drive_wagon_mass_kg)
+                                                          for n, *_ in drives]:
+        b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body)
+        m.body_inertia[b] *= mass / m.body_mass[b]
+        m.body_mass[b] = mass
+    mujoco.mj_forward(m, d)
+    for name, ten, axis, sign in drives:
+        j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{name}_slide")
+        m.dof_frictionloss[m.jnt_dofadr[j]] = c.drive_wagon_friction_n
+        b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+        m.body_pos[b, axis] += sign * (c.spring_length_home_m - d.ten_length[ten])
+        m.tendon_stiffness[ten] = c.spring_stiffness_n_per_m if c.springs_attached else 0.0
+        m.tendon_lengthspring[ten] = c.spring_length_home_m - c.spring_preelongation_m
+
+
+def spring_range_warning(c: RigConfig, names, lengths, t_s: float) -> str:
+    """The first spring outside its linear range, as the run's warning ("" if none)."""
+    if not c.springs_attached:
+        return ""
+    for name, length in zip(names, lengths):
+        if not c.spring_linear_min_m <= length <= c.spring_linear_max_m:
+            return f"{name} left its linear range at t={t_s:.3f} s (length {length:.3f} m)"
+    return ""
+
+
 class RigModel:
     """MjModel + MjData with accessors in physical terms (model scale). ``water`` and
     ``scales`` are needed for a model with a hull (rthmt_mj.water.hydro)."""
@@ -74,31 +107,10 @@ class RigModel:
         mujoco.mj_forward(m, self.data)
 
     def _apply(self, c: RigConfig) -> None:
-        m = self.model
-        m.opt.timestep = c.physics_step_s
-        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, self.floater_body)
-        scale = c.carriage_mass_kg / m.body_mass[body]
-        m.body_mass[body] = c.carriage_mass_kg
-        m.body_inertia[body] *= scale
-        for name in ("drive_left", "drive_right"):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-            s = c.drive_wagon_mass_kg / m.body_mass[b]
-            m.body_mass[b] = c.drive_wagon_mass_kg
-            m.body_inertia[b] *= s
-            j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{name}_slide")
-            m.dof_frictionloss[m.jnt_dofadr[j]] = c.drive_wagon_friction_n
-        # Place the drive wagons so that each spring spans spring_length_home_m at home.
-        mujoco.mj_forward(m, self.data)
-        for name, ten, sign in (("drive_left", self.ten_left, -1.0),
-                                ("drive_right", self.ten_right, 1.0)):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-            m.body_pos[b, 0] += sign * (c.spring_length_home_m - self.data.ten_length[ten])
-        k = c.spring_stiffness_n_per_m if c.springs_attached else 0.0
-        for ten in (self.ten_left, self.ten_right):
-            m.tendon_stiffness[ten] = k
-            m.tendon_lengthspring[ten] = c.spring_length_home_m - c.spring_preelongation_m
-        m.dof_frictionloss[self.dof_carriage] = c.friction_kinetic_n
-        mujoco.mj_setConst(m, self.data)
+        configure(self.model, self.data, c, self.floater_body,
+                  [("drive_left", self.ten_left, 0, -1.0), ("drive_right", self.ten_right, 0, 1.0)])
+        self.model.dof_frictionloss[self.dof_carriage] = c.friction_kinetic_n
+        mujoco.mj_setConst(self.model, self.data)
 
     # --- state, model scale -------------------------------------------------------------
     def carriage_position_m(self) -> float:

@@ -12,7 +12,7 @@ import numpy as np
 
 from .drive import Drive, wrap_dint
 from .friction import Stiction
-from .model import RigModel
+from .model import RigModel, spring_range_warning
 from .params import DriveConfig, RigConfig
 from .sensors import ForceRing, carriage_encoder_counts
 
@@ -179,11 +179,6 @@ class Rig:
         self.spring_tensions_n = (tension_l, tension_r)  # true tensions, for the recorders
         inp.VenstreKraftring = self.ring_left.update(tension_l)
         inp.HoyreKraftring = self.ring_right.update(tension_r)
-        c = self.rig_cfg
-        if c.springs_attached and not self.spring_out_of_range:
-            lo, hi = c.spring_linear_min_m, c.spring_linear_max_m
-            if not (lo <= len_l <= hi and lo <= len_r <= hi):
-                name, length = ("left", len_l) if not lo <= len_l <= hi else ("right", len_r)
-                self.spring_out_of_range = (
-                    f"spring_{name} left its linear range at t={mdl.data.time:.3f} s "
-                    f"(length {length:.3f} m)")
+        if not self.spring_out_of_range:
+            self.spring_out_of_range = spring_range_warning(
+                self.rig_cfg, ("spring_left", "spring_right"), (len_l, len_r), mdl.data.time)

@@ -14,7 +14,7 @@ import numpy as np
 
 from .drive import Drive, wrap_dint
 from .friction import Stiction
-from .model import MODELS_DIR, PhysicsWarning
+from .model import MODELS_DIR, PhysicsWarning, configure, spring_range_warning
 from .params import DriveConfig, RigConfig
 from .rig import drive_to_actuator
 from .sensors import ForceRing, carriage_encoder_counts
@@ -33,28 +33,12 @@ class Rig2D:
         self.nsub = int(round(cycle_s / rig.physics_step_s))
         self.model = m = mujoco.MjModel.from_xml_path(str(RIG_2DOF_XML))
         self.data = d = mujoco.MjData(m)
-        m.opt.timestep = rig.physics_step_s
-        carriage = m.body("carriage").id
-        m.body_inertia[carriage] *= rig.carriage_mass_kg / m.body_mass[carriage]
-        m.body_mass[carriage] = rig.carriage_mass_kg
         self.q_drive = [int(m.jnt_qposadr[m.joint(f"drive_{n}_slide").id]) for n in DRIVES]
         self.dof_drive = [int(m.jnt_dofadr[m.joint(f"drive_{n}_slide").id]) for n in DRIVES]
         self.act_drive = [m.actuator(f"drive_{n}_motor").id for n in DRIVES]
         self.ten = [m.tendon(n).id for n in SPRINGS]
-        for n in DRIVES:
-            b = m.body(f"drive_{n}").id
-            m.body_inertia[b] *= rig.drive_wagon_mass_kg / m.body_mass[b]
-            m.body_mass[b] = rig.drive_wagon_mass_kg
-            m.dof_frictionloss[m.jnt_dofadr[m.joint(f"drive_{n}_slide").id]] = rig.drive_wagon_friction_n
-        # drives placed so that each spring spans its home length (as rthmt_mj.rig.model)
-        mujoco.mj_forward(m, d)
-        for n, ten, axis, sign in (("left", 0, 0, -1.0), ("right", 1, 0, 1.0),
-                                   ("front", 2, 1, -1.0), ("back", 3, 1, 1.0)):
-            b = m.body(f"drive_{n}").id
-            m.body_pos[b, axis] += sign * (rig.spring_length_home_m - d.ten_length[self.ten[ten]])
-        for t in self.ten:
-            m.tendon_stiffness[t] = rig.spring_stiffness_n_per_m if rig.springs_attached else 0.0
-            m.tendon_lengthspring[t] = rig.spring_length_home_m - rig.spring_preelongation_m
+        configure(m, d, rig, "carriage", [(f"drive_{n}", ten, axis, sign) for n, ten, axis, sign in
+                                          zip(DRIVES, self.ten, (0, 0, 1, 1), (-1.0, 1.0, -1.0, 1.0))])
         self.q_axis = [int(m.jnt_qposadr[m.joint(j).id]) for j, _, _ in AXES]
         self.dof_axis = [int(m.jnt_dofadr[m.joint(j).id]) for j, _, _ in AXES]
         mujoco.mj_setConst(m, d)
@@ -74,6 +58,11 @@ class Rig2D:
         self._warnings = [d.warning[i] for i in range(int(mujoco.mjtWarning.mjNWARNING))]
         self._k = float(rig.spring_stiffness_n_per_m) if rig.springs_attached else 0.0
         self._rest = rig.spring_length_home_m - rig.spring_preelongation_m
+        # process-image names (rthmt_mj/plc/st_2dof/rig_io.toml), made once, not per cycle
+        self._keys_in = [(f"ctrl_{i}", f"target_{i}") for i in range(1, 5)]
+        self._keys_out = [(f"status_{i}", f"pos_{i}") for i in range(1, 5)]
+        self.status_keys = tuple(k for k, _ in self._keys_out)  # the drives' status words
+        self._keys_ring = [f"ring_{i}" for i in range(1, 5)]
         self.inputs: dict = {}
         self.spring_tensions_n = (0.0,) * 4
         self.spring_out_of_range = ""
@@ -99,7 +88,8 @@ class Rig2D:
         qp, qv, force = d.qpos.tolist(), d.qvel.tolist(), d.actuator_force.tolist()
         for i, drive in enumerate(self.drives):
             a = self.act_drive[i]
-            drive.begin_cycle(cmd[f"ctrl_{i + 1}"], cmd[f"target_{i + 1}"], qp[self.q_drive[i]],
+            k_ctrl, k_target = self._keys_in[i]
+            drive.begin_cycle(cmd[k_ctrl], cmd[k_target], qp[self.q_drive[i]],
                               qv[self.dof_drive[i]], force[a], dt)
             drive_to_actuator(drive, a, dt, d.act, d.ctrl, m.actuator_gainprm,
                               m.actuator_biasprm, m.actuator_forcerange)
@@ -118,22 +108,19 @@ class Rig2D:
         bit = self.drive_cfg.position_bit_m
         inp = self.inputs
         for i, drive in enumerate(self.drives):
-            inp[f"status_{i + 1}"] = drive.status_word
-            inp[f"pos_{i + 1}"] = wrap_dint(floor(qp[self.q_drive[i]] / bit + 0.5))
+            k_status, k_pos = self._keys_out[i]
+            inp[k_status] = drive.status_word
+            inp[k_pos] = wrap_dint(floor(qp[self.q_drive[i]] / bit + 0.5))
         inp["surge_counts"] = carriage_encoder_counts(qp[self.q_axis[0]])
         inp["sway_counts"] = carriage_encoder_counts(qp[self.q_axis[1]])
         lengths = d.ten_length.tolist()
         tensions = tuple(self._k * (lengths[t] - self._rest) for t in self.ten)
         self.spring_tensions_n = tensions
-        for i, ring in enumerate(self.rings):
-            inp[f"ring_{i + 1}"] = ring.update(tensions[i])
-        c = self.rig_cfg
-        if c.springs_attached and not self.spring_out_of_range:
-            for name, t in zip(SPRINGS, self.ten):
-                if not c.spring_linear_min_m <= lengths[t] <= c.spring_linear_max_m:
-                    self.spring_out_of_range = (f"{name} left its linear range at "
-                                                f"t={d.time:.3f} s (length {lengths[t]:.3f} m)")
-                    break
+        for key, ring, tension in zip(self._keys_ring, self.rings, tensions):
+            inp[key] = ring.update(tension)
+        if not self.spring_out_of_range:
+            self.spring_out_of_range = spring_range_warning(
+                self.rig_cfg, SPRINGS, [lengths[t] for t in self.ten], d.time)
 
     def force_on_carriage_n(self) -> np.ndarray:
         """The springs' (x, y) force on the carriage (N), from the true tensions."""

@@ -41,19 +41,14 @@ class Members:
         """Fraction of each member below z = 0, by the heights of its end centres."""
         return np.clip(-z_bottom / (z_top - z_bottom), 0.0, 1.0)
 
-    def design(self, draught_m: float | None = None):
+    def design(self):
         """(displaced volume m3, waterplane area m2) floating level with the origin on the
-        still-water line (or at ``draught_m`` below the origin's design line)."""
-        shift = 0.0 if draught_m is None else draught_m - self.draught_m
-        f = self.submerged_fraction(self.bottom[:, 2] - shift, self.top[:, 2] - shift)
+        still-water line."""
+        f = self.submerged_fraction(self.bottom[:, 2], self.top[:, 2])
         volume = float((self.volume_m3 * f).sum())
         radius2 = self.volume_m3 / (math.pi * (self.top[:, 2] - self.bottom[:, 2]))
         cut = self.is_column & (f > 0) & (f < 1)
         return volume, float((math.pi * radius2[cut]).sum())
-
-    @property
-    def draught_m(self) -> float:
-        return float(-self.bottom[:, 2].min())
 
 
 def read_members(model: mujoco.MjModel, body: str, water: WaterConfig) -> Members:

@@ -120,10 +120,9 @@ class Hydrodynamics:
         self.last_loads = (0.0, 0.0, 0.0)
         self._m = len(mb.volume_m3)
         self._no_waves = np.zeros(5 * self._m + 1)
-        px = self.origin0[0] + 0.5 * (mb.bottom[:, 0] + mb.top[:, 0])
-        pz = self.origin0[2] + np.where(mb.is_column, mb.bottom[:, 2] + 0.5 * f0 * (
-            mb.top[:, 2] - mb.bottom[:, 2]), 0.5 * (mb.bottom[:, 2] + mb.top[:, 2]))
-        self._phasors = self.waves.phasors(px, pz) if self.waves.active else None
+        # the waves at the members' design centroids (xc, zc above), in the world frame
+        self._phasors = (self.waves.phasors(self.origin0[0] + xc, self.origin0[2] + zc)
+                         if self.waves.active else None)
         self.loads(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # compile before the 1 ms loop
 
     # ------------------------------------------------------------------------------------
