@@ -66,13 +66,15 @@ def test_halt_holds_position_and_ignores_target():
     assert rig.model.drive_positions_m()[0] == pytest.approx(start, abs=1e-4)
 
 
-def test_drive_counts_are_1e_7_m_per_bit():
+def test_set_points_count_1e_7_m_and_actual_positions_20_000_bit_per_mm():
+    """Set points 1e-7 m per bit [C.2 limits], actual positions 20 000 bit per mm [C.6 l. 16]."""
     rig = _rig()
     for _ in range(400):
         inp = rig.cycle(Commands(ON, 100_000, ON, -50_000))
-    assert inp.diPosActualValue1 == pytest.approx(100_000, abs=50)
-    assert inp.diPosActualValue2 == pytest.approx(-50_000, abs=50)
     assert rig.model.drive_positions_m()[0] == pytest.approx(0.01, abs=5e-6)
+    assert rig.model.drive_positions_m()[1] == pytest.approx(-0.005, abs=5e-6)
+    assert inp.diPosActualValue1 == pytest.approx(200_000, abs=100)  # 10 mm
+    assert inp.diPosActualValue2 == pytest.approx(-100_000, abs=100)
 
 
 def test_magnetic_end_switch_cuts_torque():
@@ -85,7 +87,7 @@ def test_magnetic_end_switch_cuts_torque():
     assert abs(rig.model.drive_positions_m()[0]) < 0.5
     # power off clears the fault, then it can be switched on again
     rig.cycle(Commands(0, 0, ON, 0))
-    inp = rig.cycle(Commands(ON, inp.diPosActualValue1, ON, 0))
+    inp = rig.cycle(Commands(ON, inp.diPosActualValue1 // 2, ON, 0))  # where it is
     assert inp.wStatusWord1 & STATUS_TORQUE
 
 

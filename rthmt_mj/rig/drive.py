@@ -122,5 +122,5 @@ def wrap_dint(value: int) -> int:
 
 
 def position_counts(x_m: float, bit_m: float) -> int:
-    """Drive position as the DINT the PLC reads (1e-7 m per bit), wrapping."""
+    """Drive position as a wrapping DINT of ``bit_m`` per bit (actual positions: 0.5e-7 m)."""
     return wrap_dint(int(math.floor(x_m / bit_m + 0.5)))

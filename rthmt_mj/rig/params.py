@@ -78,7 +78,13 @@ class DriveConfig:
     continuous_force_n: float = field(287.0, check=positive, doc="[5]")
     # Peak force may be held 3 s from cold (AL3806 datasheet): tau = 3 s (Fp/Fc)^2 ~ 71 s.
     thermal_time_constant_s: float = field(71.0, check=positive, doc="derived from datasheet")
-    position_bit_m: float = field(1e-7, check=positive, doc="[C.2-C.6] 1e-7 m per bit")
+    # Set points (diPosControlValue) count 1e-7 m per bit: the software limits 4 000 000 and
+    # 3 500 000 are the 0.4 m and 0.35 m of the rig [C.2, C.4, 5.2.3]. Actual positions
+    # (diPosActualValue) count 20 000 bit per mm, 0.5e-7 m per bit [C.6 line 16, the comment
+    # '//diPosActualValue 1mm =20 000bit' and the listing's factor 0.5 in x1, x2, motorpos1].
+    position_bit_m: float = field(1e-7, check=positive, doc="[C.2-C.4] set points, m per bit")
+    actual_position_bit_m: float = field(0.5e-7, check=positive,
+                                         doc="[C.6 line 16] actual position, m per bit")
     # Raw velocity LSB such that SHR(raw, 12) gives mm/s [assumption; the PLC shifts by 12 C.2].
     velocity_raw_bit_m_per_s: float = field(1e-3 / 4096, check=positive, doc="[assumption]")
 

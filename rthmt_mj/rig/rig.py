@@ -97,7 +97,7 @@ class Rig:
         self._act, self._ctrl = d.act, d.ctrl
         self._forcerange = m.actuator_forcerange
         self._gain, self._bias = m.actuator_gainprm, m.actuator_biasprm
-        self._bit = drive.position_bit_m
+        self._bit = drive.actual_position_bit_m  # what the drives report [C.6]
         self._vbit = drive.velocity_raw_bit_m_per_s
         self._spring_consts = (float(m.tendon_stiffness[self.model.ten_left]),
                                float(m.tendon_stiffness[self.model.ten_right]),

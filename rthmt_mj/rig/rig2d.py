@@ -105,7 +105,7 @@ class Rig2D:
     def _update_inputs(self) -> None:
         d = self.data
         qp = d.qpos.tolist()
-        bit = self.drive_cfg.position_bit_m
+        bit = self.drive_cfg.actual_position_bit_m  # what the drives report [C.6]
         inp = self.inputs
         for i, drive in enumerate(self.drives):
             k_status, k_pos = self._keys_out[i]

@@ -2,7 +2,7 @@
 PROGRAM DriveCommandsLeft
 VAR
     //Drive 1
-    wCtrlWord1 AT %Q* : UINT;
+    // listing: wCtrlWord1 AT %Q* : UINT; now GVL.wCtrlWord1 (a trip of either drive clears it)
     diPosControlValue1 AT %Q* : DINT;
     wStatusWord1 AT %I* : UINT;
     diVelActualValue1 AT %I* : DINT;
@@ -19,6 +19,7 @@ VAR
     bDrive2RstHalt1 : BOOL := FALSE; // Controlword bit 13
 
     //Emergency parameters
+    // set points, 1e-7 m per bit (C.2); the twin writes them from drive.software_limit_left_m
     MaxlimitLeftDrive : LREAL := 4000000;
     MinlimitLeftDrive : LREAL := -4000000;
     // Added: the carriage's surge range +-0.4 m (thesis 5.2.3)
@@ -30,11 +31,12 @@ VAR
     fAmp : LREAL := 0;
     fPeriod : LREAL := 30;
     diTime : DINT;
-    // listing: runRHTMT and startRHTMT were declared here; they are global now (GVL)
+    // listing: runRHTMT, startRHTMT and PosDrive1 were declared here, PosDrive1 also in the
+    // GVL (C.8); they are global now (GVL), as is the control word wCtrlWord1
 END_VAR
 
 //Drive1 commands left drive
-PosDrive1 := diPosActualValue1;
+GVL.PosDrive1 := diPosActualValue1;
 
 wCtrlValue1 := 0;
 IF bDrive2RstHalt1 THEN
@@ -46,7 +48,7 @@ END_IF
 IF bDrive2On1 THEN
     wCtrlValue1 := wCtrlValue1 OR w1Bit15;
 END_IF
-wCtrlWord1 := wCtrlValue1;
+GVL.wCtrlWord1 := wCtrlValue1;
 
 diTime := diTime + 1;
 IF diTime > 1000000 THEN
@@ -60,8 +62,8 @@ fVal := fAmp * SIN(6.28 * 0.001 * DINT_TO_REAL(diTime) / fPeriod);
 
 // Pos in mm, loop time is 1 ms
 IF wStatusWord1.3 THEN //Bit 3 : Drive is following target pos
-    IF runRHTMT THEN
-        diGotoPosition1 := LREAL_TO_DINT(motorpos1); //RHTMT calc; listing: REAL_TO_DINT of an LREAL
+    IF GVL.runRHTMT THEN
+        diGotoPosition1 := LREAL_TO_DINT(GVL.motorpos1); //RHTMT calc; listing: REAL_TO_DINT of an LREAL
     ELSE
         diGotoPosition1 := LREAL_TO_DINT(fVal + TestRunSine.fSinePos); //Test sine curve; listing: fVal only
     END_IF
@@ -70,34 +72,36 @@ IF wStatusWord1.3 THEN //Bit 3 : Drive is following target pos
 END_IF
 
 //Emergency check Turn off position controll
-IF startRHTMT THEN
+IF GVL.startRHTMT THEN
     // listing: the set point was checked from startRHTMT on; it reaches the drive only once
     // runRHTMT is set (a pull-out with the carriage held asks for far set points unused)
-    IF runRHTMT AND (motorpos1 > MaxlimitLeftDrive OR motorpos1 < MinlimitLeftDrive) THEN
+    IF GVL.runRHTMT AND (GVL.motorpos1 > MaxlimitLeftDrive OR GVL.motorpos1 < MinlimitLeftDrive) THEN
         // listing: turned off this drive only; a breach now trips both (bTrip)
-        IF NOT bTrip THEN
-            TripCause := 1;
+        IF NOT GVL.bTrip THEN
+            GVL.TripCause := 1;
         END_IF
-        bTrip := TRUE;
+        GVL.bTrip := TRUE;
     END_IF
-    // Added: the actual position and the carriage surge are watched too
-    IF DINT_TO_LREAL(PosDrive1) > MaxlimitLeftDrive OR DINT_TO_LREAL(PosDrive1) < MinlimitLeftDrive THEN
-        IF NOT bTrip THEN
-            TripCause := 3;
+    // Added: the actual position and the carriage surge are watched too. The actual position
+    // counts 20 000 bit per mm (C.6 line 16), the limits 1e-7 m per bit: hence the 0.5.
+    IF 0.5 * DINT_TO_LREAL(GVL.PosDrive1) > MaxlimitLeftDrive
+            OR 0.5 * DINT_TO_LREAL(GVL.PosDrive1) < MinlimitLeftDrive THEN
+        IF NOT GVL.bTrip THEN
+            GVL.TripCause := 3;
         END_IF
-        bTrip := TRUE;
+        GVL.bTrip := TRUE;
     END_IF
-    IF ABS(Surgepos) > SurgeLimit THEN
-        IF NOT bTrip THEN
-            TripCause := 5;
+    IF ABS(GVL.Surgepos) > SurgeLimit THEN
+        IF NOT GVL.bTrip THEN
+            GVL.TripCause := 5;
         END_IF
-        bTrip := TRUE;
+        GVL.bTrip := TRUE;
     END_IF
 END_IF
-IF bTrip THEN
+IF GVL.bTrip THEN
     bDrive2On1 := FALSE;
     bDrive2Enable1 := FALSE;
     bDrive2RstHalt1 := FALSE;
-    wCtrlWord1 := 0; // off in this very cycle
+    GVL.wCtrlWord1 := 0; // off in this very cycle
 END_IF
 END_PROGRAM

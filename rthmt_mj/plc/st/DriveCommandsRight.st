@@ -2,7 +2,7 @@
 PROGRAM DriveCommandsRight
 VAR
     //Drive 1
-    wCtrlWord2 AT %Q* : UINT;
+    // listing: wCtrlWord2 AT %Q* : UINT; now GVL.wCtrlWord2 (a trip of either drive clears it)
     diPosControlValue2 AT %Q* : DINT;
     wStatusWord2 AT %I* : UINT;
     diVelActualValue2 AT %I* : DINT;
@@ -18,13 +18,14 @@ VAR
     bDrive2RstHalt2 : BOOL := FALSE; // Controlword bit 13
 
     //Emergency parameters
+    // set points, 1e-7 m per bit (C.4); the twin writes them from drive.software_limit_right_m
     MaxlimitRightDrive : LREAL := 3500000;
     MinlimitRightDrive : LREAL := - 3500000;
 END_VAR
 
 //Drive1 commands left drive
-// Added: the listing never read the right drive's position (SurgeForce needs it)
-PosDrive2 := diPosActualValue2;
+// Added: the listing never read the right drive's position (SurgeForce needs it, thesis 6.2)
+GVL.PosDrive2 := diPosActualValue2;
 
 wCtrlValue2 := 0;
 IF bDrive2RstHalt2 THEN
@@ -36,10 +37,10 @@ END_IF
 IF bDrive2On2 THEN
     wCtrlValue2 := wCtrlValue2 OR w2Bit15;
 END_IF
-wCtrlWord2 := wCtrlValue2;
+GVL.wCtrlWord2 := wCtrlValue2;
 
 IF wStatusWord2.3 THEN //Bit 3 : Drive is following target pos
-    diGotoPosition2 := LREAL_TO_DINT(motorpos2); // listing: REAL_TO_DINT of an LREAL
+    diGotoPosition2 := LREAL_TO_DINT(GVL.motorpos2); // listing: REAL_TO_DINT of an LREAL
     diPosControlValue2 := diGotoPosition2;
 // Send Target position command
 END_IF
@@ -47,28 +48,32 @@ diCorrVelocity2 := SHR(diVelActualValue2, 12);
 // Modify velocity to 20 bits
 
 //Emergency check Turn off position controll
-IF motorpos2 > MaxlimitRightDrive OR motorpos2 < MinlimitRightDrive THEN
-    // listing: turned off this drive only; a breach now trips both (bTrip)
-    IF NOT bTrip THEN
-        TripCause := 2;
+IF GVL.motorpos2 > MaxlimitRightDrive OR GVL.motorpos2 < MinlimitRightDrive THEN
+    // listing: turned off this drive only; a breach now trips both (GVL.bTrip)
+    IF NOT GVL.bTrip THEN
+        GVL.TripCause := 2;
     END_IF
-    bTrip := TRUE;
+    GVL.bTrip := TRUE;
 END_IF
-IF startRHTMT AND (DINT_TO_LREAL(PosDrive2) > MaxlimitRightDrive OR DINT_TO_LREAL(PosDrive2) < MinlimitRightDrive) THEN
-    IF NOT bTrip THEN
-        TripCause := 4;
+// Added (cause 4): the listing checked only the right set point. As for the left drive
+// (cause 3), the actual position is watched too: a drive that does not reach its set point
+// (pushed by the spring after a fault, a collision) is caught where it is. From startRHTMT on
+// only, as the left drive's checks, since before it the operator jogs the drives to their
+// pretension positions (thesis 6.2). 20 000 bit per mm (C.6 line 16), limits in 1e-7 m per bit.
+IF GVL.startRHTMT AND (0.5 * DINT_TO_LREAL(GVL.PosDrive2) > MaxlimitRightDrive
+        OR 0.5 * DINT_TO_LREAL(GVL.PosDrive2) < MinlimitRightDrive) THEN
+    IF NOT GVL.bTrip THEN
+        GVL.TripCause := 4;
     END_IF
-    bTrip := TRUE;
+    GVL.bTrip := TRUE;
 END_IF
-IF bTrip THEN
+IF GVL.bTrip THEN
     bDrive2On2 := FALSE; // Controlword bit 15
     bDrive2Enable2 := FALSE; // Controlword bit 14
     bDrive2RstHalt2 := FALSE; // Controlword bit 13
-    wCtrlWord2 := 0;
-    // the left drive ran earlier in this cycle: switch it off here as well
-    DriveCommandsLeft.wCtrlWord1 := 0;
-    DriveCommandsLeft.bDrive2On1 := FALSE;
-    DriveCommandsLeft.bDrive2Enable1 := FALSE;
-    DriveCommandsLeft.bDrive2RstHalt1 := FALSE;
+    GVL.wCtrlWord2 := 0;
+    // the left drive ran earlier in this cycle: its control word is cleared here as well
+    // (DriveCommandsLeft clears its own switches from the next cycle on)
+    GVL.wCtrlWord1 := 0;
 END_IF
 END_PROGRAM

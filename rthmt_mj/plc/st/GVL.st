@@ -1,10 +1,13 @@
 // Global variables of the rig's PLC (thesis appendix C.8), completed.
+// Added: qualified_only (TwinCAT 3's default for a new GVL): every program writes GVL.x.
+{attribute 'qualified_only'}
 VAR_GLOBAL
     motorpos2, Surgepos, rampfactor, scopeSurge, FromPlc, scopeForce,
     FromJava, SurgePosLM10, motorpos1 : LREAL;
     scaleDisp : LREAL := 30; //Input to Reflex should be fullscale
     PosDrive1 : DINT;
-    // Added: the listing read only PosDrive1, yet SurgeForce needs the right drive too.
+    // Added: the listing read only PosDrive1, yet SurgeForce reads both drives (thesis 6.2:
+    // 'the actual drive position from both drives').
     PosDrive2 : DINT;
     // Added: the RTHMT switches, shared by both drive programs (the listing kept them local
     // to DriveCommandsLeft, so the right drive could not see them).
@@ -13,9 +16,14 @@ VAR_GLOBAL
     // Added: safety trip shared by both drives; TripCause 1 = left set point beyond its
     // software limit, 2 = right set point, 3 = left drive position, 4 = right drive position,
     // 5 = carriage surge beyond +-SurgeLimit, 6 = link fault (MAIN.bLinkFault),
-    // 7 = link watchdog (no new force for MAIN.WatchdogCycles)
+    // 7 = link watchdog (no new force for MAIN.WatchdogCycles), 8 = NaN force or surge
     bTrip : BOOL := FALSE;
     TripCause : INT := 0;
+    // Added: the drives' control words (the listing declared them in DriveCommandsLeft and
+    // DriveCommandsRight, C.2, C.4): global so that a trip found by either program switches
+    // both drives off in the same cycle; TwinCAT refuses writes to another program's locals.
+    wCtrlWord1 AT %Q* : UINT;
+    wCtrlWord2 AT %Q* : UINT;
     // Added: monitor of the drive correction, GL.scopeDx in appendix E
     scopeDx : LREAL;
 END_VAR

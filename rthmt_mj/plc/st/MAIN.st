@@ -27,43 +27,43 @@ END_VAR
 
 // Added: delay compensation (see bDelayComp)
 iNew := (iNew + 1) MOD 17;
-hist[iNew] := FromPlc;
+hist[iNew] := GVL.FromPlc;
 IF bDelayComp THEN
     vPred := (hist[iNew] - hist[(iNew + 9) MOD 17]) / 0.008;
     aPred := (hist[iNew] - 2.0 * hist[(iNew + 9) MOD 17] + hist[(iNew + 1) MOD 17]) / (0.008 * 0.008);
-    SurgeSent := FromPlc + vPred * DelayComp_s + 0.5 * aPred * DelayComp_s * DelayComp_s;
+    SurgeSent := GVL.FromPlc + vPred * DelayComp_s + 0.5 * aPred * DelayComp_s * DelayComp_s;
 ELSE
-    SurgeSent := FromPlc;
+    SurgeSent := GVL.FromPlc;
 END_IF
 
 PlcTime := PlcTime + 0.001; // the 1 ms task
 
 //Scaling of parameters in Reflex
 IF scaling = TRUE THEN
-    LRealFromPLC := SurgeSent * scaleDisp; // listing: FromPlc * scaleDisp
-    FromJava := DoubleFromJava / (EXPT(scaleForce, 3));
-    scopeForce := FromJava;
-    scopeSurge := LRealFromPLC;
+    LRealFromPLC := SurgeSent * GVL.scaleDisp; // listing: FromPlc * scaleDisp
+    GVL.FromJava := DoubleFromJava / (EXPT(scaleForce, 3));
+    GVL.scopeForce := GVL.FromJava;
+    GVL.scopeSurge := LRealFromPLC;
 ELSE
     LRealFromPLC := SurgeSent; // listing: FromPlc
-    FromJava := DoubleFromJava;
-    scopeForce := -FromJava;
-    scopeSurge := LRealFromPLC;
+    GVL.FromJava := DoubleFromJava;
+    GVL.scopeForce := -GVL.FromJava;
+    GVL.scopeSurge := LRealFromPLC;
 END_IF
 
 // Added: a link fault trips the rig like a limit breach.
-IF bLinkFault AND startRHTMT AND NOT bTrip THEN
-    bTrip := TRUE;
-    TripCause := 6;
+IF bLinkFault AND GVL.startRHTMT AND NOT GVL.bTrip THEN
+    GVL.bTrip := TRUE;
+    GVL.TripCause := 6;
 END_IF
 IF HlATime <> lastHlATime THEN
     wdCount := 0;
     lastHlATime := HlATime;
-ELSIF runRHTMT AND WatchdogCycles > 0 THEN
+ELSIF GVL.runRHTMT AND WatchdogCycles > 0 THEN
     wdCount := wdCount + 1;
-    IF wdCount >= WatchdogCycles AND NOT bTrip THEN
-        bTrip := TRUE;
-        TripCause := 7;
+    IF wdCount >= WatchdogCycles AND NOT GVL.bTrip THEN
+        GVL.bTrip := TRUE;
+        GVL.TripCause := 7;
     END_IF
 END_IF
 

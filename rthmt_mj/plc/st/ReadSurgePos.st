@@ -25,40 +25,43 @@ temp := UDINT_TO_LREAL(LM10);
 temp2 := EXPT(2, 32) - 1000000;
 
 IF temp > temp2 THEN
-  SurgePosLM10 := (EXPT(2, 32) - temp) * EXPT(10, -6);
+  GVL.SurgePosLM10 := (EXPT(2, 32) - temp) * EXPT(10, -6);
 ELSE
-  SurgePosLM10 := - temp * EXPT(10, -6);
+  GVL.SurgePosLM10 := - temp * EXPT(10, -6);
 END_IF
 
 // listing: three independent IFs, so EMT (TRUE by default) overwrote PULLOUT and zero;
 // PULLOUT and zero now take precedence over EMT
 IF PULLOUT = TRUE THEN
-  Surgepos := Surgepos + pulloutStep;
-  FromPlc := Surgepos;
+  GVL.Surgepos := GVL.Surgepos + pulloutStep;
+  GVL.FromPlc := GVL.Surgepos;
 ELSIF zero = TRUE THEN
-  Surgepos := fValue;
-  FromPlc := Surgepos;
+  GVL.Surgepos := fValue;
+  GVL.FromPlc := GVL.Surgepos;
 ELSIF EMT = TRUE THEN
-  Surgepos := SurgePosLM10;
-  FromPlc := Surgepos;
+  GVL.Surgepos := GVL.SurgePosLM10;
+  GVL.FromPlc := GVL.Surgepos;
 END_IF
 
-IF diTime > 1000000 THEN
-  diTime := 0;
-END_IF
+// listing: IF diTime > 1000000 THEN diTime := 0; END_IF -- but teller was never reset, so
+// every 1 000 001 cycles (16.7 min) the ramp ran again from teller = rampstep and rampfactor
+// climbed from 1 to 2 over the next rampstep cycles. diTime now stops counting once the ramp
+// is over; nothing else reads it.
 
-runEdge(CLK := runRHTMT);
+runEdge(CLK := GVL.runRHTMT);
 IF runEdge.Q THEN
   diTime := 0;
   teller := 0;
 END_IF
 
-diTime := diTime + 1;
+IF diTime < rampstep THEN
+  diTime := diTime + 1;
+END_IF
 //Rampfactor
 IF diTime < rampstep THEN
   teller := teller + 1;
-  rampfactor := (teller + 1) / (UDINT_TO_LREAL(rampstep)); // listing: (rampstep) unconverted
+  GVL.rampfactor := (teller + 1) / (UDINT_TO_LREAL(rampstep)); // listing: (rampstep) unconverted
 ELSE
-  rampfactor := 1.0; // listing: stayed at (rampstep)/rampstep only by luck of the count
+  GVL.rampfactor := 1.0; // listing: stayed at (rampstep)/rampstep only by luck of the count
 END_IF
 END_PROGRAM

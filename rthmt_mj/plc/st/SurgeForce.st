@@ -5,6 +5,8 @@ VAR
 Force, x1, x2, Fx1, Fx2, SumForce, temp, dx, SumKraft, dF, scopeDiff,
 motorpoScaled : LREAL;
 springstiff : LREAL := 95.8;
+// the twin writes springstiff1/2, springOffset1/2 and FrictionComp from the scenario at
+// start-up, as the operator sets them in TwinCAT (rthmt_mj/loop/plc_constants.py)
 springstiff1 : LREAL := 60.9; // listing: 60 (nominal); 60.9 N/m measured (thesis 6)
 springstiff2 : LREAL := 60.9; // listing: 60
 springOffset1 : LREAL := 0.312;
@@ -28,18 +30,32 @@ bFrictionComp : BOOL := FALSE;
 FrictionComp : LREAL := 3.40; // N, kinetic friction at 15 kg (thesis table 8.1)
 vDeadband : LREAL := 0.005; // m/s: below this the carriage counts as still
 vSurge, surgePrev, FricFF, ForceTarget : LREAL;
+// Added: the drives' actual positions in metres (20 000 bit per mm, C.6 line 16)
+PosDrive1_m, PosDrive2_m : LREAL;
 END_VAR
 
 //Force and spring calculations
 // Added: DriveCommandsRight runs after this program in MAIN, so the right drive's position
 // is taken from its process image here, not from last cycle's PosDrive2
-PosDrive2 := DriveCommandsRight.diPosActualValue2;
+GVL.PosDrive2 := DriveCommandsRight.diPosActualValue2;
+// Added: a NaN force from the numerical side or a NaN surge trips the rig (cause 8) and the
+// set point holds where it was (a NaN would reach LREAL_TO_DINT and the drive)
+IF GVL.FromJava <> GVL.FromJava OR GVL.Surgepos <> GVL.Surgepos THEN
+    IF NOT GVL.bTrip THEN
+        GVL.TripCause := 8;
+    END_IF
+    GVL.bTrip := TRUE;
+    RETURN;
+END_IF
 // listing: x1 := (-0.5 * PosDrive1 * EXPT(10, -7) + Surgepos);
 //          x2 := (0.5 * PosDrive1 * EXPT(10, -7) - Surgepos);
-// both from PosDrive1, and with a factor 0.5 that the 1e-7 m per bit of the drives
-// (C.2 limits, 8.0.1 step) does not have
-x1 := Surgepos - DINT_TO_LREAL(PosDrive1) * EXPT(10, -7);
-x2 := DINT_TO_LREAL(PosDrive2) * EXPT(10, -7) - Surgepos;
+// x2 read PosDrive1, the left drive; thesis 6.2 'reads ... the actual drive position from
+// both drives', so x2 reads PosDrive2. The 0.5 is the listing's: actual positions count
+// 20 000 bit per mm (line 16), set points 1e-7 m per bit.
+PosDrive1_m := 0.5 * DINT_TO_LREAL(GVL.PosDrive1) * EXPT(10, -7);
+PosDrive2_m := 0.5 * DINT_TO_LREAL(GVL.PosDrive2) * EXPT(10, -7);
+x1 := (-PosDrive1_m + GVL.Surgepos);
+x2 := (PosDrive2_m - GVL.Surgepos);
 
 IF bCalibrate THEN
     springOffset1 := VenstreKraftring / springstiff1 - x1;
@@ -54,20 +70,24 @@ dF := Fx1 - Fx2;
 
 SumForce := Fx2 - Fx1; //Check forces from each actuator
 SumKraft := HoyreKraftring - VenstreKraftring;
-scopeDiff := FromJava - SumForce;
+// listing: scopeDiff := FromJava - dF, i.e. FromJava + SumForce. FromJava is the mooring's
+// force on the floater along +x (D.2 sums MOP.ExternalForce), SumForce the springs' force on
+// it: the error the drive corrects is their difference (as in dx below); the listing's
+// monitor read twice the force while the rig tracked it. Monitor only.
+scopeDiff := GVL.FromJava - SumForce;
 
-startEdge(CLK := startRHTMT);
+startEdge(CLK := GVL.startRHTMT);
 IF startEdge.Q THEN
-    EnvDrivePos0 := DINT_TO_LREAL(PosDrive2) * EXPT(10, -7);
+    EnvDrivePos0 := PosDrive2_m;
 END_IF
-Fx2Base := Fx2 - springstiff2 * (DINT_TO_LREAL(PosDrive2) * EXPT(10, -7) - EnvDrivePos0);
+Fx2Base := Fx2 - springstiff2 * (PosDrive2_m - EnvDrivePos0);
 // listing: SumForce (both springs) was driven to the FEM force, so the mooring drive
 // cancelled the wave force of the environmental spring
 SumMooring := Fx2Base - Fx1;
 
 // carriage velocity from the encoder, low-passed over about 10 cycles
-vSurge := 0.9 * vSurge + 0.1 * (Surgepos - surgePrev) / 0.001;
-surgePrev := Surgepos;
+vSurge := 0.9 * vSurge + 0.1 * (GVL.Surgepos - surgePrev) / 0.001;
+surgePrev := GVL.Surgepos;
 FricFF := 0;
 IF bFrictionComp THEN
     IF vSurge > vDeadband THEN
@@ -76,15 +96,17 @@ IF bFrictionComp THEN
         FricFF := -FrictionComp;
     END_IF
 END_IF
-ForceTarget := FromJava + FricFF;
+ForceTarget := GVL.FromJava + FricFF;
 
-// listing: dx := - (FromJava - SumForce) / springstiff; the twin's drives count towards +x
-// (the right drive), where a larger PosDrive1 shortens the left spring and raises SumForce;
-// the ramp (rampfactor, 6.3) was computed but never used
-dx := rampfactor * (ForceTarget - SumMooring) / springstiff;
-scopeDx := dx;
+// listing: dx := - (FromJava - SumForce) / springstiff. By lines 2-3 a larger PosDrive1
+// shortens the left spring and raises SumForce, and FromJava is the force on the floater
+// along +x (D.2): with the minus the drive moves away from the force asked, a positive
+// feedback the rig that ran RTHMT stably (thesis 8.1.2) cannot have had. The sign follows
+// lines 2-3. The ramp (rampfactor, 6.3) was computed but never used.
+dx := GVL.rampfactor * (ForceTarget - SumMooring) / springstiff;
+GVL.scopeDx := dx;
 
-motorpos1 := (DINT_TO_LREAL(PosDrive1) * EXPT(10, -7) + dx) * EXPT(10, 7);
-//diPosActualValue 1mm =20 000bit   (listing comment; the code's 1e-7 m per bit holds)
-motorpoScaled := LREAL_TO_DINT(motorpos1);
+GVL.motorpos1 := (PosDrive1_m + dx) * EXPT(10, 7);
+//diPosActualValue 1mm =20 000bit
+motorpoScaled := LREAL_TO_DINT(GVL.motorpos1);
 END_PROGRAM
