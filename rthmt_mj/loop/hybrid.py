@@ -21,6 +21,7 @@ from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
 from .environment import irregular_force_series
 from .link import Link
+from .plc_constants import rig_constants_1dof, write_rig_constants
 from .plc_setup import TRIP_CAUSES, appendix_e, rig_plc
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
@@ -123,6 +124,8 @@ class HybridRun:
         self.plc.write("GVL.scaleDisp", self.scales.length)
         self.plc.write("MAIN.scaleForce", self.scales.force)
         check_plc_scales(self.plc, self.scales)
+        # the rig's springs, offsets, limits and feed-forward too (rthmt_mj/loop/plc_constants)
+        write_rig_constants(self.plc, rig_constants_1dof(s))
         self.fem = MooringSystem.from_moordyn(
             deck_path(s), elements_per_line=s.fem.elements_per_line or None,
             friction=s.fem.seabed_friction)

@@ -22,6 +22,7 @@ from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
 from .hybrid import HybridResult, deck_path, mooring_state, note_trip
 from .link import Link
+from .plc_constants import rig_constants_2dof, write_rig_constants
 from .plc_setup import Sequence, Step
 
 ST_2DOF = Path(__file__).resolve().parents[1] / "plc" / "st_2dof"
@@ -35,6 +36,8 @@ TRIP_CAUSES_2DOF = {
     15: "carriage sway beyond +-0.4 m",
     6: "link fault",
     7: "link watchdog: no new force",
+    8: "NaN surge force or surge",
+    18: "NaN sway force or sway",
 }
 
 CHANNELS_2DOF = {
@@ -81,6 +84,7 @@ class HybridRun2D:
         p.write("GVL.scaleDisp", self.scales.length)
         p.write("MAIN.scaleForce", self.scales.force)
         check_plc_scales(p, self.scales)
+        write_rig_constants(p, rig_constants_2dof(s))
         self.fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
                                               friction=s.fem.seabed_friction)
         self.fem.warm_up()

@@ -18,6 +18,7 @@ TRIP_CAUSES = {
     5: "carriage surge beyond +-0.4 m",
     6: "link fault",
     7: "link watchdog: no new force",
+    8: "NaN force or surge",
 }
 
 

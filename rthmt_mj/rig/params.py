@@ -50,6 +50,8 @@ class RigConfig:
     # Magnetic end switches cut torque when a drive wagon passes them [6.4]; the software
     # limits (+-0.4 m left, +-0.35 m right [C.2, C.4]) sit inside them [assumption: 0.42 m].
     end_switch_m: float = field(0.42, check=positive, doc="[6.4] [assumption: position]")
+    # The PLC's trip on the carriage's surge (DriveCommandsLeft.SurgeLimit) [5.2.3 +-0.4 m].
+    surge_limit_m: float = field(0.4, check=positive, doc="[5.2.3] PLC trip on the surge")
 
 
 # Drive tunings. Kv and the velocity limit are the two numbers the thesis does not give; they
@@ -85,6 +87,11 @@ class DriveConfig:
     position_bit_m: float = field(1e-7, check=positive, doc="[C.2-C.4] set points, m per bit")
     actual_position_bit_m: float = field(0.5e-7, check=positive,
                                          doc="[C.6 line 16] actual position, m per bit")
+    # The PLC's software limits on the drives' set points and positions (MaxlimitLeftDrive
+    # 4 000 000, MaxlimitRightDrive 3 500000 set-point bits [C.2, C.4]); written into the PLC
+    # at start-up, and they must lie inside the end switches (rig.end_switch_m).
+    software_limit_left_m: float = field(0.4, check=positive, doc="[C.2] mooring drive")
+    software_limit_right_m: float = field(0.35, check=positive, doc="[C.4] environmental drive")
     # Raw velocity LSB such that SHR(raw, 12) gives mm/s [assumption; the PLC shifts by 12 C.2].
     velocity_raw_bit_m_per_s: float = field(1e-3 / 4096, check=positive, doc="[assumption]")
 

@@ -7,7 +7,7 @@ END_VAR
 VAR_OUTPUT
     wCtrl : UINT;
 END_VAR
-IF bOn AND NOT bTrip THEN
+IF bOn AND NOT GVL.bTrip THEN
     wCtrl := 2#1110_0000_0000_0000;
 ELSE
     wCtrl := 0;

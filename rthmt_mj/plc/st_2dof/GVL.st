@@ -1,7 +1,8 @@
 // Global variables of the 2-DOF rig's PLC: the 1-DOF rig (../st) duplicated for sway, as the
 // thesis proposes (ch. 10), written with one function block per axis instead of one program
-// per drive. Drive n: 1 surge mooring (left), 2 surge environmental (right), 3 sway mooring
+// per drive; qualified_only, TwinCAT 3's default for a new GVL. Drive n: 1 surge mooring (left), 2 surge environmental (right), 3 sway mooring
 // (front, -y), 4 sway environmental (back, +y).
+{attribute 'qualified_only'}
 VAR_GLOBAL
     wCtrlWord1 AT %Q* : UINT;
     diTarget1 AT %Q* : DINT;
@@ -33,6 +34,7 @@ VAR_GLOBAL
     bDrivesOn : BOOL := FALSE;
     bTrip : BOOL := FALSE;
     // TripCause: 1/2 surge mooring/environmental set point beyond its limit, 11/12 the same
-    // for sway, 5 surge or 15 sway beyond +-AxisLimit, 6 link fault, 7 link watchdog
+    // for sway, 5 surge or 15 sway beyond +-AxisLimit, 6 link fault, 7 link watchdog,
+    // 8 surge or 18 sway: a NaN force or position (the set points hold)
     TripCause : INT := 0;
 END_VAR

@@ -27,22 +27,28 @@ VAR
     diTime : DINT;
     wavesEdge : R_TRIG;
     fWave : LREAL;
+    // waves turned off ramp the sines down over RampDownCycles from where they stood, not in
+    // one cycle (appendix E; as ../st/EnvironmentalForcing.st)
+    RampDownCycles : DINT := 2000;
+    wavesOffEdge : F_TRIG;
+    fWaveOff : LREAL;
+    diDown : DINT;
     fbSurgeEnc, fbSwayEnc : FB_Encoder;
     fbSurge, fbSway : FB_Axis;
     cw1, cw2, cw3, cw4 : FB_ControlWord;
 END_VAR
 
 PlcTime := PlcTime + 0.001;
-fbSurgeEnc(Counts := SurgeCounts);
-fbSwayEnc(Counts := SwayCounts);
+fbSurgeEnc(Counts := GVL.SurgeCounts);
+fbSwayEnc(Counts := GVL.SwayCounts);
 Surge := fbSurgeEnc.Pos;
 Sway := fbSwayEnc.Pos;
-SurgeFromPLC := Surge * scaleDisp;
-SwayFromPLC := Sway * scaleDisp;
+SurgeFromPLC := Surge * GVL.scaleDisp;
+SwayFromPLC := Sway * GVL.scaleDisp;
 ForceX := ForceXFromFEM / EXPT(scaleForce, 3);
 ForceY := ForceYFromFEM / EXPT(scaleForce, 3);
 
-runEdge(CLK := runRTHMT);
+runEdge(CLK := GVL.runRTHMT);
 IF runEdge.Q THEN
     teller := 0;
 END_IF
@@ -55,48 +61,56 @@ wavesEdge(CLK := TurnOnWaves);
 IF wavesEdge.Q THEN
     diTime := 0;
 END_IF
+wavesOffEdge(CLK := TurnOnWaves);
+IF wavesOffEdge.Q THEN
+    fWaveOff := fWave;
+    diDown := 0;
+END_IF
 IF TurnOnWaves THEN
     diTime := diTime + 1;
     fWave := SIN(6.28 * 0.001 * DINT_TO_LREAL(diTime) / fPeriod);
+ELSIF diDown < RampDownCycles THEN
+    diDown := diDown + 1;
+    fWave := fWaveOff * (1.0 - DINT_TO_LREAL(diDown) / DINT_TO_LREAL(RampDownCycles));
 ELSE
     fWave := 0;
 END_IF
 
-fbSurge(Pos := Surge, PosMooring := diPos1, PosEnv := diPos2, RingMooring := Ring1,
-        RingEnv := Ring2, StatusMooring := wStatus1, StatusEnv := wStatus2,
+fbSurge(Pos := Surge, PosMooring := GVL.diPos1, PosEnv := GVL.diPos2, RingMooring := GVL.Ring1,
+        RingEnv := GVL.Ring2, StatusMooring := GVL.wStatus1, StatusEnv := GVL.wStatus2,
         ForceTarget := ForceX, EnvSetPoint := fAmpSurge * fWave, Ramp := rampfactor,
         bCalibrate := bCalibrate, CauseBase := 0);
-fbSway(Pos := Sway, PosMooring := diPos3, PosEnv := diPos4, RingMooring := Ring3,
-       RingEnv := Ring4, StatusMooring := wStatus3, StatusEnv := wStatus4,
+fbSway(Pos := Sway, PosMooring := GVL.diPos3, PosEnv := GVL.diPos4, RingMooring := GVL.Ring3,
+       RingEnv := GVL.Ring4, StatusMooring := GVL.wStatus3, StatusEnv := GVL.wStatus4,
        ForceTarget := ForceY, EnvSetPoint := fAmpSway * fWave, Ramp := rampfactor,
        bCalibrate := bCalibrate, CauseBase := 10);
 bCalibrate := FALSE;
-diTarget1 := fbSurge.TargetMooring;
-diTarget2 := fbSurge.TargetEnv;
-diTarget3 := fbSway.TargetMooring;
-diTarget4 := fbSway.TargetEnv;
+GVL.diTarget1 := fbSurge.TargetMooring;
+GVL.diTarget2 := fbSurge.TargetEnv;
+GVL.diTarget3 := fbSway.TargetMooring;
+GVL.diTarget4 := fbSway.TargetEnv;
 
-IF bLinkFault AND startRTHMT AND NOT bTrip THEN
-    bTrip := TRUE;
-    TripCause := 6;
+IF bLinkFault AND GVL.startRTHMT AND NOT GVL.bTrip THEN
+    GVL.bTrip := TRUE;
+    GVL.TripCause := 6;
 END_IF
 IF FEMTime <> lastFEMTime THEN
     wdCount := 0;
     lastFEMTime := FEMTime;
-ELSIF runRTHMT AND WatchdogCycles > 0 THEN
+ELSIF GVL.runRTHMT AND WatchdogCycles > 0 THEN
     wdCount := wdCount + 1;
-    IF wdCount >= WatchdogCycles AND NOT bTrip THEN
-        bTrip := TRUE;
-        TripCause := 7;
+    IF wdCount >= WatchdogCycles AND NOT GVL.bTrip THEN
+        GVL.bTrip := TRUE;
+        GVL.TripCause := 7;
     END_IF
 END_IF
 
-cw1(bOn := bDrivesOn);
-cw2(bOn := bDrivesOn);
-cw3(bOn := bDrivesOn);
-cw4(bOn := bDrivesOn);
-wCtrlWord1 := cw1.wCtrl;
-wCtrlWord2 := cw2.wCtrl;
-wCtrlWord3 := cw3.wCtrl;
-wCtrlWord4 := cw4.wCtrl;
+cw1(bOn := GVL.bDrivesOn);
+cw2(bOn := GVL.bDrivesOn);
+cw3(bOn := GVL.bDrivesOn);
+cw4(bOn := GVL.bDrivesOn);
+GVL.wCtrlWord1 := cw1.wCtrl;
+GVL.wCtrlWord2 := cw2.wCtrl;
+GVL.wCtrlWord3 := cw3.wCtrl;
+GVL.wCtrlWord4 := cw4.wCtrl;
 END_PROGRAM

@@ -1,0 +1,100 @@
+"""The rig quantities that the PLC's Structured Text also holds, written into the PLC at
+start-up as an operator sets them in TwinCAT, and checked there like the scales (which
+``rthmt_mj.scaling.check_plc_scales`` writes and checks).
+
+Each constant names the PLC symbol and the scenario key it comes from, so a PLC that holds
+something else (a TwinCAT project set by hand, a stale ST default) is refused with both named.
+A scenario whose quantities the rig's code cannot hold together (a software limit outside the
+end switches, a friction feed-forward larger than the friction it compensates) is refused
+before the run with its key named.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import ConfigError
+
+DINT_MAX = 2**31 - 1
+
+
+@dataclass(frozen=True)
+class PlcConstant:
+    symbol: str  # the PLC symbol, as TwinCAT names it
+    key: str  # the scenario key it comes from
+    value: float
+
+
+def rig_constants_1dof(s) -> list[PlcConstant]:
+    """The 1-DOF rig's programs (rthmt_mj/plc/st)."""
+    rig, drive = s.rig, s.drive
+    bit = drive.position_bit_m  # the software limits are set-point bits [C.2, C.4]
+    k = rig.spring_stiffness_n_per_m
+    pre = rig.spring_preelongation_m  # the offsets before calibration against the rings
+    left, right = drive.software_limit_left_m / bit, drive.software_limit_right_m / bit
+    return [
+        PlcConstant("SurgeForce.springstiff1", "rig.spring_stiffness_n_per_m", k),
+        PlcConstant("SurgeForce.springstiff2", "rig.spring_stiffness_n_per_m", k),
+        PlcConstant("SurgeForce.springOffset1", "rig.spring_preelongation_m", pre),
+        PlcConstant("SurgeForce.springOffset2", "rig.spring_preelongation_m", pre),
+        PlcConstant("SurgeForce.FrictionComp", "rthmt.friction_compensation_n",
+                    s.rthmt.friction_compensation_n),
+        PlcConstant("DriveCommandsLeft.MaxlimitLeftDrive", "drive.software_limit_left_m", left),
+        PlcConstant("DriveCommandsLeft.MinlimitLeftDrive", "drive.software_limit_left_m", -left),
+        PlcConstant("DriveCommandsRight.MaxlimitRightDrive", "drive.software_limit_right_m", right),
+        PlcConstant("DriveCommandsRight.MinlimitRightDrive", "drive.software_limit_right_m", -right),
+        PlcConstant("DriveCommandsLeft.SurgeLimit", "rig.surge_limit_m", rig.surge_limit_m),
+    ]
+
+
+def rig_constants_2dof(s) -> list[PlcConstant]:
+    """The 2-DOF rig's programs (rthmt_mj/plc/st_2dof): one FB_Axis per axis."""
+    rig, drive = s.rig, s.drive
+    bit = drive.position_bit_m
+    out = []
+    for fb in ("MAIN.fbSurge", "MAIN.fbSway"):
+        out += [
+            PlcConstant(f"{fb}.k1", "rig.spring_stiffness_n_per_m", rig.spring_stiffness_n_per_m),
+            PlcConstant(f"{fb}.k2", "rig.spring_stiffness_n_per_m", rig.spring_stiffness_n_per_m),
+            PlcConstant(f"{fb}.offset1", "rig.spring_preelongation_m", rig.spring_preelongation_m),
+            PlcConstant(f"{fb}.offset2", "rig.spring_preelongation_m", rig.spring_preelongation_m),
+            PlcConstant(f"{fb}.MaxLimitMooring", "drive.software_limit_left_m",
+                        drive.software_limit_left_m / bit),
+            PlcConstant(f"{fb}.MaxLimitEnv", "drive.software_limit_right_m",
+                        drive.software_limit_right_m / bit),
+            PlcConstant(f"{fb}.AxisLimit", "rig.surge_limit_m", rig.surge_limit_m),
+        ]
+    return out
+
+
+def check_rig_constants(s, source: str | None = None) -> None:
+    """Refuse a scenario whose quantities the rig's code cannot hold together."""
+    rig, drive = s.rig, s.drive
+    for key, limit in (("drive.software_limit_left_m", drive.software_limit_left_m),
+                       ("drive.software_limit_right_m", drive.software_limit_right_m)):
+        if limit >= rig.end_switch_m:
+            raise ConfigError(f"{limit} m is not inside the end switches at rig.end_switch_m = "
+                              f"{rig.end_switch_m} m: the switch would cut the drive first",
+                              source, key)
+        if limit / drive.position_bit_m > DINT_MAX:
+            raise ConfigError(f"{limit} m is beyond a DINT set point of "
+                              f"{drive.position_bit_m} m per bit", source, key)
+    if s.rthmt.friction_compensation and s.rthmt.friction_compensation_n > rig.friction_kinetic_n:
+        raise ConfigError(f"a feed-forward of {s.rthmt.friction_compensation_n} N exceeds the "
+                          f"rig's kinetic friction rig.friction_kinetic_n = "
+                          f"{rig.friction_kinetic_n} N: the PLC would push the carriage",
+                          source, "rthmt.friction_compensation_n")
+
+
+def write_rig_constants(plc, constants: list[PlcConstant]) -> None:
+    for c in constants:
+        plc.write(c.symbol, c.value)
+    check_rig_constants_in_plc(plc, constants)
+
+
+def check_rig_constants_in_plc(plc, constants: list[PlcConstant]) -> None:
+    """The PLC must hold what the scenario says (tolerance: a REAL's rounding)."""
+    for c in constants:
+        held = float(plc.read(c.symbol))
+        if abs(held - c.value) > 1e-9 * max(1.0, abs(c.value)):
+            raise ConfigError(f"the PLC holds {c.symbol} = {held:g}, the scenario {c.value:g}",
+                              None, c.key)
