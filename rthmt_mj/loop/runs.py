@@ -7,6 +7,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from ..experiments.metrics import lag_ms
 from ..fem.system import MooringSystem
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
 from ..scaling import for_scenario
@@ -42,6 +43,9 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
             if shift:
                 command = np.concatenate([np.full(shift, command[0]), command[:-shift]])
         m.update(criteria.tracking(command[window], data["force_achieved_n"][window], dt))
+        # the mooring drive's set point against its actual position, as fig. 8.7 compares them
+        m["drive_lag_ms"] = lag_ms(data["target_left_m"][window],
+                                  data["drive_left_m"][window], dt)
         holds = criteria.hold_lengths(data["force_command_n"][window])
         if len(holds):
             m["link_hold_ms"] = {"mean": float(holds.mean() * dt * 1e3),
@@ -80,6 +84,13 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
                                                         data["surge_m"][i0:i0 + stop], rest)
             m["reference_damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], ref[:stop],
                                                                   rest)
+    if result.outcome == "tripped" and result.trip_time_s is not None:
+        import dataclasses
+
+        from ..record.trip_analysis import classify_trip
+
+        m["trip_analysis"] = classify_trip(data, result.trip_time_s, result.trip_cause,
+                                           dataclasses.asdict(s), result.fem_error)
     for key in ("J1_ms", "J2", "J3", "J4", "J5"):
         m.setdefault(key, None)
     return m, reference

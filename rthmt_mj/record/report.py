@@ -92,13 +92,16 @@ def _rthmt_report(run_dir: Path, summary: dict, table, plt):
             lines.append(f"{key} = {v}")
     lines.append("J1 delay commanded->achieved spring force; J2/J3 RMS/peak force error; "
                  "J4/J5 RMS/peak surge error against the reference (normalized)")
-    if m.get("outcome") == "tripped" and "software limit" in str(m.get("trip_cause")):
-        lines.append("Why it ran away: on fast motions the FEM force is mostly line damping and "
-                     "inertia, and it reaches the carriage")
-        lines.append("10-15 ms late (link, hold, drive). A damping force that lags the velocity "
-                     "feeds energy into a light carriage:")
-        lines.append("the command oscillates and grows until the mooring drive's set point "
-                     "passes its limit (README: 'Why a light carriage runs away').")
+    if m.get("outcome") == "tripped" and m.get("trip_time_s") is not None:
+        # what the run's own time series show (rthmt_mj/record/trip_analysis.py)
+        from .trip_analysis import classify_trip
+
+        found = m.get("trip_analysis") or classify_trip(
+            {c: col(c) for c in table.column_names}, m["trip_time_s"], m.get("trip_cause"),
+            summary["scenario"], m.get("fem_error"))
+        import textwrap
+
+        lines += textwrap.wrap("Why it tripped: " + found["text"], 110)
     ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
     fig.tight_layout()
     return fig
