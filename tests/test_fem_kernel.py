@@ -1,31 +1,54 @@
-"""The compiled kernel computes the same forces and Jacobian as the numpy reference."""
+"""The compiled kernel computes the same forces, residual and Jacobian as the numpy reference,
+with every branch live: accelerations (added mass in the residual), a current (drag relative
+to the water) and seabed friction on sliding nodes in contact."""
+import dataclasses
+
 import numpy as np
+import pytest
 
 from rthmt_mj.fem.banded import DIAG
 from rthmt_mj.fem.kernels import residual_jacobian
 from rthmt_mj.fem.system import MooringSystem
 from tests.fem_helpers import TWO_LINE
 
+CURRENT = ((0.0, 1.0), (150.0, 0.5), (300.0, 0.2))  # depth below the surface (m), speed (m/s)
 
-def test_kernel_matches_numpy_evaluator():
-    ms = MooringSystem.from_moordyn(TWO_LINE)
+
+@pytest.mark.parametrize("current", [(), CURRENT])
+def test_kernel_matches_numpy_evaluator(current):
+    ms = MooringSystem.from_moordyn(TWO_LINE, friction=True)
+    # the thesis' seabed friction 0.6 (appendix B), a sheared current 30 deg off x
+    env = dataclasses.replace(ms.env, current_profile=current, current_heading_deg=30.0,
+                              friction_coefficient=0.6)
+    ms.env = ms.evaluator.env = env
+    ms._setup_kernel()  # the kernel's arguments carry the friction coefficient
+    assert env.friction_coefficient > 0
     ms.initialize()
     rng = np.random.default_rng(1)
-    X = ms.X + rng.normal(0, 0.05, ms.X.shape) * (ms.mesh.kind == 1)[:, None]
-    V = rng.normal(0, 0.3, ms.X.shape) * (ms.mesh.kind == 1)[:, None]
-    A = np.zeros_like(X)
+    free = (ms.mesh.kind == 1)[:, None]
+    X = ms.X + rng.normal(0, 0.05, ms.X.shape) * free
+    V = rng.normal(0, 0.3, ms.X.shape) * free
+    A = rng.normal(0, 0.5, ms.X.shape) * free
     ev = ms.evaluator
     th = ev.tangents(ms.X)
     eng = ev.damper_engagement(ms.X)
+    in_contact = (eng > 0) & free[:, 0]
+    assert in_contact.sum() > 5  # the seabed branch (and its friction) is exercised
     F_ref, T_ref, (Ke, Ce, Kloc, Cloc, Mloc) = ev.evaluate(X, V, True, th, eng)
+    U = ms._current(X)
+    assert (np.abs(U).max() > 0.1) == bool(current)
     cg, c0 = 3.0, 40.0
     ab_ref = ms.assembler.assemble(Ke + cg * Ce, Kloc + cg * Cloc + c0 * Mloc)
+    # residual M A - F with the nodes' mass and added mass
+    R_ref = (np.einsum("nij,nj->ni", Mloc, A) - F_ref)[ms.free]
     F, T, R, ab = (np.zeros_like(X), np.zeros(len(ms.mesh.L0)),
                    np.zeros((len(ms.free), 3)), np.zeros_like(ab_ref))
-    residual_jacobian(X, V, A, th, eng, np.zeros_like(X), *ms._kernel_args, True, 1.0, cg, c0,
+    residual_jacobian(X, V, A, th, eng, U, *ms._kernel_args, True, 1.0, cg, c0,
                       F, T, R, ab)
     np.testing.assert_allclose(F, F_ref, rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(T, T_ref, rtol=1e-9, atol=1e-6)
-    np.testing.assert_allclose(R, -F_ref[ms.free], rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(R, R_ref, rtol=1e-9, atol=1e-6)
     scale = np.abs(ab_ref[DIAG]).max()
     np.testing.assert_allclose(ab, ab_ref, rtol=1e-9, atol=1e-9 * scale)
+    # the branches are not idle: friction, current and added mass change the residual
+    assert np.abs(R_ref + F_ref[ms.free]).max() > 1e3

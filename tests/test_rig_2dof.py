@@ -61,7 +61,10 @@ def test_2dof_run_off_axis_completes_with_a_sway_force():
     assert m["outcome"] == "completed", m["trip_cause"]
     assert not data["trip"].any()
     ratio = m["fem_force_y_rms_full_n"] / m["fem_force_x_rms_full_n"]
-    assert ratio > 0.25  # tan 30 deg = 0.58 for a mooring alike in x and y
+    # tan 30 deg = 0.58 for a mooring alike in x and y; the as-built 16 lines differ a
+    # little between x and y (0.50 measured): within 25 % of tan 30 deg, and a model
+    # that lost the sway coupling (ratio ~0) or the heading (ratio ~1.7) fails
+    assert ratio == pytest.approx(math.tan(math.radians(30)), rel=0.25)
     assert m["sway_rms_m"] > 0.005
     assert m["J2_x"] < 0.2 and m["J2_y"] < 0.2
     # dry friction holds the carriage off the reference, the more on the less loaded axis

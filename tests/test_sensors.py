@@ -32,5 +32,11 @@ def test_force_ring_holds_between_100_hz_samples():
     ring = ForceRing(0.001)
     ring.reset(0.0)
     values = [ring.update(1.0) for _ in range(100)]
-    changes = sum(1 for a, b in zip(values, values[1:]) if a != b)
-    assert changes <= 10  # a new value every 10 ms
+    changes = [i for i, (a, b) in enumerate(zip(values, values[1:]), 1) if a != b]
+    # a new value every 10 ms, on the 100 Hz sample instants only
+    assert changes and all(i % 10 == 0 for i in changes) and len(changes) >= 4
+    # and the values are the 20 Hz 4th-order Bessel's step response sampled at 10, 20, 30 ms
+    # (0.20, 0.73, 0.98): a ring stuck at 0, or one passing the raw force, fails
+    assert values[9] < 0.01
+    assert 0.1 < values[15] < 0.4 and 0.6 < values[25] < 0.9 and values[35] > 0.95
+    assert values[-1] == pytest.approx(1.0, abs=0.02)
