@@ -90,7 +90,8 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         from ..record.trip_analysis import classify_trip
 
         m["trip_analysis"] = classify_trip(data, result.trip_time_s, result.trip_cause,
-                                           dataclasses.asdict(s), result.fem_error)
+                                           dataclasses.asdict(s), result.fem_error,
+                                           start_s=result.run_time_s or 0.0)
     for key in ("J1_ms", "J2", "J3", "J4", "J5"):
         m.setdefault(key, None)
     return m, reference

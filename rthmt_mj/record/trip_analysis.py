@@ -68,13 +68,14 @@ def _oscillation(t: np.ndarray, x: np.ndarray, min_hz: float, max_hz: float):
 
 
 def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dict,
-                  fem_error: str | None = None, window_s: float = 3.0,
-                  jump_m: float = 0.005, jump_window_s: float = 0.2, min_hz: float = 0.5,
+                  fem_error: str | None = None, start_s: float = 0.0, window_s: float = 3.0,
+                  jump_m: float = 0.005, jump_window_s: float = 0.2, min_hz: float = 1.0,
                   max_hz: float = 50.0, growth_per_s: float = 0.3) -> dict:
-    """``data``: the run's columns (t_s, surge_m, force_command_n, target_left_m, ...).
+    """``data``: the run's columns (t_s, surge_m, force_command_n, target_left_m, ...);
+    ``start_s``: when the loop closed (runRTHMT), the window starts no earlier.
 
     ``window_s`` [choice: 3 s, several periods of the 5 s sine's harmonics and of a 1-10 Hz
-    loop oscillation]; ``jump_m`` [choice: 5 mm in one cycle, 2.5 times the 2 mm a drive at
+    loop oscillation]; ``min_hz`` [choice: 1 Hz, above the 0.2 Hz waves]; ``jump_m`` [choice: 5 mm in one cycle, 2.5 times the 2 mm a drive at
     its 2 m/s velocity limit moves in 1 ms]; ``growth_per_s`` [choice: the swing doubles in
     about 2 s or faster].
     """
@@ -86,7 +87,7 @@ def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dic
         return out
     t = np.asarray(data["t_s"])
     i1 = int(np.searchsorted(t, trip_time_s, side="right"))
-    i0 = int(np.searchsorted(t, trip_time_s - window_s))
+    i0 = int(np.searchsorted(t, max(trip_time_s - window_s, start_s)))
     if i1 - i0 < 50:
         out["kind"] = "unknown"
         out["text"] = f"{cause}: too few samples before the trip to say why"
@@ -117,7 +118,7 @@ def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dic
         out["kind"] = "growing oscillation"
         out["text"] = (f"growing oscillation: the force command swings at {f:.2f} Hz, its swing "
                        f"grows at {growth:.2f} 1/s ({a0:.2f} N -> {a1:.2f} N over the last "
-                       f"{window_s:g} s), until {cause}")
+                       f"{t[i1 - 1] - t[i0]:.1f} s), until {cause}")
     elif jump is not None:
         out["kind"] = "set-point jump"
         out["text"] = (f"set-point jump: the {jump[0]} drive's set point moved "
