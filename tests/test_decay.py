@@ -11,9 +11,17 @@ DECREMENT_TOL = 0.10  # issue: decrement per period 4F/k within 10 %
 ANALYTIC_TOL = 0.05  # issue: period and decrement within 5 % of the Coulomb solution
 
 
-def test_thesis_decay_rests_within_2_to_3_5_periods():
-    result, _ = run_kind("decay", duration_s=12.0)
-    assert 2.0 <= result["periods_to_rest"] <= 3.5
+def test_thesis_decay_rests_after_the_periods_coulomb_friction_predicts():
+    """A prediction: the friction comes from the towing tests of table 8.1, the decay [8.1]
+    is a second, independent measurement. The twin must stop after exactly the swings of a
+    Coulomb oscillator with that friction, released from the same point (a model with wrong
+    friction, springs or mass fails), and that must lie in the thesis' 2-3 periods."""
+    result, bench = run_kind("decay", duration_s=12.0)
+    amplitude = result["release_offset_m"] + bench.rig.carriage_zero_m
+    ref = coulomb_decay(amplitude, 15.0, 2 * 60.9, 3.40, 2.81)
+    predicted = (len(ref["extremes_from_equilibrium_m"]) - 1) / 2.0  # the last is the rest
+    assert result["periods_to_rest"] == predicted
+    assert 2.0 <= result["periods_to_rest"] <= 3.0  # [8.1] 'about three', [RIG facts] 2-3
     assert result["natural_period_s"] == pytest.approx(result["analytic_period_s"], rel=0.02)
 
 
@@ -29,6 +37,9 @@ def test_decrement_per_period_is_4F_over_k():
 
 
 def test_rest_position_scatters_1_to_3_cm_over_10_releases():
+    """A consistency check, not a prediction: the 1-2 cm of 5.2.13 come from the assumed
+    release scatter (decay.release_scatter_m, 5 mm) and start-position scatter
+    (rig.start_position_scatter_m, 2 cm) -- see the next test for what the physics gives."""
     rests = [run_kind("decay", seed=seed, duration_s=8.0)[0]["rest_position_m"]
              for seed in range(10)]
     spread = max(rests) - min(rests)
@@ -55,3 +66,21 @@ def test_other_parameters_match_the_analytic_coulomb_solution():
     rest_rig = result["rest_position_m"] + start
     assert rest_rig == pytest.approx(ref["extremes_from_equilibrium_m"][-1], abs=2e-3)
     assert math.isfinite(result["periods_to_rest"])
+
+
+def test_rest_band_from_the_physics_alone():
+    """Without any assumed scatter, where can the carriage come to rest? Anywhere the springs
+    cannot overcome static friction: within +-F/k of equilibrium (F the larger of the two
+    friction limits), 2 x 3.40 N / 121.8 N/m = 5.6 cm wide. Releases from 0.20-0.26 m (no
+    scatter) land spread over that band: the physics allows the 1-2 cm of 5.2.13 and more."""
+    k_total, hold = 2 * 60.9, 3.40
+    rests = []
+    for offset in (0.20, 0.21, 0.22, 0.23, 0.24, 0.25, 0.26):
+        result, bench = run_kind("decay", duration_s=8.0, decay={"release_offset_m": offset,
+                                                                  "release_scatter_m": 0.0},
+                                 rig={"start_position_scatter_m": 0.0})
+        rests.append(result["rest_position_m"] + bench.rig.carriage_zero_m)
+        ref = coulomb_decay(offset, 15.0, k_total, hold, 2.81)
+        assert rests[-1] == pytest.approx(ref["extremes_from_equilibrium_m"][-1], abs=2e-3)
+    assert all(abs(r) <= hold / k_total + 1e-3 for r in rests)
+    assert max(rests) - min(rests) > 0.02

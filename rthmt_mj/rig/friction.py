@@ -11,7 +11,8 @@ creep. Stiction is therefore a reset-integrator (elasto-plastic) model (Haessig 
   has reached F_s and the carriage slides; the anchor lets go and ``frictionloss`` = F_k acts.
 * sliding ends when the carriage comes to rest: its speed, having been above
   ``stick_velocity``, falls below it, or reverses within a cycle, or stays below it for
-  ``SETTLE_CYCLES`` right after breakaway (the kinetic limit stopped it at once). MuJoCo's
+  ``SETTLE_CYCLES`` right after breakaway without speeding up (the kinetic limit stopped it
+  at once). MuJoCo's
   frictionloss holds it meanwhile, so the stop itself is physical.
 """
 from __future__ import annotations
@@ -76,8 +77,11 @@ class Stiction:
         else:
             slow = abs(v_m_per_s) < self.stick_velocity
             self._slow = self._slow + 1 if slow else 0
-            if ((slow and self._moved) or v_m_per_s * self._last_v < 0.0
-                    or self._slow >= SETTLE_CYCLES):
+            # right after breakaway: sticks again only if the kinetic limit holds it (its speed
+            # stays low and does not grow); a net force just above F_k accelerates it slowly
+            # past stick_velocity instead (a low-amplitude last swing of a decay)
+            settled = self._slow >= SETTLE_CYCLES and abs(v_m_per_s) <= abs(self._last_v)
+            if (slow and self._moved) or v_m_per_s * self._last_v < 0.0 or settled:
                 self._stick(x_m)
             elif not slow:
                 self._moved = True
