@@ -60,11 +60,14 @@ def _oscillation(t: np.ndarray, x: np.ndarray, min_hz: float, max_hz: float):
         return f, math.nan, 0.0, 0.0
     amp = np.abs(fast[len(fast) - k * n_per:]).reshape(k, n_per).max(axis=1)
     tc = t[len(fast) - k * n_per:].reshape(k, n_per).mean(axis=1)
-    ok = amp > 0
+    # the growth is fitted where the swing is above the quiet before it [choice: 5 % of its
+    # largest], so the noise floor before the waves does not set the rate
+    ok = amp > 0.05 * amp.max()
     if ok.sum() < 3:
         return f, math.nan, 0.0, 0.0
     growth = float(np.polyfit(tc[ok], np.log(amp[ok]), 1)[0])
-    return f, growth, float(amp[0]), float(amp[-1])
+    first = int(np.argmax(ok))
+    return f, growth, float(amp[first]), float(amp[-1])
 
 
 def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dict,
@@ -117,8 +120,7 @@ def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dic
         # a runaway ends in large set-point steps too: the oscillation came first
         out["kind"] = "growing oscillation"
         out["text"] = (f"growing oscillation: the force command swings at {f:.2f} Hz, its swing "
-                       f"grows at {growth:.2f} 1/s ({a0:.2f} N -> {a1:.2f} N over the last "
-                       f"{t[i1 - 1] - t[i0]:.1f} s), until {cause}")
+                       f"grows at {growth:.2f} 1/s (from {a0:.2f} N to {a1:.2f} N), until {cause}")
     elif jump is not None:
         out["kind"] = "set-point jump"
         out["text"] = (f"set-point jump: the {jump[0]} drive's set point moved "
