@@ -19,7 +19,7 @@ def _series(target, force):
 def test_a_growing_5_hz_oscillation_is_found_with_its_frequency_and_growth():
     t = np.arange(0, 6, DT)
     force = 0.5 * np.exp(1.2 * t) * np.sin(2 * np.pi * 5.0 * t) + 2.0 * np.sin(2 * np.pi * t / 5)
-    target = 0.3 * (1 + 0.1 * np.exp(1.2 * (t - 6)) * np.sin(2 * np.pi * 5.0 * t))
+    target = 0.1 + 0.3 * np.exp(1.2 * (t - 6)) * np.sin(2 * np.pi * 5.0 * t)
     out = classify_trip(_series(target, force), t[-1], CAUSE, SCEN)
     assert out["kind"] == "growing oscillation"
     assert out["frequency_hz"] == pytest.approx(5.0, abs=0.4)
@@ -51,3 +51,15 @@ def test_link_and_fem_faults_are_named():
     assert classify_trip(data, 4.0, "link watchdog: no new force", SCEN)["kind"] == "link or FEM fault"
     out = classify_trip(data, 4.0, "link fault", SCEN, fem_error="FEM diverged at t=3 s")
     assert "FEM diverged" in out["text"]
+
+
+def test_a_stroke_with_a_small_ripple_is_not_called_an_oscillation():
+    """The command's ripple grows as the stroke bends (a 5 s sine's crest), but it is the
+    mean that takes the set point to its limit."""
+    t = np.arange(0, 6, DT)
+    target = 0.41 * np.sin(2 * np.pi * t / 24) + 0.005 * np.exp(0.5 * t) / np.exp(3) * np.sin(
+        2 * np.pi * 2 * t)
+    force = -35 * np.sin(2 * np.pi * t / 10) + 0.5 * np.exp(0.6 * t) / np.exp(3.6) * np.sin(
+        2 * np.pi * 2 * t)
+    out = classify_trip(_series(target, force), t[-1], CAUSE, SCEN)
+    assert out["kind"] == "quasi-static stroke", out["text"]

@@ -73,7 +73,8 @@ def _oscillation(t: np.ndarray, x: np.ndarray, min_hz: float, max_hz: float):
 def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dict,
                   fem_error: str | None = None, start_s: float = 0.0, window_s: float = 3.0,
                   jump_m: float = 0.005, jump_window_s: float = 0.2, min_hz: float = 1.0,
-                  max_hz: float = 50.0, growth_per_s: float = 0.3) -> dict:
+                  max_hz: float = 50.0, growth_per_s: float = 0.3,
+                  swing_share: float = 0.5, jump_factor: float = 5.0) -> dict:
     """``data``: the run's columns (t_s, surge_m, force_command_n, target_left_m, ...);
     ``start_s``: when the loop closed (runRTHMT), the window starts no earlier.
 
@@ -106,17 +107,28 @@ def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dic
         half = np.nonzero(np.abs(x) < 0.5 * limit)[0]
         out.update(quantity=what, stroke_m=stroke, limit_m=limit,
                    from_half_s=float(t[i1 - 1] - t[i0 + half[-1]]) if len(half) else None)
+        # how far the oscillating part alone swings the tripping quantity at the end
+        out["quantity_swing_m"] = _oscillation(t[i0:i1], x, min_hz, max_hz)[3]
     jump = None
     j0 = int(np.searchsorted(t, trip_time_s - jump_window_s))
     for col, name in (("target_left_m", "mooring"), ("target_right_m", "environmental")):
         if col in data and i1 - j0 > 2:
             steps = np.abs(np.diff(np.asarray(data[col])[j0:i1]))
+            before = np.abs(np.diff(np.asarray(data[col])[i0:j0]))
+            usual = float(np.percentile(before, 99)) if len(before) > 10 else 0.0
             k = int(np.argmax(steps))
-            if steps[k] > jump_m and (jump is None or steps[k] > jump[1]):
+            # a jump: larger than a drive follows in a cycle and than the set point's own
+            # steps before it [choice: 5 times their 99th percentile]
+            if (steps[k] > max(jump_m, jump_factor * usual)
+                    and (jump is None or steps[k] > jump[1])):
                 jump = (name, float(steps[k]), float(t[j0 + k + 1]))
     if jump is not None:
         out.update(jump_drive=jump[0], jump_m=jump[1], jump_time_s=jump[2])
-    if math.isfinite(growth) and growth > growth_per_s and a1 > 2.0 * a0:
+    # the oscillation, not the mean, took the quantity to its limit: its swing alone is at
+    # least swing_share of the limit [choice: one half]
+    carried = ("quantity_swing_m" not in out
+               or out["quantity_swing_m"] >= swing_share * out["limit_m"])
+    if math.isfinite(growth) and growth > growth_per_s and a1 > 2.0 * a0 and carried:
         # a runaway ends in large set-point steps too: the oscillation came first
         out["kind"] = "growing oscillation"
         out["text"] = (f"growing oscillation: the force command swings at {f:.2f} Hz, its swing "
@@ -128,7 +140,9 @@ def classify_trip(data: dict, trip_time_s: float, trip_cause: str, scenario: dic
                        f"follows ~2 mm per cycle) with no growing oscillation before; then {cause}")
     else:
         out["kind"] = "quasi-static stroke"
-        grown = (f"; no growing oscillation (swing {a0:.2f} -> {a1:.2f} N at {f:.2f} Hz)"
+        grown = (f"; no oscillation carried it there (command swing {a0:.2f} -> {a1:.2f} N "
+                 f"at {f:.2f} Hz" + (f", {out['quantity_swing_m'] * 1e3:.0f} mm of the stroke"
+                                     if "quantity_swing_m" in out else "") + ")"
                  if math.isfinite(f) else "")
         out["text"] = f"quasi-static stroke to a limit: {cause}{grown}"
     if "stroke_m" in out:
