@@ -1,0 +1,98 @@
+"""Code generation: one Python class per PROGRAM and FUNCTION_BLOCK, one function per FUNCTION,
+a Globals container; each generated line remembers the ST file:line it came from."""
+from __future__ import annotations
+
+from . import stdlib
+from .errors import PLCCompileError
+from .model import POU, ArrayT, FBT, _Lines
+from .scope import Scope
+
+class CodeGen:
+    """Generates the Python module of a collected project (a declarations.Compiler)."""
+
+    def __init__(self, compiler):
+        self.c = compiler
+        self.pous = compiler.pous
+        self.globals = compiler.globals
+        self.global_file = compiler.global_file
+
+    def generate(self) -> tuple[str, list]:
+        out = _Lines()
+        out.add(0, "# generated from Structured Text by rthmt_mj.plc.compiler")
+        for fb in self.pous.values():
+            for var in fb.vars.values():
+                self._check_type(var.type, fb.file, var.line)
+        for var in self.globals.values():
+            self._check_type(var.type, self.global_file[var.name], var.line)
+        # globals container
+        gnames = sorted(self.globals)
+        out.add(0, "class Globals:")
+        out.add(1, f"__slots__ = {tuple('v_' + n for n in gnames)!r}")
+        out.add(1, "def __init__(self):")
+        if not gnames:
+            out.add(2, "pass")
+        for n in gnames:
+            var = self.globals[n]
+            scope = Scope(self.c, None, self.global_file[n])
+            out.add(2, f"self.v_{n} = {scope.initial(var)}", (self.global_file[n], var.line))
+        out.add(0, "G = Globals()")
+        for pou in self.pous.values():
+            if pou.kind == "function":
+                self._gen_function(out, pou)
+            else:
+                self._gen_class(out, pou)
+        for pou in self.pous.values():
+            if pou.kind == "program":
+                out.add(0, f"P_{pou.name} = PB_{pou.name}()")
+        return "\n".join(out.rows) + "\n", out.origin
+
+    def _check_type(self, typ, file, line):
+        if isinstance(typ, ArrayT):
+            self._check_type(typ.elem, file, line)
+        elif isinstance(typ, FBT):
+            if typ.name.upper() not in stdlib.STANDARD_FBS and (
+                    typ.name not in self.pous or self.pous[typ.name].kind != "function_block"):
+                raise PLCCompileError(f"unknown type '{typ.name}'", file, line)
+
+    def _gen_class(self, out: _Lines, pou: POU) -> None:
+        scope = Scope(self.c, pou, pou.file)
+        names = [f"v_{n}" for n in pou.vars]
+        out.add(0, f"class PB_{pou.name}:")
+        out.add(1, f"__slots__ = {tuple(names)!r}")
+        inputs = tuple(n for n, v in pou.vars.items() if v.section in ("input", "in_out"))
+        outputs = tuple(n for n, v in pou.vars.items() if v.section in ("output", "in_out"))
+        out.add(1, f"INPUTS = {inputs!r}")
+        out.add(1, f"OUTPUTS = {outputs!r}")
+        out.add(1, "def __init__(self):")
+        if not pou.vars:
+            out.add(2, "pass")
+        for n, var in pou.vars.items():
+            out.add(2, f"self.v_{n} = {scope.initial(var)}", (pou.file, var.line))
+        out.add(1, "def run(self):")
+        body_unit = pou.body_unit or pou.unit
+        scope.unit = body_unit
+        start = len(out.rows)
+        temps = [v for v in pou.vars.values() if v.section == "temp"]
+        for var in temps:  # VAR_TEMP starts fresh every call
+            out.add(2, f"self.v_{var.name} = {scope.initial(var)}", (pou.file, var.line))
+        scope.statements(out, 2, pou.body)
+        if len(out.rows) == start:
+            out.add(2, "pass")
+
+    def _gen_function(self, out: _Lines, pou: POU) -> None:
+        scope = Scope(self.c, pou, pou.file, function=True)
+        inputs = [v for v in pou.vars.values() if v.section == "input"]
+        if any(v.section in ("output", "in_out") for v in pou.vars.values()):
+            raise PLCCompileError("VAR_OUTPUT and VAR_IN_OUT in a FUNCTION are not supported",
+                                  pou.file, pou.unit.file_line(pou.decl.meta.line))
+        args = ", ".join(f"v_{v.name}={scope.initial(v)}" for v in inputs)
+        out.add(0, f"def F_{pou.name}({args}):", (pou.file, pou.unit.file_line(pou.decl.meta.line)))
+        ret = pou.return_type
+        out.add(1, f"v_{pou.name} = {scope.default_code(ret) if ret else 'None'}")
+        for v in pou.vars.values():
+            if v.section != "input":
+                out.add(1, f"v_{v.name} = {scope.initial(v)}", (pou.file, v.line))
+        scope.unit = pou.body_unit or pou.unit
+        scope.statements(out, 1, pou.body)
+        out.add(1, f"return v_{pou.name}")
+

@@ -1,0 +1,173 @@
+"""Declarations: collect the POUs, global lists and their variables from the parsed units, with
+their types resolved (elementary, arrays, function block instances)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import blark.transform as T
+
+from .errors import PLCCompileError
+from .frontend import Unit, parse_file
+from .model import POU, ArrayT, FBT, Var, _int_literal, _lower
+from .types import ELEMENTARY
+
+
+class Compiler:
+    def __init__(self):
+        self.pous: dict[str, POU] = {}
+        self.globals: dict[str, Var] = {}
+        self.gvls: dict[str, set[str]] = {}
+        self.global_file: dict[str, str] = {}
+        self._tmp = 0
+
+    # ------------------------------------------------------------------ collection
+    def add_files(self, paths) -> None:
+        pending_impl = []
+        for path in paths:
+            for unit in parse_file(path):
+                item = unit.item
+                if isinstance(item, T.GlobalVariableDeclarations):
+                    name = str(item.name) if item.name else Path(unit.file).stem
+                    self._add_gvl(name, item, unit)
+                elif isinstance(item, (T.Program, T.FunctionBlock, T.Function)):
+                    self._add_pou(item, unit)
+                elif isinstance(item, T.StatementList):
+                    pending_impl.append(unit)
+                elif isinstance(item, (T.Method, T.Property, T.Action)):
+                    raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
+                                          unit.file, unit.file_line(item.meta.line))
+                elif isinstance(item, T.DataTypeDeclaration):
+                    raise PLCCompileError("DUT type declarations (TYPE ... END_TYPE) are not "
+                                          "supported", unit.file, unit.file_line(item.meta.line))
+                else:
+                    raise PLCCompileError(f"{type(item).__name__} is not supported",
+                                          unit.file, unit.file_line(getattr(item.meta, "line", None)))
+        for unit in pending_impl:
+            owner = (unit.identifier or "").split("/")[0].lower()
+            if owner not in self.pous:
+                raise PLCCompileError("implementation without a declaration", unit.file)
+            self.pous[owner].body = list(unit.item.statements)
+            self.pous[owner].body_unit = unit
+
+    def _add_gvl(self, name: str, item, unit: Unit) -> None:
+        names = self.gvls.setdefault(name.lower(), set())
+        for decl in item.items:
+            for var in self._declare(decl, "global", unit):
+                if var.name in self.globals:
+                    raise PLCCompileError(f"global '{var.display}' is declared twice", unit.file,
+                                          var.line)
+                self.globals[var.name] = var
+                self.global_file[var.name] = unit.file
+                names.add(var.name)
+
+    def _add_pou(self, item, unit: Unit) -> None:
+        kind = {T.Program: "program", T.FunctionBlock: "function_block",
+                T.Function: "function"}[type(item)]
+        line = unit.file_line(item.meta.line)
+        if kind == "function_block" and (item.extends or item.implements):
+            raise PLCCompileError("FUNCTION_BLOCK inheritance is not supported" if item.extends
+                                  else "FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
+                                  unit.file, line)
+        name = _lower(item.name)
+        if name in self.pous:
+            raise PLCCompileError(f"POU '{item.name}' is defined twice", unit.file, line)
+        pou = POU(kind, name, str(item.name), unit.file, unit, item)
+        sections = {T.VariableDeclarations: "var", T.InputDeclarations: "input",
+                    T.OutputDeclarations: "output", T.InputOutputDeclarations: "in_out",
+                    T.TemporaryVariableDeclarations: "temp", T.StaticDeclarations: "stat",
+                    T.IncompleteLocatedVariableDeclarations: "var",
+                    T.LocatedVariableDeclarations: "var"}
+        for block in item.declarations:
+            section = sections.get(type(block))
+            if section is None:
+                raise PLCCompileError(f"{type(block).__name__} is not supported", unit.file,
+                                      unit.file_line(block.meta.line))
+            for decl in block.items:
+                for var in self._declare(decl, section, unit):
+                    if var.name in pou.vars:
+                        raise PLCCompileError(f"variable '{var.display}' is declared twice",
+                                              unit.file, var.line)
+                    pou.vars[var.name] = var
+        if kind == "function":
+            pou.return_type = self._type_of_spec(item.return_type, unit, line) if item.return_type else None
+        if item.body is not None:
+            pou.body = list(item.body.statements)
+            pou.body_unit = unit
+        self.pous[name] = pou
+
+    def _declare(self, decl, section: str, unit: Unit) -> list[Var]:
+        line = unit.file_line(decl.meta.line)
+        if isinstance(decl, (T.VariableOneInitDeclaration, T.GlobalVariableDeclaration)):
+            if isinstance(decl, T.GlobalVariableDeclaration):
+                spec_vars = decl.spec.variables
+                init = decl.init
+            else:
+                spec_vars = decl.variables
+                init = decl.init
+            typ, value = self._init_type(init, unit, line)
+            out = []
+            for dv in spec_vars:
+                if isinstance(decl, T.GlobalVariableDeclaration):
+                    name, loc = dv, decl.spec.location
+                else:
+                    name, loc = dv.variable.name, getattr(dv, "location", None)
+                loc = None if loc is None else str(getattr(loc, "value", loc))
+                out.append(Var(_lower(name), str(name), typ, value, section, loc, line))
+            return out
+        if isinstance(decl, T.ArrayVariableInitDeclaration):
+            typ, value = self._init_type(decl.init, unit, line)
+            return [Var(_lower(dv.variable.name), str(dv.variable.name), typ, value, section,
+                        None, line) for dv in decl.variables]
+        if isinstance(decl, (T.FunctionBlockNameDeclaration,)):
+            typ = FBT(_lower(decl.spec))
+            return [Var(_lower(v), str(v), typ, None, section, None, line) for v in decl.variables]
+        raise PLCCompileError(f"declaration form {type(decl).__name__} is not supported",
+                              unit.file, line)
+
+    def _init_type(self, init, unit, line):
+        if isinstance(init, T.TypeInitialization):
+            return self._type_of_spec(init.spec, unit, line), init.value
+        if isinstance(init, T.ArrayTypeInitialization):
+            return self._type_of_spec(init.spec, unit, line), init.value
+        if isinstance(init, T.StringTypeInitialization):
+            return ELEMENTARY["STRING"], getattr(init, "value", None)
+        raise PLCCompileError(f"initialization form {type(init).__name__} is not supported",
+                              unit.file, line)
+
+    def _type_of_spec(self, spec, unit, line):
+        if isinstance(spec, T.IndirectSimpleSpecification) and spec.indirection is not None:
+            raise PLCCompileError("POINTER and REFERENCE are not supported", unit.file, line)
+        if isinstance(spec, T.SimpleSpecification):
+            return self._type_name(spec.type, unit, line)
+        if isinstance(spec, T.ArraySpecification):
+            if len(spec.subranges) != 1:
+                raise PLCCompileError("multi-dimensional arrays are not supported", unit.file, line)
+            sub = spec.subranges[0]
+            if not isinstance(sub, T.PartialSubrange):
+                raise PLCCompileError("open array bounds are not supported", unit.file, line)
+            lo = self._const_int(sub.start, unit, line)
+            hi = self._const_int(sub.stop, unit, line)
+            elem = self._type_name(spec.type.type_name, unit, line)
+            return ArrayT(elem, lo, hi)
+        if isinstance(spec, T.StringTypeSpecification):
+            return ELEMENTARY["STRING"]
+        if isinstance(spec, (str, )) or hasattr(spec, "type"):
+            return self._type_name(getattr(spec, "type", spec), unit, line)
+        raise PLCCompileError(f"type specification {type(spec).__name__} is not supported",
+                              unit.file, line)
+
+    def _type_name(self, name, unit, line):
+        text = str(getattr(name, "type_name", name))
+        up = text.upper()
+        if up in ELEMENTARY:
+            return ELEMENTARY[up]
+        if up in ("POINTER", "REFERENCE") or up.startswith("POINTER") or up.startswith("REFERENCE"):
+            raise PLCCompileError("POINTER and REFERENCE are not supported", unit.file, line)
+        return FBT(text.lower())
+
+    def _const_int(self, node, unit, line) -> int:
+        if isinstance(node, T.Integer):
+            return _int_literal(node.value, 10)
+        if isinstance(node, T.UnaryOperation) and str(node.op) == "-":
+            return -self._const_int(node.expr, unit, line)
+        raise PLCCompileError("array bounds must be integer literals", unit.file, line)

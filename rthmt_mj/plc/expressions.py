@@ -1,0 +1,306 @@
+"""Expressions: literals, operators, calls of functions and standard functions, and the
+implicit conversions between elementary types (a mixin of Scope)."""
+from __future__ import annotations
+
+import re
+
+import blark.transform as T
+
+from .errors import PLCCompileError
+from .model import ArrayT, FBT, BOOL, DINT, LREAL, REAL, TIME, _int_literal, _lower
+from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary
+
+
+class Expressions:
+    # -------------------------------------------------------------- expressions
+    def expr(self, node):
+        """(python code, type) of an expression."""
+        if isinstance(node, T.Boolean):
+            return ("True" if str(node.value).upper() in ("TRUE", "1") else "False"), BOOL
+        if isinstance(node, (T.BinaryInteger, T.BinaryBitString)):
+            return self._typed_int(node, 2)
+        if isinstance(node, (T.OctalInteger, T.OctalBitString)):
+            return self._typed_int(node, 8)
+        if isinstance(node, (T.HexInteger, T.HexBitString)):
+            return self._typed_int(node, 16)
+        if isinstance(node, (T.Integer, T.BitString)):
+            return self._typed_int(node, 10)
+        if isinstance(node, T.Real):
+            value = float(str(node.value).replace("_", ""))
+            tname = str(node.type_name).upper() if node.type_name else None
+            typ = ELEMENTARY[tname] if tname else ANY_REAL
+            if typ.is_integer:
+                raise self.error("a REAL literal typed as an integer", node)
+            return repr(value), typ
+        if isinstance(node, T.Duration):
+            ms = 0.0
+            for part, scale in (("days", 86400000), ("hours", 3600000), ("minutes", 60000),
+                                ("seconds", 1000), ("milliseconds", 1)):
+                v = getattr(node, part)
+                if v is not None:
+                    ms += float(str(v).replace("_", "")) * scale
+            if node.negative:
+                ms = -ms
+            return str(int(round(ms))), TIME
+        if isinstance(node, T.String):
+            return repr(str(node.value)[1:-1]), ELEMENTARY["STRING"]
+        if isinstance(node, T.ParenthesizedExpression):
+            code, typ = self.expr(node.expr)
+            return f"({code})", typ
+        if isinstance(node, T.BracketedExpression):
+            code, typ = self.expr(node.expression)
+            return f"({code})", typ
+        if isinstance(node, T.UnaryOperation):
+            return self._unary(node)
+        if isinstance(node, T.BinaryOperation):
+            return self._binary(node)
+        if isinstance(node, T.FunctionCall):
+            return self._call_expr(node)
+        if isinstance(node, (T.SimpleVariable, T.MultiElementVariable)):
+            res = self.variable(node)
+            if res[0] == "bit":
+                _, code, typ, bit = res
+                return f"(({code} >> {bit}) & 1 == 1)", BOOL
+            if res[0] in ("program", "gvl"):
+                raise self.error(f"'{res[1]}' is not a value", node)
+            return res
+        if isinstance(node, T.DirectVariable):
+            raise self.error("direct addresses (%IX0.0) are not supported; use AT %I* with an "
+                             "I/O mapping", node)
+        raise self.error(f"{type(node).__name__} is not supported in expressions", node)
+
+    def _typed_int(self, node, base):
+        text = str(node.value)
+        if "#" in text:  # 16#FF inside a bit string literal
+            b, text = text.split("#", 1)
+            base = int(b)
+        value = _int_literal(text, base)
+        tname = getattr(node, "type_name", None)
+        if tname:
+            typ = ELEMENTARY[str(tname).upper()]
+            if typ.kind == "bool":
+                return ("True" if value else "False"), BOOL
+            if typ.is_real:
+                return repr(float(value)), typ
+            return str(value), typ
+        return str(value), ANY_INT
+
+    def _unary(self, node):
+        op = str(node.op).upper()
+        code, typ = self.expr(node.expr)
+        if op == "NOT":
+            if typ == BOOL:
+                return f"(not {code})", BOOL
+            if isinstance(typ, Elementary) and typ.is_integer:
+                return f"((~{code}) & {(1 << typ.bits) - 1})", typ
+            raise self.error("NOT needs a BOOL or a bit string", node)
+        if op == "-":
+            return f"(-{code})", typ
+        if op == "+":
+            return code, typ
+        raise self.error(f"operator {op} is not supported", node)
+
+    @staticmethod
+    def _promote(a, b):
+        if not (isinstance(a, Elementary) and isinstance(b, Elementary)):
+            return a
+        if a.is_real or b.is_real:
+            if LREAL in (a, b) or ANY_REAL in (a, b):
+                if REAL in (a, b) and (ANY_REAL in (a, b)) and LREAL not in (a, b):
+                    return REAL
+                return LREAL
+            return REAL
+        if a == ANY_INT:
+            return b
+        if b == ANY_INT:
+            return a
+        return a if a.bits >= b.bits else b
+
+    def _binary(self, node):
+        op = str(node.op).upper()
+        lc, lt = self.expr(node.left)
+        rc, rt = self.expr(node.right)
+        num = lambda t: isinstance(t, Elementary) and (t.is_integer or t.is_real)  # noqa: E731
+        if op in ("+", "-", "*"):
+            if not (num(lt) and num(rt)):
+                raise self.error(f"'{op}' needs numbers", node)
+            return f"({lc} {op} {rc})", self._promote(lt, rt)
+        if op == "/":
+            typ = self._promote(lt, rt)
+            fn = "STD.fdiv" if typ.is_real else "STD.idiv"
+            return f"{fn}({lc}, {rc})", typ
+        if op == "MOD":
+            typ = self._promote(lt, rt)
+            if typ.is_real:
+                raise self.error("MOD needs integers", node)
+            return f"STD.imod({lc}, {rc})", typ
+        if op == "**":
+            return f"STD.expt({lc}, {rc})", LREAL
+        if op in ("=", "<>", "<", ">", "<=", ">="):
+            py = {"=": "==", "<>": "!="}.get(op, op)
+            return f"({lc} {py} {rc})", BOOL
+        if op in ("AND", "&", "OR", "XOR", "AND_THEN", "OR_ELSE"):
+            if lt == BOOL and rt == BOOL:
+                py = {"AND": "and", "&": "and", "OR": "or", "XOR": "!=", "AND_THEN": "and",
+                      "OR_ELSE": "or"}[op]
+                return f"({lc} {py} {rc})", BOOL
+            if isinstance(lt, Elementary) and isinstance(rt, Elementary) and lt.is_integer and rt.is_integer:
+                py = {"AND": "&", "&": "&", "OR": "|", "XOR": "^"}.get(op)
+                if py is None:
+                    raise self.error(f"{op} needs BOOL operands", node)
+                return f"({lc} {py} {rc})", self._promote(lt, rt)
+            raise self.error(f"{op} needs two BOOLs or two bit strings", node)
+        raise self.error(f"operator {op} is not supported", node)
+
+    # -------------------------------------------------------------- calls
+    def _args(self, node):
+        positional, named, outputs = [], {}, []
+        for p in node.parameters:
+            if isinstance(p, T.OutputParameterAssignment):
+                outputs.append(p)
+            elif p.name is None:
+                positional.append(p.value)
+            else:
+                named[_lower(p.name.name)] = p.value
+        return positional, named, outputs
+
+    def _call_expr(self, node):
+        name = str(node.name.name) if isinstance(node.name, T.SimpleVariable) else None
+        if name is None:
+            raise self.error("calls through member access are not supported", node)
+        up = name.upper()
+        positional, named, outputs = self._args(node)
+        if outputs:
+            raise self.error("output assignments (=>) in a function call are not supported", node)
+        key = name.lower()
+        if key in self.c.pous and self.c.pous[key].kind == "function":
+            fn = self.c.pous[key]
+            inputs = [v for v in fn.vars.values() if v.section == "input"]
+            if len(positional) > len(inputs):
+                raise self.error(f"'{fn.display}' takes {len(inputs)} inputs", node)
+            args = []
+            for k, var in enumerate(inputs):
+                if k < len(positional):
+                    code, t = self.expr(positional[k])
+                elif var.name in named:
+                    code, t = self.expr(named.pop(var.name))
+                else:
+                    continue
+                args.append(f"v_{var.name}={self.coerce(code, t, var.type)}")
+            if named:
+                raise self.error(f"'{fn.display}' has no input '{next(iter(named))}'", node)
+            return f"F_{key}({', '.join(args)})", fn.return_type
+        if named:
+            positional = positional + list(named.values())
+        return self._std_call(up, positional, node)
+
+    def _std_call(self, up: str, args, node):
+        codes = [self.expr(a) for a in args]
+        c = [x for x, _ in codes]
+        ts = [t for _, t in codes]
+
+        def need(n):
+            if len(codes) != n:
+                raise self.error(f"{up} takes {n} argument{'s' if n > 1 else ''}", node)
+
+        conv = re.fullmatch(r"([A-Z]+)_TO_([A-Z]+)", up) or re.fullmatch(r"TO_([A-Z]+)", up)
+        if conv:
+            target = conv.group(conv.lastindex)
+            if target not in ELEMENTARY:
+                raise self.error(f"unknown conversion {up}", node)
+            need(1)
+            src = conv.group(1) if conv.lastindex == 2 else None
+            if src and src not in ELEMENTARY:
+                raise self.error(f"unknown conversion {up}", node)
+            ttype = ELEMENTARY[target]
+            if ttype.kind == "bool":
+                return f"({c[0]} != 0)", BOOL
+            return self.coerce(c[0], ts[0], ttype, explicit=True), ttype
+        if up in ("TRUNC", "TRUNC_INT"):
+            need(1)
+            t = DINT if up == "TRUNC" else ELEMENTARY["INT"]
+            return self.coerce(f"STD.trunc({c[0]})", ANY_INT, t), t
+        real_fns = {"SIN": "math.sin", "COS": "math.cos", "TAN": "math.tan", "ASIN": "math.asin",
+                    "ACOS": "math.acos", "ATAN": "math.atan", "EXP": "math.exp",
+                    "SQRT": "STD.sqrt", "LN": "STD.ln", "LOG": "STD.log10"}
+        if up in real_fns:
+            need(1)
+            rt = REAL if ts[0] == REAL else LREAL
+            return f"{real_fns[up]}({c[0]})", rt
+        if up == "ATAN2":
+            need(2)
+            return f"math.atan2({c[0]}, {c[1]})", LREAL
+        if up == "EXPT":
+            need(2)
+            return f"STD.expt({c[0]}, {c[1]})", REAL if ts[0] == REAL else LREAL
+        if up == "ABS":
+            need(1)
+            return f"abs({c[0]})", ts[0]
+        if up in ("MIN", "MAX"):
+            if len(c) < 2:
+                raise self.error(f"{up} takes at least 2 arguments", node)
+            typ = ts[0]
+            for t in ts[1:]:
+                typ = self._promote(typ, t)
+            return f"{up.lower()}({', '.join(c)})", typ
+        if up == "LIMIT":
+            need(3)
+            return f"STD.limit({c[0]}, {c[1]}, {c[2]})", self._promote(ts[1], self._promote(ts[0], ts[2]))
+        if up == "SEL":
+            need(3)
+            return f"STD.sel({c[0]}, {c[1]}, {c[2]})", self._promote(ts[1], ts[2])
+        if up == "MUX":
+            if len(c) < 2:
+                raise self.error("MUX takes a selector and values", node)
+            typ = ts[1]
+            for t in ts[2:]:
+                typ = self._promote(typ, t)
+            return f"STD.mux({', '.join(c)})", typ
+        if up in ("SHL", "SHR", "ROL", "ROR"):
+            need(2)
+            t = ts[0]
+            if not (isinstance(t, Elementary) and t.is_integer):
+                raise self.error(f"{up} needs an integer or bit string", node)
+            bits = t.bits if t != ANY_INT else 32
+            return f"STD.{up.lower()}({c[0]}, {c[1]}, {bits})", t
+        if up == "MOVE":
+            need(1)
+            return c[0], ts[0]
+        raise self.error(f"unknown function '{up}'", node)
+
+    # -------------------------------------------------------------- coercion
+    def coerce(self, code: str, src, dst, explicit: bool = False) -> str:
+        if isinstance(dst, (ArrayT, FBT)) or dst is None:
+            if src != dst:
+                raise PLCCompileError(f"cannot assign {src} to {dst}", self.file)
+            return code
+        if not isinstance(src, Elementary):
+            raise PLCCompileError(f"cannot convert {src} to {dst.name}", self.file)
+        if dst.kind == "bool":
+            return code if src == BOOL else f"({code} != 0)"
+        if dst.kind == "string":
+            return code if src.kind == "string" else f"str({code})"
+        if dst.is_real:
+            if src == dst or (src == ANY_REAL and dst == LREAL):
+                return code
+            if dst.bits == 32:
+                if re.fullmatch(r"-?[0-9.]+(e-?[0-9]+)?", code):
+                    return repr(float(__import__("rthmt_mj.plc.types", fromlist=["x"]).to_real32(float(code))))
+                return f"STD.REAL32({code})"
+            return f"float({code})"
+        # integer destination
+        if src.is_real:
+            code = f"STD.ROUND({code})"
+        elif src == BOOL:
+            code = f"int({code})"
+        elif src == dst and re.fullmatch(r"[\w.\[\]]+", code) and not code.isdigit():
+            return code  # a plain copy of a variable of the same type
+        if re.fullmatch(r"-?\d+", code):
+            value = int(code)
+            from .types import wrap_signed, wrap_unsigned
+            return str(wrap_signed(value, dst.bits) if dst.signed else wrap_unsigned(value, dst.bits))
+        mask = (1 << dst.bits) - 1
+        if dst.signed:
+            half = 1 << (dst.bits - 1)
+            return f"(((({code}) + {half}) & {mask}) - {half})"
+        return f"(({code}) & {mask})"

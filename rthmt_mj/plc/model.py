@@ -1,0 +1,66 @@
+"""The compiler's model of a PLC project: types, variables and POUs as the runtime needs them
+(no blark nodes are needed after compilation, so a cached project loads without blark)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .types import ELEMENTARY
+
+BOOL, LREAL, REAL, TIME, DINT = (ELEMENTARY[n] for n in ("BOOL", "LREAL", "REAL", "TIME", "DINT"))
+
+@dataclass(frozen=True)
+class ArrayT:
+    elem: object
+    lo: int
+    hi: int
+
+
+@dataclass(frozen=True)
+class FBT:
+    name: str  # lowercase POU name or standard FB name
+
+
+@dataclass
+class Var:
+    name: str
+    display: str
+    type: object
+    init: object  # blark node or None
+    section: str  # var, input, output, in_out, temp, global, stat
+    location: str | None
+    line: int | None
+
+
+@dataclass
+class POU:
+    kind: str  # program, function_block, function
+    name: str
+    display: str
+    file: str
+    unit: object  # frontend.Unit
+    decl: object
+    vars: dict[str, Var] = field(default_factory=dict)
+    return_type: object = None
+    body: list = field(default_factory=list)
+    body_unit: object = None
+
+
+class _Lines:
+    """Generated source with the ST file:line behind each generated line."""
+
+    def __init__(self):
+        self.rows: list[str] = []
+        self.origin: list[tuple[str | None, int | None]] = []
+
+    def add(self, indent: int, text: str, origin=(None, None)):
+        self.rows.append("    " * indent + text)
+        self.origin.append(origin)
+
+
+def _lower(tok) -> str:
+    return str(tok).lower()
+
+
+def _int_literal(text: str, base: int) -> int:
+    return int(str(text).replace("_", ""), base)
+

@@ -1,0 +1,157 @@
+"""Name resolution inside one POU: variables, members of programs, global lists and function
+block instances, array elements and bits; initial values."""
+from __future__ import annotations
+
+import blark.transform as T
+
+from . import stdlib
+from .errors import PLCCompileError
+from .expressions import Expressions
+from .model import POU, ArrayT, FBT, Var
+from .statements import Statements
+from .types import ELEMENTARY, Elementary
+
+
+class Scope(Expressions, Statements):
+    """Name resolution and code generation inside one POU."""
+
+    def __init__(self, compiler, pou: POU | None, file: str, function: bool = False):
+        self.c = compiler
+        self.pou = pou
+        self.file = file
+        self.function = function
+        self.unit = pou.unit if pou else None
+        self.loop_depth = 0
+
+    # -------------------------------------------------------------- helpers
+    def line(self, node) -> int | None:
+        meta = getattr(node, "meta", None)
+        ln = getattr(meta, "line", None) if meta is not None else None
+        return self.unit.file_line(ln) if self.unit else ln
+
+    def error(self, message: str, node=None) -> PLCCompileError:
+        return PLCCompileError(message, self.file, self.line(node) if node is not None else None)
+
+    def tmp(self) -> str:
+        self.c._tmp += 1
+        return f"_t{self.c._tmp}"
+
+    def default_code(self, typ) -> str:
+        if isinstance(typ, Elementary):
+            return {"bool": "False", "real": "0.0", "string": "''"}.get(typ.kind, "0")
+        if isinstance(typ, ArrayT):
+            return f"[{self.default_code(typ.elem)} for _ in range({typ.hi - typ.lo + 1})]"
+        if isinstance(typ, FBT):
+            if typ.name.upper() in stdlib.STANDARD_FBS:
+                return f"STD.FB_{typ.name.upper()}()"
+            return f"PB_{typ.name}()"
+        raise self.error(f"no default for {typ}")
+
+    def initial(self, var: Var) -> str:
+        if var.init is None:
+            return self.default_code(var.type)
+        if isinstance(var.type, ArrayT):
+            if isinstance(var.init, T.ArrayInitialization):
+                values = []
+
+                def flatten(init):
+                    for el in init.elements:
+                        count = 1 if el.count is None else int(str(el.count))
+                        if isinstance(el.element, T.ArrayInitialization):
+                            for _ in range(count):
+                                flatten(el.element)
+                            continue
+                        code, t = self.expr(el.element)
+                        values.extend([self.coerce(code, t, var.type.elem)] * count)
+                flatten(var.init)
+                n = var.type.hi - var.type.lo + 1
+                if len(values) > n:
+                    raise self.error(f"too many initial values for '{var.display}'", var.init)
+                values += [self.default_code(var.type.elem)] * (n - len(values))
+                return "[" + ", ".join(values) + "]"
+            raise self.error("unsupported array initialization", var.init)
+        if isinstance(var.type, FBT):
+            raise self.error("initializing function block instances is not supported", var.init)
+        code, t = self.expr(var.init)
+        return self.coerce(code, t, var.type)
+
+    # -------------------------------------------------------------- names
+    def lookup(self, name: str, node):
+        """Resolve an unqualified name: (code, type) or ('program'|'gvl', name)."""
+        key = name.lower()
+        if self.pou is not None:
+            if self.function and key == self.pou.name:
+                return f"v_{key}", self.pou.return_type
+            var = self.pou.vars.get(key)
+            if var is not None:
+                code = f"v_{key}" if self.function else f"self.v_{key}"
+                return code, var.type
+        var = self.c.globals.get(key)
+        if var is not None:
+            return f"G.v_{key}", var.type
+        if key in self.c.pous and self.c.pous[key].kind == "program":
+            return ("program", key)
+        if key in self.c.gvls or key == "gvl":
+            return ("gvl", key)
+        raise self.error(f"unknown name '{name}'", node)
+
+    def member(self, base, field_name: str, node):
+        code, typ = base
+        key = field_name.lower()
+        if code == "program":
+            prog = self.c.pous[typ]
+            var = prog.vars.get(key)
+            if var is None:
+                raise self.error(f"program '{prog.display}' has no variable '{field_name}'", node)
+            return f"P_{typ}.v_{key}", var.type
+        if code == "gvl":
+            if key not in self.c.gvls.get(typ, self.c.globals):
+                raise self.error(f"global list '{typ}' has no variable '{field_name}'", node)
+            return f"G.v_{key}", self.c.globals[key].type
+        if isinstance(typ, FBT):
+            std = stdlib.STANDARD_FBS.get(typ.name.upper())
+            if std is not None:
+                if key not in std.TYPES:
+                    raise self.error(f"{typ.name.upper()} has no member '{field_name}'", node)
+                return f"{code}.v_{key}", ELEMENTARY[std.TYPES[key]]
+            fb = self.c.pous[typ.name]
+            var = fb.vars.get(key)
+            if var is None:
+                raise self.error(f"'{fb.display}' has no member '{field_name}'", node)
+            return f"{code}.v_{key}", var.type
+        raise self.error(f"'{field_name}' selected from a value that has no members", node)
+
+    def variable(self, node):
+        """(code, type) of a variable reference; bit access returns ('bit', code, type, n)."""
+        if isinstance(node, T.SimpleVariable):
+            return self.lookup(str(node.name), node)
+        if isinstance(node, T.MultiElementVariable):
+            base = self.lookup(str(node.name.name), node)
+            for k, el in enumerate(node.elements):
+                if isinstance(el, T.FieldSelector):
+                    fld = el.field
+                    if isinstance(fld, T.SimpleVariable):
+                        base = self.member(base, str(fld.name), node)
+                        continue
+                    # bit access: w.3
+                    code, typ = base
+                    if not (isinstance(typ, Elementary) and typ.is_integer):
+                        raise self.error("bit access on a value that is not an integer", node)
+                    bit = int(str(fld))
+                    if bit >= typ.bits:
+                        raise self.error(f"bit {bit} outside a {typ.bits}-bit {typ.name}", node)
+                    if k != len(node.elements) - 1:
+                        raise self.error("selection after a bit access", node)
+                    return ("bit", code, typ, bit)
+                if isinstance(el, T.SubscriptList):
+                    code, typ = base
+                    if not isinstance(typ, ArrayT):
+                        raise self.error("index on a value that is not an array", node)
+                    if len(el.subscripts) != 1:
+                        raise self.error("multi-dimensional index is not supported", node)
+                    icode, itype = self.expr(el.subscripts[0])
+                    base = (f"{code}[STD.index({icode}, {typ.lo}, {typ.hi})]", typ.elem)
+                    continue
+                raise self.error(f"{type(el).__name__} is not supported", node)
+            return base
+        raise self.error(f"{type(node).__name__} is not a variable", node)
