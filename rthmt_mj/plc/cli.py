@@ -1,28 +1,56 @@
-"""``rthmt plc run FILE... --cycles N``: run Structured Text standalone and print values."""
+"""``rthmt plc run SOURCES... --cycles N``: run Structured Text standalone and print values;
+``rthmt plc export SOURCES... --to DIR``: write them as a TwinCAT 3 PLC project."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 from ..config import parse_value
 from ..errors import RthmtError
 
+MAX_CYCLES = 100_000_000
+
+
+def _shown(value, name: str):
+    """A watched value as JSON: elementary values as they are, arrays as lists."""
+    if isinstance(value, (bool, int, str)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else str(value)
+    if isinstance(value, list) and all(isinstance(v, (bool, int, float, str)) for v in value):
+        return [_shown(v, name) for v in value]
+    raise RthmtError(f"--watch {name}: a function block instance or an array of them; watch "
+                     "its members")
+
 
 def _run(args) -> int:
     from .runtime import PLC
 
+    if not (math.isfinite(args.cycle_ms) and args.cycle_ms > 0):
+        raise RthmtError(f"--cycle-ms must be a positive number, not {args.cycle_ms}")
+    if not 0 <= args.cycles <= MAX_CYCLES:
+        raise RthmtError(f"--cycles must be between 0 and {MAX_CYCLES}, not {args.cycles}")
+    if args.watchdog_ms is not None and not (math.isfinite(args.watchdog_ms)
+                                             and args.watchdog_ms > 0):
+        raise RthmtError(f"--watchdog-ms must be a positive number, not {args.watchdog_ms}")
     plc = PLC.from_files(args.files, [args.program] if args.program else None,
-                         cycle_s=args.cycle_ms / 1e3)
+                         cycle_s=args.cycle_ms / 1e3,
+                         watchdog_s=None if args.watchdog_ms is None else args.watchdog_ms / 1e3)
+    watched = [(name, plc.symbol(name)) for name in args.watch]  # unknown names fail first
     for item in args.set:
         if "=" not in item:
-            raise RthmtError(f"--set: expected VAR=VALUE, got {item!r}")
+            raise RthmtError(f"--set: expected VAR=VALUE, got '{item}'")
         name, text = item.split("=", 1)
-        plc.write(name.strip(), parse_value(text.strip()))
+        try:
+            plc.write(name.strip(), parse_value(text.strip()))
+        except RthmtError as exc:
+            raise RthmtError(f"--set {name.strip()}: {exc}") from None
     for _ in range(args.cycles):
         plc.scan()
         if plc.stopped:
             break
-    values = {name: plc.read(name) for name in args.watch}
+    values = {name: _shown(sym.get(), name) for name, sym in watched}
     result = {"cycles": plc.cycles, "values": values}
     if plc.stopped:
         result["stopped"] = True
@@ -38,15 +66,33 @@ def _run(args) -> int:
     return 1 if plc.stopped else 0
 
 
+def _export(args) -> int:
+    from .twincat_xml import export_project
+
+    written = export_project(args.files, args.to, name=args.name)
+    for path in written:
+        print(path)
+    return 0
+
+
 def register(sub) -> None:
     plc = sub.add_parser("plc", help="Structured Text PLC twin")
     psub = plc.add_subparsers(dest="plc_command", required=True)
-    p = psub.add_parser("run", help="compile ST files and run them for N cycles")
-    p.add_argument("files", nargs="+", type=Path)
+    p = psub.add_parser("run", help="compile ST sources and run them for N cycles")
+    p.add_argument("files", nargs="+", type=Path,
+                   help=".st/.TcPOU/.TcGVL/.TcDUT files, a .plcproj or a folder")
     p.add_argument("--cycles", type=int, required=True)
     p.add_argument("--cycle-ms", type=float, default=1.0)
+    p.add_argument("--watchdog-ms", type=float, default=None,
+                   help="the scan's wall-time budget (default: 10 cycles, at least 10 ms)")
     p.add_argument("--program", default=None, help="PROGRAM to run (default: the first)")
     p.add_argument("--set", action="append", default=[], metavar="VAR=VALUE")
     p.add_argument("--watch", action="append", default=[], metavar="VAR")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_run)
+    e = psub.add_parser("export", help="write ST sources as a TwinCAT 3 PLC project "
+                        "(.TcPOU, .TcGVL, .TcDUT and a .plcproj)")
+    e.add_argument("files", nargs="+", type=Path)
+    e.add_argument("--to", type=Path, required=True, help="folder to write the project into")
+    e.add_argument("--name", default="RigPLC", help="the PLC project's name")
+    e.set_defaults(func=_export)

@@ -6,10 +6,15 @@ from pathlib import Path
 
 import blark.transform as T
 
+from . import checks
 from .errors import PLCCompileError
 from .frontend import Unit, parse_file
 from .model import POU, ArrayT, FBT, Var, _int_literal, _lower
 from .types import ELEMENTARY
+
+# The twin keeps arrays as Python lists (~8 bytes an element and its initial value made at
+# start-up): 1 000 000 elements is ~10 MB and ~50 ms to create. A PLC of this rig uses 17.
+MAX_ARRAY_ELEMENTS = 1_000_000
 
 
 class Compiler:
@@ -18,6 +23,10 @@ class Compiler:
         self.globals: dict[str, Var] = {}
         self.gvls: dict[str, set[str]] = {}
         self.global_file: dict[str, str] = {}
+        self.global_gvl: dict[str, str] = {}  # global -> its list (lowercase)
+        self.gvl_display: dict[str, str] = {}  # list name as written
+        self.qualified_only: set[str] = set()  # lists with {attribute 'qualified_only'}
+        self.files: list[str] = []
         self._tmp = 0
 
     # ------------------------------------------------------------------ collection
@@ -51,8 +60,14 @@ class Compiler:
 
     def _add_gvl(self, name: str, item, unit: Unit) -> None:
         names = self.gvls.setdefault(name.lower(), set())
+        self.gvl_display[name.lower()] = name
+        if checks.qualified_only(item):
+            self.qualified_only.add(name.lower())
+        constant = bool(item.attrs) and "constant" in str(item.attrs).lower()
         for decl in item.items:
             for var in self._declare(decl, "global", unit):
+                var.constant = constant
+                self.global_gvl[var.name] = name.lower()
                 if var.name in self.globals:
                     raise PLCCompileError(f"global '{var.display}' is declared twice", unit.file,
                                           var.line)
@@ -82,8 +97,12 @@ class Compiler:
             if section is None:
                 raise PLCCompileError(f"{type(block).__name__} is not supported", unit.file,
                                       unit.file_line(block.meta.line))
+            attrs = str(getattr(block, "attrs", None) or "").lower()
+            if "persistent" in attrs or "retain" in attrs:
+                pass  # kept across a restart on the PLC; the twin never restarts mid-run
             for decl in block.items:
                 for var in self._declare(decl, section, unit):
+                    var.constant = "constant" in attrs
                     if var.name in pou.vars:
                         raise PLCCompileError(f"variable '{var.display}' is declared twice",
                                               unit.file, var.line)
@@ -119,7 +138,7 @@ class Compiler:
             return [Var(_lower(dv.variable.name), str(dv.variable.name), typ, value, section,
                         None, line) for dv in decl.variables]
         if isinstance(decl, (T.FunctionBlockNameDeclaration,)):
-            typ = FBT(_lower(decl.spec))
+            typ = FBT(_lower(decl.spec), str(decl.spec))
             return [Var(_lower(v), str(v), typ, None, section, None, line) for v in decl.variables]
         raise PLCCompileError(f"declaration form {type(decl).__name__} is not supported",
                               unit.file, line)
@@ -147,6 +166,11 @@ class Compiler:
                 raise PLCCompileError("open array bounds are not supported", unit.file, line)
             lo = self._const_int(sub.start, unit, line)
             hi = self._const_int(sub.stop, unit, line)
+            if hi < lo:
+                raise PLCCompileError(f"array bounds [{lo}..{hi}] are empty", unit.file, line)
+            if hi - lo + 1 > MAX_ARRAY_ELEMENTS:
+                raise PLCCompileError(f"array of {hi - lo + 1} elements: the twin's bound is "
+                                      f"{MAX_ARRAY_ELEMENTS} per array", unit.file, line)
             elem = self._type_name(spec.type.type_name, unit, line)
             return ArrayT(elem, lo, hi)
         if isinstance(spec, T.StringTypeSpecification):
@@ -163,7 +187,7 @@ class Compiler:
             return ELEMENTARY[up]
         if up in ("POINTER", "REFERENCE") or up.startswith("POINTER") or up.startswith("REFERENCE"):
             raise PLCCompileError("POINTER and REFERENCE are not supported", unit.file, line)
-        return FBT(text.lower())
+        return FBT(text.lower(), text)
 
     def _const_int(self, node, unit, line) -> int:
         if isinstance(node, T.Integer):

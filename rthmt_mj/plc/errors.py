@@ -1,13 +1,48 @@
-"""PLC errors: compile-time (syntax, unsupported) and run-time (the PLC stops)."""
+"""PLC errors: compile-time (syntax, TwinCAT's compile errors, unsupported constructs) and
+run-time faults (the PLC stops, its outputs go to their safe values)."""
+from __future__ import annotations
+
+from functools import lru_cache
+
 from ..errors import RthmtError
 
 
+@lru_cache(maxsize=64)
+def _file_lines(file: str) -> tuple[str, ...]:
+    try:
+        with open(file, encoding="utf-8-sig", errors="replace") as fh:
+            return tuple(fh.read().splitlines())
+    except OSError:
+        return ()
+
+
+def source_context(file: str | None, line: int | None, column: int | None) -> str:
+    """The source line and a caret under the column, as compilers print them ('' if unknown)."""
+    if not file or not line:
+        return ""
+    lines = _file_lines(file)
+    if not 1 <= line <= len(lines):
+        return ""
+    text = lines[line - 1].replace("\t", " ")
+    caret = " " * (max(column or 1, 1) - 1) + "^"
+    return f"\n    {text}\n    {caret}"
+
+
 class PLCCompileError(RthmtError):
+    """``file:line:column: message``, then the source line with a caret under the column (the
+    first line alone is the error; the two after it only show where)."""
+
     def __init__(self, message: str, file: str | None = None, line: int | None = None,
                  column: int | None = None):
         self.file, self.line, self.column = file, line, column
+        self.message = message
         where = ":".join(str(p) for p in (file, line, column) if p is not None)
-        super().__init__(f"{where}: {message}" if where else message)
+        text = f"{where}: {message}" if where else message
+        super().__init__(text + source_context(file, line, column))
+
+    @property
+    def first_line(self) -> str:
+        return str(self).split("\n", 1)[0]
 
 
 class PLCRuntimeError(RthmtError):
@@ -25,3 +60,10 @@ class PLCRuntimeError(RthmtError):
         where = f"{file}:{line}: " if file else ""
         self.args = (f"{where}PLC exception: {self.plc_message}",)
         return self
+
+
+class PlcFault(PLCRuntimeError):
+    """What stopped the PLC when the cause is not a PLC exception of the ST itself: a cycle
+    watchdog overrun, a stack overflow, or any other error inside a scan. ``PLC.fault`` holds
+    one of these (or a PLCRuntimeError); ``PLC.stopped`` is then True and the outputs are safe.
+    """

@@ -7,14 +7,32 @@ import re
 import blark.transform as T
 
 from .errors import PLCCompileError
+from . import checks
 from .model import ArrayT, FBT, BOOL, DINT, LREAL, REAL, TIME, _int_literal, _lower
-from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary
+from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary, to_real32, wrap_signed, wrap_unsigned
+
+# deepest nesting of an expression: Python's parser refuses more than 200 nested parentheses
+# and the generated code adds its own; TwinCAT has no such limit, so this is the twin's own
+# bound, with a clear error (split the expression with a temporary variable).
+MAX_EXPRESSION_DEPTH = 120
+_PLAIN_LITERAL = re.compile(r"-?\d+")
+_REAL_LITERAL = re.compile(r"-?[0-9.]+(e[-+]?[0-9]+)?")
 
 
 class Expressions:
     # -------------------------------------------------------------- expressions
     def expr(self, node):
         """(python code, type) of an expression."""
+        self.depth = getattr(self, "depth", 0) + 1
+        try:
+            if self.depth > MAX_EXPRESSION_DEPTH:
+                raise self.error(f"expression nested more than {MAX_EXPRESSION_DEPTH} deep (the "
+                                 "twin's bound): split it with a temporary variable", node)
+            return self._expr(node)
+        finally:
+            self.depth -= 1
+
+    def _expr(self, node):
         if isinstance(node, T.Boolean):
             return ("True" if str(node.value).upper() in ("TRUE", "1") else "False"), BOOL
         if isinstance(node, (T.BinaryInteger, T.BinaryBitString)):
@@ -31,6 +49,9 @@ class Expressions:
             typ = ELEMENTARY[tname] if tname else ANY_REAL
             if typ.is_integer:
                 raise self.error("a REAL literal typed as an integer", node)
+            why = checks.literal_error(value, typ if tname else ELEMENTARY["LREAL"])
+            if why:
+                raise self.error(why, node)
             return repr(value), typ
         if isinstance(node, T.Duration):
             ms = 0.0
@@ -82,6 +103,9 @@ class Expressions:
                 return ("True" if value else "False"), BOOL
             if typ.is_real:
                 return repr(float(value)), typ
+            why = checks.literal_error(value, typ)
+            if why:
+                raise self.error(why, node)
             return str(value), typ
         return str(value), ANY_INT
 
@@ -95,10 +119,38 @@ class Expressions:
                 return f"((~{code}) & {(1 << typ.bits) - 1})", typ
             raise self.error("NOT needs a BOOL or a bit string", node)
         if op == "-":
-            return f"(-{code})", typ
+            if not checks.is_number(typ) and not (isinstance(typ, Elementary) and typ.kind == "time"):
+                raise self.error(f"'-' needs a number, not {typ}", node)
+            if _PLAIN_LITERAL.fullmatch(code) or _REAL_LITERAL.fullmatch(code):
+                return (code[1:] if code.startswith("-") else "-" + code), typ
+            return self._arith(f"(-{code})", typ), typ
         if op == "+":
             return code, typ
         raise self.error(f"operator {op} is not supported", node)
+
+    @staticmethod
+    def _comparable(a, b) -> bool:
+        if not (isinstance(a, Elementary) and isinstance(b, Elementary)):
+            return False
+        group = lambda t: "num" if t.is_integer or t.is_real else t.kind  # noqa: E731
+        return group(a) == group(b)
+
+    @staticmethod
+    def _arith(code: str, typ) -> str:
+        """TwinCAT's register arithmetic: a REAL result is rounded to single precision after
+        every operation; a 32- or 64-bit integer result wraps at its width (narrower integers
+        are computed in 32-bit registers and wrap when stored)."""
+        if not isinstance(typ, Elementary) or typ.name.startswith("ANY"):
+            return code
+        if typ.is_real and typ.bits == 32:
+            return f"STD.REAL32{code}" if code.startswith("(") else f"STD.REAL32({code})"
+        if typ.is_integer and typ.kind != "time" and typ.bits >= 32:
+            mask = (1 << typ.bits) - 1
+            if typ.signed:
+                half = 1 << (typ.bits - 1)
+                return f"((({code}) + {half} & {mask}) - {half})"
+            return f"(({code}) & {mask})"
+        return code
 
     @staticmethod
     def _promote(a, b):
@@ -121,22 +173,30 @@ class Expressions:
         lc, lt = self.expr(node.left)
         rc, rt = self.expr(node.right)
         num = lambda t: isinstance(t, Elementary) and (t.is_integer or t.is_real)  # noqa: E731
+        timeish = lambda t: isinstance(t, Elementary) and t.kind == "time"  # noqa: E731
         if op in ("+", "-", "*"):
-            if not (num(lt) and num(rt)):
-                raise self.error(f"'{op}' needs numbers", node)
-            return f"({lc} {op} {rc})", self._promote(lt, rt)
+            if not ((num(lt) or timeish(lt)) and (num(rt) or timeish(rt))):
+                raise self.error(f"'{op}' needs numbers, not {lt} and {rt}", node)
+            typ = self._promote(lt, rt)
+            return self._arith(f"({lc} {op} {rc})", typ), typ
         if op == "/":
+            if not ((num(lt) or timeish(lt)) and num(rt)):
+                raise self.error(f"'/' needs numbers, not {lt} and {rt}", node)
             typ = self._promote(lt, rt)
             fn = "STD.fdiv" if typ.is_real else "STD.idiv"
-            return f"{fn}({lc}, {rc})", typ
+            return self._arith(f"{fn}({lc}, {rc})", typ), typ
         if op == "MOD":
             typ = self._promote(lt, rt)
-            if typ.is_real:
-                raise self.error("MOD needs integers", node)
+            if not (num(lt) and num(rt)) or typ.is_real:
+                raise self.error(f"MOD needs integers, not {lt} and {rt}", node)
             return f"STD.imod({lc}, {rc})", typ
         if op == "**":
+            if not (num(lt) and num(rt)):
+                raise self.error(f"'**' needs numbers, not {lt} and {rt}", node)
             return f"STD.expt({lc}, {rc})", LREAL
         if op in ("=", "<>", "<", ">", "<=", ">="):
+            if not self._comparable(lt, rt):
+                raise self.error(f"cannot compare {lt} with {rt}", node)
             py = {"=": "==", "<>": "!="}.get(op, op)
             return f"({lc} {py} {rc})", BOOL
         if op in ("AND", "&", "OR", "XOR", "AND_THEN", "OR_ELSE"):
@@ -220,22 +280,28 @@ class Expressions:
             need(1)
             t = DINT if up == "TRUNC" else ELEMENTARY["INT"]
             return self.coerce(f"STD.trunc({c[0]})", ANY_INT, t), t
-        real_fns = {"SIN": "math.sin", "COS": "math.cos", "TAN": "math.tan", "ASIN": "math.asin",
-                    "ACOS": "math.acos", "ATAN": "math.atan", "EXP": "math.exp",
-                    "SQRT": "STD.sqrt", "LN": "STD.ln", "LOG": "STD.log10"}
+        numeric = {"SIN", "COS", "TAN", "ASIN", "ACOS", "ATAN", "EXP", "SQRT", "LN", "LOG",
+                   "ATAN2", "EXPT", "ABS", "MIN", "MAX", "LIMIT", "TRUNC", "TRUNC_INT"}
+        if up in numeric:
+            for k, t in enumerate(ts):
+                if not checks.is_number(t) and not (up in ("MIN", "MAX", "LIMIT")
+                                                    and isinstance(t, Elementary)
+                                                    and t.kind == "time"):
+                    raise self.error(f"{up} needs a number as argument {k + 1}, not {t}", node)
+        real_fns = {"SIN", "COS", "TAN", "ASIN", "ACOS", "ATAN", "EXP", "SQRT", "LN", "LOG"}
         if up in real_fns:
             need(1)
             rt = REAL if ts[0] == REAL else LREAL
-            return f"{real_fns[up]}({c[0]})", rt
+            return self._arith(f"STD.{up.lower()}({c[0]})", rt), rt
         if up == "ATAN2":
             need(2)
-            return f"math.atan2({c[0]}, {c[1]})", LREAL
-        if up == "EXPT":
+            return f"STD.atan2({c[0]}, {c[1]})", LREAL
+        if up == "EXPT":  # Beckhoff: the result is always LREAL
             need(2)
-            return f"STD.expt({c[0]}, {c[1]})", REAL if ts[0] == REAL else LREAL
+            return f"STD.expt({c[0]}, {c[1]})", LREAL
         if up == "ABS":
             need(1)
-            return f"abs({c[0]})", ts[0]
+            return self._arith(f"abs({c[0]})", ts[0]), ts[0]
         if up in ("MIN", "MAX"):
             if len(c) < 2:
                 raise self.error(f"{up} takes at least 2 arguments", node)
@@ -269,13 +335,26 @@ class Expressions:
         raise self.error(f"unknown function '{up}'", node)
 
     # -------------------------------------------------------------- coercion
-    def coerce(self, code: str, src, dst, explicit: bool = False) -> str:
+    def coerce(self, code: str, src, dst, explicit: bool = False, node=None) -> str:
+        node = node if node is not None else getattr(self, "cur_node", None)
         if isinstance(dst, (ArrayT, FBT)) or dst is None:
             if src != dst:
-                raise PLCCompileError(f"cannot assign {src} to {dst}", self.file)
+                raise self.error(f"cannot assign {src} to {dst}", node)
             return code
         if not isinstance(src, Elementary):
-            raise PLCCompileError(f"cannot convert {src} to {dst.name}", self.file)
+            raise self.error(f"cannot convert {src} to {dst}", node)
+        if not explicit:
+            why = checks.conversion_error(src, dst)
+            if why:
+                raise self.error(why, node)
+            if src == ANY_INT and _PLAIN_LITERAL.fullmatch(code):
+                why = checks.literal_error(int(code), dst)
+                if why:
+                    raise self.error(why, node)
+            if src == ANY_REAL and dst.is_real and _REAL_LITERAL.fullmatch(code):
+                why = checks.literal_error(float(code), dst)
+                if why:
+                    raise self.error(why, node)
         if dst.kind == "bool":
             return code if src == BOOL else f"({code} != 0)"
         if dst.kind == "string":
@@ -284,8 +363,8 @@ class Expressions:
             if src == dst or (src == ANY_REAL and dst == LREAL):
                 return code
             if dst.bits == 32:
-                if re.fullmatch(r"-?[0-9.]+(e-?[0-9]+)?", code):
-                    return repr(float(__import__("rthmt_mj.plc.types", fromlist=["x"]).to_real32(float(code))))
+                if _REAL_LITERAL.fullmatch(code):
+                    return repr(to_real32(float(code)))
                 return f"STD.REAL32({code})"
             return f"float({code})"
         # integer destination
@@ -295,9 +374,8 @@ class Expressions:
             code = f"int({code})"
         elif src == dst and re.fullmatch(r"[\w.\[\]]+", code) and not code.isdigit():
             return code  # a plain copy of a variable of the same type
-        if re.fullmatch(r"-?\d+", code):
+        if _PLAIN_LITERAL.fullmatch(code):
             value = int(code)
-            from .types import wrap_signed, wrap_unsigned
             return str(wrap_signed(value, dst.bits) if dst.signed else wrap_unsigned(value, dst.bits))
         mask = (1 << dst.bits) - 1
         if dst.signed:

@@ -14,10 +14,17 @@ class ArrayT:
     lo: int
     hi: int
 
+    def __str__(self) -> str:
+        return f"ARRAY[{self.lo}..{self.hi}] OF {self.elem}"
+
 
 @dataclass(frozen=True)
 class FBT:
     name: str  # lowercase POU name or standard FB name
+    display: str = field(default="", compare=False)  # as written in the source
+
+    def __str__(self) -> str:
+        return self.display or self.name.upper()
 
 
 @dataclass
@@ -29,6 +36,8 @@ class Var:
     section: str  # var, input, output, in_out, temp, global, stat
     location: str | None
     line: int | None
+    constant: bool = False  # VAR CONSTANT / VAR_GLOBAL CONSTANT
+    column: int | None = None
 
 
 @dataclass

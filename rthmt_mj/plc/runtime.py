@@ -12,14 +12,23 @@ A PLC exception (division by zero, array bound violation) stops the PLC as TwinC
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from pathlib import Path
+from time import perf_counter
 
 from . import stdlib
 from .compiler import ArrayT, CompiledProject, FBT, compile_files
-from .errors import PLCCompileError, PLCRuntimeError
+from .errors import PLCCompileError, PLCRuntimeError, PlcFault
+
+# Cycle watchdog: a scan may run WATCHDOG_CYCLES task cycles of wall time (at least
+# MIN_WATCHDOG_S, so that a loaded machine's scheduler pauses do not stop a PLC whose loops
+# are short) before it is aborted and the PLC stops. Only loops are checked: straight-line
+# code always ends. TwinCAT counts an exceeded cycle and goes on; the twin stops, as the issue
+# asks, because a scan that runs away here blocks the whole simulation.
+WATCHDOG_CYCLES = 10
+MIN_WATCHDOG_S = 0.01
 from .iomap import IOMap
-from .types import ELEMENTARY, Elementary, coerce
+from .types import ELEMENTARY, Elementary, coerce, default_value
 
 
 @dataclass
@@ -36,8 +45,29 @@ class Symbol:
         return value if self.index is None else value[self.index]
 
     def set(self, value) -> None:
-        if isinstance(self.type, Elementary):
-            value = coerce(value, self.type)
+        """Write a value from outside the PLC (ADS, --set, the twin): of the variable's kind
+        (BOOL: a bool; numbers: int or float, finite for integers; STRING: str), else an
+        error naming the symbol; whole arrays and function block instances are refused."""
+        t = self.type
+        if not isinstance(t, Elementary):
+            raise PLCCompileError(f"'{self.display}' is {'an array' if isinstance(t, ArrayT) else 'a function block instance'}"
+                                  "; write its elements or members one by one")
+        ok = {"bool": lambda v: isinstance(v, bool),
+              "string": lambda v: isinstance(v, str)}.get(
+            t.kind, lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
+            and (t.is_real or math.isfinite(v)))
+        if not ok(value):
+            if t.kind in ("int", "bits", "time") and hasattr(value, "__int__") and \
+                    not isinstance(value, (bool, str)):  # numpy integers and floats
+                value = float(value) if not float(value).is_integer() else int(value)
+                if not ok(value):
+                    raise PLCCompileError(f"'{self.display}' is a {t.name}: cannot write "
+                                          f"{value!r}")
+            elif t.is_real and hasattr(value, "__float__") and not isinstance(value, (bool, str)):
+                value = float(value)
+            else:
+                raise PLCCompileError(f"'{self.display}' is a {t.name}: cannot write {value!r}")
+        value = coerce(value, t)
         if self.index is None:
             setattr(self.owner, self.attr, value)
         else:
@@ -66,7 +96,8 @@ def _converter(typ):
 
 class PLC:
     def __init__(self, project: CompiledProject, task_programs: list[str] | None = None,
-                 cycle_s: float = 0.001, iomap: IOMap | None = None):
+                 cycle_s: float = 0.001, iomap: IOMap | None = None,
+                 watchdog_s: float | None = None):
         self.project = project
         comp = project.compiler
         programs = [n for n, p in comp.pous.items() if p.kind == "program"]
@@ -82,8 +113,16 @@ class PLC:
                                       f"{', '.join(comp.pous[p].display for p in programs)})")
             self.task.append(project.program(key))
         self.task_names = [n.lower() for n in task_programs]
+        if not (isinstance(cycle_s, (int, float)) and math.isfinite(cycle_s) and cycle_s > 0):
+            raise PLCCompileError(f"the cycle time must be a positive number of seconds, not "
+                                  f"{cycle_s}")
         self.cycle_s = cycle_s
         self.cycle_ms = cycle_s * 1e3
+        # the scan's wall-time budget (TwinCAT's exceed counter); default a few cycles
+        wd_s = WATCHDOG_CYCLES * cycle_s if watchdog_s is None else watchdog_s
+        if not (isinstance(wd_s, (int, float)) and wd_s > 0 and not math.isnan(wd_s)):
+            raise PLCCompileError(f"the cycle watchdog must be a positive time, not {wd_s}")
+        self.watchdog_s = max(float(wd_s), MIN_WATCHDOG_S)
         self.cycles = 0
         self.stopped = False
         self.fault: PLCRuntimeError | None = None
@@ -104,8 +143,11 @@ class PLC:
 
     @classmethod
     def from_files(cls, paths, programs: list[str] | None = None, cycle_s: float = 0.001,
-                   iomap: IOMap | None = None) -> "PLC":
-        return cls(compile_files([Path(p) for p in paths]), programs, cycle_s, iomap)
+                   iomap: IOMap | None = None, watchdog_s: float | None = None) -> "PLC":
+        """``paths``: .st, .TcPOU, .TcGVL, .TcDUT files, a .plcproj or a folder of them."""
+        from .project import expand_sources
+
+        return cls(compile_files(expand_sources(paths)), programs, cycle_s, iomap, watchdog_s)
 
     def _check_locations(self) -> None:
         """Inputs must be AT %I* (or unlocated) variables, outputs AT %Q*."""
@@ -129,7 +171,13 @@ class PLC:
         if "[" in parts[-1]:
             last, idx = parts[-1].split("[", 1)
             parts[-1] = last
-            index = int(idx)
+            try:
+                index = int(idx.strip())
+            except ValueError:
+                raise PLCCompileError(f"'{name}': the index must be an integer") from None
+        if any(not p.strip() for p in parts) or "[" in "".join(parts[:-1]):
+            raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, GVL.var, "
+                                  "inst.member, arr[3])")
         if len(parts) == 1:
             if head in comp.globals:
                 return self._sym(self.project.globals, head, comp.globals[head].type, name, index,
@@ -205,6 +253,9 @@ class PLC:
                 setattr(owner, attr, conv(inputs[sig]))
         self._clock_ms += self.cycle_ms
         stdlib.CLOCK.now_ms = int(round(self._clock_ms))
+        wd = stdlib.WATCHDOG
+        wd.budget_s = self.watchdog_s
+        wd.deadline = perf_counter() + self.watchdog_s
         try:
             for prog in self.task:
                 prog.run()
@@ -212,7 +263,14 @@ class PLC:
             self._stop(exc, exc.__traceback__)
             return self.outputs
         except RecursionError as exc:
-            self._stop(PLCRuntimeError("stack overflow"), exc.__traceback__)
+            self._stop(PlcFault("stack overflow (recursion)"), exc.__traceback__)
+            return self.outputs
+        except MemoryError as exc:
+            self._stop(PlcFault("out of memory"), exc.__traceback__)
+            return self.outputs
+        except Exception as exc:  # noqa: BLE001 - any fault inside a scan stops the PLC safely
+            self._stop(PlcFault(f"internal error in the scan ({type(exc).__name__}: {exc})"),
+                       exc.__traceback__)
             return self.outputs
         out = self.outputs
         for sym, sig in self._out:
@@ -221,11 +279,36 @@ class PLC:
         return out
 
     def _stop(self, exc: PLCRuntimeError, tb) -> None:
+        """Stop as TwinCAT does on a PLC exception, with the outputs safe: every mapped output
+        takes its [safe] value of the I/O map (default 0: control words 0 = drives off, set
+        points 0) and every AT %Q* variable in the PLC's memory is zeroed, so nothing that
+        reads the PLC after the stop sees a live command."""
         file, line = self.project.locate(tb)
         self.fault = exc.locate(file, line)
         self.stopped = True
         for _sym, sig in self._out:
             self.outputs[sig] = self.iomap.safe.get(sig, 0)
+        for sym in self._located_outputs():
+            try:
+                sym.set(default_value(sym.type))
+            except Exception:  # noqa: BLE001 - a fault is being handled; keep the first one
+                pass
+
+    def _located_outputs(self):
+        comp = self.project.compiler
+        for name, pou in comp.pous.items():
+            if pou.kind != "program":
+                continue
+            for var in pou.vars.values():
+                if var.location and var.location.upper().startswith("%Q") and \
+                        isinstance(var.type, Elementary):
+                    yield self._sym(self.project.program(name), var.name, var.type,
+                                    f"{pou.display}.{var.display}", None, var.location)
+        for key, var in comp.globals.items():
+            if var.location and var.location.upper().startswith("%Q") and \
+                    isinstance(var.type, Elementary):
+                yield self._sym(self.project.globals, key, var.type, var.display, None,
+                                var.location)
 
     def reset(self) -> None:
         self.stopped = False

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import blark.transform as T
 
-from . import stdlib
+from . import checks, stdlib
 from .errors import PLCCompileError
 from .expressions import Expressions
 from .model import POU, ArrayT, FBT, Var
@@ -30,7 +30,11 @@ class Scope(Expressions, Statements):
         return self.unit.file_line(ln) if self.unit else ln
 
     def error(self, message: str, node=None) -> PLCCompileError:
-        return PLCCompileError(message, self.file, self.line(node) if node is not None else None)
+        if node is None:
+            return PLCCompileError(message, self.file)
+        meta = getattr(node, "meta", None)
+        column = getattr(meta, "column", None) if meta is not None else None
+        return PLCCompileError(message, self.file, self.line(node), column)
 
     def tmp(self) -> str:
         self.c._tmp += 1
@@ -76,7 +80,7 @@ class Scope(Expressions, Statements):
         return self.coerce(code, t, var.type)
 
     # -------------------------------------------------------------- names
-    def lookup(self, name: str, node):
+    def lookup(self, name: str, node, write: bool = False):
         """Resolve an unqualified name: (code, type) or ('program'|'gvl', name)."""
         key = name.lower()
         if self.pou is not None:
@@ -84,10 +88,17 @@ class Scope(Expressions, Statements):
                 return f"v_{key}", self.pou.return_type
             var = self.pou.vars.get(key)
             if var is not None:
+                self._check_constant(var, name, node, write)
                 code = f"v_{key}" if self.function else f"self.v_{key}"
                 return code, var.type
         var = self.c.globals.get(key)
         if var is not None:
+            gvl = self.c.global_gvl.get(key)
+            if gvl in self.c.qualified_only:
+                shown = self.c.gvl_display.get(gvl, gvl)
+                raise self.error(f"'{name}' is in the global list {shown}, which has "
+                                 f"{{attribute 'qualified_only'}}: write {shown}.{name}", node)
+            self._check_constant(var, name, node, write)
             return f"G.v_{key}", var.type
         if key in self.c.pous and self.c.pous[key].kind == "program":
             return ("program", key)
@@ -95,43 +106,78 @@ class Scope(Expressions, Statements):
             return ("gvl", key)
         raise self.error(f"unknown name '{name}'", node)
 
-    def member(self, base, field_name: str, node):
+    def _check_constant(self, var, name, node, write):
+        if write and var.constant:
+            raise self.error(f"'{name}' is a VAR CONSTANT and cannot be written", node)
+
+    def member(self, base, field_name: str, node, write: bool = False, path: str = ""):
         code, typ = base
         key = field_name.lower()
+        shown = f"{path}.{field_name}" if path else field_name
         if code == "program":
             prog = self.c.pous[typ]
             var = prog.vars.get(key)
             if var is None:
                 raise self.error(f"program '{prog.display}' has no variable '{field_name}'", node)
+            own = self.pou is not None and self.pou.name == prog.name
+            if write and not own and var.section not in checks.PROGRAM_WRITABLE:
+                raise self.error(
+                    f"cannot write '{shown}' from {self._who()}: it is a "
+                    f"{checks.SECTION_NAMES[var.section]} of PROGRAM {prog.display}, and only "
+                    "its VAR_INPUT can be written from another POU (move shared state to a "
+                    "global list or an input)", node)
+            self._check_constant(var, shown, node, write)
             return f"P_{typ}.v_{key}", var.type
         if code == "gvl":
             if key not in self.c.gvls.get(typ, self.c.globals):
-                raise self.error(f"global list '{typ}' has no variable '{field_name}'", node)
+                shown_gvl = self.c.gvl_display.get(typ, path or typ)
+                raise self.error(f"global list '{shown_gvl}' has no variable '{field_name}'", node)
+            self._check_constant(self.c.globals[key], shown, node, write)
             return f"G.v_{key}", self.c.globals[key].type
         if isinstance(typ, FBT):
             std = stdlib.STANDARD_FBS.get(typ.name.upper())
             if std is not None:
                 if key not in std.TYPES:
                     raise self.error(f"{typ.name.upper()} has no member '{field_name}'", node)
+                if write and key not in std.INPUTS:
+                    raise self.error(f"cannot write '{shown}': it is an output of "
+                                     f"{typ.name.upper()}, not an input", node)
                 return f"{code}.v_{key}", ELEMENTARY[std.TYPES[key]]
             fb = self.c.pous[typ.name]
             var = fb.vars.get(key)
             if var is None:
                 raise self.error(f"'{fb.display}' has no member '{field_name}'", node)
+            if var.section not in checks.FB_READABLE:
+                raise self.error(
+                    f"cannot access '{shown}' from outside: it is a "
+                    f"{checks.SECTION_NAMES[var.section]} of FUNCTION_BLOCK {fb.display} "
+                    "(only its VAR_INPUT and VAR_OUTPUT are visible outside)", node)
+            if write and var.section not in checks.FB_WRITABLE:
+                raise self.error(f"cannot write '{shown}': it is a VAR_OUTPUT of "
+                                 f"FUNCTION_BLOCK {fb.display}, not an input", node)
             return f"{code}.v_{key}", var.type
         raise self.error(f"'{field_name}' selected from a value that has no members", node)
 
-    def variable(self, node):
+    def _who(self) -> str:
+        if self.pou is None:
+            return "a global list"
+        kind = {"program": "PROGRAM", "function_block": "FUNCTION_BLOCK",
+                "function": "FUNCTION"}[self.pou.kind]
+        return f"{kind} {self.pou.display}"
+
+    def variable(self, node, write: bool = False):
         """(code, type) of a variable reference; bit access returns ('bit', code, type, n)."""
         if isinstance(node, T.SimpleVariable):
-            return self.lookup(str(node.name), node)
+            return self.lookup(str(node.name), node, write)
         if isinstance(node, T.MultiElementVariable):
-            base = self.lookup(str(node.name.name), node)
+            path = str(node.name.name)
+            base = self.lookup(path, node, write and not node.elements)
             for k, el in enumerate(node.elements):
                 if isinstance(el, T.FieldSelector):
                     fld = el.field
                     if isinstance(fld, T.SimpleVariable):
-                        base = self.member(base, str(fld.name), node)
+                        base = self.member(base, str(fld.name), node, write, path)
+                        path = f"{path}.{fld.name}"
                         continue
                     # bit access: w.3
                     code, typ = base
@@ -150,6 +196,10 @@ class Scope(Expressions, Statements):
                     if len(el.subscripts) != 1:
                         raise self.error("multi-dimensional index is not supported", node)
                     icode, itype = self.expr(el.subscripts[0])
+                    if not (isinstance(itype, Elementary) and itype.is_integer
+                            and itype.kind != "time"):
+                        raise self.error(f"an array index must be an integer, not {itype}",
+                                         el.subscripts[0])
                     base = (f"{code}[STD.index({icode}, {typ.lo}, {typ.hi})]", typ.elem)
                     continue
                 raise self.error(f"{type(el).__name__} is not supported", node)

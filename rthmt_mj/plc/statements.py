@@ -9,6 +9,13 @@ from .model import BOOL, FBT, _Lines, _lower
 from .types import ELEMENTARY
 
 
+def icode_shown(node) -> str:
+    """An instance reference as written in the source."""
+    if isinstance(node, T.SimpleVariable):
+        return str(node.name)
+    return str(node)
+
+
 class Statements:
     # -------------------------------------------------------------- statements
     def statements(self, out: _Lines, ind: int, stmts) -> None:
@@ -27,7 +34,7 @@ class Statements:
             out.add(ind, "pass")
 
     def assign(self, out, ind, target, code, typ, origin):
-        res = self.variable(target)
+        res = self.variable(target, write=True)
         if res[0] in ("program", "gvl"):
             raise self.error("cannot assign to a program or global list", target)
         if res[0] == "bit":
@@ -40,8 +47,19 @@ class Statements:
         tcode, ttype = res
         out.add(ind, f"{tcode} = {self.coerce(code, typ, ttype)}", origin)
 
+    def condition(self, node) -> str:
+        """An IF/ELSIF/WHILE/UNTIL condition: TwinCAT refuses anything but a BOOL."""
+        code, typ = self.expr(node)
+        if typ != BOOL:
+            raise self.error(f"the condition must be BOOL, not {typ}", node)
+        return code
+
+    def watchdog(self, out: _Lines, ind: int, origin) -> None:
+        out.add(ind, "if STD.perf() > STD.WATCHDOG.deadline: STD.overrun()", origin)
+
     def statement(self, out: _Lines, ind: int, st) -> None:
         origin = (self.file, self.line(st))
+        self.cur_node = st
         if isinstance(st, T.AssignmentStatement):
             code, typ = self.expr(st.expression)
             if len(st.variables) == 1:
@@ -59,12 +77,11 @@ class Statements:
             self.assign(out, ind + 1, st.variable, value, BOOL, origin)
             return
         if isinstance(st, T.IfStatement):
-            code, typ = self.expr(st.if_expression)
-            out.add(ind, f"if {self.coerce(code, typ, BOOL)}:", origin)
+            out.add(ind, f"if {self.condition(st.if_expression)}:", origin)
             self._body(out, ind + 1, st.statements)
             for clause in st.else_ifs or []:
-                code, typ = self.expr(clause.if_expression)
-                out.add(ind, f"elif {self.coerce(code, typ, BOOL)}:", (self.file, self.line(clause)))
+                out.add(ind, f"elif {self.condition(clause.if_expression)}:",
+                        (self.file, self.line(clause)))
                 self._body(out, ind + 1, clause.statements)
             if st.else_clause is not None:
                 out.add(ind, "else:", origin)
@@ -112,6 +129,7 @@ class Statements:
             out.add(ind, f"{stp} = {step}", origin)
             out.add(ind, f"{first} = True", origin)
             out.add(ind, "while True:", origin)
+            self.watchdog(out, ind + 1, origin)
             out.add(ind + 1, f"if not {first}:", origin)
             out.add(ind + 2, f"{vcode} = {self.coerce(f'{vcode} + {stp}', vtype, vtype)}", origin)
             out.add(ind + 1, f"{first} = False", origin)
@@ -122,19 +140,19 @@ class Statements:
             self.loop_depth -= 1
             return
         if isinstance(st, T.WhileStatement):
-            code, typ = self.expr(st.expression)
-            out.add(ind, f"while {self.coerce(code, typ, BOOL)}:", origin)
+            out.add(ind, f"while {self.condition(st.expression)}:", origin)
+            self.watchdog(out, ind + 1, origin)
             self.loop_depth += 1
             self._body(out, ind + 1, st.statements)
             self.loop_depth -= 1
             return
         if isinstance(st, T.RepeatStatement):
             out.add(ind, "while True:", origin)
+            self.watchdog(out, ind + 1, origin)
             self.loop_depth += 1
             self._body(out, ind + 1, st.statements)
             self.loop_depth -= 1
-            code, typ = self.expr(st.expression)
-            out.add(ind + 1, f"if {self.coerce(code, typ, BOOL)}:", origin)
+            out.add(ind + 1, f"if {self.condition(st.expression)}:", origin)
             out.add(ind + 2, "break", origin)
             return
         if isinstance(st, T.ExitStatement):
@@ -197,6 +215,17 @@ class Statements:
             if k >= len(inputs):
                 raise self.error("too many inputs in the call", st)
             named[inputs[k]] = value
+        if std is None:
+            fb = self.c.pous[itype.name]
+            for key, var in fb.vars.items():
+                if var.section == "in_out":
+                    if key not in named:
+                        raise self.error(f"the call of '{icode_shown(name)}' misses the "
+                                         f"VAR_IN_OUT argument '{var.display}' of "
+                                         f"{fb.display}", st)
+                    if not isinstance(named[key], (T.SimpleVariable, T.MultiElementVariable)):
+                        raise self.error(f"VAR_IN_OUT '{var.display}' needs a variable, not "
+                                         "an expression", named[key])
         for key, value in named.items():
             if key not in inputs:
                 raise self.error(f"'{key}' is not an input of this function block", st)

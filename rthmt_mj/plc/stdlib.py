@@ -7,8 +7,9 @@ cycle time at every scan, as TwinCAT's timers follow the task time.
 from __future__ import annotations
 
 import math
+import time
 
-from .errors import PLCRuntimeError
+from .errors import PLCRuntimeError, PlcFault
 from .types import round_half_away, to_real32
 
 
@@ -68,29 +69,104 @@ def ror(x: int, n: int, bits: int) -> int:
     return ((x >> n) | (x << (bits - n))) & ((1 << bits) - 1)
 
 
+def _ieee(fn, *args) -> float:
+    """A libm function as TwinCAT's runtime computes it: NaN or infinity where the result is
+    undefined or overflows (ASIN(2.0) = NaN, EXP(1000.0) = +inf, LN(0.0) = -inf), never an
+    exception; the ST's own guards (x <> x) then act."""
+    try:
+        return fn(*args)
+    except OverflowError:
+        return math.inf
+    except (ValueError, ZeroDivisionError):
+        return math.nan
+
+
+def _pow(a: float, b: float) -> float:
+    if a == 0.0 and b < 0:
+        return math.inf
+    r = math.pow(a, b)
+    return r
+
+
 def expt(a, b) -> float:
     try:
-        return float(a) ** float(b)
-    except (ZeroDivisionError, OverflowError, ValueError):
-        raise PLCRuntimeError(f"EXPT({a}, {b}) is not defined") from None
+        return _pow(float(a), float(b))
+    except OverflowError:
+        return math.inf if a > 0 or float(b).is_integer() and int(b) % 2 == 0 else -math.inf
+    except ValueError:
+        return math.nan
 
 
 def sqrt(x) -> float:
-    if x < 0:
-        raise PLCRuntimeError(f"SQRT of a negative number ({x})")
-    return math.sqrt(x)
+    return math.sqrt(x) if x >= 0 else math.nan
 
 
 def ln(x) -> float:
-    if x <= 0:
-        raise PLCRuntimeError(f"LN of a non-positive number ({x})")
-    return math.log(x)
+    if x > 0:
+        return math.log(x)
+    return -math.inf if x == 0 else math.nan
 
 
-def log10(x) -> float:
-    if x <= 0:
-        raise PLCRuntimeError(f"LOG of a non-positive number ({x})")
-    return math.log10(x)
+def log(x) -> float:
+    if x > 0:
+        return math.log10(x)
+    return -math.inf if x == 0 else math.nan
+
+
+log10 = log
+
+
+def exp(x) -> float:
+    return _ieee(math.exp, x)
+
+
+def sin(x) -> float:
+    return _ieee(math.sin, x)
+
+
+def cos(x) -> float:
+    return _ieee(math.cos, x)
+
+
+def tan(x) -> float:
+    return _ieee(math.tan, x)
+
+
+def asin(x) -> float:
+    return _ieee(math.asin, x)
+
+
+def acos(x) -> float:
+    return _ieee(math.acos, x)
+
+
+def atan(x) -> float:
+    return math.atan(x)
+
+
+def atan2(y, x) -> float:
+    return _ieee(math.atan2, y, x)
+
+
+# ---------------------------------------------------------------- cycle watchdog
+class Watchdog:
+    """The scan's wall-time budget (TwinCAT's exceed counter): the runtime sets ``deadline``
+    before each scan; every loop back-edge of the generated code compares the clock with it.
+    Straight-line code always ends, so only loops are checked (cheap: one clock read)."""
+    __slots__ = ("deadline", "budget_s")
+
+    def __init__(self):
+        self.deadline = math.inf
+        self.budget_s = math.inf
+
+
+WATCHDOG = Watchdog()
+perf = time.perf_counter
+
+
+def overrun():
+    raise PlcFault(f"cycle watchdog: the scan ran past its budget of "
+                   f"{WATCHDOG.budget_s * 1e3:g} ms (an endless or too long loop)")
 
 
 def limit(mn, x, mx):

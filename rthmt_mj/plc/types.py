@@ -15,6 +15,10 @@ class Elementary:
     bits: int = 0
     signed: bool = False
 
+    def __str__(self) -> str:
+        return {"ANY_INT": "an integer literal", "ANY_REAL": "a REAL literal"}.get(self.name,
+                                                                                self.name)
+
     @property
     def is_integer(self) -> bool:
         return self.kind in ("int", "bits", "time")
