@@ -51,7 +51,7 @@ def integer_range(t: Elementary) -> tuple[int, int]:
     return 0, (1 << t.bits) - 1
 
 
-def literal_error(value, dst: Elementary) -> str | None:
+def literal_error(value, dst: Elementary, text: str | None = None) -> str | None:
     """A literal that does not fit its destination's type (TwinCAT: 'out of range')."""
     if isinstance(value, bool) or not isinstance(dst, Elementary):
         return None
@@ -62,7 +62,7 @@ def literal_error(value, dst: Elementary) -> str | None:
     if dst.is_real and isinstance(value, (int, float)):
         limit = REAL32_MAX if dst.bits == 32 else 1.7976931348623157e308
         if not math.isfinite(float(value)) or abs(float(value)) > limit:
-            return f"the literal {value} is outside the range of {dst}"
+            return f"the literal {text or value} is outside the range of {dst}"
     return None
 
 

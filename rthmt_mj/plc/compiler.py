@@ -50,27 +50,45 @@ _CACHE: dict = {}
 
 
 def compile_files(paths) -> CompiledProject:
-    """Parse and compile once per set of files (keyed by path, size and mtime); every call
-    gets fresh PLC state: the generated module is executed anew."""
+    """Parse and compile once per set of sources: in memory by path, size and mtime; on disk
+    (plc/cache.py) by content and the compiler's version. Every call gets fresh PLC state:
+    the generated module is executed anew."""
+    from . import cache
+    from .frontend import check_readable
+
     paths = [Path(p) for p in paths]
-    key = tuple((str(p.resolve()), p.stat().st_size, p.stat().st_mtime_ns) if p.exists()
-                else (str(p), None, None) for p in paths)
+    for p in paths:
+        check_readable(p)
+    key = tuple((str(p.resolve()), p.stat().st_size, p.stat().st_mtime_ns) for p in paths)
     cached = _CACHE.get(key)
     if cached is None:
-        from .codegen import CodeGen
-        from .declarations import Compiler
-
-        compiler = Compiler()
-        compiler.add_files(paths)
-        source, origin = CodeGen(compiler).generate()
-        try:
-            code = compile(source, "<plc>", "exec")
-        except SyntaxError as exc:  # a fault of ours, not of the ST
-            file, line = origin[exc.lineno - 1] if exc.lineno and exc.lineno <= len(origin) else (None, None)
-            raise PLCCompileError(f"internal compiler error: {exc.msg}", file, line) from None
-        cached = (compiler, source, origin, code)
+        disk_key = cache.source_key(paths)
+        entry = cache.load(disk_key)
+        if entry is not None:
+            cached = (entry["compiler"], entry["source"], entry["origin"], entry["code"])
+        else:
+            compiler, source, origin, code = _compile(paths)
+            cache.store(disk_key, source, origin, code, compiler)
+            cached = (compiler, source, origin, code)
         _CACHE[key] = cached
     compiler, source, origin, code = cached
     namespace = {"STD": stdlib, "math": math}
     exec(code, namespace)
     return CompiledProject(namespace, source, origin, compiler)
+
+
+def _compile(paths):
+    from .codegen import CodeGen
+    from .declarations import Compiler
+
+    compiler = Compiler()
+    compiler.add_files(paths)
+    source, origin = CodeGen(compiler).generate()
+    try:
+        code = compile(source, "<plc>", "exec")
+    except SyntaxError as exc:  # a fault of ours, not of the ST
+        file, line = origin[exc.lineno - 1] if exc.lineno and exc.lineno <= len(origin) else (None, None)
+        raise PLCCompileError(f"internal compiler error: {exc.msg}", file, line) from None
+    except (RecursionError, MemoryError):
+        raise PLCCompileError("the program is too deeply nested for the twin") from None
+    return compiler, source, origin, code

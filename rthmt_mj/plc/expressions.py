@@ -49,7 +49,8 @@ class Expressions:
             typ = ELEMENTARY[tname] if tname else ANY_REAL
             if typ.is_integer:
                 raise self.error("a REAL literal typed as an integer", node)
-            why = checks.literal_error(value, typ if tname else ELEMENTARY["LREAL"])
+            why = checks.literal_error(value, typ if tname else ELEMENTARY["LREAL"],
+                                       str(node.value))
             if why:
                 raise self.error(why, node)
             return repr(value), typ

@@ -48,18 +48,49 @@ def _expected(exc) -> str:
     return "; expected " + ", ".join(shown)
 
 
+# The twin's bounds on a source file. blark parses with lark's Earley parser at ~5-10 ms a line
+# on this machine, so 5 000 lines take about a minute the first time (the compile cache makes
+# later start-ups instant); the rig's largest file has ~100 lines.
+MAX_LINES = 5_000
+MAX_BYTES = 1_000_000
+
+
+def check_readable(path: Path) -> None:
+    """A clear error for a missing, unreadable, non-UTF-8, too large or wrongly named file."""
+    if not path.exists():
+        raise PLCCompileError("file not found", str(path))
+    if not path.is_file():
+        raise PLCCompileError("not a file", str(path))
+    if path.suffix.lower() not in SUFFIXES:
+        raise PLCCompileError(f"unsupported file type '{path.suffix}' (expected .st, .TcPOU, "
+                              ".TcGVL, .TcDUT, .plcproj or a folder)", str(path))
+    size = path.stat().st_size
+    if size > MAX_BYTES:
+        raise PLCCompileError(f"{size} bytes: the twin reads sources of up to {MAX_BYTES} bytes",
+                              str(path))
+    try:
+        text = path.read_bytes().decode("utf-8-sig")
+    except OSError as exc:
+        raise PLCCompileError(f"cannot read: {exc.strerror}", str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise PLCCompileError(f"not UTF-8 text (byte {exc.start})", str(path)) from None
+    lines = text.count("\n") + 1
+    if lines > MAX_LINES:
+        raise PLCCompileError(f"{lines} lines: the twin's parser takes ~5-10 ms a line, so it "
+                              f"reads sources of up to {MAX_LINES} lines (split the file)",
+                              str(path))
+
+
 def parse_file(path: str | Path) -> list[Unit]:
     from blark.parse import parse
 
     path = Path(path)
-    if not path.exists():
-        raise PLCCompileError("file not found", str(path))
-    if path.suffix.lower() not in SUFFIXES:
-        raise PLCCompileError(f"unsupported file type '{path.suffix}' (expected .st, .TcPOU, "
-                              ".TcGVL)", str(path))
+    check_readable(path)
     units = []
     try:
         results = list(parse(str(path)))
+    except RecursionError:
+        raise PLCCompileError("nested too deeply for the parser", str(path)) from None
     except Exception as exc:  # blark raises on unreadable XML
         raise PLCCompileError(f"cannot read: {exc}", str(path)) from None
     for res in results:
@@ -77,6 +108,8 @@ def parse_file(path: str | Path) -> list[Unit]:
             raise PLCCompileError(f"syntax error{near}{_expected(exc)}", str(path), line, col)
         try:
             tree = res.transform()
+        except RecursionError:
+            raise PLCCompileError("nested too deeply for the parser", str(path)) from None
         except Exception as exc:  # noqa: BLE001 - blark's transformer on odd input
             raise PLCCompileError(f"cannot transform: {exc}", str(path)) from None
         for item in tree.items:

@@ -1,0 +1,117 @@
+"""On-disk cache of compiled PLC projects, so that a second process does not parse and compile
+the same sources again (blark's Earley parser takes seconds for the rig's programs).
+
+Key: SHA-256 of the compiler's version (the bytes of this package's modules, blark's and
+Python's versions) and of every source's path and content. An entry holds the generated Python
+source, its line origins, the marshalled code object and the project's symbol tables (POUs,
+variables, globals), without blark's syntax tree, so a cache hit does not import blark.
+
+Where: $RTHMT_PLC_CACHE if set ('off' disables it), else $XDG_CACHE_HOME/rthmt_mj/plc, else
+~/.cache/rthmt_mj/plc. A damaged or unreadable entry is ignored and rebuilt; writes are atomic
+(a temporary file renamed into place); the folder keeps the newest MAX_ENTRIES entries.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import marshal
+import os
+import pickle
+import sys
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+
+MAX_ENTRIES = 64
+FORMAT = 1
+
+
+def cache_dir() -> Path | None:
+    env = os.environ.get("RTHMT_PLC_CACHE")
+    if env is not None:
+        return None if env.strip().lower() in ("", "off", "0", "no") else Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "rthmt_mj" / "plc"
+
+
+@lru_cache(maxsize=1)
+def compiler_version() -> str:
+    h = hashlib.sha256(f"{FORMAT}|{sys.version}|".encode())
+    try:
+        from importlib.metadata import version
+        h.update(version("blark").encode())
+    except Exception:  # noqa: BLE001 - no metadata: the package's own bytes still key it
+        pass
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def source_key(paths) -> str:
+    h = hashlib.sha256(compiler_version().encode())
+    for p in paths:
+        h.update(b"\0" + str(Path(p).resolve()).encode() + b"\0")
+        h.update(Path(p).read_bytes())
+    return h.hexdigest()
+
+
+def strip(compiler):
+    """A copy of the project's symbol tables without blark nodes (picklable, small)."""
+    lite = copy.copy(compiler)
+    lite.pous = {}
+    for name, pou in compiler.pous.items():
+        p = copy.copy(pou)
+        p.unit = p.decl = p.body_unit = None
+        p.body = []
+        p.vars = {k: copy.copy(v) for k, v in pou.vars.items()}
+        for v in p.vars.values():
+            v.init = None
+        lite.pous[name] = p
+    lite.globals = {k: copy.copy(v) for k, v in compiler.globals.items()}
+    for v in lite.globals.values():
+        v.init = None
+    for attr in list(vars(lite)):
+        if attr not in ("pous", "globals", "gvls", "global_file", "global_gvl", "gvl_display",
+                        "qualified_only", "files", "_tmp"):
+            delattr(lite, attr)
+    return lite
+
+
+def load(key: str):
+    folder = cache_dir()
+    if folder is None:
+        return None
+    path = folder / f"{key}.pkl"
+    try:
+        with open(path, "rb") as fh:
+            entry = pickle.load(fh)
+        if entry.get("key") != key:
+            return None
+        entry["code"] = marshal.loads(entry["code"])
+        os.utime(path)  # newest use: kept by the pruning
+        return entry
+    except Exception:  # noqa: BLE001 - missing, damaged or foreign entries are rebuilt
+        return None
+
+
+def store(key: str, source: str, origin, code, compiler) -> None:
+    folder = cache_dir()
+    if folder is None:
+        return
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        entry = {"key": key, "source": source, "origin": origin, "code": marshal.dumps(code),
+                 "compiler": strip(compiler)}
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            pickle.dump(entry, fh, protocol=pickle.HIGHEST_PROTOCOL)
+        os.replace(tmp, folder / f"{key}.pkl")
+        entries = sorted(folder.glob("*.pkl"), key=lambda p: p.stat().st_mtime, reverse=True)
+        for old in entries[MAX_ENTRIES:]:
+            old.unlink(missing_ok=True)
+    except Exception:  # noqa: BLE001 - a read-only or full disk only costs the next start-up
+        try:
+            os.unlink(tmp)  # type: ignore[possibly-undefined]
+        except Exception:  # noqa: BLE001
+            pass
