@@ -211,7 +211,7 @@ def test_syntax_errors_give_file_line_column(tmp_path, src, needle):
     ("FUNCTION_BLOCK B EXTENDS A\nEND_FUNCTION_BLOCK\n", "FUNCTION_BLOCK inheritance is not supported"),
     ("PROGRAM T\nVAR\n p : POINTER TO INT;\nEND_VAR\nEND_PROGRAM\n", "POINTER"),
     ("PROGRAM T\nVAR\n x : INT;\nEND_VAR\nx := y;\nEND_PROGRAM\n", "unknown name 'y'"),
-    ("PROGRAM T\nVAR\n x : FB_Nope;\nEND_VAR\nEND_PROGRAM\n", "unknown type 'fb_nope'"),
+    ("PROGRAM T\nVAR\n x : FB_Nope;\nEND_VAR\nEND_PROGRAM\n", "unknown type 'FB_Nope'"),
 ])
 def test_unsupported_or_wrong_constructs_are_named(tmp_path, src, needle):
     path = tmp_path / "t.st"

@@ -52,7 +52,7 @@ class CodeGen:
         elif isinstance(typ, FBT):
             if typ.name.upper() not in stdlib.STANDARD_FBS and (
                     typ.name not in self.pous or self.pous[typ.name].kind != "function_block"):
-                raise PLCCompileError(f"unknown type '{typ.name}'", file, line)
+                raise PLCCompileError(f"unknown type '{typ}'", file, line)
 
     def _gen_class(self, out: _Lines, pou: POU) -> None:
         scope = Scope(self.c, pou, pou.file)

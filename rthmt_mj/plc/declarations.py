@@ -116,6 +116,15 @@ class Compiler:
 
     def _declare(self, decl, section: str, unit: Unit) -> list[Var]:
         line = unit.file_line(decl.meta.line)
+        if isinstance(decl, T.IncompleteLocatedVariableDeclaration):
+            init = decl.init
+            if isinstance(init, T.SimpleSpecification):
+                typ, value = self._type_of_spec(init, unit, line), None
+            else:
+                typ, value = self._init_type(init, unit, line)
+            loc = str(getattr(decl.location, "value", decl.location))
+            return [Var(_lower(decl.name.name), str(decl.name.name), typ, value, section, loc,
+                        line)]
         if isinstance(decl, (T.VariableOneInitDeclaration, T.GlobalVariableDeclaration)):
             if isinstance(decl, T.GlobalVariableDeclaration):
                 spec_vars = decl.spec.variables

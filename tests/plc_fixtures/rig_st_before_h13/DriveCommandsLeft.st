@@ -1,0 +1,103 @@
+// Left drive: the mooring drive (thesis appendix C.2, C.3), completed and corrected.
+PROGRAM DriveCommandsLeft
+VAR
+    //Drive 1
+    wCtrlWord1 AT %Q* : UINT;
+    diPosControlValue1 AT %Q* : DINT;
+    wStatusWord1 AT %I* : UINT;
+    diVelActualValue1 AT %I* : DINT;
+    diCorrVelocity1 : DINT;
+    diGotoPosition1 : DINT;
+    diPosActualValue1 AT %I* : DINT;
+
+    wCtrlValue1 : UINT;
+    w1Bit13 : UINT := 2#0010_0000_0000_0000;
+    w1Bit14 : UINT := 2#0100_0000_0000_0000;
+    w1Bit15 : UINT := 2#1000_0000_0000_0000;
+    bDrive2On1 : BOOL := FALSE; // Controlword bit 15
+    bDrive2Enable1 : BOOL := FALSE; // Controlword bit 14
+    bDrive2RstHalt1 : BOOL := FALSE; // Controlword bit 13
+
+    //Emergency parameters
+    MaxlimitLeftDrive : LREAL := 4000000;
+    MinlimitLeftDrive : LREAL := -4000000;
+    // Added: the carriage's surge range +-0.4 m (thesis 5.2.3)
+    SurgeLimit : LREAL := 0.4;
+
+    //Sine Curve
+    fVal : LREAL;
+    temp : LREAL;
+    fAmp : LREAL := 0;
+    fPeriod : LREAL := 30;
+    diTime : DINT;
+    // listing: runRHTMT and startRHTMT were declared here; they are global now (GVL)
+END_VAR
+
+//Drive1 commands left drive
+PosDrive1 := diPosActualValue1;
+
+wCtrlValue1 := 0;
+IF bDrive2RstHalt1 THEN
+    wCtrlValue1 := w1Bit13;
+END_IF
+IF bDrive2Enable1 THEN
+    wCtrlValue1 := wCtrlValue1 OR w1Bit14;
+END_IF
+IF bDrive2On1 THEN
+    wCtrlValue1 := wCtrlValue1 OR w1Bit15;
+END_IF
+wCtrlWord1 := wCtrlValue1;
+
+diTime := diTime + 1;
+IF diTime > 1000000 THEN
+    diTime := 0;
+END_IF
+
+diCorrVelocity1 := SHR(diVelActualValue1, 12);
+// Modify velocity to 20 bits
+
+fVal := fAmp * SIN(6.28 * 0.001 * DINT_TO_REAL(diTime) / fPeriod);
+
+// Pos in mm, loop time is 1 ms
+IF wStatusWord1.3 THEN //Bit 3 : Drive is following target pos
+    IF runRHTMT THEN
+        diGotoPosition1 := LREAL_TO_DINT(motorpos1); //RHTMT calc; listing: REAL_TO_DINT of an LREAL
+    ELSE
+        diGotoPosition1 := LREAL_TO_DINT(fVal + TestRunSine.fSinePos); //Test sine curve; listing: fVal only
+    END_IF
+    diPosControlValue1 := diGotoPosition1;
+// Send Target position command
+END_IF
+
+//Emergency check Turn off position controll
+IF startRHTMT THEN
+    // listing: the set point was checked from startRHTMT on; it reaches the drive only once
+    // runRHTMT is set (a pull-out with the carriage held asks for far set points unused)
+    IF runRHTMT AND (motorpos1 > MaxlimitLeftDrive OR motorpos1 < MinlimitLeftDrive) THEN
+        // listing: turned off this drive only; a breach now trips both (bTrip)
+        IF NOT bTrip THEN
+            TripCause := 1;
+        END_IF
+        bTrip := TRUE;
+    END_IF
+    // Added: the actual position and the carriage surge are watched too
+    IF DINT_TO_LREAL(PosDrive1) > MaxlimitLeftDrive OR DINT_TO_LREAL(PosDrive1) < MinlimitLeftDrive THEN
+        IF NOT bTrip THEN
+            TripCause := 3;
+        END_IF
+        bTrip := TRUE;
+    END_IF
+    IF ABS(Surgepos) > SurgeLimit THEN
+        IF NOT bTrip THEN
+            TripCause := 5;
+        END_IF
+        bTrip := TRUE;
+    END_IF
+END_IF
+IF bTrip THEN
+    bDrive2On1 := FALSE;
+    bDrive2Enable1 := FALSE;
+    bDrive2RstHalt1 := FALSE;
+    wCtrlWord1 := 0; // off in this very cycle
+END_IF
+END_PROGRAM
