@@ -4,12 +4,31 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
-from ..config import parse_value
 from ..errors import RthmtError
 
 MAX_CYCLES = 100_000_000
+
+
+def st_value(text: str):
+    """A --set value as ST writes it: TRUE/FALSE, an integer (16#FF too), a number, 'text' or
+    plain text (for a STRING)."""
+    t = text.strip()
+    if t.upper() in ("TRUE", "FALSE"):
+        return t.upper() == "TRUE"
+    m = re.fullmatch(r"(2|8|16)#([0-9A-Fa-f_]+)", t)
+    if m:
+        return int(m.group(2).replace("_", ""), int(m.group(1)))
+    for conv in (int, float):
+        try:
+            return conv(t.replace("_", "")) if t else t
+        except ValueError:
+            pass
+    if len(t) >= 2 and t[0] == t[-1] == "'":
+        return t[1:-1]
+    return t
 
 
 def _shown(value, name: str):
@@ -43,7 +62,7 @@ def _run(args) -> int:
             raise RthmtError(f"--set: expected VAR=VALUE, got '{item}'")
         name, text = item.split("=", 1)
         try:
-            plc.write(name.strip(), parse_value(text.strip()))
+            plc.write(name.strip(), st_value(text))
         except RthmtError as exc:
             raise RthmtError(f"--set {name.strip()}: {exc}") from None
     for _ in range(args.cycles):
