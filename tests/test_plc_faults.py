@@ -1,6 +1,7 @@
 """Never unsafe (issue 15 item 4): any fault inside a scan stops the PLC with file:line and
 its outputs at their safe values; math functions return IEEE NaN/inf as TwinCAT does."""
 import json
+import re
 import math
 import subprocess
 import sys
@@ -11,7 +12,6 @@ from rthmt_mj.plc import stdlib
 from rthmt_mj.plc.errors import PlcFault
 from rthmt_mj.plc.iomap import IOMap
 from rthmt_mj.plc.runtime import PLC
-from tests.plc_helpers import ST_DIR
 
 PROG = """PROGRAM T
 VAR
@@ -173,7 +173,6 @@ def test_a_fault_in_the_hybrid_loop_ends_the_run_as_a_failure_with_its_recording
     monkeypatch.setattr(stdlib, "expt", expt)
     result, data, _ = hybrid({"duration_s": 3.0})
     assert result.outcome == "failed"
-    assert "PLC stopped" in result.trip_cause and "MAIN.st:" in result.trip_cause
+    assert re.search(r"^PLC stopped: .*/plc/st/\w+\.st:\d+: ", result.trip_cause)
     assert "injected" in result.trip_cause
-    assert len(result.rows) > 900 and data["tripped"][-1]
-    assert str(ST_DIR) in result.trip_cause
+    assert len(result.rows) > 900 and data["trip"][-1]
