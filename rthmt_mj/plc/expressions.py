@@ -19,6 +19,32 @@ _PLAIN_LITERAL = re.compile(r"-?\d+")
 _REAL_LITERAL = re.compile(r"-?[0-9.]+(e[-+]?[0-9]+)?")
 
 
+_ESCAPES = {"$": "$", "'": "'", '"': '"', "L": "\n", "N": "\n", "P": "\f", "R": "\r",
+            "T": "\t"}
+
+
+def string_literal(text: str, error) -> str:
+    """An ST string literal's value: the quotes off, IEC 61131-3's $ escapes resolved ($$, $',
+    $L, $N, $P, $R, $T and $hh, two hex digits)."""
+    body, out, k = text[1:-1], [], 0
+    while k < len(body):
+        ch = body[k]
+        if ch != "$":
+            out.append(ch)
+            k += 1
+            continue
+        nxt = body[k + 1:k + 2]
+        if nxt.upper() in _ESCAPES:
+            out.append(_ESCAPES[nxt.upper()])
+            k += 2
+        elif re.fullmatch(r"[0-9A-Fa-f]{2}", body[k + 1:k + 3]):
+            out.append(chr(int(body[k + 1:k + 3], 16)))
+            k += 3
+        else:
+            raise error(f"'${nxt}' is not a string escape ($$, $', $L, $N, $P, $R, $T, $hh)")
+    return "".join(out)
+
+
 class Expressions:
     # -------------------------------------------------------------- expressions
     def expr(self, node):
@@ -65,7 +91,8 @@ class Expressions:
                 ms = -ms
             return str(int(round(ms))), TIME
         if isinstance(node, T.String):
-            return repr(str(node.value)[1:-1]), ELEMENTARY["STRING"]
+            return repr(string_literal(str(node.value), lambda m: self.error(m, node))), \
+                ELEMENTARY["STRING"]
         if isinstance(node, T.ParenthesizedExpression):
             code, typ = self.expr(node.expr)
             return f"({code})", typ
@@ -329,7 +356,12 @@ class Expressions:
             if not (isinstance(t, Elementary) and t.is_integer):
                 raise self.error(f"{up} needs an integer or bit string", node)
             bits = t.bits if t != ANY_INT else 32
-            return f"STD.{up.lower()}({c[0]}, {c[1]}, {bits})", t
+            if not (checks.is_number(ts[1]) and ts[1].is_integer):
+                raise self.error(f"{up} needs an integer shift count, not {ts[1]}", node)
+            code = f"STD.{up.lower()}({c[0]}, {c[1]}, {bits})"
+            if t.signed and t != ANY_INT:  # the bit pattern read back as the signed type
+                code = self.coerce(code, ANY_INT, t, explicit=True)
+            return code, t
         if up == "MOVE":
             need(1)
             return c[0], ts[0]

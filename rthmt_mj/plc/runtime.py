@@ -52,7 +52,7 @@ class Symbol:
         if not isinstance(t, Elementary):
             raise PLCCompileError(f"'{self.display}' is {'an array' if isinstance(t, ArrayT) else 'a function block instance'}"
                                   "; write its elements or members one by one")
-        ok = {"bool": lambda v: isinstance(v, bool),
+        ok = {"bool": lambda v: isinstance(v, bool) or type(v).__name__ == "bool_",
               "string": lambda v: isinstance(v, str)}.get(
             t.kind, lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
             and (t.is_real or math.isfinite(v)))

@@ -52,6 +52,8 @@ class Scope(Expressions, Statements):
         raise self.error(f"no default for {typ}")
 
     def initial(self, var: Var) -> str:
+        if var.section == "in_out":
+            return "STD.UNBOUND"  # until the first call passes a reference
         if var.init is None:
             return self.default_code(var.type)
         if isinstance(var.type, ArrayT):
@@ -90,6 +92,8 @@ class Scope(Expressions, Statements):
             if var is not None:
                 self._check_constant(var, name, node, write)
                 code = f"v_{key}" if self.function else f"self.v_{key}"
+                if var.section == "in_out":
+                    code += ".v"  # through the reference the caller passed
                 return code, var.type
         var = self.c.globals.get(key)
         if var is not None:

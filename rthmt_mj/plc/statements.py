@@ -6,7 +6,7 @@ import blark.transform as T
 
 from . import stdlib
 from .model import BOOL, FBT, _Lines, _lower
-from .types import ELEMENTARY
+from .types import ANY_INT, ELEMENTARY
 
 
 def icode_shown(node) -> str:
@@ -41,8 +41,9 @@ class Statements:
             _, base, btyp, bit = res
             value = self.coerce(code, typ, BOOL)
             mask = (1 << btyp.bits) - 1
-            out.add(ind, f"{base} = ({base} | {1 << bit}) if {value} else ({base} & {mask ^ (1 << bit)})",
-                    origin)
+            setv = self.coerce(f"({base} | {1 << bit})", ANY_INT, btyp, explicit=True)
+            clr = self.coerce(f"({base} & {mask ^ (1 << bit)})", ANY_INT, btyp, explicit=True)
+            out.add(ind, f"{base} = {setv} if {value} else {clr}", origin)
             return
         tcode, ttype = res
         out.add(ind, f"{tcode} = {self.coerce(code, typ, ttype)}", origin)
@@ -229,6 +230,9 @@ class Statements:
         for key, value in named.items():
             if key not in inputs:
                 raise self.error(f"'{key}' is not an input of this function block", st)
+            if std is None and fb.vars[key].section == "in_out":
+                out.add(ind, f"{tmp}.v_{key} = {self.reference(value, types[key])}", origin)
+                continue
             code, typ = self.expr(value)
             out.add(ind, f"{tmp}.v_{key} = {self.coerce(code, typ, types[key])}", origin)
         out.add(ind, f"{tmp}.run()", origin)
@@ -238,9 +242,26 @@ class Statements:
                 raise self.error(f"'{key}' is not an output of this function block", st)
             value = f"(not {tmp}.v_{key})" if p.inverted else f"{tmp}.v_{key}"
             self.assign(out, ind, p.value, value, types[key], origin)
-        # VAR_IN_OUT: copy back what the block wrote
-        if std is None:
-            fb = self.c.pous[itype.name]
-            for key, value in named.items():
-                if fb.vars[key].section == "in_out":
-                    self.assign(out, ind, value, f"{tmp}.v_{key}", types[key], origin)
+
+    def reference(self, node, typ) -> str:
+        """A VAR_IN_OUT argument: a reference to the caller's variable (TwinCAT passes its
+        address), so every write through it shows at once in the variable itself."""
+        res = self.variable(node, write=True)
+        if res[0] in ("bit", "program", "gvl"):
+            raise self.error("a VAR_IN_OUT argument must be a whole variable", node)
+        code, vtype = res
+        if vtype != typ:
+            raise self.error(f"VAR_IN_OUT of type {typ} cannot refer to a {vtype}", node)
+        if code.endswith("]"):
+            depth, k = 0, len(code) - 1
+            while k >= 0:
+                depth += {"]": 1, "[": -1}.get(code[k], 0)
+                if depth == 0:
+                    break
+                k -= 1
+            return f"STD.ItemRef({code[:k]}, {code[k + 1:-1]})"
+        owner, attr = code.rsplit(".", 1) if "." in code else (None, code)
+        if owner is None:  # a FUNCTION's local: no object to refer to
+            raise self.error("a VAR_IN_OUT argument from a FUNCTION's local is not supported",
+                             node)
+        return f"STD.AttrRef({owner}, {attr!r})"

@@ -148,6 +148,56 @@ def atan2(y, x) -> float:
     return _ieee(math.atan2, y, x)
 
 
+# ---------------------------------------------------------------- VAR_IN_OUT references
+class AttrRef:
+    """A reference to a variable held as an attribute (of a POU instance or the globals)."""
+    __slots__ = ("o", "a")
+
+    def __init__(self, owner, attr):
+        self.o, self.a = owner, attr
+
+    @property
+    def v(self):
+        return getattr(self.o, self.a)
+
+    @v.setter
+    def v(self, value):
+        setattr(self.o, self.a, value)
+
+
+class ItemRef:
+    """A reference to an array element."""
+    __slots__ = ("o", "i")
+
+    def __init__(self, seq, index):
+        self.o, self.i = seq, index
+
+    @property
+    def v(self):
+        return self.o[self.i]
+
+    @v.setter
+    def v(self, value):
+        self.o[self.i] = value
+
+
+class _Unbound:
+    """A VAR_IN_OUT before the first call: using it is a PLC exception (TwinCAT: a page
+    fault through a null reference)."""
+    __slots__ = ()
+
+    @property
+    def v(self):
+        raise PLCRuntimeError("VAR_IN_OUT used before a call passed it a variable")
+
+    @v.setter
+    def v(self, value):
+        raise PLCRuntimeError("VAR_IN_OUT used before a call passed it a variable")
+
+
+UNBOUND = _Unbound()
+
+
 # ---------------------------------------------------------------- cycle watchdog
 class Watchdog:
     """The scan's wall-time budget (TwinCAT's exceed counter): the runtime sets ``deadline``

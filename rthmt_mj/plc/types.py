@@ -69,7 +69,10 @@ def round_half_away(x: float) -> int:
     """TwinCAT's REAL to integer conversion: to nearest, halves away from zero."""
     if not math.isfinite(x):
         raise PLCRuntimeError("conversion of a non-finite REAL to an integer")
-    return int(math.floor(x + 0.5)) if x >= 0 else -int(math.floor(-x + 0.5))
+    a = abs(x)
+    whole = math.floor(a)
+    n = int(whole) + (1 if a - whole >= 0.5 else 0)  # a - floor(a) is exact for doubles
+    return n if x >= 0 else -n
 
 
 def coerce(value, t: Elementary):
