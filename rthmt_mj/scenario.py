@@ -83,6 +83,8 @@ class RTHMTConfig:
     stop_after_trip_s: float = field(1.0, check=non_negative)
     watchdog_cycles: int = field(50, doc="MAIN.WatchdogCycles: trip after so many cycles "
                                       "without a new force (0: off) [assumption]")
+    plc_sources: str = field("", doc="the PLC's sources: a TwinCAT .plcproj, a folder of "
+                             ".TcPOU/.TcGVL/.TcDUT or .st files ('': the rig's .st files)")
     friction_compensation: bool = field(False, doc="PLC feed-forward of Coulomb friction")
     friction_compensation_n: float = field(3.40, check=non_negative, doc="[table 8.1] kinetic")
     delay_compensation: bool = field(False, doc="PLC extrapolation of the surge to the FEM")

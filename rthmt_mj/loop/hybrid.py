@@ -118,7 +118,7 @@ class HybridRun:
         self.scales = for_scenario(s)
         self.rig = Rig(s.rig, s.drive, s.cycle_s, rng=self.rng, water=s.water,
                        scales=self.scales, seed=s.seed)
-        self.plc = rig_plc(s.cycle_s)
+        self.plc = rig_plc(s.cycle_s, s.rthmt.plc_sources)
         # the scenario's scales go into the PLC, as an operator sets them in TwinCAT
         self.plc.write("GVL.scaleDisp", self.scales.length)
         self.plc.write("MAIN.scaleForce", self.scales.force)

@@ -46,8 +46,9 @@ CHANNELS_2DOF = {
 }
 
 
-def plc_2dof(cycle_s: float = 0.001) -> PLC:
-    return PLC.from_files(sorted(ST_2DOF.glob("*.st")), ["MAIN"], cycle_s=cycle_s,
+def plc_2dof(cycle_s: float = 0.001, sources: str = "") -> PLC:
+    return PLC.from_files([sources] if sources else sorted(ST_2DOF.glob("*.st")), ["MAIN"],
+                          cycle_s=cycle_s,
                           iomap=load_iomap(ST_2DOF / "rig_io.toml"))
 
 
@@ -77,7 +78,7 @@ class HybridRun2D:
         self.rng = np.random.default_rng(s.seed)
         self.scales = for_scenario(s)
         self.rig = Rig2D(s.rig, s.drive, s.cycle_s)
-        self.plc = p = plc_2dof(s.cycle_s)
+        self.plc = p = plc_2dof(s.cycle_s, s.rthmt.plc_sources)
         p.write("GVL.scaleDisp", self.scales.length)
         p.write("MAIN.scaleForce", self.scales.force)
         check_plc_scales(p, self.scales)

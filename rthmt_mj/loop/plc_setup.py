@@ -21,8 +21,11 @@ TRIP_CAUSES = {
 }
 
 
-def rig_plc(cycle_s: float = 0.001) -> PLC:
-    return PLC.from_files(sorted(ST_DIR.glob("*.st")), ["MAIN"], cycle_s=cycle_s,
+def rig_plc(cycle_s: float = 0.001, sources: str = "") -> PLC:
+    """The rig's PLC from its .st files, or from ``sources`` (rthmt.plc_sources: a TwinCAT
+    project or folder holding the same programs; the I/O map stays the rig's)."""
+    return PLC.from_files([sources] if sources else sorted(ST_DIR.glob("*.st")), ["MAIN"],
+                          cycle_s=cycle_s,
                           iomap=load_iomap(ST_DIR / "rig_io.toml"))
 
 

@@ -231,9 +231,8 @@ def export_project(sources, folder, name: str = "RigPLC", programs: list[str] | 
     progs = programs or [next((p.name for p in parts if p.kind == "program"
                                and p.name.upper() == "MAIN"),
                               next((p.name for p in parts if p.kind == "program"), None))]
-    if progs == [None]:
-        raise PLCCompileError("no PROGRAM to call from the task")
-    files["PlcTask.TcTTO"] = _task_xml(progs, int(round(cycle_s * 1e6)))
+    if progs != [None]:  # a library of blocks alone has no task
+        files["PlcTask.TcTTO"] = _task_xml(progs, int(round(cycle_s * 1e6)))
     files[f"{name}.plcproj"] = _plcproj_xml(name, [k for k in files if not k.endswith(".plcproj")])
     written = []
     for rel, text in files.items():
