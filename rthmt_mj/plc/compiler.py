@@ -81,6 +81,9 @@ def _compile(paths):
     from .codegen import CodeGen
     from .declarations import Compiler
 
+    from .expressions import _WRAPPED
+
+    _WRAPPED.clear()
     compiler = Compiler()
     compiler.add_files(paths)
     source, origin = CodeGen(compiler).generate()

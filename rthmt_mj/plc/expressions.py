@@ -2,6 +2,7 @@
 implicit conversions between elementary types (a mixin of Scope)."""
 from __future__ import annotations
 
+import math
 import re
 
 import blark.transform as T
@@ -15,6 +16,9 @@ from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary, to_real32, wrap_si
 # and the generated code adds its own; TwinCAT has no such limit, so this is the twin's own
 # bound, with a clear error (split the expression with a temporary variable).
 MAX_EXPRESSION_DEPTH = 120
+# generated expressions already wrapped to their integer type (code -> type), so that storing
+# one in a variable of that type does not wrap it twice
+_WRAPPED: dict[str, object] = {}
 _PLAIN_LITERAL = re.compile(r"-?\d+")
 _REAL_LITERAL = re.compile(r"-?[0-9.]+(e[-+]?[0-9]+)?")
 
@@ -157,6 +161,17 @@ class Expressions:
         raise self.error(f"operator {op} is not supported", node)
 
     @staticmethod
+    def _expt(base: str, exponent: str) -> str:
+        """EXPT of two literals is folded at compile time (EXPT(10, -7) is a constant)."""
+        lit = lambda c: _PLAIN_LITERAL.fullmatch(c) or _REAL_LITERAL.fullmatch(c)  # noqa: E731
+        if lit(base) and lit(exponent):
+            from .stdlib import expt
+            value = expt(float(base), float(exponent))
+            if math.isfinite(value):
+                return repr(value)
+        return f"STD.expt({base}, {exponent})"
+
+    @staticmethod
     def _comparable(a, b) -> bool:
         if not (isinstance(a, Elementary) and isinstance(b, Elementary)):
             return False
@@ -165,6 +180,13 @@ class Expressions:
 
     @staticmethod
     def _arith(code: str, typ) -> str:
+        out = Expressions._arith_code(code, typ)
+        if out is not code and isinstance(typ, Elementary) and typ.is_integer:
+            _WRAPPED[out] = typ
+        return out
+
+    @staticmethod
+    def _arith_code(code: str, typ) -> str:
         """TwinCAT's register arithmetic: a REAL result is rounded to single precision after
         every operation; a 32- or 64-bit integer result wraps at its width (narrower integers
         are computed in 32-bit registers and wrap when stored)."""
@@ -221,7 +243,7 @@ class Expressions:
         if op == "**":
             if not (num(lt) and num(rt)):
                 raise self.error(f"'**' needs numbers, not {lt} and {rt}", node)
-            return f"STD.expt({lc}, {rc})", LREAL
+            return self._expt(lc, rc), LREAL
         if op in ("=", "<>", "<", ">", "<=", ">="):
             if not self._comparable(lt, rt):
                 raise self.error(f"cannot compare {lt} with {rt}", node)
@@ -326,7 +348,7 @@ class Expressions:
             return f"STD.atan2({c[0]}, {c[1]})", LREAL
         if up == "EXPT":  # Beckhoff: the result is always LREAL
             need(2)
-            return f"STD.expt({c[0]}, {c[1]})", LREAL
+            return self._expt(c[0], c[1]), LREAL
         if up == "ABS":
             need(1)
             return self._arith(f"abs({c[0]})", ts[0]), ts[0]
@@ -393,7 +415,12 @@ class Expressions:
         if dst.kind == "string":
             return code if src.kind == "string" else f"str({code})"
         if dst.is_real:
-            if src == dst or (src == ANY_REAL and dst == LREAL):
+            if src == dst or (src == ANY_REAL and dst == LREAL) or (src == REAL and dst == LREAL):
+                return code  # a REAL is a Python float already
+            if _PLAIN_LITERAL.fullmatch(code):
+                return repr(to_real32(float(code)) if dst.bits == 32 else float(code))
+            if src == REAL and dst.bits == 32 or (src == ANY_REAL and dst == REAL
+                                                  and code.startswith("STD.REAL32(")):
                 return code
             if dst.bits == 32:
                 if _REAL_LITERAL.fullmatch(code):
@@ -407,6 +434,8 @@ class Expressions:
             code = f"int({code})"
         elif src == dst and re.fullmatch(r"[\w.\[\]]+", code) and not code.isdigit():
             return code  # a plain copy of a variable of the same type
+        elif src == dst and _WRAPPED.get(code) == dst:
+            return code  # already wrapped to this type by its operation
         if _PLAIN_LITERAL.fullmatch(code):
             value = int(code)
             return str(wrap_signed(value, dst.bits) if dst.signed else wrap_unsigned(value, dst.bits))

@@ -81,20 +81,22 @@ def _ieee(fn, *args) -> float:
         return math.nan
 
 
-def _pow(a: float, b: float) -> float:
+def expt(a, b) -> float:
+    """EXPT (always LREAL in TwinCAT); IEEE results where libm gives them: 0 ** -1 = +inf,
+    an overflow = +-inf, a negative base with a fractional exponent = NaN."""
+    try:
+        return math.pow(a, b)
+    except (OverflowError, ValueError):
+        return _expt_special(float(a), float(b))
+
+
+def _expt_special(a: float, b: float) -> float:
     if a == 0.0 and b < 0:
         return math.inf
-    r = math.pow(a, b)
-    return r
-
-
-def expt(a, b) -> float:
-    try:
-        return _pow(float(a), float(b))
-    except OverflowError:
-        return math.inf if a > 0 or float(b).is_integer() and int(b) % 2 == 0 else -math.inf
-    except ValueError:
+    if a < 0 and not b.is_integer():
         return math.nan
+    odd = b.is_integer() and int(b) % 2 == 1
+    return -math.inf if a < 0 and odd else math.inf
 
 
 def sqrt(x) -> float:
@@ -121,15 +123,27 @@ def exp(x) -> float:
 
 
 def sin(x) -> float:
-    return _ieee(math.sin, x)
+    try:
+        return _sin(x)
+    except ValueError:  # SIN(inf)
+        return math.nan
 
 
 def cos(x) -> float:
-    return _ieee(math.cos, x)
+    try:
+        return _cos(x)
+    except ValueError:
+        return math.nan
 
 
 def tan(x) -> float:
-    return _ieee(math.tan, x)
+    try:
+        return _tan(x)
+    except ValueError:
+        return math.nan
+
+
+_sin, _cos, _tan = math.sin, math.cos, math.tan
 
 
 def asin(x) -> float:
