@@ -34,7 +34,11 @@ class Scope(Expressions, Statements):
             return PLCCompileError(message, self.file)
         meta = getattr(node, "meta", None)
         column = getattr(meta, "column", None) if meta is not None else None
-        return PLCCompileError(message, self.file, self.line(node), column)
+        line = self.line(node)
+        if line is None and getattr(self, "cur_node", None) is not None:  # the statement's
+            node = self.cur_node
+            line, column = self.line(node), getattr(getattr(node, "meta", None), "column", None)
+        return PLCCompileError(message, self.file, line, column)
 
     def tmp(self) -> str:
         self.c._tmp += 1
