@@ -35,12 +35,12 @@ class CodeGen:
             var = self.globals[n]
             scope = Scope(self.c, None, self.global_file[n])
             out.add(2, f"self.v_{n} = {scope.initial(var)}", (self.global_file[n], var.line))
-        out.add(0, "G = Globals()")
         for pou in self.pous.values():
             if pou.kind == "function":
                 self._gen_function(out, pou)
             else:
                 self._gen_class(out, pou)
+        out.add(0, "G = Globals()")  # after the classes its members may be instances of
         for pou in self.pous.values():
             if pou.kind == "program":
                 out.add(0, f"P_{pou.name} = PB_{pou.name}()")
@@ -51,7 +51,7 @@ class CodeGen:
             self._check_type(typ.elem, file, line)
         elif isinstance(typ, FBT):
             if typ.name.upper() not in stdlib.STANDARD_FBS and (
-                    typ.name not in self.pous or self.pous[typ.name].kind != "function_block"):
+                    typ.name not in self.pous or self.pous[typ.name].kind not in ("function_block", "struct")):
                 raise PLCCompileError(f"unknown type '{typ}'", file, line)
 
     def _gen_class(self, out: _Lines, pou: POU) -> None:

@@ -10,7 +10,7 @@ from . import checks
 from .errors import PLCCompileError
 from .frontend import Unit, parse_file
 from .model import POU, ArrayT, FBT, Var, _int_literal, _lower
-from .types import ELEMENTARY
+from .types import ELEMENTARY, Elementary
 
 # The twin keeps arrays as Python lists (~8 bytes an element and its initial value made at
 # start-up): 1 000 000 elements is ~10 MB and ~50 ms to create. A PLC of this rig uses 17.
@@ -27,36 +27,97 @@ class Compiler:
         self.gvl_display: dict[str, str] = {}  # list name as written
         self.qualified_only: set[str] = set()  # lists with {attribute 'qualified_only'}
         self.files: list[str] = []
+        self.types: dict[str, object] = {}  # TYPE name -> its type (struct: FBT)
+        self.enums: dict[str, tuple] = {}  # ENUM name -> (base type, {value: int})
+        self.enum_display: dict[tuple, str] = {}
         self._tmp = 0
 
     # ------------------------------------------------------------------ collection
     def add_files(self, paths) -> None:
         pending_impl = []
-        for path in paths:
-            for unit in parse_file(path):
-                item = unit.item
-                if isinstance(item, T.GlobalVariableDeclarations):
-                    name = str(item.name) if item.name else Path(unit.file).stem
-                    self._add_gvl(name, item, unit)
-                elif isinstance(item, (T.Program, T.FunctionBlock, T.Function)):
-                    self._add_pou(item, unit)
-                elif isinstance(item, T.StatementList):
-                    pending_impl.append(unit)
-                elif isinstance(item, (T.Method, T.Property, T.Action)):
-                    raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
-                                          unit.file, unit.file_line(item.meta.line))
-                elif isinstance(item, T.DataTypeDeclaration):
-                    raise PLCCompileError("DUT type declarations (TYPE ... END_TYPE) are not "
-                                          "supported", unit.file, unit.file_line(item.meta.line))
-                else:
-                    raise PLCCompileError(f"{type(item).__name__} is not supported",
-                                          unit.file, unit.file_line(getattr(item.meta, "line", None)))
+        units = [unit for path in paths for unit in parse_file(path)]
+        for unit in units:  # types first: declarations may use them in any file order
+            if isinstance(unit.item, T.DataTypeDeclaration):
+                self._add_type(unit.item, unit)
+        for unit in units:
+            item = unit.item
+            if isinstance(item, T.DataTypeDeclaration):
+                continue
+            if isinstance(item, T.GlobalVariableDeclarations):
+                name = str(item.name) if item.name else Path(unit.file).stem
+                self._add_gvl(name, item, unit)
+            elif isinstance(item, (T.Program, T.FunctionBlock, T.Function)):
+                self._add_pou(item, unit)
+            elif isinstance(item, T.StatementList):
+                pending_impl.append(unit)
+            elif isinstance(item, (T.Method, T.Property, T.Action)):
+                raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
+                                      unit.file, unit.file_line(item.meta.line))
+            else:
+                raise PLCCompileError(f"{type(item).__name__} is not supported",
+                                      unit.file, unit.file_line(getattr(item.meta, "line", None)))
         for unit in pending_impl:
             owner = (unit.identifier or "").split("/")[0].lower()
             if owner not in self.pous:
                 raise PLCCompileError("implementation without a declaration", unit.file)
             self.pous[owner].body = list(unit.item.statements)
             self.pous[owner].body_unit = unit
+
+    def _add_type(self, item, unit: Unit) -> None:
+        """TYPE ... END_TYPE: a STRUCT (kept as a POU of kind 'struct': a class of members),
+        an ENUM (its values are constants of its base type, default INT), an ALIAS or a
+        subrange (the base type; TwinCAT checks subranges only with CheckRange functions)."""
+        decl = item.declaration
+        line = unit.file_line(item.meta.line)
+        name = str(decl.name)
+        key = name.lower()
+        if key in self.types or key in self.pous:
+            raise PLCCompileError(f"type '{name}' is defined twice", unit.file, line)
+        if isinstance(decl, T.StructureTypeDeclaration):
+            if decl.extends or decl.indirection:
+                raise PLCCompileError("STRUCT EXTENDS and pointers are not supported", unit.file,
+                                      line)
+            pou = POU("struct", key, name, unit.file, unit, decl)
+            for el in decl.declarations:
+                typ, value = self._init_type(el.init, unit, unit.file_line(el.meta.line))
+                for dv in el.variables:
+                    var = Var(_lower(dv.variable.name), str(dv.variable.name), typ, value, "var",
+                              None, unit.file_line(el.meta.line))
+                    if var.name in pou.vars:
+                        raise PLCCompileError(f"member '{var.display}' is declared twice",
+                                              unit.file, var.line)
+                    pou.vars[var.name] = var
+            self.pous[key] = pou
+            self.types[key] = FBT(key, name)
+        elif isinstance(decl, T.EnumeratedTypeDeclaration):
+            spec = decl.init.spec
+            base = ELEMENTARY["INT"]
+            if getattr(spec, "type_name", None):
+                base = self._type_name(spec.type_name, unit, line)
+                if not (isinstance(base, Elementary) and base.is_integer):
+                    raise PLCCompileError(f"the base type of ENUM {name} must be an integer",
+                                          unit.file, line)
+            values, nxt = {}, 0
+            for v in spec.values:
+                if v.value is not None:
+                    nxt = self._const_int(v.value, unit, line)
+                values[str(v.name).lower()] = nxt
+                self.enum_display[(key, str(v.name).lower())] = str(v.name)
+                nxt += 1
+            self.enums[key] = (base, values)
+            self.types[key] = base
+        elif isinstance(decl, (T.SimpleTypeDeclaration, T.SubrangeTypeDeclaration)):
+            init = decl.init
+            if isinstance(decl, T.SubrangeTypeDeclaration):
+                self.types[key] = self._type_name(init.spec.type_name, unit, line)
+            else:
+                if decl.extends:
+                    raise PLCCompileError("EXTENDS of a simple type is not supported", unit.file,
+                                          line)
+                self.types[key] = self._init_type(init, unit, line)[0]
+        else:
+            raise PLCCompileError(f"TYPE {name}: {type(decl).__name__} is not supported "
+                                  "(STRUCT, ENUM, ALIAS and subranges are)", unit.file, line)
 
     def _add_gvl(self, name: str, item, unit: Unit) -> None:
         names = self.gvls.setdefault(name.lower(), set())
@@ -168,20 +229,25 @@ class Compiler:
         if isinstance(spec, T.SimpleSpecification):
             return self._type_name(spec.type, unit, line)
         if isinstance(spec, T.ArraySpecification):
-            if len(spec.subranges) != 1:
-                raise PLCCompileError("multi-dimensional arrays are not supported", unit.file, line)
-            sub = spec.subranges[0]
-            if not isinstance(sub, T.PartialSubrange):
-                raise PLCCompileError("open array bounds are not supported", unit.file, line)
-            lo = self._const_int(sub.start, unit, line)
-            hi = self._const_int(sub.stop, unit, line)
-            if hi < lo:
-                raise PLCCompileError(f"array bounds [{lo}..{hi}] are empty", unit.file, line)
-            if hi - lo + 1 > MAX_ARRAY_ELEMENTS:
-                raise PLCCompileError(f"array of {hi - lo + 1} elements: the twin's bound is "
+            typ = self._type_name(spec.type.type_name, unit, line)
+            total = 1
+            bounds = []
+            for sub in spec.subranges:
+                if not isinstance(sub, T.PartialSubrange):
+                    raise PLCCompileError("open array bounds are not supported", unit.file, line)
+                lo = self._const_int(sub.start, unit, line)
+                hi = self._const_int(sub.stop, unit, line)
+                if hi < lo:
+                    raise PLCCompileError(f"array bounds [{lo}..{hi}] are empty", unit.file,
+                                          line)
+                total *= hi - lo + 1
+                bounds.append((lo, hi))
+            if total > MAX_ARRAY_ELEMENTS:
+                raise PLCCompileError(f"array of {total} elements: the twin's bound is "
                                       f"{MAX_ARRAY_ELEMENTS} per array", unit.file, line)
-            elem = self._type_name(spec.type.type_name, unit, line)
-            return ArrayT(elem, lo, hi)
+            for lo, hi in reversed(bounds):  # ARRAY[a, b] OF X = ARRAY[a] OF ARRAY[b] OF X
+                typ = ArrayT(typ, lo, hi)
+            return typ
         if isinstance(spec, T.StringTypeSpecification):
             return ELEMENTARY["STRING"]
         if isinstance(spec, (str, )) or hasattr(spec, "type"):
@@ -196,6 +262,8 @@ class Compiler:
             return ELEMENTARY[up]
         if up in ("POINTER", "REFERENCE") or up.startswith("POINTER") or up.startswith("REFERENCE"):
             raise PLCCompileError("POINTER and REFERENCE are not supported", unit.file, line)
+        if text.lower() in self.types:
+            return self.types[text.lower()]
         return FBT(text.lower(), text)
 
     def _const_int(self, node, unit, line) -> int:

@@ -114,7 +114,7 @@ class Expressions:
             if res[0] == "bit":
                 _, code, typ, bit = res
                 return f"(({code} >> {bit}) & 1 == 1)", BOOL
-            if res[0] in ("program", "gvl"):
+            if res[0] in ("program", "gvl", "enum"):
                 raise self.error(f"'{res[1]}' is not a value", node)
             return res
         if isinstance(node, T.DirectVariable):

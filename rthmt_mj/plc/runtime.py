@@ -13,6 +13,7 @@ A PLC exception (division by zero, array bound violation) stops the PLC as TwinC
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from time import perf_counter
 
@@ -39,8 +40,19 @@ class Symbol:
     display: str
     index: int | None = None  # array element
     location: str | None = None  # '%I*', '%Q*' or None
+    path: list | None = None  # deeper symbols: ('a', attr) / ('i', index) steps from owner
+
+    def _parent(self):
+        obj = self.owner
+        for kind, key in self.path[:-1]:
+            obj = getattr(obj, key) if kind == "a" else obj[key]
+        return obj
 
     def get(self):
+        if self.path is not None:
+            kind, key = self.path[-1]
+            parent = self._parent()
+            return getattr(parent, key) if kind == "a" else parent[key]
         value = getattr(self.owner, self.attr)
         return value if self.index is None else value[self.index]
 
@@ -68,10 +80,45 @@ class Symbol:
             else:
                 raise PLCCompileError(f"'{self.display}' is a {t.name}: cannot write {value!r}")
         value = coerce(value, t)
+        if self.path is not None:
+            kind, key = self.path[-1]
+            parent = self._parent()
+            if kind == "a":
+                setattr(parent, key, value)
+            else:
+                parent[key] = value
+            return
         if self.index is None:
             setattr(self.owner, self.attr, value)
         else:
             getattr(self.owner, self.attr)[self.index] = value
+
+
+def _parse_symbol(name: str) -> list:
+    """'prog.axes[2].pos' -> [('a', 'prog'), ('a', 'axes'), ('i', 2), ('a', 'pos')]."""
+    steps, pos, text = [], 0, name.strip()
+    token = re.compile(r"\s*(?:\.?\s*([A-Za-z_]\w*)|\[([^\]]*)\])")
+    while pos < len(text):
+        m = token.match(text, pos)
+        if m is None or (m.group(1) and steps and not text[pos:m.end()].lstrip().startswith(".")
+                         and steps[-1][0] == "a"):
+            raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, GVL.var, "
+                                  "inst.member, arr[3])")
+        if m.group(1):
+            steps.append(("a", m.group(1)))
+        else:
+            if not steps:
+                raise PLCCompileError(f"'{name}' is not a symbol name")
+            for part in m.group(2).split(","):
+                try:
+                    steps.append(("i", int(part.strip())))
+                except ValueError:
+                    raise PLCCompileError(f"'{name}': the index must be an integer") from None
+        pos = m.end()
+    if not steps or steps[0][0] != "a":
+        raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, GVL.var, "
+                              "inst.member, arr[3])")
+    return steps
 
 
 def _converter(typ):
@@ -133,7 +180,7 @@ class PLC:
         # inputs are copied every scan: bind owner, attribute and conversion once
         self._in_fast = []
         for sym, sig in self._in:
-            if sym.index is not None:
+            if sym.index is not None or sym.path is not None:
                 raise PLCCompileError(f"'{sym.display}': array elements cannot be mapped",
                                       self.iomap.source)
             self._in_fast.append((sym.owner, sym.attr, sig, _converter(sym.type)))
@@ -163,74 +210,66 @@ class PLC:
     # ------------------------------------------------------------------ symbols
     def symbol(self, name: str) -> Symbol:
         """'MAIN.x', 'GVL.x', 'x' (a global, or a variable of the task's first program),
-        'prog.inst.member', 'prog.arr[3]'."""
+        'prog.inst.member', 'prog.arr[3]', 'prog.axes[2].pos', 'prog.m[1, 2]'."""
         comp = self.project.compiler
-        parts = name.replace("]", "").split(".")
-        head = parts[0].lower()
-        index = None
-        if "[" in parts[-1]:
-            last, idx = parts[-1].split("[", 1)
-            parts[-1] = last
-            try:
-                index = int(idx.strip())
-            except ValueError:
-                raise PLCCompileError(f"'{name}': the index must be an integer") from None
-        if any(not p.strip() for p in parts) or "[" in "".join(parts[:-1]):
-            raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, GVL.var, "
-                                  "inst.member, arr[3])")
-        if len(parts) == 1:
-            if head in comp.globals:
-                return self._sym(self.project.globals, head, comp.globals[head].type, name, index,
-                                 comp.globals[head].location)
+        steps = _parse_symbol(name)
+        head = steps[0][1].lower()
+        rest = steps[1:]
+        if head in comp.pous and comp.pous[head].kind == "program" and rest and \
+                rest[0][0] == "a":
+            owner, vars_ = self.project.program(head), comp.pous[head].vars
+        elif (head in comp.gvls or head == "gvl") and rest and rest[0][0] == "a":
+            owner = self.project.globals
+            names = comp.gvls.get(head, comp.globals)
+            vars_ = {k: v for k, v in comp.globals.items() if k in names}
+        else:  # unqualified: a global, or a variable of the task's first program
             first = comp.pous[self.task_names[0]]
-            if head in first.vars:
-                return self._sym(self.project.program(first.name), head, first.vars[head].type,
-                                 name, index, first.vars[head].location)
-            raise PLCCompileError(f"unknown symbol '{name}'")
-        if head in comp.pous and comp.pous[head].kind == "program":
-            owner = self.project.program(head)
-            pou = comp.pous[head]
-            for k, part in enumerate(parts[1:], start=1):
-                key = part.lower()
-                var = pou.vars.get(key) if pou is not None else None
-                if var is None:
-                    std = None
-                    typ = None
-                    if pou is None and hasattr(owner, "TYPES"):
-                        std = owner.TYPES.get(key)
-                    if std is None:
-                        raise PLCCompileError(f"unknown symbol '{name}'")
-                    typ = ELEMENTARY[std]
-                    if k != len(parts) - 1:
-                        raise PLCCompileError(f"unknown symbol '{name}'")
-                    return self._sym(owner, key, typ, name, index, None)
-                if k == len(parts) - 1:
-                    return self._sym(owner, key, var.type, name, index, var.location)
-                if not isinstance(var.type, FBT):
-                    raise PLCCompileError(f"'{part}' in '{name}' has no members")
-                owner = getattr(owner, f"v_{key}")
-                pou = comp.pous.get(var.type.name)
-            raise PLCCompileError(f"unknown symbol '{name}'")
-        # a global list by its name; 'GVL' names any global (plain .st lists have no name)
-        if head in comp.gvls or (head == "gvl" and len(parts) == 2):
-            key = parts[1].lower()
-            if key not in comp.gvls.get(head, comp.globals):
+            if head in comp.globals:
+                owner, vars_ = self.project.globals, comp.globals
+            elif head in first.vars:
+                owner, vars_ = self.project.program(first.name), first.vars
+            else:
                 raise PLCCompileError(f"unknown symbol '{name}'")
-            return self._sym(self.project.globals, key, comp.globals[key].type, name, index,
-                             comp.globals[key].location)
-        raise PLCCompileError(f"unknown symbol '{name}'")
-
-    @staticmethod
-    def _sym(owner, key, typ, display, index, location):
-        if index is not None:
-            if not isinstance(typ, ArrayT):
-                raise PLCCompileError(f"'{display}' is not an array")
-            if not typ.lo <= index <= typ.hi:
-                raise PLCCompileError(f"'{display}': index outside [{typ.lo}..{typ.hi}]")
-            sym = Symbol(owner, f"v_{key}", typ.elem, display, index - typ.lo)
-        else:
-            sym = Symbol(owner, f"v_{key}", typ, display)
-        sym.location = location
+            rest = steps
+        # walk: the first step names a variable of owner
+        key = rest[0][1].lower()
+        var = vars_.get(key)
+        if var is None:
+            raise PLCCompileError(f"unknown symbol '{name}'")
+        path = [("a", f"v_{key}")]
+        typ, location = var.type, var.location
+        for kind, value in rest[1:]:
+            if kind == "i":
+                if not isinstance(typ, ArrayT):
+                    raise PLCCompileError(f"'{name}' is not an array")
+                if not typ.lo <= value <= typ.hi:
+                    raise PLCCompileError(f"'{name}': index outside [{typ.lo}..{typ.hi}]")
+                path.append(("i", value - typ.lo))
+                typ = typ.elem
+                continue
+            key = value.lower()
+            if not isinstance(typ, FBT):
+                raise PLCCompileError(f"'{name}': '{value}' selected from a value that has no "
+                                      "members")
+            std = stdlib.STANDARD_FBS.get(typ.name.upper())
+            if std is not None:
+                if key not in std.TYPES:
+                    raise PLCCompileError(f"unknown symbol '{name}'")
+                typ = ELEMENTARY[std.TYPES[key]]
+            else:
+                member = comp.pous[typ.name].vars.get(key)
+                if member is None:
+                    raise PLCCompileError(f"unknown symbol '{name}'")
+                typ = member.type
+            path.append(("a", f"v_{key}"))
+            location = None
+        sym = Symbol(owner, path[-1][1], typ, name, location=location)
+        if len(path) == 1:
+            return sym
+        if len(path) == 2 and path[1][0] == "i":  # an array element: the common fast form
+            sym.attr, sym.index = path[0][1], path[1][1]
+            return sym
+        sym.path = path
         return sym
 
     def read(self, name: str):
@@ -302,13 +341,12 @@ class PLC:
             for var in pou.vars.values():
                 if var.location and var.location.upper().startswith("%Q") and \
                         isinstance(var.type, Elementary):
-                    yield self._sym(self.project.program(name), var.name, var.type,
-                                    f"{pou.display}.{var.display}", None, var.location)
+                    yield Symbol(self.project.program(name), f"v_{var.name}", var.type,
+                                 f"{pou.display}.{var.display}")
         for key, var in comp.globals.items():
             if var.location and var.location.upper().startswith("%Q") and \
                     isinstance(var.type, Elementary):
-                yield self._sym(self.project.globals, key, var.type, var.display, None,
-                                var.location)
+                yield Symbol(self.project.globals, f"v_{key}", var.type, var.display)
 
     def reset(self) -> None:
         self.stopped = False

@@ -110,6 +110,15 @@ class Scope(Expressions, Statements):
             return f"G.v_{key}", var.type
         if key in self.c.pous and self.c.pous[key].kind == "program":
             return ("program", key)
+        if key in self.c.enums:
+            return ("enum", key)
+        for ename, (base, values) in self.c.enums.items():  # an unqualified ENUM value
+            if key in values:
+                if write:
+                    raise self.error(f"'{name}' is a value of ENUM "
+                                     f"{self.c.pous.get(ename, None) or ename} and cannot be "
+                                     "written", node)
+                return str(values[key]), base
         if key in self.c.gvls or key == "gvl":
             return ("gvl", key)
         raise self.error(f"unknown name '{name}'", node)
@@ -136,6 +145,13 @@ class Scope(Expressions, Statements):
                     "global list or an input)", node)
             self._check_constant(var, shown, node, write)
             return f"P_{typ}.v_{key}", var.type
+        if code == "enum":
+            base, values = self.c.enums[typ]
+            if key not in values:
+                raise self.error(f"ENUM '{path}' has no value '{field_name}'", node)
+            if write:
+                raise self.error(f"'{shown}' is an ENUM value and cannot be written", node)
+            return str(values[key]), base
         if code == "gvl":
             if key not in self.c.gvls.get(typ, self.c.globals):
                 shown_gvl = self.c.gvl_display.get(typ, path or typ)
@@ -155,6 +171,8 @@ class Scope(Expressions, Statements):
             var = fb.vars.get(key)
             if var is None:
                 raise self.error(f"'{fb.display}' has no member '{field_name}'", node)
+            if fb.kind == "struct":
+                return f"{code}.v_{key}", var.type
             if var.section not in checks.FB_READABLE:
                 raise self.error(
                     f"cannot access '{shown}' from outside: it is a "
@@ -199,16 +217,17 @@ class Scope(Expressions, Statements):
                     return ("bit", code, typ, bit)
                 if isinstance(el, T.SubscriptList):
                     code, typ = base
-                    if not isinstance(typ, ArrayT):
-                        raise self.error("index on a value that is not an array", node)
-                    if len(el.subscripts) != 1:
-                        raise self.error("multi-dimensional index is not supported", node)
-                    icode, itype = self.expr(el.subscripts[0])
-                    if not (isinstance(itype, Elementary) and itype.is_integer
-                            and itype.kind != "time"):
-                        raise self.error(f"an array index must be an integer, not {itype}",
-                                         el.subscripts[0])
-                    base = (f"{code}[STD.index({icode}, {typ.lo}, {typ.hi})]", typ.elem)
+                    for sub_node in el.subscripts:  # a[i, j] is a[i][j]
+                        if not isinstance(typ, ArrayT):
+                            raise self.error("index on a value that is not an array "
+                                             "(or more indices than dimensions)", node)
+                        icode, itype = self.expr(sub_node)
+                        if not (isinstance(itype, Elementary) and itype.is_integer
+                                and itype.kind != "time"):
+                            raise self.error(f"an array index must be an integer, not {itype}",
+                                             sub_node)
+                        code, typ = f"{code}[STD.index({icode}, {typ.lo}, {typ.hi})]", typ.elem
+                    base = (code, typ)
                     continue
                 raise self.error(f"{type(el).__name__} is not supported", node)
             return base

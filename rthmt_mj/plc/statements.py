@@ -5,7 +5,11 @@ from __future__ import annotations
 import blark.transform as T
 
 from . import stdlib
-from .model import BOOL, FBT, _Lines, _lower
+import re
+
+from .model import BOOL, FBT, ArrayT, _Lines, _lower
+
+_PLAIN = re.compile(r"-?\d+")
 from .types import ANY_INT, ELEMENTARY
 
 
@@ -35,8 +39,8 @@ class Statements:
 
     def assign(self, out, ind, target, code, typ, origin):
         res = self.variable(target, write=True)
-        if res[0] in ("program", "gvl"):
-            raise self.error("cannot assign to a program or global list", target)
+        if res[0] in ("program", "gvl", "enum"):
+            raise self.error("cannot assign to a program, a global list or a type", target)
         if res[0] == "bit":
             _, base, btyp, bit = res
             value = self.coerce(code, typ, BOOL)
@@ -46,7 +50,12 @@ class Statements:
             out.add(ind, f"{base} = {setv} if {value} else {clr}", origin)
             return
         tcode, ttype = res
-        out.add(ind, f"{tcode} = {self.coerce(code, typ, ttype)}", origin)
+        if _PLAIN.fullmatch(tcode):
+            raise self.error("cannot assign to a constant", target)
+        value = self.coerce(code, typ, ttype)
+        if isinstance(ttype, (FBT, ArrayT)):  # a copy of the whole structure, as TwinCAT's
+            value = f"STD.clone({value})"    # memory copy
+        out.add(ind, f"{tcode} = {value}", origin)
 
     def condition(self, node) -> str:
         """An IF/ELSIF/WHILE/UNTIL condition: TwinCAT refuses anything but a BOOL."""
@@ -116,7 +125,7 @@ class Statements:
             return
         if isinstance(st, T.ForStatement):
             var = self.variable(st.control)
-            if var[0] in ("bit", "program", "gvl"):
+            if var[0] in ("bit", "program", "gvl", "enum"):
                 raise self.error("FOR needs an integer variable", st)
             vcode, vtype = var
             fc, ft = self.expr(st.from_)
@@ -197,7 +206,7 @@ class Statements:
                 out.add(ind, code, origin)
                 return
         inst = self.variable(name)
-        if inst[0] in ("bit", "program", "gvl") or not isinstance(inst[1], FBT):
+        if inst[0] in ("bit", "program", "gvl", "enum") or not isinstance(inst[1], FBT):
             raise self.error("only function block instances and programs can be called", st)
         icode, itype = inst
         std = stdlib.STANDARD_FBS.get(itype.name.upper())
@@ -247,7 +256,7 @@ class Statements:
         """A VAR_IN_OUT argument: a reference to the caller's variable (TwinCAT passes its
         address), so every write through it shows at once in the variable itself."""
         res = self.variable(node, write=True)
-        if res[0] in ("bit", "program", "gvl"):
+        if res[0] in ("bit", "program", "gvl", "enum"):
             raise self.error("a VAR_IN_OUT argument must be a whole variable", node)
         code, vtype = res
         if vtype != typ:

@@ -401,3 +401,10 @@ class FB_CTD:
 
 STANDARD_FBS = {"TON": FB_TON, "TOF": FB_TOF, "TP": FB_TP, "R_TRIG": FB_R_TRIG,
                 "F_TRIG": FB_F_TRIG, "CTU": FB_CTU, "CTD": FB_CTD}
+
+
+def clone(value):
+    """A copy of a whole STRUCT, array or block instance (TwinCAT assigns them by memory
+    copy)."""
+    import copy
+    return copy.deepcopy(value)
