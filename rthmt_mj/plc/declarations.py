@@ -152,6 +152,7 @@ class Compiler:
                     T.OutputDeclarations: "output", T.InputOutputDeclarations: "in_out",
                     T.TemporaryVariableDeclarations: "temp", T.StaticDeclarations: "stat",
                     T.IncompleteLocatedVariableDeclarations: "var",
+                    T.FunctionVariableDeclarations: "var",
                     T.LocatedVariableDeclarations: "var"}
         for block in item.declarations:
             section = sections.get(type(block))

@@ -1,0 +1,101 @@
+"""Issue 15 item 6 (the part done): TYPE declarations, multi-dimensional arrays, arrays of
+structs and of function blocks, FUNCTIONs with VAR (blark 0.8 does not parse VAR_TEMP in a
+FUNCTION)."""
+import pytest
+
+from rthmt_mj.plc.errors import PLCCompileError
+from rthmt_mj.plc.runtime import PLC
+
+TYPES = """TYPE ST_Axis :
+STRUCT
+    pos : LREAL;
+    count : DINT := 3;
+    flags : ARRAY[0..1] OF BOOL;
+END_STRUCT
+END_TYPE
+TYPE E_State : (Idle := 0, Running := 5, Tripped) DINT;
+END_TYPE
+TYPE E_Plain : (Off, On);
+END_TYPE
+TYPE T_Counts : DINT; END_TYPE
+TYPE T_Percent : INT (0..100); END_TYPE
+"""
+
+PROG = TYPES + """PROGRAM T
+VAR
+    a, b : ST_Axis;
+    axes : ARRAY[1..2] OF ST_Axis;
+    st : E_State := E_State.Running;
+    p : E_Plain := On;
+    c : T_Counts := 2147483647;
+    pc : T_Percent := 50;
+    m : ARRAY[0..2, 0..3] OF INT;
+    tons : ARRAY[0..1] OF TON;
+    n : INT;
+    f : LREAL;
+END_VAR
+a.pos := 1.5;
+a.flags[1] := TRUE;
+axes[2].count := a.count + 1;
+m[1, 2] := 7;
+m[2][3] := m[1, 2] + 1;
+IF st = E_State.Running THEN
+    st := Tripped;
+END_IF
+c := c + 1;
+tons[1](IN := TRUE, PT := T#2MS);
+b := a;
+a.pos := 2.5;
+n := F_Sum3(1, 2, 3);
+END_PROGRAM
+FUNCTION F_Sum3 : INT
+VAR_INPUT
+    x, y, z : INT;
+END_VAR
+VAR
+    acc : INT;
+    k : INT;
+END_VAR
+acc := x + y;
+k := z;
+F_Sum3 := acc + k;
+END_FUNCTION
+"""
+
+
+def test_types_arrays_and_structs(tmp_path):
+    path = tmp_path / "t.st"
+    path.write_text(PROG)
+    plc = PLC.from_files([path], ["T"])
+    for _ in range(3):
+        plc.scan()
+    assert not plc.stopped, plc.fault
+    assert plc.read("T.a.pos") == 2.5 and plc.read("T.b.pos") == 1.5  # b := a copied
+    assert plc.read("T.a.flags[1]") is True and plc.read("T.b.flags[1]") is True
+    assert plc.read("T.axes[2].count") == 4 and plc.read("T.axes[1].count") == 3
+    assert plc.read("T.m[1, 2]") == 7 and plc.read("T.m[2, 3]") == 8
+    assert plc.read("T.st") == 6 and plc.read("T.p") == 1  # Tripped follows Running := 5
+    assert plc.read("T.c") == 2147483647 + 3 - 2**32  # an ALIAS of DINT wraps as a DINT
+    assert plc.read("T.tons[1].Q") is True and plc.read("T.tons[0].Q") is False
+    assert plc.read("T.n") == 6
+
+
+@pytest.mark.parametrize("body, needle", [
+    ("E_State.Idle := 1;", "is an ENUM value and cannot be written"),
+    ("a.nope := 1.0;", "'ST_Axis' has no member 'nope'"),
+    ("n := E_State.Nope;", "ENUM 'E_State' has no value 'Nope'"),
+    ("m[1] := 2;", "cannot assign an integer literal to ARRAY[0..3] OF INT"),
+    ("m[1, 2, 3] := 2;", "more indices than dimensions"),
+    ("m[3, 0] := 1;", None),
+])
+def test_type_errors_are_named(tmp_path, body, needle):
+    path = tmp_path / "t.st"
+    path.write_text(PROG.replace("n := F_Sum3(1, 2, 3);", body))
+    if needle is None:  # a bound violation at run time: the PLC stops
+        plc = PLC.from_files([path], ["T"])
+        plc.scan()
+        assert plc.stopped and "array bound violation: index 3 outside [0..2]" in str(plc.fault)
+        return
+    with pytest.raises(PLCCompileError) as info:
+        PLC.from_files([path], ["T"])
+    assert needle in str(info.value).split("\n")[0]
