@@ -164,3 +164,24 @@ def test_a_broken_plcproj_is_a_clear_error(tmp_path):
     bad.write_text("<Project")
     with pytest.raises(PLCCompileError, match="cannot read the PLC project"):
         PLC.from_files([bad])
+
+
+def test_type_declarations_go_to_tcdut_and_back(tmp_path):
+    from tests.test_plc_language import PROG
+
+    src = tmp_path / "t.st"
+    src.write_text(PROG)
+    written = export_project([src], tmp_path / "out")
+    assert {"ST_Axis.TcDUT", "E_State.TcDUT", "T_Counts.TcDUT"} <= {p.name for p in written}
+    dut = ET.parse(tmp_path / "out" / "DUTs" / "ST_Axis.TcDUT").getroot().find("DUT")
+    assert dut.find("Declaration").text.startswith("TYPE ST_Axis :\nSTRUCT")
+    a = PLC.from_files([src], ["T"])
+    b = PLC.from_files([tmp_path / "out"], ["T"])
+    for plc in (a, b):
+        for _ in range(3):
+            plc.scan()
+    # (the POUs come in another order from the folder, so the generated module differs in
+    # order only; what it computes is compared)
+    assert sorted(a.project.source.splitlines()) == sorted(b.project.source.splitlines())
+    assert _bits(a.read("T.axes[2].count")) == _bits(b.read("T.axes[2].count"))
+    assert _state(a) == _state(b)
