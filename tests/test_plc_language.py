@@ -99,3 +99,65 @@ def test_type_errors_are_named(tmp_path, body, needle):
     with pytest.raises(PLCCompileError) as info:
         PLC.from_files([path], ["T"])
     assert needle in str(info.value).split("\n")[0]
+
+
+FB_METHOD = """FUNCTION_BLOCK FB_Gain
+VAR_INPUT
+    k : LREAL;
+END_VAR
+VAR_OUTPUT
+    y : LREAL;
+    calls : INT;
+END_VAR
+y := k * 2.0;
+Bump();
+END_FUNCTION_BLOCK
+
+METHOD Scale : LREAL
+VAR_INPUT
+    f : LREAL;
+END_VAR
+VAR
+    tmp : LREAL;
+END_VAR
+tmp := THIS^.k * f;
+Scale := tmp;
+END_METHOD
+
+METHOD Bump : BOOL
+calls := calls + 1;
+Bump := TRUE;
+END_METHOD
+"""
+MAIN_METHOD = """PROGRAM MAIN
+VAR
+    g : FB_Gain;
+    r : LREAL;
+END_VAR
+g(k := 1.5);
+r := g.Scale(2.0);
+g.Bump();
+END_PROGRAM
+"""
+
+
+def test_methods_of_function_blocks_in_st_and_in_tcpou(tmp_path):
+    from rthmt_mj.plc.twincat_xml import export_project
+
+    (tmp_path / "FB_Gain.st").write_text(FB_METHOD)
+    (tmp_path / "MAIN.st").write_text(MAIN_METHOD)
+    sources = [tmp_path / "FB_Gain.st", tmp_path / "MAIN.st"]
+    export_project(sources, tmp_path / "proj")
+    for src in (sources, [tmp_path / "proj" / "RigPLC.plcproj"]):
+        plc = PLC.from_files(src, ["MAIN"])
+        plc.scan()
+        plc.scan()
+        assert plc.read("MAIN.r") == 3.0 and plc.read("MAIN.g.y") == 3.0
+        assert plc.read("MAIN.g.calls") == 4  # Bump from the body and from MAIN, each scan
+
+
+def test_a_method_without_its_block_is_an_error(tmp_path):
+    path = tmp_path / "m.st"
+    path.write_text("METHOD Lost : BOOL\nLost := TRUE;\nEND_METHOD\n")
+    with pytest.raises(PLCCompileError, match="METHOD Lost follows no FUNCTION_BLOCK"):
+        PLC.from_files([path])

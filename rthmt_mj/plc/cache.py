@@ -64,6 +64,7 @@ def strip(compiler):
         p = copy.copy(pou)
         p.unit = p.decl = p.body_unit = None
         p.body = []
+        p.methods = {}
         p.vars = {k: copy.copy(v) for k, v in pou.vars.items()}
         for v in p.vars.values():
             v.init = None

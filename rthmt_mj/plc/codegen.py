@@ -78,6 +78,28 @@ class CodeGen:
         scope.statements(out, 2, pou.body)
         if len(out.rows) == start:
             out.add(2, "pass")
+        for method in pou.methods.values():
+            self._gen_method(out, pou, method)
+
+    def _gen_method(self, out: _Lines, fb: POU, m: POU) -> None:
+        """A METHOD: a Python method of the block's class; its VAR_INPUT are arguments, its
+        VAR are fresh every call (as TwinCAT's method stack), the block's variables are
+        self's."""
+        scope = Scope(self.c, m, m.file, function=True)
+        scope.fb = fb
+        if any(v.section in ("output", "in_out") for v in m.vars.values()):
+            raise PLCCompileError("VAR_OUTPUT and VAR_IN_OUT in a METHOD are not supported",
+                                  m.file, m.unit.file_line(m.decl.meta.line))
+        inputs = [v for v in m.vars.values() if v.section == "input"]
+        args = "".join(f", v_{v.name}={scope.initial(v)}" for v in inputs)
+        out.add(1, f"def m_{m.name}(self{args}):", (m.file, m.unit.file_line(m.decl.meta.line)))
+        out.add(2, f"v_{m.name} = {scope.default_code(m.return_type) if m.return_type else 'None'}")
+        for v in m.vars.values():
+            if v.section != "input":
+                out.add(2, f"v_{v.name} = {scope.initial(v)}", (m.file, v.line))
+        scope.unit = m.body_unit or m.unit
+        scope.statements(out, 2, m.body)
+        out.add(2, f"return v_{m.name}")
 
     def _gen_function(self, out: _Lines, pou: POU) -> None:
         scope = Scope(self.c, pou, pou.file, function=True)

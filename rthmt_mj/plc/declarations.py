@@ -30,6 +30,7 @@ class Compiler:
         self.types: dict[str, object] = {}  # TYPE name -> its type (struct: FBT)
         self.enums: dict[str, tuple] = {}  # ENUM name -> (base type, {value: int})
         self.enum_display: dict[tuple, str] = {}
+        self._last_fb: dict[str, str] = {}  # file -> its last FUNCTION_BLOCK (for METHODs)
         self._tmp = 0
 
     # ------------------------------------------------------------------ collection
@@ -50,7 +51,9 @@ class Compiler:
                 self._add_pou(item, unit)
             elif isinstance(item, T.StatementList):
                 pending_impl.append(unit)
-            elif isinstance(item, (T.Method, T.Property, T.Action)):
+            elif isinstance(item, T.Method):
+                self._add_method(item, unit)
+            elif isinstance(item, (T.Property, T.Action)):
                 raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
                                       unit.file, unit.file_line(item.meta.line))
             else:
@@ -58,10 +61,14 @@ class Compiler:
                                       unit.file, unit.file_line(getattr(item.meta, "line", None)))
         for unit in pending_impl:
             owner = (unit.identifier or "").split("/")[0].lower()
-            if owner not in self.pous:
+            target = self.pous.get(owner)
+            if target is None and "." in owner:  # FB.Method/implementation of a .TcPOU
+                fb, _, method = owner.partition(".")
+                target = self.pous[fb].methods.get(method) if fb in self.pous else None
+            if target is None:
                 raise PLCCompileError("implementation without a declaration", unit.file)
-            self.pous[owner].body = list(unit.item.statements)
-            self.pous[owner].body_unit = unit
+            target.body = list(unit.item.statements)
+            target.body_unit = unit
 
     def _add_type(self, item, unit: Unit) -> None:
         """TYPE ... END_TYPE: a STRUCT (kept as a POU of kind 'struct': a class of members),
@@ -136,18 +143,33 @@ class Compiler:
                 self.global_file[var.name] = unit.file
                 names.add(var.name)
 
-    def _add_pou(self, item, unit: Unit) -> None:
+    def _add_method(self, item, unit: Unit) -> None:
+        """A METHOD: of the FUNCTION_BLOCK its .TcPOU names (FB.Method), or in a .st file of the
+        block before it (blark writes methods after END_FUNCTION_BLOCK)."""
+        line = unit.file_line(item.meta.line)
+        ident = (unit.identifier or "").split("/")[0]
+        owner = ident.split(".")[0].lower() if "." in ident else self._last_fb.get(unit.file)
+        if owner is None or owner not in self.pous or \
+                self.pous[owner].kind != "function_block":
+            raise PLCCompileError(f"METHOD {item.name} follows no FUNCTION_BLOCK", unit.file,
+                                  line)
+        if item.access is not None and "abstract" in str(item.access).lower():
+            raise PLCCompileError("ABSTRACT methods are not supported", unit.file, line)
+        self._add_pou(item, unit, owner=owner)
+
+    def _add_pou(self, item, unit: Unit, owner: str | None = None) -> None:
         kind = {T.Program: "program", T.FunctionBlock: "function_block",
-                T.Function: "function"}[type(item)]
+                T.Function: "function", T.Method: "method"}[type(item)]
         line = unit.file_line(item.meta.line)
         if kind == "function_block" and (item.extends or item.implements):
             raise PLCCompileError("FUNCTION_BLOCK inheritance is not supported" if item.extends
                                   else "FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
                                   unit.file, line)
         name = _lower(item.name)
-        if name in self.pous:
+        fb = self.pous[owner] if owner else None
+        if (name in fb.methods) if fb else (name in self.pous):
             raise PLCCompileError(f"POU '{item.name}' is defined twice", unit.file, line)
-        pou = POU(kind, name, str(item.name), unit.file, unit, item)
+        pou = POU(kind, name, str(item.name), unit.file, unit, item, owner=owner)
         sections = {T.VariableDeclarations: "var", T.InputDeclarations: "input",
                     T.OutputDeclarations: "output", T.InputOutputDeclarations: "in_out",
                     T.TemporaryVariableDeclarations: "temp", T.StaticDeclarations: "stat",
@@ -169,11 +191,19 @@ class Compiler:
                         raise PLCCompileError(f"variable '{var.display}' is declared twice",
                                               unit.file, var.line)
                     pou.vars[var.name] = var
-        if kind == "function":
-            pou.return_type = self._type_of_spec(item.return_type, unit, line) if item.return_type else None
+        if kind in ("function", "method") and item.return_type is not None:
+            rt = item.return_type
+            pou.return_type = (self._init_type(rt, unit, line)[0]
+                               if isinstance(rt, T.TypeInitialization)
+                               else self._type_of_spec(rt, unit, line))
         if item.body is not None:
             pou.body = list(item.body.statements)
             pou.body_unit = unit
+        if fb is not None:
+            fb.methods[name] = pou
+            return
+        if kind == "function_block":
+            self._last_fb[unit.file] = name
         self.pous[name] = pou
 
     def _declare(self, decl, section: str, unit: Unit) -> list[Var]:

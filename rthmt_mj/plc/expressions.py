@@ -274,7 +274,43 @@ class Expressions:
                 named[_lower(p.name.name)] = p.value
         return positional, named, outputs
 
+    def method_target(self, name_node):
+        """(instance code, METHOD pou) if ``name_node`` names a METHOD (inst.M, THIS^.M, or
+        M inside its own block), else None."""
+        if isinstance(name_node, T.SimpleVariable):
+            fb = getattr(self, "fb", None)
+            key = str(name_node.name).lower()
+            if fb is not None and key in fb.methods and (self.pou is None or
+                                                         key not in self.pou.vars):
+                return "self", fb.methods[key]
+            return None
+        if not (isinstance(name_node, T.MultiElementVariable) and name_node.elements
+                and isinstance(name_node.elements[-1], T.FieldSelector)
+                and isinstance(name_node.elements[-1].field, T.SimpleVariable)):
+            return None
+        mname = str(name_node.elements[-1].field.name).lower()
+        base = self.variable(name_node, elements=name_node.elements[:-1])
+        if base[0] == "this":
+            fb = self.c.pous[base[1]]
+            code = "self"
+        elif isinstance(base[1], FBT) and base[1].name in self.c.pous:
+            fb, code = self.c.pous[base[1].name], base[0]
+        else:
+            return None
+        if mname not in fb.methods:
+            return None
+        return code, fb.methods[mname]
+
     def _call_expr(self, node):
+        target = self.method_target(node.name)
+        if target is not None:
+            code, m = target
+            positional, named, outputs = self._args(node)
+            if outputs:
+                raise self.error("output assignments (=>) in a method call are not supported",
+                                 node)
+            return (f"{code}.m_{m.name}({', '.join(self._call_args(m, positional, named, node))})",
+                    m.return_type)
         name = str(node.name.name) if isinstance(node.name, T.SimpleVariable) else None
         if name is None:
             raise self.error("calls through member access are not supported", node)
@@ -285,6 +321,16 @@ class Expressions:
         key = name.lower()
         if key in self.c.pous and self.c.pous[key].kind == "function":
             fn = self.c.pous[key]
+            return f"F_{key}({', '.join(self._call_args(fn, positional, named, node))})", \
+                fn.return_type
+        if named:
+            positional = positional + list(named.values())
+        return self._std_call(up, positional, node)
+
+    def _call_args(self, fn, positional, named, node) -> list[str]:
+        """The keyword arguments of a call of a FUNCTION or METHOD, converted to its inputs."""
+        named = dict(named)
+        if True:
             inputs = [v for v in fn.vars.values() if v.section == "input"]
             if len(positional) > len(inputs):
                 raise self.error(f"'{fn.display}' takes {len(inputs)} inputs", node)
@@ -299,10 +345,7 @@ class Expressions:
                 args.append(f"v_{var.name}={self.coerce(code, t, var.type)}")
             if named:
                 raise self.error(f"'{fn.display}' has no input '{next(iter(named))}'", node)
-            return f"F_{key}({', '.join(args)})", fn.return_type
-        if named:
-            positional = positional + list(named.values())
-        return self._std_call(up, positional, node)
+            return args
 
     def _std_call(self, up: str, args, node):
         codes = [self.expr(a) for a in args]

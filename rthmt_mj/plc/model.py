@@ -52,6 +52,8 @@ class POU:
     return_type: object = None
     body: list = field(default_factory=list)
     body_unit: object = None
+    methods: dict = field(default_factory=dict)  # a FUNCTION_BLOCK's METHODs (kind 'method')
+    owner: str | None = None  # a METHOD's function block
 
 
 class _Lines:

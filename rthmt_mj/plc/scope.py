@@ -22,6 +22,7 @@ class Scope(Expressions, Statements):
         self.function = function
         self.unit = pou.unit if pou else None
         self.loop_depth = 0
+        self.fb = pou if pou is not None and pou.kind == "function_block" else None
 
     # -------------------------------------------------------------- helpers
     def line(self, node) -> int | None:
@@ -99,6 +100,14 @@ class Scope(Expressions, Statements):
                 if var.section == "in_out":
                     code += ".v"  # through the reference the caller passed
                 return code, var.type
+        fb = self.fb
+        if fb is not None and fb is not self.pou:  # inside a METHOD: the block's variables
+            var = fb.vars.get(key)
+            if var is not None:
+                self._check_constant(var, name, node, write)
+                return f"self.v_{key}" + (".v" if var.section == "in_out" else ""), var.type
+        if key == "this" and fb is not None:
+            return ("this", fb.name)
         var = self.c.globals.get(key)
         if var is not None:
             gvl = self.c.global_gvl.get(key)
@@ -145,6 +154,13 @@ class Scope(Expressions, Statements):
                     "global list or an input)", node)
             self._check_constant(var, shown, node, write)
             return f"P_{typ}.v_{key}", var.type
+        if code == "this":
+            var = self.c.pous[typ].vars.get(key)
+            if var is None:
+                raise self.error(f"'{self.c.pous[typ].display}' has no variable "
+                                 f"'{field_name}'", node)
+            self._check_constant(var, shown, node, write)
+            return f"self.v_{key}" + (".v" if var.section == "in_out" else ""), var.type
         if code == "enum":
             base, values = self.c.enums[typ]
             if key not in values:
@@ -191,14 +207,16 @@ class Scope(Expressions, Statements):
                 "function": "FUNCTION"}[self.pou.kind]
         return f"{kind} {self.pou.display}"
 
-    def variable(self, node, write: bool = False):
-        """(code, type) of a variable reference; bit access returns ('bit', code, type, n)."""
+    def variable(self, node, write: bool = False, elements=None):
+        """(code, type) of a variable reference; bit access returns ('bit', code, type, n).
+        ``elements``: the selectors to follow (default all of the node's)."""
         if isinstance(node, T.SimpleVariable):
             return self.lookup(str(node.name), node, write)
         if isinstance(node, T.MultiElementVariable):
             path = str(node.name.name)
-            base = self.lookup(path, node, write and not node.elements)
-            for k, el in enumerate(node.elements):
+            elements = node.elements if elements is None else elements
+            base = self.lookup(path, node, write and not elements)
+            for k, el in enumerate(elements):
                 if isinstance(el, T.FieldSelector):
                     fld = el.field
                     if isinstance(fld, T.SimpleVariable):
@@ -212,7 +230,7 @@ class Scope(Expressions, Statements):
                     bit = int(str(fld))
                     if bit >= typ.bits:
                         raise self.error(f"bit {bit} outside a {typ.bits}-bit {typ.name}", node)
-                    if k != len(node.elements) - 1:
+                    if k != len(elements) - 1:
                         raise self.error("selection after a bit access", node)
                     return ("bit", code, typ, bit)
                 if isinstance(el, T.SubscriptList):

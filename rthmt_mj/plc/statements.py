@@ -189,6 +189,11 @@ class Statements:
 
     def _call_statement(self, out, ind, st, origin):
         name = st.name
+        if self.method_target(name) is not None:  # inst.Method(...); its result is dropped
+            code, _ = self._call_expr(T.FunctionCall(name=name, parameters=st.parameters,
+                                                     dereferenced=False, meta=st.meta))
+            out.add(ind, code, origin)
+            return
         if isinstance(name, T.SimpleVariable):
             key = str(name.name).lower()
             if key in self.c.pous and self.c.pous[key].kind == "program" and (
