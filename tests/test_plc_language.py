@@ -161,3 +161,51 @@ def test_a_method_without_its_block_is_an_error(tmp_path):
     path.write_text("METHOD Lost : BOOL\nLost := TRUE;\nEND_METHOD\n")
     with pytest.raises(PLCCompileError, match="METHOD Lost follows no FUNCTION_BLOCK"):
         PLC.from_files([path])
+
+
+EXTENDS = """FUNCTION_BLOCK FB_Base
+VAR_INPUT
+    k : INT;
+END_VAR
+VAR_OUTPUT
+    y : INT;
+END_VAR
+y := y + k;
+END_FUNCTION_BLOCK
+
+METHOD Twice : INT
+Twice := 2 * k;
+END_METHOD
+
+FUNCTION_BLOCK FB_Child EXTENDS FB_Base
+VAR_OUTPUT
+    z : INT;
+END_VAR
+SUPER^();
+z := Twice() + SUPER^.Twice();
+END_FUNCTION_BLOCK
+
+METHOD Twice : INT
+Twice := 20 * k;
+END_METHOD
+
+PROGRAM MAIN
+VAR
+    c : FB_Child;
+    b : FB_Base;
+END_VAR
+c(k := 1);
+b(k := 3);
+END_PROGRAM
+"""
+
+
+def test_extends_super_and_virtual_methods(tmp_path):
+    path = tmp_path / "e.st"
+    path.write_text(EXTENDS)
+    plc = PLC.from_files([path], ["MAIN"])
+    plc.scan()
+    plc.scan()
+    assert plc.read("MAIN.c.y") == 2  # the base's body through SUPER^(), each scan
+    assert plc.read("MAIN.c.z") == 22  # the override (20) + the base's version (2)
+    assert plc.read("MAIN.b.y") == 6 and plc.read("MAIN.c.k") == 1

@@ -80,8 +80,21 @@ class CodeGen:
             out.add(2, "pass")
         for method in pou.methods.values():
             self._gen_method(out, pou, method)
+        base = self.c.pous.get(pou.extends) if pou.extends else None
+        while base is not None:  # SUPER^() and SUPER^.M() of every ancestor
+            out.add(1, f"def s_{base.name}(self):")
+            bscope = Scope(self.c, base, base.file)
+            bscope.fb = pou
+            bscope.unit = base.body_unit or base.unit
+            start = len(out.rows)
+            bscope.statements(out, 2, base.body)
+            if len(out.rows) == start:
+                out.add(2, "pass")
+            for method in base.methods.values():
+                self._gen_method(out, pou, method, prefix=f"sm_{base.name}_")
+            base = self.c.pous.get(base.extends) if base.extends else None
 
-    def _gen_method(self, out: _Lines, fb: POU, m: POU) -> None:
+    def _gen_method(self, out: _Lines, fb: POU, m: POU, prefix: str = "m_") -> None:
         """A METHOD: a Python method of the block's class; its VAR_INPUT are arguments, its
         VAR are fresh every call (as TwinCAT's method stack), the block's variables are
         self's."""
@@ -92,7 +105,8 @@ class CodeGen:
                                   m.file, m.unit.file_line(m.decl.meta.line))
         inputs = [v for v in m.vars.values() if v.section == "input"]
         args = "".join(f", v_{v.name}={scope.initial(v)}" for v in inputs)
-        out.add(1, f"def m_{m.name}(self{args}):", (m.file, m.unit.file_line(m.decl.meta.line)))
+        out.add(1, f"def {prefix}{m.name}(self{args}):",
+                (m.file, m.unit.file_line(m.decl.meta.line)))
         out.add(2, f"v_{m.name} = {scope.default_code(m.return_type) if m.return_type else 'None'}")
         for v in m.vars.values():
             if v.section != "input":

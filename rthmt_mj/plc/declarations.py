@@ -69,6 +69,38 @@ class Compiler:
                 raise PLCCompileError("implementation without a declaration", unit.file)
             target.body = list(unit.item.statements)
             target.body_unit = unit
+        self._resolve_inheritance()
+
+    def _resolve_inheritance(self) -> None:
+        """EXTENDS: a derived block has its base's variables (first) and methods (its own
+        override them: methods are virtual, as in TwinCAT); SUPER^() runs the base's body."""
+        done: set[str] = set()
+
+        def resolve(pou, chain=()):
+            if pou.name in done or not pou.extends:
+                done.add(pou.name)
+                return
+            if pou.name in chain:
+                raise PLCCompileError(f"FUNCTION_BLOCK {pou.display} extends itself",
+                                      pou.file, pou.unit.file_line(pou.decl.meta.line))
+            base = self.pous.get(pou.extends)
+            if base is None or base.kind != "function_block":
+                raise PLCCompileError(f"FUNCTION_BLOCK {pou.display} extends "
+                                      f"'{pou.decl.extends.interfaces[0]}', which is not a "
+                                      "function block", pou.file,
+                                      pou.unit.file_line(pou.decl.meta.line))
+            resolve(base, chain + (pou.name,))
+            for key, var in pou.vars.items():
+                if key in base.vars:
+                    raise PLCCompileError(f"'{var.display}' is declared in {base.display} "
+                                          f"already", pou.file, var.line)
+            pou.vars = {**base.vars, **pou.vars}
+            pou.methods = {**base.methods, **pou.methods}
+            done.add(pou.name)
+
+        for pou in list(self.pous.values()):
+            if pou.kind == "function_block":
+                resolve(pou)
 
     def _add_type(self, item, unit: Unit) -> None:
         """TYPE ... END_TYPE: a STRUCT (kept as a POU of kind 'struct': a class of members),
@@ -161,15 +193,16 @@ class Compiler:
         kind = {T.Program: "program", T.FunctionBlock: "function_block",
                 T.Function: "function", T.Method: "method"}[type(item)]
         line = unit.file_line(item.meta.line)
-        if kind == "function_block" and (item.extends or item.implements):
-            raise PLCCompileError("FUNCTION_BLOCK inheritance is not supported" if item.extends
-                                  else "FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
+        if kind == "function_block" and item.implements:
+            raise PLCCompileError("FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
                                   unit.file, line)
         name = _lower(item.name)
         fb = self.pous[owner] if owner else None
         if (name in fb.methods) if fb else (name in self.pous):
             raise PLCCompileError(f"POU '{item.name}' is defined twice", unit.file, line)
         pou = POU(kind, name, str(item.name), unit.file, unit, item, owner=owner)
+        if kind == "function_block" and item.extends:
+            pou.extends = str(item.extends.interfaces[0]).lower()
         sections = {T.VariableDeclarations: "var", T.InputDeclarations: "input",
                     T.OutputDeclarations: "output", T.InputOutputDeclarations: "in_out",
                     T.TemporaryVariableDeclarations: "temp", T.StaticDeclarations: "stat",

@@ -114,7 +114,7 @@ class Expressions:
             if res[0] == "bit":
                 _, code, typ, bit = res
                 return f"(({code} >> {bit}) & 1 == 1)", BOOL
-            if res[0] in ("program", "gvl", "enum"):
+            if res[0] in ("program", "gvl", "enum", "this", "super"):
                 raise self.error(f"'{res[1]}' is not a value", node)
             return res
         if isinstance(node, T.DirectVariable):
@@ -282,7 +282,7 @@ class Expressions:
             key = str(name_node.name).lower()
             if fb is not None and key in fb.methods and (self.pou is None or
                                                          key not in self.pou.vars):
-                return "self", fb.methods[key]
+                return "self", fb.methods[key], "m_"
             return None
         if not (isinstance(name_node, T.MultiElementVariable) and name_node.elements
                 and isinstance(name_node.elements[-1], T.FieldSelector)
@@ -290,6 +290,11 @@ class Expressions:
             return None
         mname = str(name_node.elements[-1].field.name).lower()
         base = self.variable(name_node, elements=name_node.elements[:-1])
+        if base[0] == "super":
+            fb = self.c.pous[base[1]]
+            if mname not in fb.methods:
+                return None
+            return "self", fb.methods[mname], f"sm_{fb.name}_"
         if base[0] == "this":
             fb = self.c.pous[base[1]]
             code = "self"
@@ -299,17 +304,17 @@ class Expressions:
             return None
         if mname not in fb.methods:
             return None
-        return code, fb.methods[mname]
+        return code, fb.methods[mname], "m_"
 
     def _call_expr(self, node):
         target = self.method_target(node.name)
         if target is not None:
-            code, m = target
+            code, m, prefix = target
             positional, named, outputs = self._args(node)
             if outputs:
                 raise self.error("output assignments (=>) in a method call are not supported",
                                  node)
-            return (f"{code}.m_{m.name}({', '.join(self._call_args(m, positional, named, node))})",
+            return (f"{code}.{prefix}{m.name}({', '.join(self._call_args(m, positional, named, node))})",
                     m.return_type)
         name = str(node.name.name) if isinstance(node.name, T.SimpleVariable) else None
         if name is None:

@@ -54,6 +54,7 @@ class POU:
     body_unit: object = None
     methods: dict = field(default_factory=dict)  # a FUNCTION_BLOCK's METHODs (kind 'method')
     owner: str | None = None  # a METHOD's function block
+    extends: str | None = None  # a FUNCTION_BLOCK's base block (lowercase)
 
 
 class _Lines:

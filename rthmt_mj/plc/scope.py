@@ -108,6 +108,10 @@ class Scope(Expressions, Statements):
                 return f"self.v_{key}" + (".v" if var.section == "in_out" else ""), var.type
         if key == "this" and fb is not None:
             return ("this", fb.name)
+        owner_block = self.c.pous.get(self.pou.owner) if self.pou is not None and \
+            self.pou.owner else self.pou
+        if key == "super" and owner_block is not None and owner_block.extends:
+            return ("super", owner_block.extends)
         var = self.c.globals.get(key)
         if var is not None:
             gvl = self.c.global_gvl.get(key)

@@ -39,7 +39,7 @@ class Statements:
 
     def assign(self, out, ind, target, code, typ, origin):
         res = self.variable(target, write=True)
-        if res[0] in ("program", "gvl", "enum"):
+        if res[0] in ("program", "gvl", "enum", "this", "super"):
             raise self.error("cannot assign to a program, a global list or a type", target)
         if res[0] == "bit":
             _, base, btyp, bit = res
@@ -125,7 +125,7 @@ class Statements:
             return
         if isinstance(st, T.ForStatement):
             var = self.variable(st.control)
-            if var[0] in ("bit", "program", "gvl", "enum"):
+            if var[0] in ("bit", "program", "gvl", "enum", "this", "super"):
                 raise self.error("FOR needs an integer variable", st)
             vcode, vtype = var
             fc, ft = self.expr(st.from_)
@@ -189,6 +189,14 @@ class Statements:
 
     def _call_statement(self, out, ind, st, origin):
         name = st.name
+        if isinstance(name, T.SimpleVariable) and str(name.name).lower() == "super" and \
+                name.dereferenced:
+            res = self.lookup("SUPER", st)
+            if res[0] != "super" or st.parameters:
+                raise self.error("SUPER^() needs a block that EXTENDS another, and no "
+                                 "arguments", st)
+            out.add(ind, f"self.s_{res[1]}()", origin)
+            return
         if self.method_target(name) is not None:  # inst.Method(...); its result is dropped
             code, _ = self._call_expr(T.FunctionCall(name=name, parameters=st.parameters,
                                                      dereferenced=False, meta=st.meta))
@@ -211,7 +219,7 @@ class Statements:
                 out.add(ind, code, origin)
                 return
         inst = self.variable(name)
-        if inst[0] in ("bit", "program", "gvl", "enum") or not isinstance(inst[1], FBT):
+        if inst[0] in ("bit", "program", "gvl", "enum", "this", "super") or not isinstance(inst[1], FBT):
             raise self.error("only function block instances and programs can be called", st)
         icode, itype = inst
         std = stdlib.STANDARD_FBS.get(itype.name.upper())
@@ -261,7 +269,7 @@ class Statements:
         """A VAR_IN_OUT argument: a reference to the caller's variable (TwinCAT passes its
         address), so every write through it shows at once in the variable itself."""
         res = self.variable(node, write=True)
-        if res[0] in ("bit", "program", "gvl", "enum"):
+        if res[0] in ("bit", "program", "gvl", "enum", "this", "super"):
             raise self.error("a VAR_IN_OUT argument must be a whole variable", node)
         code, vtype = res
         if vtype != typ:
