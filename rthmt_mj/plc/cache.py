@@ -58,7 +58,10 @@ def source_key(paths) -> str:
 
 def strip(compiler):
     """A copy of the project's symbol tables without blark nodes (picklable, small)."""
-    lite = copy.copy(compiler)
+    from .model import ProjectSymbols
+
+    lite = ProjectSymbols(**{k: getattr(compiler, k) for k in ProjectSymbols.KEEP
+                             if hasattr(compiler, k)})
     lite.pous = {}
     for name, pou in compiler.pous.items():
         p = copy.copy(pou)
@@ -72,10 +75,6 @@ def strip(compiler):
     lite.globals = {k: copy.copy(v) for k, v in compiler.globals.items()}
     for v in lite.globals.values():
         v.init = None
-    for attr in list(vars(lite)):
-        if attr not in ("pous", "globals", "gvls", "global_file", "global_gvl", "gvl_display",
-                        "qualified_only", "files", "_tmp"):
-            delattr(lite, attr)
     return lite
 
 

@@ -57,6 +57,16 @@ class POU:
     extends: str | None = None  # a FUNCTION_BLOCK's base block (lowercase)
 
 
+class ProjectSymbols:
+    """What the runtime needs of a compiled project (the compile cache stores this, so a
+    cache hit imports neither blark nor the compiler's modules)."""
+    KEEP = ("pous", "globals", "gvls", "global_file", "global_gvl", "gvl_display",
+            "qualified_only", "files", "_tmp")
+
+    def __init__(self, **attrs):
+        self.__dict__.update(attrs)
+
+
 class _Lines:
     """Generated source with the ST file:line behind each generated line."""
 
