@@ -185,3 +185,19 @@ def test_type_declarations_go_to_tcdut_and_back(tmp_path):
     assert sorted(a.project.source.splitlines()) == sorted(b.project.source.splitlines())
     assert _bits(a.read("T.axes[2].count")) == _bits(b.read("T.axes[2].count"))
     assert _state(a) == _state(b)
+
+
+def test_the_hybrid_loop_runs_a_twincat_project_identically(tmp_path):
+    """rthmt.plc_sources: the loop with the exported project records what it records with
+    the rig's .st files, bit for bit."""
+    import numpy as np
+
+    from tests.rthmt_helpers import hybrid
+
+    export_project(sorted(RIGS["1dof"].glob("*.st")), tmp_path / "proj")
+    r1, d1, _ = hybrid({"duration_s": 1.5,
+                        "rthmt": {"plc_sources": str(tmp_path / "proj" / "RigPLC.plcproj")}})
+    r2, d2, _ = hybrid({"duration_s": 1.5})
+    assert r1.outcome == r2.outcome and len(r1.rows) == len(r2.rows) > 1000
+    for key in d2:
+        assert np.array_equal(d1[key], d2[key], equal_nan=True), key
