@@ -209,3 +209,55 @@ def test_extends_super_and_virtual_methods(tmp_path):
     assert plc.read("MAIN.c.y") == 2  # the base's body through SUPER^(), each scan
     assert plc.read("MAIN.c.z") == 22  # the override (20) + the base's version (2)
     assert plc.read("MAIN.b.y") == 6 and plc.read("MAIN.c.k") == 1
+
+
+REFS = """PROGRAM T
+VAR
+    x : INT;
+    arr : ARRAY[0..2] OF INT;
+    r : REFERENCE TO INT;
+    p : POINTER TO INT;
+    y : INT;
+    ok, was_valid : BOOL;
+END_VAR
+was_valid := __ISVALIDREF(r);
+r REF= x;
+r := 5;
+p := ADR(arr[1]);
+p^ := 7;
+y := p^ + r;
+ok := __ISVALIDREF(r);
+{extra}
+END_PROGRAM
+"""
+
+
+def test_reference_to_and_safe_pointers(tmp_path):
+    path = tmp_path / "r.st"
+    path.write_text(REFS.format(extra=""))
+    plc = PLC.from_files([path])
+    plc.scan()
+    assert (plc.read("T.x"), plc.read("T.arr[1]"), plc.read("T.y")) == (5, 7, 12)
+    assert plc.read("T.ok") is True and plc.read("T.was_valid") is False
+
+
+def test_a_null_pointer_stops_the_plc(tmp_path):
+    path = tmp_path / "r.st"
+    path.write_text("PROGRAM T\nVAR\n p : POINTER TO INT;\n y : INT;\nEND_VAR\ny := p^;\n"
+                    "END_PROGRAM\n")
+    plc = PLC.from_files([path])
+    plc.scan()
+    assert plc.stopped and str(plc.fault).startswith(f"{path}:6:")
+
+
+@pytest.mark.parametrize("extra, needle", [
+    ("p := p + 2;", "'+' needs numbers, not POINTER TO INT"),
+    ("y := x^;", "'^' needs a POINTER, not INT"),
+    ("p := ADR(5);", "ADR takes one variable"),
+])
+def test_pointer_misuse_is_refused(tmp_path, extra, needle):
+    path = tmp_path / "r.st"
+    path.write_text(REFS.format(extra=extra))
+    with pytest.raises(PLCCompileError) as info:
+        PLC.from_files([path])
+    assert needle in str(info.value).split("\n")[0]

@@ -9,7 +9,7 @@ import blark.transform as T
 from . import checks
 from .errors import PLCCompileError
 from .frontend import Unit, parse_file
-from .model import POU, ArrayT, FBT, Var, _int_literal, _lower
+from .model import POU, ArrayT, FBT, PtrT, RefT, Var, _int_literal, _lower
 from .types import ELEMENTARY, Elementary
 
 # The twin keeps arrays as Python lists (~8 bytes an element and its initial value made at
@@ -289,7 +289,14 @@ class Compiler:
 
     def _type_of_spec(self, spec, unit, line):
         if isinstance(spec, T.IndirectSimpleSpecification) and spec.indirection is not None:
-            raise PLCCompileError("POINTER and REFERENCE are not supported", unit.file, line)
+            ind = spec.indirection
+            inner = self._type_of_spec(spec.type, unit, line)
+            if getattr(ind, "reference", False) and not ind.pointer_depth:
+                return RefT(inner)
+            if ind.pointer_depth == 1 and not getattr(ind, "reference", False):
+                return PtrT(inner)
+            raise PLCCompileError("pointers to pointers and references to pointers are not "
+                                  "supported", unit.file, line)
         if isinstance(spec, T.SimpleSpecification):
             return self._type_name(spec.type, unit, line)
         if isinstance(spec, T.ArraySpecification):

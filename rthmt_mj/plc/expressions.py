@@ -9,7 +9,7 @@ import blark.transform as T
 
 from .errors import PLCCompileError
 from . import checks
-from .model import ArrayT, FBT, BOOL, DINT, LREAL, REAL, TIME, _int_literal, _lower
+from .model import ArrayT, FBT, PtrT, RefT, BOOL, DINT, LREAL, REAL, TIME, _int_literal, _lower
 from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary, to_real32, wrap_signed, wrap_unsigned
 
 # deepest nesting of an expression: Python's parser refuses more than 200 nested parentheses
@@ -352,7 +352,31 @@ class Expressions:
                 raise self.error(f"'{fn.display}' has no input '{next(iter(named))}'", node)
             return args
 
+    def _ref_call(self, up: str, args, node):
+        if up in ("ADR", "REF"):  # a safe pointer: to a whole variable or an array element
+            if len(args) != 1 or not isinstance(args[0], (T.SimpleVariable,
+                                                           T.MultiElementVariable)):
+                raise self.error(f"{up} takes one variable", node)
+            res = self.variable(args[0], write=True)
+            if res[0] in ("bit", "program", "gvl", "enum", "this", "super"):
+                raise self.error(f"{up} of this is not supported", node)
+            return self.reference(args[0], res[1]), PtrT(res[1])
+        if up == "__ISVALIDREF":
+            if len(args) != 1 or not isinstance(args[0], T.SimpleVariable):
+                raise self.error("__ISVALIDREF takes one REFERENCE variable", node)
+            self.raw_ref = True
+            try:
+                res = self.variable(args[0])
+            finally:
+                self.raw_ref = False
+            if not isinstance(res[1], RefT):
+                raise self.error("__ISVALIDREF needs a REFERENCE TO variable", node)
+            return f"({res[0]} is not STD.UNBOUND)", BOOL
+        raise self.error(f"unknown function '{up}'", node)
+
     def _std_call(self, up: str, args, node):
+        if up in ("ADR", "REF", "__ISVALIDREF"):
+            return self._ref_call(up, args, node)
         codes = [self.expr(a) for a in args]
         c = [x for x, _ in codes]
         ts = [t for _, t in codes]
@@ -440,7 +464,7 @@ class Expressions:
     # -------------------------------------------------------------- coercion
     def coerce(self, code: str, src, dst, explicit: bool = False, node=None) -> str:
         node = node if node is not None else getattr(self, "cur_node", None)
-        if isinstance(dst, (ArrayT, FBT)) or dst is None:
+        if isinstance(dst, (ArrayT, FBT, PtrT, RefT)) or dst is None:
             if src != dst:
                 raise self.error(f"cannot assign {src} to {dst}", node)
             return code

@@ -19,6 +19,25 @@ class ArrayT:
 
 
 @dataclass(frozen=True)
+class RefT:
+    """REFERENCE TO elem: the variable is the referenced one (REF= binds it)."""
+    elem: object
+
+    def __str__(self) -> str:
+        return f"REFERENCE TO {self.elem}"
+
+
+@dataclass(frozen=True)
+class PtrT:
+    """POINTER TO elem: a safe pointer, only ever to a whole variable or array element
+    (ADR); p^ dereferences; no arithmetic."""
+    elem: object
+
+    def __str__(self) -> str:
+        return f"POINTER TO {self.elem}"
+
+
+@dataclass(frozen=True)
 class FBT:
     name: str  # lowercase POU name or standard FB name
     display: str = field(default="", compare=False)  # as written in the source

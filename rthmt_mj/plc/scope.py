@@ -7,7 +7,7 @@ import blark.transform as T
 from . import checks, stdlib
 from .errors import PLCCompileError
 from .expressions import Expressions
-from .model import POU, ArrayT, FBT, Var
+from .model import POU, ArrayT, FBT, PtrT, RefT, Var
 from .statements import Statements
 from .types import ELEMENTARY, Elementary
 
@@ -50,6 +50,8 @@ class Scope(Expressions, Statements):
             return {"bool": "False", "real": "0.0", "string": "''"}.get(typ.kind, "0")
         if isinstance(typ, ArrayT):
             return f"[{self.default_code(typ.elem)} for _ in range({typ.hi - typ.lo + 1})]"
+        if isinstance(typ, (RefT, PtrT)):
+            return "STD.UNBOUND"  # a null reference until REF= / ADR binds it
         if isinstance(typ, FBT):
             if typ.name.upper() in stdlib.STANDARD_FBS:
                 return f"STD.FB_{typ.name.upper()}()"
@@ -99,6 +101,8 @@ class Scope(Expressions, Statements):
                 code = f"v_{key}" if self.function else f"self.v_{key}"
                 if var.section == "in_out":
                     code += ".v"  # through the reference the caller passed
+                if isinstance(var.type, RefT) and not getattr(self, "raw_ref", False):
+                    return code + ".v", var.type.elem
                 return code, var.type
         fb = self.fb
         if fb is not None and fb is not self.pou:  # inside a METHOD: the block's variables
@@ -211,15 +215,27 @@ class Scope(Expressions, Statements):
                 "function": "FUNCTION"}[self.pou.kind]
         return f"{kind} {self.pou.display}"
 
+    def deref(self, res, node):
+        """p^: the variable a POINTER points to."""
+        if res[0] in ("this", "super"):
+            return res
+        code, typ = res
+        if not isinstance(typ, PtrT):
+            raise self.error(f"'^' needs a POINTER, not {typ}", node)
+        return f"{code}.v", typ.elem
+
     def variable(self, node, write: bool = False, elements=None):
         """(code, type) of a variable reference; bit access returns ('bit', code, type, n).
         ``elements``: the selectors to follow (default all of the node's)."""
         if isinstance(node, T.SimpleVariable):
-            return self.lookup(str(node.name), node, write)
+            res = self.lookup(str(node.name), node, write and not node.dereferenced)
+            return self.deref(res, node) if node.dereferenced else res
         if isinstance(node, T.MultiElementVariable):
             path = str(node.name.name)
             elements = node.elements if elements is None else elements
             base = self.lookup(path, node, write and not elements)
+            if node.name.dereferenced:
+                base = self.deref(base, node)
             for k, el in enumerate(elements):
                 if isinstance(el, T.FieldSelector):
                     fld = el.field

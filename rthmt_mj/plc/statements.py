@@ -7,7 +7,7 @@ import blark.transform as T
 from . import stdlib
 import re
 
-from .model import BOOL, FBT, ArrayT, _Lines, _lower
+from .model import BOOL, FBT, ArrayT, RefT, _Lines, _lower
 
 _PLAIN = re.compile(r"-?\d+")
 from .types import ANY_INT, ELEMENTARY
@@ -179,6 +179,17 @@ class Statements:
             out.add(ind, f"return v_{self.pou.name}" if self.function else "return", origin)
             return
         if isinstance(st, T.NoOpStatement):
+            return
+        if isinstance(st, T.ReferenceAssignmentStatement):  # r REF= x
+            self.raw_ref = True
+            try:
+                res = self.variable(st.variable, write=True)
+            finally:
+                self.raw_ref = False
+            if res[0] in ("bit", "program", "gvl", "enum", "this", "super") or \
+                    not isinstance(res[1], RefT):
+                raise self.error("REF= needs a REFERENCE TO variable on its left", st)
+            out.add(ind, f"{res[0]} = {self.reference(st.expression, res[1].elem)}", origin)
             return
         if isinstance(st, T.FunctionCallStatement):
             self._call_statement(out, ind, st, origin)
