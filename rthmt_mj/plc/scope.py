@@ -201,7 +201,8 @@ class Scope(Expressions, Statements):
                 raise self.error(
                     f"cannot access '{shown}' from outside: it is a "
                     f"{checks.SECTION_NAMES[var.section]} of FUNCTION_BLOCK {fb.display} "
-                    "(only its VAR_INPUT and VAR_OUTPUT are visible outside)", node)
+                    "(only its VAR_INPUT and VAR_OUTPUT are visible outside; TwinCAT's static "
+                    "analysis flags such a read as SA0102, a write is a compile error)", node)
             if write and var.section not in checks.FB_WRITABLE:
                 raise self.error(f"cannot write '{shown}': it is a VAR_OUTPUT of "
                                  f"FUNCTION_BLOCK {fb.display}, not an input", node)
