@@ -39,8 +39,8 @@ def _shown(value, name: str):
         return value if math.isfinite(value) else str(value)
     if isinstance(value, list) and all(isinstance(v, (bool, int, float, str)) for v in value):
         return [_shown(v, name) for v in value]
-    raise RthmtError(f"--watch {name}: a function block instance or an array of them; watch "
-                     "its members")
+    raise RthmtError(f"--watch {name}: a function block instance, a STRUCT, a pointer or an "
+                     "array of them; watch its members or elements")
 
 
 def _run(args) -> int:
