@@ -120,7 +120,9 @@ def test_plc_run_reports_the_stop_in_json_and_exits_non_zero(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "plc", "run", str(path),
                            "--cycles", "5", "--watch", "T.ctrl", "--watchdog-ms", "20", "--json"],
                           capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 1, proc.stderr
+    from rthmt_mj import errors as rthmt_errors
+    assert proc.returncode == getattr(rthmt_errors, "EXIT_FAILED", 1), proc.stderr
+    assert proc.returncode != 0
     data = json.loads(proc.stdout)
     assert data["stopped"] is True and data["cycles"] == 0
     assert data["fault"].startswith(f"{path}:12:") and "cycle watchdog" in data["fault"]

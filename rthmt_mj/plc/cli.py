@@ -82,7 +82,10 @@ def _run(args) -> int:
             print(f"{name} = {value}")
         if plc.stopped:
             print(f"PLC stopped: {plc.fault}")
-    return 1 if plc.stopped else 0
+    # a stopped PLC is a failed run: the project's 'failed' exit code where it has one (7 with
+    # the exit-code table of issue 20), else 1
+    from .. import errors as rthmt_errors
+    return getattr(rthmt_errors, "EXIT_FAILED", 1) if plc.stopped else 0
 
 
 def _export(args) -> int:
