@@ -41,7 +41,7 @@ def _child(task: dict) -> dict:
     try:
         import moordyn
     except ImportError:
-        raise SystemExit("moordyn is not installed (pip install '.[test]')") from None
+        raise SystemExit("moordyn is not installed (pip install moordyn)") from None
     from rthmt_mj.fem.analysis import prescribed_motion
     from rthmt_mj.fem.system import translate
 
@@ -85,8 +85,74 @@ def _child(task: dict) -> dict:
             "step_p99_ms": float(np.percentile(lat, 99) * 1e3)}
 
 
+def _stiffness_child(task: dict) -> dict:
+    """Dynamic stiffness by MoorDyn: the same ramped sine, exact end-of-step path and
+    first-harmonic projection as rthmt_mj.fem.stiffness. Each period starts from a fresh
+    MoorDyn system (its own initial-condition solve); the fairlead tensions and the coupled
+    points' forces at t = 0 are returned so that a silent IC failure shows."""
+    import math
+    import time
+
+    import numpy as np
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    try:
+        import moordyn
+    except ImportError:
+        raise SystemExit("moordyn is not installed (pip install moordyn)") from None
+    from rthmt_mj.fem.stiffness import first_harmonic, path_step, schedule
+
+    x0 = np.array(task["x0"], float).reshape(-1, 3)
+    k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
+    amp = float(task["amplitude_m"])
+    out = {"period_s": [], "k_real_N_per_m": [], "k_imag_N_per_m": [], "dt_s": [],
+           "force0_N": [], "wall_s": []}
+    for period in task["periods_s"]:
+        wall0 = time.perf_counter()
+        s = moordyn.Create(task["deck"])
+        moordyn.Init(s, x0.ravel(), np.zeros(x0.size))
+        if not out["force0_N"]:
+            pts = [moordyn.GetPoint(s, i + 1) for i in range(moordyn.GetNumberPoints(s))]
+            coupled = [p for p in pts if moordyn.GetPointType(p) == moordyn.POINT_TYPE_COUPLED]
+            out["force0_N"] = [list(moordyn.GetPointForce(p)) for p in coupled]
+            out["fairlead_tension0_N"] = [float(np.linalg.norm(f)) for f in out["force0_N"]]
+        omega = 2 * math.pi / period
+        dt, n_before, n_measure = schedule(period, task.get("dt_s"), task["ramp_periods"],
+                                           task["settle_periods"], task["measure_periods"])
+        ramp_s = task["ramp_periods"] * period
+        t_keep, f_keep = [], []
+        for i in range(n_before + n_measure):
+            t = i * dt
+            xs, vs = path_step(t + dt, dt, amp, omega, ramp_s)
+            x = x0.copy()
+            x[:, k] += xs
+            v = np.zeros_like(x0)
+            v[:, k] = vs
+            f = np.array(moordyn.Step(s, x.ravel(), v.ravel(), t, dt)).reshape(-1, 3)
+            if i >= n_before:
+                t_keep.append(t + dt)
+                f_keep.append(float(f[:, k].sum()))
+        moordyn.Close(s)
+        kr, ki = first_harmonic(np.array(t_keep), np.array(f_keep), omega, amp)
+        if not (math.isfinite(kr) and math.isfinite(ki)):
+            raise SystemExit(f"MoorDyn gave a non-finite force at T = {period} s")
+        out["period_s"].append(period)
+        out["k_real_N_per_m"].append(kr)
+        out["k_imag_N_per_m"].append(ki)
+        out["dt_s"].append(dt)
+        out["wall_s"].append(time.perf_counter() - wall0)
+    out["amplitude_m"] = amp
+    return out
+
+
+def stiffness(task: dict, timeout_s: float = 3600.0) -> dict:
+    """MoorDyn's dynamic stiffness (see _stiffness_child) in a child process."""
+    return run(dict(task, mode="stiffness"), timeout_s)
+
+
 if __name__ == "__main__":
     task = json.loads(sys.stdin.read())
-    result = _child(task)
+    result = _stiffness_child(task) if task.get("mode") == "stiffness" else _child(task)
     with open(task["out"], "w") as fh:
         json.dump(result, fh)

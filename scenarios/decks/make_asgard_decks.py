@@ -8,9 +8,18 @@ thesis 4.3), anchor -> fairlead: bottom chain 700 m + 300 m, wire 180 m, connect
 * water depth 300 m and fairleads 20 m below the surface (RIG_FACTS.md);
 * EA: studless chain 0.854e11 d^2 N (d in m); spiral-strand wire 2.0e9 N (steel area 0.6 pi
   d^2/4 at 175 GPa);
-* Diam is the nominal diameter of table B.3 (drag per B.4 refers to it) and Mass/m is chosen so
-  that MoorDyn's submerged weight (m - rho pi d^2/4) g equals table B.4's weight in water;
-* added mass Ca 1.0, CaAx 0.5 on chain, 1.0 / 0.0 on wire; BA as a damping ratio -1.0;
+* Diam is MoorDyn's volume-equivalent diameter (MoorDyn's and MoorPy's convention: buoyancy and
+  added mass act on pi Diam^2 / 4): the steel area that gives table B.4's weight in water,
+  A = w / ((rho_steel - rho) g) with rho_steel 7850 kg/m^3 [assumption: all-steel lines]. This
+  gives 1.80 d_nominal for the bottom chain (MoorPy's studless-chain dvol_dnom is 1.80), 1.81 and
+  1.86 for the connection and platform chains and 0.85 for the wire (a strand has voids);
+* Mass/m = w / g + rho A, so MoorDyn's submerged weight (m - rho pi Diam^2/4) g equals table B.4's
+  weight in water exactly;
+* Cd and CdAx rescaled by d_nominal / Diam so the drag per metre, 0.5 rho Cd d |v| v, is table
+  B.4's on the nominal diameter (B.4's Cd refer to it, as DNV's and RIFLEX's do);
+* added mass Ca 1.0, CaAx 0.5 on chain, 1.0 / 0.0 on wire, on the volume-equivalent diameter
+  (MoorPy's values); BA as a damping ratio -1.0;
+* seabed friction coefficient 0.6 (thesis 4.3, the RIFLEX model's), as FrictionCoefficient;
 * 16-line layout: anchors from table B.2; the fairleads' body-frame coordinates come with no
   stated frame orientation, so each fairlead sits on the ray to its anchor at the table's
   'horizontal distance from fairlead', which reproduces the table's headings and distances;
@@ -26,6 +35,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 RHO, G = 1025.0, 9.80665
+RHO_STEEL = 7850.0  # kg/m^3, for the volume-equivalent diameter
+FRICTION = 0.6  # seabed friction coefficient (thesis 4.3)
 DEPTH, FAIRLEAD_Z = 300.0, -20.0
 TYPES = {  # name: d (m), weight in water (N/m), EA (N), Cdn, Cdt, Ca, CaAx
     "bottom_chain": (0.142, 3445.3, 0.854e11 * 0.142 ** 2, 2.7, 1.3, 1.0, 0.5),
@@ -51,8 +62,21 @@ TABLE_B5_KN = [2300, 2300, 2350, 2350, 2100, 2100, 2100, 2100,
                2300, 2300, 2300, 2300, 2300, 2300, 2300, 2300]
 
 
-def mass_per_m(d: float, w: float) -> float:
-    return w / G + RHO * math.pi / 4 * d * d
+def volume_diameter(w: float) -> float:
+    """Volume-equivalent diameter (m) of an all-steel line of weight in water ``w`` (N/m)."""
+    return math.sqrt(4.0 / math.pi * w / ((RHO_STEEL - RHO) * G))
+
+
+def mass_per_m(d_vol: float, w: float) -> float:
+    """Mass per metre (kg/m) whose weight in water on ``d_vol`` is ``w`` (N/m)."""
+    return w / G + RHO * math.pi / 4 * d_vol * d_vol
+
+
+def moordyn_type(d_nom: float, w: float, cdn: float, cdt: float) -> tuple[float, float, float, float]:
+    """(Diam, Mass/m, Cd, CdAx) for MoorDyn from the nominal diameter and table B.4."""
+    d_vol = volume_diameter(w)
+    scale = d_nom / d_vol
+    return d_vol, mass_per_m(d_vol, w), cdn * scale, cdt * scale
 
 
 def deck_text(title: str, lines: list[tuple[tuple, tuple, list]], extra_options: str = "",
@@ -65,8 +89,9 @@ def deck_text(title: str, lines: list[tuple[tuple, tuple, list]], extra_options:
            "TypeName          Diam    Mass/m    EA         BA/-zeta  EI   Cd    Ca    CdAx  CaAx",
            "(name)            (m)     (kg/m)    (N)        (N-s/-)   (-)  (-)   (-)   (-)   (-)"]
     for name, (d, w, ea, cdn, cdt, ca, caax) in TYPES.items():
-        out.append(f"{name:<17} {d:<7} {mass_per_m(d, w):<9.2f} {ea:<10.4g} -1.0      0    "
-                   f"{cdn:<5} {ca:<5} {cdt:<5} {caax}")
+        dv, mass, cd, cdax = moordyn_type(d, w, cdn, cdt)
+        out.append(f"{name:<17} {dv:<7.4f} {mass:<9.2f} {ea:<10.4g} -1.0      0    "
+                   f"{cd:<6.4f} {ca:<5} {cdax:<6.4f} {caax}")
     out += ["---------------------- POINTS --------------------------------",
             "ID  Attachment  X         Y         Z        Mass  Volume  CdA  Ca",
             "(#) (-)         (m)       (m)       (m)      (kg)  (m^3)   (m2) (-)"]
@@ -102,6 +127,7 @@ def deck_text(title: str, lines: list[tuple[tuple, tuple, list]], extra_options:
             "0.001    dtM        - MoorDyn time step (s); a hint for our FEM",
             "3.0e6    kBot       - bottom stiffness (Pa/m)",
             "3.0e5    cBot       - bottom damping (Pa-s/m)",
+            f"{FRICTION:<8} FrictionCoefficient - seabed friction (thesis 4.3)",
             f"{DEPTH:<8} WtrDpth    - water depth (m) [assumption, RIG_FACTS.md]",
             f"{RHO:<8} rho        - water density (kg/m^3)",
             f"{G:<8} g          - gravity (m/s^2)"]
