@@ -68,6 +68,28 @@ def _dynamic(args) -> int:
     return 0
 
 
+def _stiffness(args) -> int:
+    from .stiffness import dynamic_stiffness, magnitude_phase
+
+    result = dynamic_stiffness(str(args.deck), args.periods, args.amplitude, args.axis,
+                               elements_per_line=args.elements_per_line,
+                               segments_scale=args.segments_scale,
+                               ramp_periods=args.ramp_periods,
+                               measure_periods=args.measure_periods, dt_s=args.dt)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    mag, phase = magnitude_phase(result["k_real_N_per_m"], result["k_imag_N_per_m"])
+    print(f"dynamic stiffness of {args.deck} along {args.axis}, amplitude {args.amplitude} m "
+          f"({result['elements']} elements, full scale)")
+    print(f"{'period_s':>9} {'k_real_N_per_m':>15} {'k_imag_N_per_m':>15} {'|K|_N_per_m':>13} "
+          f"{'phase_deg':>9}")
+    for p, kr, ki, m, ph in zip(result["period_s"], result["k_real_N_per_m"],
+                                result["k_imag_N_per_m"], mag, phase):
+        print(f"{p:9.3g} {kr:15.5g} {ki:15.5g} {m:13.5g} {ph:9.2f}")
+    return 0
+
+
 def _bench(args) -> int:
     from . import analysis
 
@@ -161,6 +183,18 @@ def register(sub) -> None:
     p.add_argument("--duration", type=float, required=True, help="s")
     p.add_argument("--dt", type=float, default=0.05, help="FEM step (s)")
     p.set_defaults(func=_dynamic)
+
+    p = fsub.add_parser("stiffness", help="dynamic stiffness K(iw) under forced harmonic motion")
+    common(p)
+    p.add_argument("--axis", choices=["x", "y", "z"], default="x")
+    p.add_argument("--periods", type=float, nargs="+", required=True, help="full-scale periods (s)")
+    p.add_argument("--amplitude", type=float, required=True, help="motion amplitude (m)")
+    p.add_argument("--ramp-periods", type=int, default=3, help="smooth ramp, periods (>= 3)")
+    p.add_argument("--measure-periods", type=int, default=3,
+                   help="whole periods projected on sin and cos (>= 3)")
+    p.add_argument("--dt", type=float, default=None,
+                   help="FEM step (s); default T/200, at most 0.05 s")
+    p.set_defaults(func=_stiffness)
 
     p = fsub.add_parser("bench", help="real-time factor and step latency (optionally vs MoorDyn)")
     common(p)

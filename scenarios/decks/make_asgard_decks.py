@@ -19,7 +19,13 @@ thesis 4.3), anchor -> fairlead: bottom chain 700 m + 300 m, wire 180 m, connect
   B.4's on the nominal diameter (B.4's Cd refer to it, as DNV's and RIFLEX's do);
 * added mass Ca 1.0, CaAx 0.5 on chain, 1.0 / 0.0 on wire, on the volume-equivalent diameter
   (MoorPy's values); BA as a damping ratio -1.0;
-* seabed friction coefficient 0.6 (thesis 4.3, the RIFLEX model's), as FrictionCoefficient;
+* seabed friction coefficient 0.6 (thesis 4.3, the RIFLEX model's), as FrictionCoefficient, and
+  MoorDyn's FricDamp so that MoorDyn's friction is the same regularized Coulomb law as ours:
+  MoorDyn applies min(mu FricDamp v, mu F_n) per node, ours mu F_n min(v / v0, 1) with
+  v0 = 0.01 m/s (rthmt_mj.fem.forces.Environment); the two agree on the grounded chain's nodes
+  when FricDamp = F_n / v0 with F_n its weight in water per node, w * SEG_LENGTH. With MoorDyn's
+  default FricDamp (200) its friction is about 120 N s/m per node: none at all (measured: the
+  dynamic stiffness with and without FrictionCoefficient differs by < 0.3 %);
 * 16-line layout: anchors from table B.2; the fairleads' body-frame coordinates come with no
   stated frame orientation, so each fairlead sits on the ray to its anchor at the table's
   'horizontal distance from fairlead', which reproduces the table's headings and distances;
@@ -37,6 +43,7 @@ sys.path.insert(0, str(ROOT))
 RHO, G = 1025.0, 9.80665
 RHO_STEEL = 7850.0  # kg/m^3, for the volume-equivalent diameter
 FRICTION = 0.6  # seabed friction coefficient (thesis 4.3)
+FRICTION_VELOCITY = 0.01  # m/s, our regularization (rthmt_mj.fem.forces.Environment)
 DEPTH, FAIRLEAD_Z = 300.0, -20.0
 TYPES = {  # name: d (m), weight in water (N/m), EA (N), Cdn, Cdt, Ca, CaAx
     "bottom_chain": (0.142, 3445.3, 0.854e11 * 0.142 ** 2, 2.7, 1.3, 1.0, 0.5),
@@ -60,6 +67,11 @@ TABLE_B2 = [  # heading, horizontal distance from fairlead, anchor northing, eas
 ]
 TABLE_B5_KN = [2300, 2300, 2350, 2350, 2100, 2100, 2100, 2100,
                2300, 2300, 2300, 2300, 2300, 2300, 2300, 2300]
+
+
+def fric_damp() -> float:
+    """MoorDyn's FricDamp matching our regularized friction on a bottom-chain node."""
+    return TYPES["bottom_chain"][1] * SEG_LENGTH / FRICTION_VELOCITY
 
 
 def volume_diameter(w: float) -> float:
@@ -128,6 +140,8 @@ def deck_text(title: str, lines: list[tuple[tuple, tuple, list]], extra_options:
             "3.0e6    kBot       - bottom stiffness (Pa/m)",
             "3.0e5    cBot       - bottom damping (Pa-s/m)",
             f"{FRICTION:<8} FrictionCoefficient - seabed friction (thesis 4.3)",
+            f"{fric_damp():<8.3g} FricDamp   - MoorDyn's friction slope: node weight / 0.01 m/s "
+            "(our regularization; make_asgard_decks.py)",
             f"{DEPTH:<8} WtrDpth    - water depth (m) [assumption, RIG_FACTS.md]",
             f"{RHO:<8} rho        - water density (kg/m^3)",
             f"{G:<8} g          - gravity (m/s^2)"]
