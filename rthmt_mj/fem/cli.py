@@ -193,7 +193,7 @@ def register(sub) -> None:
     p.add_argument("--measure-periods", type=int, default=3,
                    help="whole periods projected on sin and cos (>= 3)")
     p.add_argument("--dt", type=float, default=None,
-                   help="FEM step (s); default T/200, at most 0.05 s")
+                   help="FEM step (s); default T/200, at most 0.5 s")
     p.set_defaults(func=_stiffness)
 
     p = fsub.add_parser("bench", help="real-time factor and step latency (optionally vs MoorDyn)")

@@ -25,10 +25,11 @@ from ..errors import RthmtError
 from .system import MooringSystem
 
 AXES = {"x": 0, "y": 1, "z": 2}
-# FEM step [assumption: T/200 resolves the first harmonic to far better than 1 deg of phase
-# with the exact end-of-step path; capped at 0.05 s, the FEM's default step, for long periods]
+# FEM step [assumption: T/200 with the exact end-of-step path. Measured on the 2-line deck: at
+# T = 1 s, T/200 and T/400 differ by 0.3 % in |K| and 0.08 deg; at T = 100 s, dt = 0.05 and 0.5 s
+# by 0.001 % and 0.01 deg]; capped at 0.5 s
 STEPS_PER_PERIOD = 200
-MAX_DT_S = 0.05
+MAX_DT_S = 0.5
 
 
 def ramped_sine(t: float, amplitude_m: float, omega: float, ramp_s: float) -> tuple[float, float]:
@@ -90,7 +91,7 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
                       system: MooringSystem | None = None) -> dict:
     """K(iw) = k_real + i k_imag of the deck's coupled points moved together along ``axis``
     (full scale, N/m), one entry per period in ``periods_s``. Each period starts from the
-    static equilibrium. ``dt_s`` None: T/200, at most 0.05 s."""
+    static equilibrium. ``dt_s`` None: T/200, at most 0.5 s."""
     periods = [float(p) for p in periods_s]
     _check(periods, float(amplitude_m), axis)
     k = AXES[axis]
