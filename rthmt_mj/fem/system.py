@@ -51,6 +51,12 @@ class Integration:
     beta: float = 1 / 3.9
     gamma: float = 0.505
     tolerance_m: float = 1e-5  # Newton correction, 0.01 mm
+    # and on the velocity that correction implies, gamma / (beta dt) * dx: at small steps a
+    # 1e-5 m correction is a large velocity error (0.02 m/s at dt = 1 ms), which corrupts the
+    # seabed friction's creep branch (below 0.01 m/s; tests/test_fem_seabed_friction.py).
+    # Off by default [choice: at the loop's step (0.004 s model, about 0.03 s full scale) the
+    # error is below 1e-3 m/s and the extra iterations would slow the 1 ms loop]
+    velocity_tolerance_m_per_s: float = math.inf
     max_iterations: int = 20
 
 
@@ -349,7 +355,7 @@ class MooringSystem:
             step_size = float(np.abs(dx).max())
             if not math.isfinite(step_size):
                 break
-            if step_size < it.tolerance_m:
+            if step_size < it.tolerance_m and step_size * cg < it.velocity_tolerance_m_per_s:
                 # this iterate is within tolerance of the solution: keep it, with the forces
                 # just evaluated for it
                 converged = True
