@@ -42,6 +42,14 @@ def translate(x0: np.ndarray, offset, velocity=0.0, axis: int = 0):
     return x, v
 
 
+# Dynamic-relaxation fallback of the statics [assumption: mass-proportional damping 0.3 /s is
+# near critical for the slowest line modes (periods of 20-60 s); 0.2 s steps (implicit, so
+# stable); 900 s simulated is some 40 e-folds of the faster modes]
+RELAX_DAMPING_PER_S = 0.3
+RELAX_STEP_S = 0.2
+RELAX_DURATION_S = 900.0
+
+
 class FEMDivergence(RthmtError):
     """Newton did not converge, or the state became non-finite."""
 
@@ -275,11 +283,58 @@ class MooringSystem:
         self.F = F
         self.statics_residual_n = res
 
+    def relax(self, duration_s: float = RELAX_DURATION_S, dt_s: float = RELAX_STEP_S,
+              damping_per_s: float = RELAX_DAMPING_PER_S, tolerance_n: float = 1.0) -> float:
+        """Dynamic relaxation, as MoorDyn's initial-condition solver: the lines' own dynamics
+        with the coupled points held, mass-proportional damping ``damping_per_s`` and no seabed
+        friction (statics has none), from the present positions until the static residual (N,
+        2-norm over the free nodes) is below ``tolerance_n`` or ``duration_s`` has passed.
+        Returns the residual. It does not get stuck where Newton does: at a slack element at
+        the touchdown of a coarse mesh, or a line lying slack on the seabed."""
+        args = list(self._kernel_args)
+        saved = self._kernel_args
+        args[-5] = 0.0  # friction coefficient
+        args[-3] = damping_per_s  # Rayleigh mass damping
+        self._kernel_args = tuple(args)
+        x = np.concatenate([self.X[nodes[0]] for nodes in self.mesh.coupled_nodes])
+        v = np.zeros_like(x)
+        self.V[:] = 0.0
+        self.A[:] = 0.0
+        zeros = np.zeros_like(self.V)
+        res = math.inf
+        try:
+            t = 0.0
+            for i in range(int(math.ceil(duration_s / dt_s))):
+                self.step(x, v, t, dt_s)
+                t += dt_s
+                if i % 10 == 9:
+                    F, _, _ = self.evaluator.evaluate(self.X, zeros, jacobian=False)
+                    res = float(np.linalg.norm(F[self.free]))
+                    if not math.isfinite(res) or res < tolerance_n:
+                        break
+        finally:
+            self._kernel_args = saved
+            self.V[:] = 0.0
+            self.A[:] = 0.0
+            self.time_s = 0.0
+        return res
+
     def initialize(self, x_coupled=None) -> np.ndarray:
-        """Static equilibrium with the coupled points at ``x_coupled`` (default: the deck's)."""
+        """Static equilibrium with the coupled points at ``x_coupled`` (default: the deck's).
+        Newton from a catenary start; where Newton fails, dynamic relaxation from that start
+        and Newton again from where the relaxation ends."""
         self._set_coupled(self.coupled_x0 if x_coupled is None else x_coupled)
         self._catenary_start()
-        self.solve_statics()
+        start = self.X.copy()
+        try:
+            self.solve_statics()
+        except FEMDivergence as first:
+            self.X = start
+            try:
+                self.relax()
+                self.solve_statics()
+            except FEMDivergence as exc:
+                raise FEMDivergence(f"{first}; after dynamic relaxation: {exc}") from None
         self.V[:] = 0.0
         self.A[:] = 0.0
         self.time_s = 0.0
