@@ -17,6 +17,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import RthmtError
 
 
@@ -50,6 +52,16 @@ class Point:
     cda_m2: float
     ca: float
     source_line: int
+    body: int | None = None  # id of the body it moves with (position_m is then global at t=0)
+    relative_m: tuple[float, float, float] | None = None  # in the body frame
+
+
+@dataclass(frozen=True)
+class Body:
+    id: int
+    kind: str  # "coupled" or "fixed"
+    r6: tuple[float, float, float, float, float, float]  # x, y, z (m), roll, pitch, yaw (rad)
+    source_line: int
 
 
 @dataclass(frozen=True)
@@ -70,6 +82,8 @@ class Deck:
     points: dict[int, Point] = field(default_factory=dict)
     lines: list[Line] = field(default_factory=list)
     options: dict[str, object] = field(default_factory=dict)
+    bodies: dict[int, Body] = field(default_factory=dict)
+    outputs: list[tuple[str, int]] = field(default_factory=list)  # OUTPUTS channels, file line
 
     # options with MoorDyn's defaults
     @property
@@ -116,9 +130,10 @@ SECTION_ALIASES = {
     "connections": "points",
     "lines": "lines", "line properties": "lines",
     "options": "options", "solver options": "options",
+    "bodies": "bodies", "body properties": "bodies",
+    "outputs": "outputs", "output": "outputs",
 }
-KNOWN_SECTIONS = ("rod types", "body properties", "rod properties", "bodies", "rods",
-                  "failure", "outputs", "output", "control")
+KNOWN_SECTIONS = ("rod types", "rod properties", "rods", "failure", "control")
 POINT_KINDS = {"fixed": "fixed", "anchor": "fixed", "coupled": "coupled", "vessel": "coupled",
                "fairlead": "coupled", "free": "free", "connect": "free"}
 
@@ -183,7 +198,7 @@ def read_deck(path: str | Path) -> Deck:
                 continue
             section = new
             seen.add(new)
-            header_left = 2 if new != "options" else 0
+            header_left = 2 if new not in ("options", "outputs") else 0
             continue
         if section is None or section == "ignored":
             continue
@@ -200,6 +215,11 @@ def read_deck(path: str | Path) -> Deck:
             _line_row(deck, fields, spath, lineno)
         elif section == "options":
             _option_row(deck, fields, spath, lineno)
+        elif section == "bodies":
+            _body_row(deck, fields, spath, lineno)
+        elif section == "outputs":
+            deck.outputs.extend((name, lineno) for name in fields
+                                if not name.startswith("-") and name.upper() != "END")
     if not closed:
         raise DeckError(spath, len(lines), "the deck ends without its closing dashed line "
                         "(truncated?)")
@@ -228,14 +248,48 @@ def _point_row(deck: Deck, f: list[str], path: str, n: int) -> None:
         raise DeckError(path, n, f"POINTS row has {len(f)} columns, expected 9 "
                         "(ID Attachment X Y Z Mass Volume CdA Ca)")
     pid = _int(f[0], path, n, "point ID")
-    kind = POINT_KINDS.get(f[1].lower())
+    body = None
+    match = re.fullmatch(r"(?:body|turbine)(\d+)", f[1].lower())
+    if match:
+        body = int(match.group(1))
+        if body not in deck.bodies:
+            raise DeckError(path, n, f"point {pid}: {f[1]} is not defined in BODIES (the BODIES "
+                            "section must come before POINTS)")
+        kind = deck.bodies[body].kind
+    else:
+        kind = POINT_KINDS.get(f[1].lower())
     if kind is None:
-        raise DeckError(path, n, f"point {pid}: attachment '{f[1]}' is not Fixed, Coupled or Free")
+        raise DeckError(path, n, f"point {pid}: attachment '{f[1]}' is not Fixed, Coupled, Free "
+                        "or BodyN")
     x, y, z, mass, vol, cda, ca = (_number(v, path, n, col) for v, col in zip(
         f[2:9], ("X", "Y", "Z", "Mass", "Volume", "CdA", "Ca")))
     if pid in deck.points:
         raise DeckError(path, n, f"point {pid} is defined twice")
-    deck.points[pid] = Point(pid, kind, (x, y, z), mass, vol, cda, ca, n)
+    rel = None
+    if body is not None:
+        from .bodies import point_kinematics
+
+        rel = (x, y, z)
+        pos, _ = point_kinematics(deck.bodies[body].r6, [0.0] * 6, np.array([rel]))
+        x, y, z = (float(v) for v in pos[0])
+    deck.points[pid] = Point(pid, kind, (x, y, z), mass, vol, cda, ca, n, body, rel)
+
+
+def _body_row(deck: Deck, f: list[str], path: str, n: int) -> None:
+    if len(f) < 8:
+        raise DeckError(path, n, f"BODIES row has {len(f)} columns, expected at least 8 "
+                        "(ID Attachment X0 Y0 Z0 r0 p0 y0 ...)")
+    bid = _int(f[0], path, n, "body ID")
+    kind = f[1].lower()
+    kind = {"vessel": "coupled", "coupled": "coupled", "fixed": "fixed"}.get(kind, kind)
+    if kind not in ("coupled", "fixed"):
+        raise DeckError(path, n, f"body {bid}: attachment '{f[1]}' is not supported (Coupled or "
+                        "Fixed; a free body needs the body's own dynamics)")
+    vals = [_number(v, path, n, col) for v, col in zip(f[2:8], ("X0", "Y0", "Z0", "r0", "p0", "y0"))]
+    if bid in deck.bodies:
+        raise DeckError(path, n, f"body {bid} is defined twice")
+    r6 = tuple(vals[:3]) + tuple(math.radians(v) for v in vals[3:])
+    deck.bodies[bid] = Body(bid, kind, r6, n)
 
 
 def _line_row(deck: Deck, f: list[str], path: str, n: int) -> None:
