@@ -61,7 +61,10 @@ class StepConfig:
 
 @dataclass(frozen=True)
 class FEMConfig:
-    deck: str = field("decks/asgard_b_2line.txt", doc="MoorDyn deck, relative to scenarios/")
+    deck: str = field("decks/asgard_b_2line.txt",
+                      doc="MoorDyn deck; a relative path is read against the scenario file's "
+                          "folder, or against the working directory when given with --set "
+                          "(the default is relative to scenarios/)")
     elements_per_line: int = field(0, doc="0: the deck's NumSegs")
     seabed_friction: bool = field(True, doc="the deck's FrictionCoefficient")
 
@@ -159,13 +162,26 @@ def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None 
     path = Path(path)
     table = load_toml(path)
     source = str(path) + (" (with --set)" if overrides else "")
+    _resolve_deck(table, path.resolve().parent)
     table = apply_overrides(table, list(overrides), source)
+    if any(str(o).split("=", 1)[0].strip() == "fem.deck" for o in overrides):
+        _resolve_deck(table, Path.cwd())
     if seed is not None:
         table["seed"] = seed
     table.setdefault("name", path.stem)
     scenario = build(Scenario, table, source=source)
     _check(scenario, source)
     return scenario
+
+
+def _resolve_deck(table: dict, folder: Path) -> None:
+    """A relative fem.deck made absolute against ``folder`` (the scenario file's folder, or
+    the working directory for --set)."""
+    fem = table.get("fem")
+    if isinstance(fem, dict) and isinstance(fem.get("deck"), str) and fem["deck"]:
+        deck = Path(fem["deck"])
+        if not deck.is_absolute():
+            fem["deck"] = str(folder / deck)
 
 
 def _check(s: Scenario, source: str) -> None:

@@ -85,9 +85,17 @@ def prescribed_motion(t: float, amplitude_m: float, period_s: float, ramp_s: flo
 
 
 def dynamic(deck: str, axis: str, amplitude_m: float, period_s: float, ramp_s: float,
-            duration_s: float, dt_s: float = 0.05, **mesh) -> dict:
+            duration_s: float, dt_s: float = 0.05, out_path=None, **mesh) -> dict:
+    """Prescribed ramped sine of all coupled points; with ``out_path`` the deck's OUTPUTS (or
+    fairlead and anchor tensions) every step as Parquet (rthmt_mj.fem.outputs)."""
     ms = _system(deck, **mesh)
     ms.initialize()
+    recorder = None
+    if out_path is not None:
+        from .outputs import Recorder
+
+        recorder = Recorder(ms)
+        recorder.sample(ms, 0.0)
     x0 = ms.coupled_x0.reshape(-1, 3)
     k = AXES[axis]
     n = int(round(duration_s / dt_s))
@@ -100,14 +108,20 @@ def dynamic(deck: str, axis: str, amplitude_m: float, period_s: float, ramp_s: f
         s, ds = prescribed_motion(t, amplitude_m, period_s, ramp_s)
         x, v = translate(x0, s, ds, k)
         f = ms.step(x.ravel(), v.ravel(), t, dt_s).reshape(-1, 3)
+        if recorder is not None:
+            recorder.sample(ms, t + dt_s)
         if t + dt_s >= keep_from - 1e-9:
             ten = ms.fairlead_tensions()
             tmax = np.maximum(tmax, ten)
             tmin = np.minimum(tmin, ten)
             fx = float(f[:, 0].sum())
             fmax, fmin = max(fmax, fx), min(fmin, fx)
-    return {"fairlead_tension_max_N": tmax.tolist(), "fairlead_tension_min_N": tmin.tolist(),
-            "force_x_max_N": fmax, "force_x_min_N": fmin}
+    result = {"fairlead_tension_max_N": tmax.tolist(), "fairlead_tension_min_N": tmin.tolist(),
+              "force_x_max_N": fmax, "force_x_min_N": fmin}
+    if recorder is not None:
+        result["out"] = str(recorder.write(out_path))
+        result["channels"] = [f"{n}_{u}" for n, u, _ in recorder.channels]
+    return result
 
 
 def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: float = 5.0,

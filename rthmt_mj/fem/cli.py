@@ -63,8 +63,12 @@ def _dynamic(args) -> int:
 
     if args.duration < 2 * args.period:
         raise RthmtError("--duration must cover at least two periods")
+    if args.out is not None and args.out.suffix.lower() != ".parquet":
+        raise RthmtError(f"--out {args.out}: the time series is written as Parquet (.parquet)")
+    if args.out is not None and not args.out.parent.is_dir():
+        raise RthmtError(f"--out {args.out}: folder {args.out.parent} does not exist")
     _print(dynamic(str(args.deck), args.axis, args.amplitude, args.period, args.ramp,
-                   args.duration, args.dt, **_mesh(args)), args.json)
+                   args.duration, args.dt, out_path=args.out, **_mesh(args)), args.json)
     return 0
 
 
@@ -182,6 +186,9 @@ def register(sub) -> None:
     p.add_argument("--ramp", type=float, default=0.0, help="s")
     p.add_argument("--duration", type=float, required=True, help="s")
     p.add_argument("--dt", type=float, default=0.05, help="FEM step (s)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="write the deck's OUTPUTS channels (default: fairlead and anchor "
+                        "tensions) every step as Parquet with units")
     p.set_defaults(func=_dynamic)
 
     p = fsub.add_parser("stiffness", help="dynamic stiffness K(iw) under forced harmonic motion")
