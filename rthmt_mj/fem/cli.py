@@ -156,6 +156,20 @@ def _moordyn_bench(args, ours: dict) -> dict:
     return {"runs": runs, "segments_per_deck_line": counts.tolist()}
 
 
+def _quiet(func):
+    """No numpy RuntimeWarning streams: a non-finite result ends as the command's one error
+    line (FEMDivergence) instead."""
+    import functools
+    import warnings
+
+    @functools.wraps(func)
+    def run(args):
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return func(args)
+    return run
+
+
 def register(sub) -> None:
     fem = sub.add_parser("fem", help="mooring FEM on a MoorDyn deck (full scale)")
     fsub = fem.add_subparsers(dest="fem_command", required=True)
@@ -170,13 +184,13 @@ def register(sub) -> None:
 
     p = fsub.add_parser("statics", help="fairlead and anchor tensions at equilibrium")
     common(p)
-    p.set_defaults(func=_statics)
+    p.set_defaults(func=_quiet(_statics))
 
     p = fsub.add_parser("restoring", help="static restoring force against offset")
     common(p)
     p.add_argument("--axis", choices=["x", "y", "z"], default="x")
     p.add_argument("--offsets", default="-40:40:10", help="START:STOP:STEP (m) or a list")
-    p.set_defaults(func=_restoring)
+    p.set_defaults(func=_quiet(_restoring))
 
     p = fsub.add_parser("dynamic", help="prescribed ramped sine of all coupled points")
     common(p)
@@ -189,7 +203,7 @@ def register(sub) -> None:
     p.add_argument("--out", type=Path, default=None,
                    help="write the deck's OUTPUTS channels (default: fairlead and anchor "
                         "tensions) every step as Parquet with units")
-    p.set_defaults(func=_dynamic)
+    p.set_defaults(func=_quiet(_dynamic))
 
     p = fsub.add_parser("stiffness", help="dynamic stiffness K(iw) under forced harmonic motion")
     common(p)
@@ -201,7 +215,7 @@ def register(sub) -> None:
                    help="whole periods projected on sin and cos (>= 3)")
     p.add_argument("--dt", type=float, default=None,
                    help="FEM step (s); default T/200, at most 0.5 s")
-    p.set_defaults(func=_stiffness)
+    p.set_defaults(func=_quiet(_stiffness))
 
     p = fsub.add_parser("bench", help="real-time factor and step latency (optionally vs MoorDyn)")
     common(p)
@@ -211,4 +225,4 @@ def register(sub) -> None:
     p.add_argument("--amplitude", type=float, default=5.0)
     p.add_argument("--period", type=float, default=20.0)
     p.add_argument("--moordyn-dtm", type=float, nargs="+", default=[0.001, 0.002, 0.003])
-    p.set_defaults(func=_bench)
+    p.set_defaults(func=_quiet(_bench))

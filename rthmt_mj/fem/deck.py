@@ -138,6 +138,32 @@ POINT_KINDS = {"fixed": "fixed", "anchor": "fixed", "coupled": "coupled", "vesse
                "fairlead": "coupled", "free": "free", "connect": "free"}
 
 
+# Physical ranges of the deck's numbers [choice: an order of magnitude or more beyond any
+# mooring line or point in use, so only absurd input is refused; the bounds keep every product
+# the FEM forms (d^2, EA / L, m g L) finite]
+TYPE_RANGES = {"Diam": (0.0, 10.0), "Mass/m": (0.0, 1.0e5), "EA": (0.0, 1.0e13),
+               "BA/-zeta": (-100.0, 1.0e13), "EI": (0.0, 1.0e13), "Cd": (0.0, 100.0),
+               "Ca": (0.0, 100.0), "CdAx": (0.0, 100.0), "CaAx": (0.0, 100.0)}
+COORDINATE_LIMIT_M = 1.0e5  # 100 km
+POINT_RANGES = {"Mass": (0.0, 1.0e9), "Volume": (0.0, 1.0e7), "CdA": (0.0, 1.0e5),
+                "Ca": (0.0, 100.0)}
+# Segments: NumSegs above MAX_SEGMENTS per line (an element of 1.3 m on the 1340 m thesis
+# line, where 70 are converged) or MAX_ELEMENTS in all would make a step take seconds and
+# MoorDyn need a time step of microseconds; nobody's deck has them.
+MAX_SEGMENTS = 2000
+MAX_ELEMENTS = 50000
+LENGTH_LIMIT_M = 1.0e5
+# numeric OPTIONS: (low, high, low inclusive)
+OPTION_RANGES = {"wtrdpth": (0.0, 1.2e4, False), "dtm": (0.0, 10.0, False),
+                 "kbot": (0.0, 1.0e12, True), "cbot": (0.0, 1.0e12, True),
+                 "frictioncoefficient": (0.0, 10.0, True), "fricdamp": (0.0, 1.0e12, True),
+                 "statdynfricscale": (0.0, 100.0, True), "rho": (0.0, 1.0e5, False),
+                 "g": (0.0, 1.0e3, False), "currentheading": (-3600.0, 3600.0, True),
+                 "dtout": (0.0, 1.0e6, True), "tmaxic": (0.0, 1.0e6, True),
+                 "cdscaleic": (0.0, 1.0e6, True), "threshic": (0.0, 1.0, True),
+                 "dtic": (0.0, 1.0e3, True)}
+
+
 def _number(text: str, path: str, lineno: int, what: str) -> float:
     try:
         value = float(text)
@@ -240,6 +266,12 @@ def _type_row(deck: Deck, f: list[str], path: str, n: int) -> None:
     for value, col in ((diam, "Diam"), (mass, "Mass/m"), (ea, "EA")):
         if value <= 0:
             raise DeckError(path, n, f"{col} of line type '{name}' must be > 0")
+    for value, col in zip(num, ("Diam", "Mass/m", "EA", "BA/-zeta", "EI", "Cd", "Ca", "CdAx",
+                                "CaAx")):
+        low, high = TYPE_RANGES[col]
+        if not low <= value <= high:
+            raise DeckError(path, n, f"{col} of line type '{name}' is {value:g}, outside "
+                            f"{low:g}..{high:g}")
     deck.line_types[name] = LineType(name, diam, mass, ea, ba, cd, ca, cdax, caax)
 
 
@@ -263,6 +295,14 @@ def _point_row(deck: Deck, f: list[str], path: str, n: int) -> None:
                         "or BodyN")
     x, y, z, mass, vol, cda, ca = (_number(v, path, n, col) for v, col in zip(
         f[2:9], ("X", "Y", "Z", "Mass", "Volume", "CdA", "Ca")))
+    for value, col in ((x, "X"), (y, "Y"), (z, "Z")):
+        if abs(value) > COORDINATE_LIMIT_M:
+            raise DeckError(path, n, f"point {pid}: {col} = {value:g} m is beyond "
+                            f"{COORDINATE_LIMIT_M:g} m")
+    for value, col in ((mass, "Mass"), (vol, "Volume"), (cda, "CdA"), (ca, "Ca")):
+        low, high = POINT_RANGES[col]
+        if not low <= value <= high:
+            raise DeckError(path, n, f"point {pid}: {col} = {value:g} is outside {low:g}..{high:g}")
     if pid in deck.points:
         raise DeckError(path, n, f"point {pid} is defined twice")
     rel = None
@@ -301,10 +341,14 @@ def _line_row(deck: Deck, f: list[str], path: str, n: int) -> None:
     b = _int(f[3], path, n, "AttachB")
     length = _number(f[4], path, n, "UnstrLen")
     segs = _int(f[5], path, n, "NumSegs")
-    if length <= 0:
-        raise DeckError(path, n, f"line {lid}: UnstrLen must be > 0, got {length}")
-    if segs < 1:
-        raise DeckError(path, n, f"line {lid}: NumSegs must be >= 1, got {segs}")
+    if not 0 < length <= LENGTH_LIMIT_M:
+        raise DeckError(path, n, f"line {lid}: UnstrLen must be in (0, {LENGTH_LIMIT_M:g}] m, "
+                        f"got {length:g}")
+    if not 1 <= segs <= MAX_SEGMENTS:
+        raise DeckError(path, n, f"line {lid}: NumSegs must be 1..{MAX_SEGMENTS} (finer meshes "
+                        f"take seconds per step; 70 converge a 1340 m line), got {segs}")
+    if any(line.id == lid for line in deck.lines):
+        raise DeckError(path, n, f"line {lid} is defined twice")
     deck.lines.append(Line(lid, f[1], a, b, length, segs, n))
 
 
@@ -324,6 +368,13 @@ def _option_row(deck: Deck, f: list[str], path: str, n: int) -> None:
         if depths != sorted(depths):
             raise DeckError(path, n, "CurrentProfile depths must increase")
         deck.options[name] = pairs
+    elif name in OPTION_RANGES:
+        number = _number(value, path, n, f"option {f[1]}")
+        low, high, inclusive = OPTION_RANGES[name]
+        if not ((low <= number) if inclusive else (low < number)) or number > high:
+            raise DeckError(path, n, f"option {f[1]} = {number:g} is outside "
+                            f"{'[' if inclusive else '('}{low:g}, {high:g}]")
+        deck.options[name] = number
     else:
         try:
             deck.options[name] = float(value)
@@ -343,8 +394,60 @@ def _check(deck: Deck) -> None:
             if end not in deck.points:
                 raise DeckError(p, line.source_line, f"line {line.id}: point {end} is not "
                                 "defined in POINTS")
-    if "wtrdpth" in deck.options:
-        try:
-            float(deck.options["wtrdpth"])
-        except (TypeError, ValueError):
-            raise DeckError(p, None, "WtrDpth must be a number") from None
+    coupled = [pid for pid, pt in deck.points.items() if pt.kind == "coupled"]
+    if not coupled:
+        raise DeckError(p, None, "the deck has no Coupled point (or coupled body): nothing "
+                        "drives the lines")
+    for line in deck.lines:
+        a, b = deck.points[line.point_a], deck.points[line.point_b]
+        if a.kind == "coupled" and b.kind == "coupled":
+            raise DeckError(p, line.source_line, f"line {line.id} is coupled at both ends "
+                            f"(points {a.id} and {b.id}); one end must be an anchor or a free "
+                            "connection")
+        if line.point_a == line.point_b:
+            raise DeckError(p, line.source_line, f"line {line.id} starts and ends at point {a.id}")
+    total = sum(line.segments for line in deck.lines)
+    if total > MAX_ELEMENTS:
+        raise DeckError(p, None, f"{total} segments in all, more than {MAX_ELEMENTS}")
+    depth = deck.depth_m
+    if depth > 0:
+        for pt in deck.points.values():
+            if pt.position_m[2] < -depth - 1e-6:
+                what = "fairlead" if pt.kind == "coupled" else "point"
+                raise DeckError(p, pt.source_line, f"{what} {pt.id} is below the seabed "
+                                f"(Z = {pt.position_m[2]:g} m, WtrDpth {depth:g} m)")
+    _check_spans(deck)
+
+
+def _check_spans(deck: Deck) -> None:
+    """Each chain of lines between two non-free points must reach: a span more than 1.5 times
+    the unstretched length is a 50 % strain, beyond the break of any steel or fibre line."""
+    attached: dict[int, list[Line]] = {}
+    for line in deck.lines:
+        attached.setdefault(line.point_a, []).append(line)
+        attached.setdefault(line.point_b, []).append(line)
+    seen: set[int] = set()
+    for line in deck.lines:
+        if line.id in seen:
+            continue
+        # walk both ways through free points of degree 2
+        members, ends = [line], []
+        for start, nxt in ((line.point_a, line), (line.point_b, line)):
+            pid, cur = start, nxt
+            while deck.points[pid].kind == "free" and len(attached.get(pid, [])) == 2:
+                cur = next(l for l in attached[pid] if l is not cur)
+                if cur in members:
+                    break
+                members.append(cur)
+                pid = cur.point_b if cur.point_a == pid else cur.point_a
+            ends.append(pid)
+        seen.update(l.id for l in members)
+        if any(deck.points[e].kind == "free" for e in ends):
+            continue
+        length = sum(l.length_m for l in members)
+        span = math.dist(deck.points[ends[0]].position_m, deck.points[ends[1]].position_m)
+        if span > 1.5 * length:
+            raise DeckError(deck.path, line.source_line,
+                            f"line {line.id}: its {length:g} m of line span {span:g} m between "
+                            f"points {ends[0]} and {ends[1]} (a strain of "
+                            f"{span / length - 1:.0%}); check UnstrLen")
