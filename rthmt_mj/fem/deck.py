@@ -342,8 +342,8 @@ def _line_row(deck: Deck, f: list[str], path: str, n: int) -> None:
     length = _number(f[4], path, n, "UnstrLen")
     segs = _int(f[5], path, n, "NumSegs")
     if not 0 < length <= LENGTH_LIMIT_M:
-        raise DeckError(path, n, f"line {lid}: UnstrLen must be in (0, {LENGTH_LIMIT_M:g}] m, "
-                        f"got {length:g}")
+        raise DeckError(path, n, f"line {lid}: UnstrLen must be > 0 and at most "
+                        f"{LENGTH_LIMIT_M:g} m, got {length:g}")
     if not 1 <= segs <= MAX_SEGMENTS:
         raise DeckError(path, n, f"line {lid}: NumSegs must be 1..{MAX_SEGMENTS} (finer meshes "
                         f"take seconds per step; 70 converge a 1340 m line), got {segs}")
