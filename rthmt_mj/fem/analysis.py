@@ -25,9 +25,17 @@ def statics(deck: str, **mesh) -> dict:
             "coupled_force_N": ms.coupled_forces().reshape(-1, 3).tolist()}
 
 
-def restoring(deck: str, axis: str, offsets_m: list[float], **mesh) -> dict:
-    """Static force on all coupled points together, moved rigidly by each offset. Each offset
-    starts from the equilibrium of the previous one (continuation, offsets in order)."""
+def restoring(deck: str, axis: str, offsets_m: list[float], profiles: bool = True,
+              **mesh) -> dict:
+    """Static force on all coupled points together, moved rigidly by each offset, its slope
+    (the restoring stiffness), and per line the fairlead and anchor tensions, the grounded and
+    suspended lengths and the touchdown point (rthmt_mj.fem.profiles). Each offset starts from
+    the equilibrium of the previous one (continuation outwards from the offset nearest 0).
+
+    ``force_N``: (3 per offset) the lines' force on the coupled points; ``stiffness_N_per_m``:
+    -dF_axis/d offset by central differences of the curve (one-sided at its ends)."""
+    from .profiles import line_profile
+
     ms = _system(deck, **mesh)
     ms.initialize()
     x0 = ms.coupled_x0.reshape(-1, 3)
@@ -36,6 +44,7 @@ def restoring(deck: str, axis: str, offsets_m: list[float], **mesh) -> dict:
     # start the sweep at the offset nearest zero and go outwards both ways
     start = int(np.argmin(np.abs(np.asarray(offsets_m)[order])))
     forces: dict[int, list[float]] = {}
+    lines: dict[int, list[dict]] = {}
     state = (ms.X.copy(), ms.T.copy(), ms.F.copy())
     for sweep in (order[start:], order[:start][::-1]):
         ms.X, ms.T, ms.F = state[0].copy(), state[1].copy(), state[2].copy()
@@ -43,8 +52,27 @@ def restoring(deck: str, axis: str, offsets_m: list[float], **mesh) -> dict:
             x, _ = translate(x0, offsets_m[i], axis=k)
             f = ms.resolve_statics(x.ravel()).reshape(-1, 3).sum(axis=0)
             forces[int(i)] = f.tolist()
-    return {"offsets_m": [float(o) for o in offsets_m],
-            "force_N": [forces[i] for i in range(len(offsets_m))]}
+            if profiles:
+                lines[int(i)] = [line_profile(ms, n) for n in range(ms.n_lines)]
+    offsets = [float(o) for o in offsets_m]
+    f_axis = np.array([forces[i][k] for i in range(len(offsets))])
+    out = {"deck": str(deck), "axis": axis, "offsets_m": offsets,
+           "force_N": [forces[i] for i in range(len(offsets))],
+           "force_axis_N": f_axis.tolist()}
+    if len(offsets) >= 2:
+        srt = np.argsort(offsets)
+        slope = np.empty(len(offsets))
+        slope[srt] = -np.gradient(f_axis[srt], np.asarray(offsets)[srt])
+        out["stiffness_N_per_m"] = slope.tolist()
+    if profiles:
+        names = ("fairlead_tension_N", "anchor_tension_N", "grounded_length_m",
+                 "suspended_length_m", "touchdown_from_anchor_m")
+        out["lines"] = [{"line": n + 1, **{key: [lines[i][n][key] for i in range(len(offsets))]
+                                           for key in names}}
+                        for n in range(ms.n_lines)]
+        out["profiles_xyz_m"] = [[lines[i][n]["nodes_xyz_m"] for n in range(ms.n_lines)]
+                                 for i in range(len(offsets))]
+    return out
 
 
 def horizontal_equilibrium(fem: MooringSystem, tol_n: float = 100.0, step_m: float = 0.5,

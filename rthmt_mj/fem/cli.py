@@ -53,8 +53,31 @@ def _statics(args) -> int:
 def _restoring(args) -> int:
     from .analysis import restoring
 
-    _print(restoring(str(args.deck), args.axis, parse_offsets(args.offsets), **_mesh(args)),
-           args.json)
+    offsets = parse_offsets(args.offsets)
+    if not offsets or len(offsets) > 1000:
+        raise RthmtError(f"--offsets: give 1 to 1000 offsets, got {len(offsets)}")
+    result = restoring(str(args.deck), args.axis, offsets, **_mesh(args))
+    if args.plot is not None:
+        from .plots import restoring_plot
+
+        result["plot"] = str(restoring_plot(result, args.plot))
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    ax = args.axis
+    print(f"restoring of {args.deck} along {ax} (full scale)")
+    print(f"{'offset_m':>9} {'F' + ax + '_kN':>10} {'stiffness_kN_per_m':>19}  "
+          "per line: fairlead / anchor tension (kN), suspended length (m), touchdown (m)")
+    stiff = result.get("stiffness_N_per_m", [float("nan")] * len(offsets))
+    for i, o in enumerate(result["offsets_m"]):
+        per = "  ".join(
+            f"L{ln['line']}: {ln['fairlead_tension_N'][i] / 1e3:.0f}/{ln['anchor_tension_N'][i] / 1e3:.0f}"
+            f" {ln['suspended_length_m'][i]:.0f}"
+            f" {ln['touchdown_from_anchor_m'][i] if ln['touchdown_from_anchor_m'][i] is not None else float('nan'):.0f}"
+            for ln in result["lines"])
+        print(f"{o:9.3g} {result['force_axis_N'][i] / 1e3:10.1f} {stiff[i] / 1e3:19.2f}  {per}")
+    if "plot" in result:
+        print(f"plot: {result['plot']}")
     return 0
 
 
@@ -96,6 +119,13 @@ def _stiffness(args) -> int:
 
 def _bench(args) -> int:
     from . import analysis
+
+    if args.vs_moordyn:
+        import importlib.util
+
+        if importlib.util.find_spec("moordyn") is None:
+            raise RthmtError("--vs-moordyn needs MoorDyn's Python package, which is not "
+                             "installed: pip install moordyn (or pip install -e '.[test]')")
 
     ours = analysis.bench(str(args.deck), args.duration, args.dt, args.amplitude, args.period,
                           **_mesh(args))
@@ -190,6 +220,8 @@ def register(sub) -> None:
     common(p)
     p.add_argument("--axis", choices=["x", "y", "z"], default="x")
     p.add_argument("--offsets", default="-40:40:10", help="START:STOP:STEP (m) or a list")
+    p.add_argument("--plot", type=Path, default=None,
+                   help="force/stiffness against offset and the line profiles (.png/.svg/.pdf)")
     p.set_defaults(func=_quiet(_restoring))
 
     p = fsub.add_parser("dynamic", help="prescribed ramped sine of all coupled points")
