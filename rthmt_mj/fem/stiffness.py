@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from ..errors import RthmtError
-from .system import MooringSystem
+from .system import Integration, MooringSystem
 
 AXES = {"x": 0, "y": 1, "z": 2}
 # FEM step [assumption: T/200 with the exact end-of-step path. Measured on the 2-line deck: at
@@ -30,6 +30,11 @@ AXES = {"x": 0, "y": 1, "z": 2}
 # by 0.001 % and 0.01 deg]; capped at 0.5 s
 STEPS_PER_PERIOD = 200
 MAX_DT_S = 0.5
+# Newton's velocity error bound [measured: with the default position tolerance alone (1e-5 m)
+# the velocity error gamma/(beta dt) 1e-5 is 4e-3 m/s at T = 1 s (dt 5 ms), inside the seabed
+# friction's creep branch (v0 = 0.01 m/s), and |K| at T = 1 s, A = 0.1 m comes out 7 % below
+# MoorDyn's; with 1e-4 m/s it is within 0.2 %]
+VELOCITY_TOLERANCE_M_PER_S = 1e-4
 
 
 def ramped_sine(t: float, amplitude_m: float, omega: float, ramp_s: float) -> tuple[float, float]:
@@ -88,10 +93,13 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
                       elements_per_line: int | None = None, segments_scale: float | None = None,
                       ramp_periods: int = 3, settle_periods: int = 1, measure_periods: int = 3,
                       dt_s: float | None = None, friction: bool = True,
-                      system: MooringSystem | None = None) -> dict:
+                      system: MooringSystem | None = None,
+                      velocity_tolerance_m_per_s: float = VELOCITY_TOLERANCE_M_PER_S) -> dict:
     """K(iw) = k_real + i k_imag of the deck's coupled points moved together along ``axis``
     (full scale, N/m), one entry per period in ``periods_s``. Each period starts from the
-    static equilibrium. ``dt_s`` None: T/200, at most 0.5 s."""
+    static equilibrium. ``dt_s`` None: T/200, at most 0.5 s. Newton is converged on the
+    velocity too (``velocity_tolerance_m_per_s``, see VELOCITY_TOLERANCE_M_PER_S); a given
+    ``system`` keeps its own integration settings."""
     periods = [float(p) for p in periods_s]
     _check(periods, float(amplitude_m), axis)
     k = AXES[axis]
@@ -101,7 +109,10 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
             mesh["elements_per_line"] = int(elements_per_line)
         if segments_scale:
             mesh["segments_scale"] = float(segments_scale)
-        system = MooringSystem.from_moordyn(str(deck_path), friction=friction, **mesh)
+        system = MooringSystem.from_moordyn(
+            str(deck_path), friction=friction, **mesh,
+            integration=Integration(velocity_tolerance_m_per_s=velocity_tolerance_m_per_s,
+                                    max_iterations=60))
     ms = system
     ms.initialize()
     x0 = ms.coupled_x0.reshape(-1, 3).copy()
