@@ -15,6 +15,9 @@ import tempfile
 from ..errors import RthmtError
 
 
+MAX_COUPLING_DT_S = 0.05  # s, largest step MoorDyn's coupled points are driven with
+
+
 def run(task: dict, timeout_s: float = 600.0) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out.json")
@@ -118,7 +121,11 @@ def _stiffness_child(task: dict) -> dict:
             out["force0_N"] = [list(moordyn.GetPointForce(p)) for p in coupled]
             out["fairlead_tension0_N"] = [float(np.linalg.norm(f)) for f in out["force0_N"]]
         omega = 2 * math.pi / period
-        dt, n_before, n_measure = schedule(period, task.get("dt_s"), task["ramp_periods"],
+        # coupling step: MoorDyn's force depends on it at long periods (measured at T = 100 s:
+        # |K| 3 % higher with 0.5 s steps than with 0.05 s), so it is capped
+        target = task.get("dt_s") or min(period / 200, task.get("max_coupling_dt_s",
+                                                                 MAX_COUPLING_DT_S))
+        dt, n_before, n_measure = schedule(period, target, task["ramp_periods"],
                                            task["settle_periods"], task["measure_periods"])
         ramp_s = task["ramp_periods"] * period
         t_keep, f_keep = [], []
