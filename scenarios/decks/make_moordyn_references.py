@@ -16,6 +16,8 @@ convergence checks beside the numbers:
 * friction: the decks set FricDamp so that MoorDyn's friction law is ours (see
   make_asgard_decks.py); ``no_friction`` holds MoorDyn without FrictionCoefficient at amplitude
   1 m, to show what friction does in both models;
+* coupling step: MoorDyn is driven with steps of min(T/200, 0.05 s) (moordyn_ref): with
+  T/200 up to 0.5 s its |K| at T = 100 s comes out 3 % higher (9.98e4 against 9.67e4 N/m);
 * t = 0: MoorDyn's coupled forces after its initial-condition solve beside ours from statics
   (``statics_check``): MoorDyn's IC solver can fail silently.
 """
