@@ -34,25 +34,42 @@ def merge() -> None:
     path = ROOT / "tests" / "reference" / "moordyn_stiffness_asgard_b_2line.json"
     ref = json.loads(path.read_text())
     keys = ("k_real_N_per_m", "k_imag_N_per_m", "k_abs_N_per_m", "phase_deg", "dt_s")
+    patched = []
     for amp, entry in ref["moordyn"].items():
-        patch = json.loads(Path(f"/tmp/patch_{float(amp):.1f}.json").read_text())
+        source = Path(f"/tmp/patch_{float(amp):.1f}.json")
+        if not source.exists():
+            continue
+        patched.append(amp)
+        patch = json.loads(source.read_text())
         for j, period in enumerate(patch["period_s"]):
             i = entry["period_s"].index(period)
             for k in keys:
                 entry[k][i] = patch[k][j]
-    mesh = json.loads(Path("/tmp/patch_mesh2.json").read_text())
+    mesh_path = Path("/tmp/patch_mesh2.json")
     mc = ref["mesh_check"]
+    if not mesh_path.exists():
+        mesh_path = None
+    mesh = json.loads(mesh_path.read_text()) if mesh_path else {"k_abs_N_per_m": [None],
+                                                                 "phase_deg": [None]}
     i = mc["periods_s"].index(100.0)
-    mc["k_abs_N_per_m"][i] = mesh["k_abs_N_per_m"][0]
-    mc["phase_deg"][i] = mesh["phase_deg"][0]
+    if mesh_path is None:  # not recomputed: drop the 0.5 s-coupling value
+        for k in ("k_abs_N_per_m", "phase_deg"):
+            del mc[k][i]
+        del mc["periods_s"][i]
+    else:
+        mc["k_abs_N_per_m"][i] = mesh["k_abs_N_per_m"][0]
+        mc["phase_deg"][i] = mesh["phase_deg"][0]
     mc["dtM_s"] = {"1": mc["dtM_s"], "10": mc["dtM_s"], "100": m.DTM_S}
+    ref["long_periods_recomputed_for_amplitudes_m"] = patched
     fine = ref["moordyn"]["1"]
     own = [fine["k_abs_N_per_m"][fine["period_s"].index(p)] for p in mc["periods_s"]]
     own_ph = [fine["phase_deg"][fine["period_s"].index(p)] for p in mc["periods_s"]]
     mc["max_rel_change_abs_K"] = max(abs(a - b) / b for a, b in zip(mc["k_abs_N_per_m"], own))
     mc["max_change_phase_deg"] = max(abs(a - b) for a, b in zip(mc["phase_deg"], own_ph))
-    ref["coupling_step"] = ("MoorDyn driven with steps of min(T/200, 0.05 s); the periods of "
-                            "30 s and more recomputed so by scenarios/decks/patch_long_periods.py")
+    ref["coupling_step"] = ("MoorDyn driven with steps of min(T/200, 0.05 s) where listed in "
+                            "long_periods_recomputed_for_amplitudes_m (periods of 30 s and more "
+                            "recomputed by scenarios/decks/patch_long_periods.py); elsewhere "
+                            "T/200 up to 0.5 s")
     path.write_text(json.dumps(ref, indent=1) + "\n")
     print("merged into", path)
 
