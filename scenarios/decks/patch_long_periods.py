@@ -59,7 +59,8 @@ def merge() -> None:
     else:
         mc["k_abs_N_per_m"][i] = mesh["k_abs_N_per_m"][0]
         mc["phase_deg"][i] = mesh["phase_deg"][0]
-    mc["dtM_s"] = {"1": mc["dtM_s"], "10": mc["dtM_s"], "100": m.DTM_S}
+    if not isinstance(mc["dtM_s"], dict):
+        mc["dtM_s"] = {"1": mc["dtM_s"], "10": mc["dtM_s"], "100": m.DTM_S}
     ref["long_periods_recomputed_for_amplitudes_m"] = patched
     fine = ref["moordyn"]["1"]
     own = [fine["k_abs_N_per_m"][fine["period_s"].index(p)] for p in mc["periods_s"]]
