@@ -53,8 +53,31 @@ def _statics(args) -> int:
 def _restoring(args) -> int:
     from .analysis import restoring
 
-    _print(restoring(str(args.deck), args.axis, parse_offsets(args.offsets), **_mesh(args)),
-           args.json)
+    offsets = parse_offsets(args.offsets)
+    if not offsets or len(offsets) > 1000:
+        raise RthmtError(f"--offsets: give 1 to 1000 offsets, got {len(offsets)}")
+    result = restoring(str(args.deck), args.axis, offsets, **_mesh(args))
+    if args.plot is not None:
+        from .plots import restoring_plot
+
+        result["plot"] = str(restoring_plot(result, args.plot))
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    ax = args.axis
+    print(f"restoring of {args.deck} along {ax} (full scale)")
+    print(f"{'offset_m':>9} {'F' + ax + '_kN':>10} {'stiffness_kN_per_m':>19}  "
+          "per line: fairlead / anchor tension (kN), suspended length (m), touchdown (m)")
+    stiff = result.get("stiffness_N_per_m", [float("nan")] * len(offsets))
+    for i, o in enumerate(result["offsets_m"]):
+        per = "  ".join(
+            f"L{ln['line']}: {ln['fairlead_tension_N'][i] / 1e3:.0f}/{ln['anchor_tension_N'][i] / 1e3:.0f}"
+            f" {ln['suspended_length_m'][i]:.0f}"
+            f" {ln['touchdown_from_anchor_m'][i] if ln['touchdown_from_anchor_m'][i] is not None else float('nan'):.0f}"
+            for ln in result["lines"])
+        print(f"{o:9.3g} {result['force_axis_N'][i] / 1e3:10.1f} {stiff[i] / 1e3:19.2f}  {per}")
+    if "plot" in result:
+        print(f"plot: {result['plot']}")
     return 0
 
 
@@ -63,13 +86,46 @@ def _dynamic(args) -> int:
 
     if args.duration < 2 * args.period:
         raise RthmtError("--duration must cover at least two periods")
+    if args.out is not None and args.out.suffix.lower() != ".parquet":
+        raise RthmtError(f"--out {args.out}: the time series is written as Parquet (.parquet)")
+    if args.out is not None and not args.out.parent.is_dir():
+        raise RthmtError(f"--out {args.out}: folder {args.out.parent} does not exist")
     _print(dynamic(str(args.deck), args.axis, args.amplitude, args.period, args.ramp,
-                   args.duration, args.dt, **_mesh(args)), args.json)
+                   args.duration, args.dt, out_path=args.out, **_mesh(args)), args.json)
+    return 0
+
+
+def _stiffness(args) -> int:
+    from .stiffness import dynamic_stiffness, magnitude_phase
+
+    result = dynamic_stiffness(str(args.deck), args.periods, args.amplitude, args.axis,
+                               elements_per_line=args.elements_per_line,
+                               segments_scale=args.segments_scale,
+                               ramp_periods=args.ramp_periods,
+                               measure_periods=args.measure_periods, dt_s=args.dt)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    mag, phase = magnitude_phase(result["k_real_N_per_m"], result["k_imag_N_per_m"])
+    print(f"dynamic stiffness of {args.deck} along {args.axis}, amplitude {args.amplitude} m "
+          f"({result['elements']} elements, full scale)")
+    print(f"{'period_s':>9} {'k_real_N_per_m':>15} {'k_imag_N_per_m':>15} {'|K|_N_per_m':>13} "
+          f"{'phase_deg':>9}")
+    for p, kr, ki, m, ph in zip(result["period_s"], result["k_real_N_per_m"],
+                                result["k_imag_N_per_m"], mag, phase):
+        print(f"{p:9.3g} {kr:15.5g} {ki:15.5g} {m:13.5g} {ph:9.2f}")
     return 0
 
 
 def _bench(args) -> int:
     from . import analysis
+
+    if args.vs_moordyn:
+        import importlib.util
+
+        if importlib.util.find_spec("moordyn") is None:
+            raise RthmtError("--vs-moordyn needs MoorDyn's Python package, which is not "
+                             "installed: pip install moordyn (or pip install -e '.[test]')")
 
     ours = analysis.bench(str(args.deck), args.duration, args.dt, args.amplitude, args.period,
                           **_mesh(args))
@@ -130,6 +186,20 @@ def _moordyn_bench(args, ours: dict) -> dict:
     return {"runs": runs, "segments_per_deck_line": counts.tolist()}
 
 
+def _quiet(func):
+    """No numpy RuntimeWarning streams: a non-finite result ends as the command's one error
+    line (FEMDivergence) instead."""
+    import functools
+    import warnings
+
+    @functools.wraps(func)
+    def run(args):
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return func(args)
+    return run
+
+
 def register(sub) -> None:
     fem = sub.add_parser("fem", help="mooring FEM on a MoorDyn deck (full scale)")
     fsub = fem.add_subparsers(dest="fem_command", required=True)
@@ -144,13 +214,15 @@ def register(sub) -> None:
 
     p = fsub.add_parser("statics", help="fairlead and anchor tensions at equilibrium")
     common(p)
-    p.set_defaults(func=_statics)
+    p.set_defaults(func=_quiet(_statics))
 
     p = fsub.add_parser("restoring", help="static restoring force against offset")
     common(p)
     p.add_argument("--axis", choices=["x", "y", "z"], default="x")
     p.add_argument("--offsets", default="-40:40:10", help="START:STOP:STEP (m) or a list")
-    p.set_defaults(func=_restoring)
+    p.add_argument("--plot", type=Path, default=None,
+                   help="force/stiffness against offset and the line profiles (.png/.svg/.pdf)")
+    p.set_defaults(func=_quiet(_restoring))
 
     p = fsub.add_parser("dynamic", help="prescribed ramped sine of all coupled points")
     common(p)
@@ -160,7 +232,22 @@ def register(sub) -> None:
     p.add_argument("--ramp", type=float, default=0.0, help="s")
     p.add_argument("--duration", type=float, required=True, help="s")
     p.add_argument("--dt", type=float, default=0.05, help="FEM step (s)")
-    p.set_defaults(func=_dynamic)
+    p.add_argument("--out", type=Path, default=None,
+                   help="write the deck's OUTPUTS channels (default: fairlead and anchor "
+                        "tensions) every step as Parquet with units")
+    p.set_defaults(func=_quiet(_dynamic))
+
+    p = fsub.add_parser("stiffness", help="dynamic stiffness K(iw) under forced harmonic motion")
+    common(p)
+    p.add_argument("--axis", choices=["x", "y", "z"], default="x")
+    p.add_argument("--periods", type=float, nargs="+", required=True, help="full-scale periods (s)")
+    p.add_argument("--amplitude", type=float, required=True, help="motion amplitude (m)")
+    p.add_argument("--ramp-periods", type=int, default=3, help="smooth ramp, periods (>= 3)")
+    p.add_argument("--measure-periods", type=int, default=3,
+                   help="whole periods projected on sin and cos (>= 3)")
+    p.add_argument("--dt", type=float, default=None,
+                   help="FEM step (s); default T/200, at most 0.5 s")
+    p.set_defaults(func=_quiet(_stiffness))
 
     p = fsub.add_parser("bench", help="real-time factor and step latency (optionally vs MoorDyn)")
     common(p)
@@ -170,4 +257,4 @@ def register(sub) -> None:
     p.add_argument("--amplitude", type=float, default=5.0)
     p.add_argument("--period", type=float, default=20.0)
     p.add_argument("--moordyn-dtm", type=float, nargs="+", default=[0.001, 0.002, 0.003])
-    p.set_defaults(func=_bench)
+    p.set_defaults(func=_quiet(_bench))

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RthmtError
+from .bodies import BodyCoupling
 from .banded import DIAG, BandedAssembler, SolverError, factor, solve
 from .kernels import lagged_state, residual_jacobian
 from .catenary import solve_catenary
@@ -42,6 +43,14 @@ def translate(x0: np.ndarray, offset, velocity=0.0, axis: int = 0):
     return x, v
 
 
+# Dynamic-relaxation fallback of the statics [assumption: mass-proportional damping 0.3 /s is
+# near critical for the slowest line modes (periods of 20-60 s); 0.2 s steps (implicit, so
+# stable); 900 s simulated is some 40 e-folds of the faster modes]
+RELAX_DAMPING_PER_S = 0.3
+RELAX_STEP_S = 0.2
+RELAX_DURATION_S = 900.0
+
+
 class FEMDivergence(RthmtError):
     """Newton did not converge, or the state became non-finite."""
 
@@ -51,10 +60,16 @@ class Integration:
     beta: float = 1 / 3.9
     gamma: float = 0.505
     tolerance_m: float = 1e-5  # Newton correction, 0.01 mm
+    # and on the velocity that correction implies, gamma / (beta dt) * dx: at small steps a
+    # 1e-5 m correction is a large velocity error (0.02 m/s at dt = 1 ms), which corrupts the
+    # seabed friction's creep branch (below 0.01 m/s; tests/test_fem_seabed_friction.py).
+    # Off by default [choice: at the loop's step (0.004 s model, about 0.03 s full scale) the
+    # error is below 1e-3 m/s and the extra iterations would slow the 1 ms loop]
+    velocity_tolerance_m_per_s: float = math.inf
     max_iterations: int = 20
 
 
-class MooringSystem:
+class MooringSystem(BodyCoupling):
     def __init__(self, deck: Deck, segments_scale: float = 1.0, elements_per_line: int | None = None,
                  integration: Integration = Integration(), friction: bool = True,
                  rayleigh_mass_per_s: float = 0.0, rayleigh_stiffness_s: float = 0.0):
@@ -85,6 +100,7 @@ class MooringSystem:
         self.iterations_last = 0
         self.substeps_taken = 0  # steps that were split for Newton's sake
         self._setup_kernel()
+        self._setup_bodies()
 
     def _setup_kernel(self) -> None:
         ev, m, env = self.evaluator, self.mesh, self.env
@@ -269,11 +285,58 @@ class MooringSystem:
         self.F = F
         self.statics_residual_n = res
 
+    def relax(self, duration_s: float = RELAX_DURATION_S, dt_s: float = RELAX_STEP_S,
+              damping_per_s: float = RELAX_DAMPING_PER_S, tolerance_n: float = 1.0) -> float:
+        """Dynamic relaxation, as MoorDyn's initial-condition solver: the lines' own dynamics
+        with the coupled points held, mass-proportional damping ``damping_per_s`` and no seabed
+        friction (statics has none), from the present positions until the static residual (N,
+        2-norm over the free nodes) is below ``tolerance_n`` or ``duration_s`` has passed.
+        Returns the residual. It does not get stuck where Newton does: at a slack element at
+        the touchdown of a coarse mesh, or a line lying slack on the seabed."""
+        args = list(self._kernel_args)
+        saved = self._kernel_args
+        args[-5] = 0.0  # friction coefficient
+        args[-3] = damping_per_s  # Rayleigh mass damping
+        self._kernel_args = tuple(args)
+        x = np.concatenate([self.X[nodes[0]] for nodes in self.mesh.coupled_nodes])
+        v = np.zeros_like(x)
+        self.V[:] = 0.0
+        self.A[:] = 0.0
+        zeros = np.zeros_like(self.V)
+        res = math.inf
+        try:
+            t = 0.0
+            for i in range(int(math.ceil(duration_s / dt_s))):
+                self.step(x, v, t, dt_s)
+                t += dt_s
+                if i % 10 == 9:
+                    F, _, _ = self.evaluator.evaluate(self.X, zeros, jacobian=False)
+                    res = float(np.linalg.norm(F[self.free]))
+                    if not math.isfinite(res) or res < tolerance_n:
+                        break
+        finally:
+            self._kernel_args = saved
+            self.V[:] = 0.0
+            self.A[:] = 0.0
+            self.time_s = 0.0
+        return res
+
     def initialize(self, x_coupled=None) -> np.ndarray:
-        """Static equilibrium with the coupled points at ``x_coupled`` (default: the deck's)."""
+        """Static equilibrium with the coupled points at ``x_coupled`` (default: the deck's).
+        Newton from a catenary start; where Newton fails, dynamic relaxation from that start
+        and Newton again from where the relaxation ends."""
         self._set_coupled(self.coupled_x0 if x_coupled is None else x_coupled)
         self._catenary_start()
-        self.solve_statics()
+        start = self.X.copy()
+        try:
+            self.solve_statics()
+        except FEMDivergence as first:
+            self.X = start
+            try:
+                self.relax()
+                self.solve_statics()
+            except FEMDivergence as exc:
+                raise FEMDivergence(f"{first}; after dynamic relaxation: {exc}") from None
         self.V[:] = 0.0
         self.A[:] = 0.0
         self.time_s = 0.0
@@ -349,7 +412,7 @@ class MooringSystem:
             step_size = float(np.abs(dx).max())
             if not math.isfinite(step_size):
                 break
-            if step_size < it.tolerance_m:
+            if step_size < it.tolerance_m and step_size * cg < it.velocity_tolerance_m_per_s:
                 # this iterate is within tolerance of the solution: keep it, with the forces
                 # just evaluated for it
                 converged = True
