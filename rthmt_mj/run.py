@@ -158,7 +158,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
                 metrics = runner(scenario, run)
             summary["metrics"] = metrics
             summary["outcome"] = metrics.get("outcome", "completed")
-            for key in ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
+            for key in ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct",
                         "link_delay_ms", "damping_ratio"):
                 if key in metrics:
                     summary[key] = metrics[key]

@@ -1,9 +1,20 @@
-"""Evaluation criteria in the spirit of the virtual RTHS benchmark (Silva et al., 2020).
+"""Evaluation criteria as the virtual RTHS benchmark defines them (Silva et al., 2020).
 
-J1: delay (ms) between commanded and achieved spring force, peak of their cross-correlation.
-J2: RMS force-tracking error over RMS command.  J3: peak error over peak command.
-J4: RMS surge error against the numerical reference over the reference's RMS.
-J5: peak surge error over the reference's peak.
+The *desired* force is the mooring force for the carriage's actual motion: after the run a
+fresh FEM is driven along the recorded surge (rthmt_mj.loop.reference.desired_force). The
+*achieved* force is what the rig measures: the force rings combined as SurgeForce combines
+them (the right ring less the environmental drive's share, less the left ring). Over one
+window (after the start ramp, up to a trip):
+
+* J1 (ms): the lag of achieved behind desired at the peak of their cross-correlation;
+* J2 (%): std(achieved - desired) / std(desired);
+* J3 (%): max |achieved - desired| / max |desired|;
+* J4 (%): std(surge - reference) / std(reference), the numerical reference's surge;
+* J5 (%): max |surge - reference| / max |reference| (surge from the encoder's zero).
+
+No signal is shifted, filtered or chosen for a compensator: a compensator shows its worth on
+these numbers or not at all. The PLC's command against the springs' force (what the loop
+tracked before this benchmark) is kept as a diagnostic, ``command_spring_*``.
 """
 from __future__ import annotations
 
@@ -13,29 +24,50 @@ import numpy as np
 
 from ..experiments.metrics import lag_ms
 
+KEYS = ("J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct")
+MAX_LAG_S = 0.2  # J1's search window: ten times the thesis' 8-20 ms loop delays
 
-def tracking(command: np.ndarray, achieved: np.ndarray, dt_s: float) -> dict:
-    err = achieved - command
-    cmd = command - command.mean()
+
+def _lag(desired: np.ndarray, achieved: np.ndarray, dt_s: float) -> float | None:
+    if len(desired) <= int(round(MAX_LAG_S / dt_s)) + 10 or np.std(desired) == 0:
+        return None
+    return lag_ms(desired, achieved, dt_s, max_lag_s=MAX_LAG_S)
+
+
+def tracking(desired: np.ndarray, achieved: np.ndarray, dt_s: float) -> dict:
+    """J1 (ms), J2 and J3 (%) of ``achieved`` against ``desired`` (same samples)."""
+    err = achieved - desired
+    sd = float(np.std(desired))
+    peak = float(np.abs(desired).max()) if len(desired) else 0.0
+    return {"J1_ms": _lag(desired, achieved, dt_s),
+            "J2_pct": 100.0 * float(np.std(err)) / sd if sd > 0 else None,
+            "J3_pct": 100.0 * float(np.abs(err).max()) / peak if peak > 0 else None}
+
+
+def command_spring_diagnostics(command: np.ndarray, spring: np.ndarray, dt_s: float) -> dict:
+    """The PLC's force command (the FEM's force as it arrived) against the springs' force on
+    the carriage: how well the mooring drive follows its command, link delay excluded. A
+    diagnostic, not a benchmark criterion: the command is not the desired force."""
+    err = spring - command
     rms = float(np.sqrt(np.mean(command ** 2)))
-    out = {"J2": float(np.sqrt(np.mean(err ** 2)) / rms) if rms > 0 else float("nan"),
-           "J3": float(np.abs(err).max() / np.abs(command).max()) if np.abs(command).max() > 0
-           else float("nan")}
-    if len(cmd) > 500 and np.std(cmd) > 0:
-        out["J1_ms"] = lag_ms(command, achieved, dt_s, max_lag_s=0.2)
-    else:
-        out["J1_ms"] = float("nan")
-    return out
+    peak = float(np.abs(command).max()) if len(command) else 0.0
+    return {"command_spring_lag_ms": _lag(command, spring, dt_s),
+            "command_spring_rms_error_ratio": float(np.sqrt(np.mean(err ** 2))) / rms
+            if rms > 0 else None,
+            "command_spring_peak_error_ratio": float(np.abs(err).max()) / peak
+            if peak > 0 else None}
 
 
 def response(surge: np.ndarray, reference: np.ndarray) -> dict:
+    """J4 and J5 (%) of the surge against the numerical reference (same samples)."""
     n = min(len(surge), len(reference))
     s, r = surge[:n], reference[:n]
     err = s - r
-    rr = float(np.sqrt(np.mean(r ** 2)))
-    return {"J4": float(np.sqrt(np.mean(err ** 2)) / rr) if rr > 0 else float("nan"),
-            "J5": float(np.abs(err).max() / np.abs(r).max()) if np.abs(r).max() > 0
-            else float("nan")}
+    sd = float(np.std(r))
+    peak = float(np.abs(r).max()) if n else 0.0
+    return {"J4_pct": 100.0 * float(np.std(err)) / sd if sd > 0 else None,
+            "J5_pct": 100.0 * float(np.abs(err).max()) / peak if peak > 0 else None}
+
 
 
 def hold_lengths(values: np.ndarray) -> np.ndarray:

@@ -120,3 +120,50 @@ def simulate_2d(fem: MooringSystem, x0: np.ndarray, masses_kg: tuple[float, floa
             pos[axis], vel[axis] = floaters[axis].step(float(force[axis]) + env, dt_s)
         out[k] = pos
     return out
+
+
+def desired_force(fem, t_s: np.ndarray, x_m: np.ndarray, start_s: float, step_s: float,
+                  scales: Scales = RIG, x0_coupled: np.ndarray | None = None,
+                  axes: tuple[int, ...] = (0,)) -> np.ndarray:
+    """The benchmark's desired force (model scale, N, per sample of ``t_s``): a fresh FEM
+    ``fem``, in static equilibrium at the recorded position at ``start_s`` (where the run's
+    FEM started), driven along the recorded motion ``x_m`` (model scale, (n,) or (n, len(axes)))
+    at its own step ``step_s`` (model time; full scale inside), with no link: each step
+    moves the coupled points from the recorded position at its start to the one at its end.
+    Between steps the force is interpolated linearly; NaN before ``start_s``.
+
+    Returns (n,) for one axis, (n, len(axes)) otherwise."""
+    x = np.asarray(x_m, float).reshape(len(t_s), -1)
+    x0 = (fem.coupled_x0 if x0_coupled is None else x0_coupled).reshape(-1, 3).copy()
+    i0 = int(np.searchsorted(t_s, start_s - 1e-9))
+    n_steps = int(np.ceil((t_s[-1] - t_s[i0]) / step_s - 1e-9))  # past the end: held there
+    grid = t_s[i0] + step_s * np.arange(n_steps + 1)
+    pos = np.column_stack([np.interp(grid, t_s, x[:, a]) for a in range(x.shape[1])])
+    h_full = scales.time_to_full(step_s)
+
+    def coupled(p, v=None):
+        c = x0.copy()
+        for j, axis in enumerate(axes):
+            c[:, axis] += scales.length_to_full(p[j])
+        vel = np.zeros_like(c)
+        if v is not None:
+            for j, axis in enumerate(axes):
+                vel[:, axis] = scales.velocity_to_full(v[j])
+        return c, vel
+
+    c, _ = coupled(pos[0])
+    f = fem.initialize(c.ravel()).reshape(-1, 3)
+    forces = np.empty((n_steps + 1, len(axes)))
+    forces[0] = [f[:, a].sum() for a in axes]
+    t_full = 0.0
+    for i in range(n_steps):
+        v = (pos[i + 1] - pos[i]) / step_s
+        c, vel = coupled(pos[i], v)
+        f = fem.step(c.ravel(), vel.ravel(), t_full, h_full).reshape(-1, 3)
+        t_full += h_full
+        forces[i + 1] = [f[:, a].sum() for a in axes]
+    out = np.full((len(t_s), len(axes)), np.nan)
+    keep = (t_s >= grid[0]) & (t_s <= grid[-1])
+    for j in range(len(axes)):
+        out[keep, j] = scales.force_to_model(1.0) * np.interp(t_s[keep], grid, forces[:, j])
+    return out[:, 0] if len(axes) == 1 else out

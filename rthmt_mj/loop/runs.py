@@ -13,11 +13,25 @@ from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
 from .hybrid import CHANNELS, HybridRun, deck_path
-from .reference import FloatingHull, PointMass, simulate
+from .reference import FloatingHull, PointMass, desired_force, simulate
 
 
 def _columns(table) -> dict:
     return {k: table.column(k).to_numpy() for k in table.column_names}
+
+
+def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int) -> np.ndarray:
+    """The benchmark's desired force for the first ``stop_i`` samples (NaN before the FEM
+    started): a fresh FEM of the run's deck and mesh along the carriage's true position,
+    put in the encoder's frame (the FEM's surge is the encoder's, zeroed at start-up)."""
+    t = data["t_s"][:stop_i]
+    x = data["carriage_position_m"][:stop_i]
+    i0 = int(np.searchsorted(t, start_s - 1e-9))
+    offset = float(np.median(x[i0:] - data["surge_m"][i0:stop_i]))
+    fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
+                                     friction=s.fem.seabed_friction)
+    return desired_force(fem, t, x - offset, start_s, s.link.step_s / s.link.substeps,
+                         for_scenario(s))
 
 
 def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
@@ -31,24 +45,22 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     end = result.trip_time_s if result.trip_time_s is not None else t[-1]
     window = (t >= ramp_end) & (t <= end)
     if window.sum() > 1000:
-        # the force wanted now is the FEM's force for the carriage's present motion; with
-        # delay compensation the FEM sees the surge predicted delay_compensation_s ahead, so
-        # its force is that many cycles early (a time shift, for a time-invariant FEM)
-        command = data["force_command_n"]
-        if s.rthmt.delay_compensation:
-            from .plc_setup import delay_compensation_horizon_s
-
-            shift = int(round(delay_compensation_horizon_s(s) / dt))
-            if shift:
-                command = np.concatenate([np.full(shift, command[0]), command[:-shift]])
-        m.update(criteria.tracking(command[window], data["force_achieved_n"][window], dt))
+        # the benchmark (Silva et al. 2020): achieved = the force rings as SurgeForce combines
+        # them, desired = a fresh FEM driven along the carriage's recorded motion
+        m.update(criteria.command_spring_diagnostics(data["force_command_n"][window],
+                                                     data["force_achieved_n"][window], dt))
+        stop_i = int(np.searchsorted(t, end, side="right"))
+        desired = desired_series(s, data, result.start_time_s + dt, stop_i)
+        data["force_desired_n"] = np.concatenate([desired, np.full(len(t) - stop_i, np.nan)])
+        w = window[:stop_i]
+        m.update(criteria.tracking(desired[w], data["ring_mooring_n"][:stop_i][w], dt))
         holds = criteria.hold_lengths(data["force_command_n"][window])
         if len(holds):
             m["link_hold_ms"] = {"mean": float(holds.mean() * dt * 1e3),
                                  "min": float(holds.min() * dt * 1e3),
                                  "max": float(holds.max() * dt * 1e3)}
     else:
-        m.update({"J1_ms": None, "J2": None, "J3": None})
+        m.update({"J1_ms": None, "J2_pct": None, "J3_pct": None})
     delays = np.array(result.link_delays_s)
     m["link_delay_ms"] = float(delays.mean() * 1e3) if len(delays) else None
     reference = {}
@@ -71,8 +83,10 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales)
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
-        if stop > 100:
-            m.update(criteria.response(data["surge_m"][i0:i0 + stop], ref[:stop]))
+        # J4/J5 over the same window as J1-J3: after the start ramp, up to a trip
+        w = window[i0:i0 + stop]
+        if w.sum() > 100:
+            m.update(criteria.response(data["surge_m"][i0:i0 + stop][w], ref[:stop][w]))
         if s.rthmt.decay_release_m:
             # equilibrium: where the carriage stood before the pull-out (zero mooring force)
             rest = float(data["surge_m"][int(np.searchsorted(t, result.run_time_s))])
@@ -80,7 +94,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
                                                         data["surge_m"][i0:i0 + stop], rest)
             m["reference_damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], ref[:stop],
                                                                   rest)
-    for key in ("J1_ms", "J2", "J3", "J4", "J5"):
+    for key in criteria.KEYS:
         m.setdefault(key, None)
     return m, reference
 
@@ -119,6 +133,10 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
     if reference:
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")
+    if "force_desired_n" in data:  # the benchmark's two forces, for the report and checks
+        pq.write_table(pa.table({"t_s": data["t_s"], "force_desired_n": data["force_desired_n"],
+                                 "force_achieved_n": data["ring_mooring_n"]}),
+                       run_dir.path / "criteria.parquet")
     metrics["simulated_time_s"] = float(data["t_s"][-1])
     return metrics
 
