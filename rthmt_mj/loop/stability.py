@@ -1,101 +1,183 @@
-"""A linearized delay model of the RTHMT loop, and its stability boundary.
+"""A linear model of the RTHMT loop, and its stability boundary (critical carriage mass).
 
-Derivation (model scale, small motions about rest, friction left out):
-* carriage: m x'' = F, F the springs' force on it;
-* the PLC and mooring drive: every cycle the set point moves by (F_cmd - F) / S (S =
-  springstiff = 95.8 N/m, SurgeForce) and the drive follows its set point with the position
-  gain Kv, so F' = a (F_cmd - F) - k_s x' with a = k1 Kv / S; k_s = k1 + k2 is the springs'
-  direct stiffness, felt before the drive can react (the stiff springs of 8.1.2);
-* the FEM: F_cmd(t) = -[K(D) x](t - tau): the lines' dynamic stiffness K(i w) = k(w) + i w c(w)
-  (restoring, line inertia and drag, axial damping), seen after the link delay tau (latency,
-  half a FEM sub-step of hold, one PLC cycle).
-Laplace: m s^2 + k_s s / (s + a) + a K(s) e^{-s tau} / (s + a) = 0. A root crosses the
-imaginary axis at s = i w where Z(w) = k_s i w / (i w + a) + a K(i w) e^{-i w tau} / (i w + a)
-is real, and then m = Re Z / w^2: below that critical mass the loop is unstable. The delayed
-damping term is what flips: a force that lags the velocity by more than a quarter period feeds
-energy into a light carriage (for m x'' + c x'(t - tau) = 0 the boundary is c tau / m = pi / 2).
-K(i w) is measured on the FEM itself by small forced oscillations (identify_fem).
+Model scale, small motions about the rest state, s = i w. Unknowns: the carriage x_c and the
+mooring drive's wagon x_d (the environmental drive holds).
+
+* carriage: m s^2 x_c = k1 x_d - (k1 + k2) x_c - c_f s x_c, c_f the carriage friction's
+  equivalent damping (below);
+* mooring drive (rthmt_mj.rig.drive): position loop Kv into the velocity PI loop,
+  F_d = P(s) (Kv (r - x_d) - s x_d), P = C (1 + 1 / (Ti s)), C = force constant x Kp, on the
+  wagon m_d s^2 x_d = F_d - k1 (x_d - x_c);
+* PLC (SurgeForce): r = E(s) [x_d + (F_cmd - F) / S], F = k1 x_d - (k1 + k2) x_c its
+  SumMooring from the encoders, S = springstiff = 95.8 N/m, E = exp(-s dt) the set point
+  reaching the drive one cycle after the scan (interpolated linearly over the cycle);
+* FEM and link: F_cmd = -K(i w) H(i w) x_c. K is the lines' dynamic stiffness
+  (rthmt_mj.fem.stiffness, k_real + i k_imag, full scale, converted by rthmt_mj.scaling),
+  H the link chain measured on the link model itself (link_response: the surge sampled every
+  link step, extrapolated over the FEM sub-steps, published, delayed, held by the PLC).
+
+The determinant of the 2 x 2 system is linear in m, so for each w the mass that puts a root
+at s = i w is m(w) = [c_f i w + k_s + k1 R21(w) / B(w)] / w^2; where m(w) is real and
+positive a pair of roots crosses the imaginary axis. The critical mass is the largest such
+mass: lighter carriages are unstable (thesis 8.1.2's transient instability).
+
+Friction's equivalent damping: a small oscillation on top of the carriage's wave motion
+(velocity amplitude V0) sees the Coulomb force switch only where the wave velocity crosses
+zero, twice a wave period: c_f = 2 F_k / (pi V0) (dual-input describing function). V0 is
+the frictionless response of this model to the environmental sine, or
+``friction_velocity_m_per_s`` if given; no waves: the single-input 4 F_k / (pi U) at U =
+``friction_velocity_m_per_s`` (default 0.05 m/s [assumption]).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
-from ..fem.system import MooringSystem, translate
 from ..scaling import for_scenario
 from .hybrid import deck_path
+from .link import Link
 
-DEFAULT_FREQS_HZ = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0)
-
-
-def dynamic_stiffness(s, f_model_hz: float, amplitude_full_m: float = 0.1) -> complex:
-    """K(i w) at model scale (N/m): -F / x for a small surge sine of all fairleads."""
-    ms = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
-                                    friction=s.fem.seabed_friction)
-    ms.initialize()
-    SCALES = for_scenario(s)
-    x0 = ms.coupled_x0.reshape(-1, 3)
-    f_full = f_model_hz / SCALES.time
-    w = 2 * math.pi * f_full
-    period = 1 / f_full
-    dt = min(period / 40, SCALES.time_to_full(s.link.step_s / s.link.substeps))
-    n = int(round(6 * period / dt))
-    ts, fs = [], []
-    for i in range(n):
-        t = i * dt
-        x, v = translate(x0, amplitude_full_m * math.sin(w * t), amplitude_full_m * w * math.cos(w * t), 0)
-        force = ms.step(x.ravel(), v.ravel(), t, dt).reshape(-1, 3)
-        ts.append(t + dt)
-        fs.append(force[:, 0].sum())
-    ts, fs = np.array(ts), np.array(fs)
-    keep = ts > 3 * period
-    basis = np.column_stack([np.sin(w * ts[keep]), np.cos(w * ts[keep]), np.ones(keep.sum())])
-    a_sin, b_cos, _ = np.linalg.lstsq(basis, fs[keep], rcond=None)[0]
-    k_full = -a_sin / amplitude_full_m
-    c_full = -b_cos / (amplitude_full_m * w)
-    return complex(SCALES.stiffness_to_model(k_full), 2 * math.pi * f_model_hz * SCALES.damping_to_model(c_full))
+PLC_SPRINGSTIFF_N_PER_M = 95.8  # SurgeForce.springstiff [C.6]
+DEFAULT_FREQS_HZ = tuple(np.round(np.geomspace(0.3, 20.0, 36), 4))
 
 
-def identify_fem(s, freqs_hz=DEFAULT_FREQS_HZ) -> dict:
-    values = [dynamic_stiffness(s, f) for f in freqs_hz]
-    return {"freqs_hz": list(freqs_hz), "k_n_per_m": [v.real for v in values],
-            "c_n_s_per_m": [v.imag / (2 * math.pi * f) for v, f in zip(values, freqs_hz)]}
+def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12,
+                  seed: int = 0) -> np.ndarray:
+    """H(i w): the force the PLC holds at each scan over the carriage position at that scan,
+    for a FEM that returns its coupled point's position (K = 1), first harmonic, through
+    the run's link model (latency, jitter, step, sub-steps) and the exchange of HybridRun."""
+    cfg = s.link if latency_s is None else dataclasses.replace(s.link, latency_s=latency_s)
+    dt = s.cycle_s
+    link_cycles = int(round(cfg.step_s / dt))
+    h = cfg.step_s / cfg.substeps
+    out = []
+    for f in freqs_hz:
+        n = max(int(periods / f / dt), 4000)
+        link = Link(cfg, dt, np.random.default_rng(seed))
+        link.reset(0.0)
+        w = 2 * math.pi * f
+        t = np.arange(n) * dt
+        x = np.sin(w * t)
+        held = np.empty(n)
+        prev = 0.0
+        for k in range(n):
+            held[k] = link.deliver(k)[0]
+            if k % link_cycles == 0:
+                v = (x[k] - prev) / cfg.step_s
+                prev = x[k]
+                for j in range(cfg.substeps):
+                    link.publish(x[k] + v * (j + 1) * h, t[k] + (j + 1) * h)
+        keep = t > 0.25 * t[-1]
+        basis = np.column_stack([np.sin(w * t[keep]), np.cos(w * t[keep]), np.ones(keep.sum())])
+        a, b, _ = np.linalg.lstsq(basis, held[keep], rcond=None)[0]
+        out.append(complex(a, b))  # sin -> a sin + b cos = Re[(a + i b) e^{iwt}] / i ...
+    # x = sin(wt) = Im e^{iwt}; a sin + b cos = Im[(a + i b) e^{iwt}]
+    return np.array(out)
 
 
-def effective_delay_s(s, latency_s: float | None = None) -> float:
-    latency = s.link.latency_s if latency_s is None else latency_s
-    return latency + 0.5 * s.link.step_s / s.link.substeps + s.cycle_s
+def fem_stiffness(s, freqs_hz=DEFAULT_FREQS_HZ, amplitude_full_m: float = 0.1,
+                  elements_per_line: int | None = None) -> dict:
+    """K(i w) of the scenario's deck at model-scale frequencies, model scale (N/m), from
+    rthmt_mj.fem.stiffness.dynamic_stiffness (full scale)."""
+    from ..fem.stiffness import dynamic_stiffness
+
+    sc = for_scenario(s)
+    periods = [sc.time_to_full(1.0 / f) for f in freqs_hz]
+    r = dynamic_stiffness(deck_path(s), periods, amplitude_full_m, axis="x",
+                          elements_per_line=elements_per_line or s.fem.elements_per_line or None,
+                          friction=s.fem.seabed_friction)
+    k = np.array(r["k_real_N_per_m"]) + 1j * np.array(r["k_imag_N_per_m"])
+    return {"freqs_hz": [float(f) for f in freqs_hz], "amplitude_full_m": amplitude_full_m,
+            "k_real_n_per_m": [sc.stiffness_to_model(v.real) for v in k],
+            "k_imag_n_per_m": [sc.stiffness_to_model(v.imag) for v in k]}
 
 
-def critical_mass(s, fem_model: dict, latency_s: float | None = None) -> float:
-    """The largest mass below which the linear model has a root in the right half plane."""
-    from ..rig.params import TUNINGS
+@dataclasses.dataclass(frozen=True)
+class LoopParameters:
+    spring_n_per_m: float
+    kv_per_s: float
+    velocity_c_n_s_per_m: float
+    velocity_ti_s: float
+    wagon_mass_kg: float
+    cycle_s: float
+    friction_kinetic_n: float
 
-    kv = s.drive.kv_per_s or TUNINGS[s.drive.tuning]["kv_per_s"]
-    k1 = k2 = s.rig.spring_stiffness_n_per_m
-    a = k1 * kv / 95.8
-    ks = k1 + k2
-    tau = effective_delay_s(s, latency_s)
-    f = np.asarray(fem_model["freqs_hz"])
-    w = 2 * math.pi * f
-    K = np.asarray(fem_model["k_n_per_m"]) + 1j * w * np.asarray(fem_model["c_n_s_per_m"])
-    # interpolate K on a fine grid
-    wf = np.linspace(w[0], w[-1], 4000)
-    Kf = np.interp(wf, w, K.real) + 1j * np.interp(wf, w, K.imag)
-    jw = 1j * wf
-    Z = ks * jw / (jw + a) + a * Kf * np.exp(-jw * tau) / (jw + a)
-    im = Z.imag
-    crossings = np.flatnonzero((im[:-1] > 0) & (im[1:] <= 0))
-    masses = []
-    for i in crossings:
+    @classmethod
+    def of(cls, s) -> "LoopParameters":
+        kv, _ = s.drive.resolved()
+        return cls(s.rig.spring_stiffness_n_per_m, kv,
+                   s.drive.force_constant_n_per_a * s.drive.velocity_kp_a_per_m_per_s,
+                   s.drive.velocity_ti_s, s.rig.drive_wagon_mass_kg, s.cycle_s,
+                   s.rig.friction_kinetic_n)
+
+
+def mass_at(w: np.ndarray, p: LoopParameters, K: np.ndarray, H: np.ndarray,
+            friction_damping_n_s_per_m: float = 0.0) -> np.ndarray:
+    """m(w) (complex): the carriage mass that puts a root of the loop at s = i w."""
+    s = 1j * w
+    k1 = p.spring_n_per_m
+    ks = 2 * k1
+    S = PLC_SPRINGSTIFF_N_PER_M
+    P = p.velocity_c_n_s_per_m * (1 + 1 / (p.velocity_ti_s * s))
+    E = np.exp(-s * p.cycle_s)
+    D = p.wagon_mass_kg * s ** 2 + P * s + P * p.kv_per_s + k1
+    B = D - P * p.kv_per_s * E * (1 - k1 / S)
+    R21 = -k1 - P * p.kv_per_s * E * (ks - K * H) / S
+    return (friction_damping_n_s_per_m * s + ks + k1 * R21 / B) / w ** 2
+
+
+def wave_velocity_m_per_s(s, model: dict) -> float | None:
+    """The carriage's velocity amplitude under the environmental sine, frictionless: the
+    environmental spring k2 a_e against the FEM's K and the mass (the mooring drive makes the
+    springs' mooring share the FEM's force at the wave period)."""
+    if s.rthmt.waves != "sine":
+        return None
+    w = 2 * math.pi / s.rthmt.wave_period_s
+    f = np.asarray(model["freqs_hz"])
+    kr = np.interp(w / (2 * math.pi), f, model["k_real_n_per_m"])
+    ki = np.interp(w / (2 * math.pi), f, model["k_imag_n_per_m"])
+    a_e = s.rthmt.wave_amplitude_counts * s.drive.position_bit_m
+    x = s.rig.spring_stiffness_n_per_m * a_e / abs(kr + 1j * ki - s.rig.carriage_mass_kg * w * w)
+    return w * x
+
+
+def friction_damping(s, model: dict, velocity_m_per_s: float | None = None) -> float:
+    fk = s.rig.friction_kinetic_n
+    if fk <= 0:
+        return 0.0
+    v0 = wave_velocity_m_per_s(s, model) if velocity_m_per_s is None else velocity_m_per_s
+    if v0:
+        return 2 * fk / (math.pi * v0)
+    return 4 * fk / (math.pi * 0.05)
+
+
+def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool = True,
+                  friction_velocity_m_per_s: float | None = None,
+                  link: np.ndarray | None = None, n_fine: int = 4000) -> float:
+    """The largest carriage mass (kg) at which the linear model has a root on the imaginary
+    axis: lighter carriages are unstable. ``model``: fem_stiffness's dict (any K(i w) on a
+    frequency grid, model scale)."""
+    f = np.asarray(model["freqs_hz"], float)
+    K = np.asarray(model["k_real_n_per_m"]) + 1j * np.asarray(model["k_imag_n_per_m"])
+    H = link_response(s, f, latency_s) if link is None else link
+    # K and H on a fine grid: magnitude and unwrapped phase interpolated in log frequency
+    ff = np.geomspace(f[0], f[-1], n_fine)
+
+    def fine(z):
+        lf = np.log(f)
+        mag = np.interp(np.log(ff), lf, np.log(np.abs(z)))
+        ph = np.interp(np.log(ff), lf, np.unwrap(np.angle(z)))
+        return np.exp(mag + 1j * ph)
+
+    c_f = friction_damping(s, model, friction_velocity_m_per_s) if friction else 0.0
+    m = mass_at(2 * math.pi * ff, LoopParameters.of(s), fine(K), fine(H), c_f)
+    im = m.imag
+    masses = [0.0]
+    for i in np.flatnonzero(np.sign(im[:-1]) != np.sign(im[1:])):
         frac = im[i] / (im[i] - im[i + 1])
-        re = Z.real[i] + frac * (Z.real[i + 1] - Z.real[i])
-        wc = wf[i] + frac * (wf[i + 1] - wf[i])
+        re = m.real[i] + frac * (m.real[i + 1] - m.real[i])
         if re > 0:
-            masses.append(re / wc ** 2)
-    return max(masses) if masses else 0.0
-
-
-def predicted_stable(s, fem_model: dict, mass_kg: float, latency_s: float) -> bool:
-    return mass_kg > critical_mass(s, fem_model, latency_s)
+            masses.append(float(re))
+    return max(masses)
