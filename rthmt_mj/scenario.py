@@ -64,6 +64,9 @@ class FEMConfig:
     deck: str = field("decks/asgard_b_2line.txt", doc="MoorDyn deck, relative to scenarios/")
     elements_per_line: int = field(0, doc="0: the deck's NumSegs")
     seabed_friction: bool = field(True, doc="the deck's FrictionCoefficient")
+    # the numerical substructure: our FEM, or MoorDyn (the OSU test bed's) in a worker
+    # process at the deck's own mesh and dtM (elements_per_line does not apply to it)
+    backend: str = field("rthmt", check=one_of("rthmt", "moordyn"), doc="rthmt | moordyn")
 
 
 @dataclass(frozen=True)
@@ -115,9 +118,17 @@ class PulloutConfig:
 
 @dataclass(frozen=True)
 class MapConfig:
-    masses_kg: list[float] = field([1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 15.0])
+    """The stability map: at each latency, bisection on the carriage mass between
+    mass_min_kg and mass_max_kg down to mass_tolerance_kg; a probe is stable when its run of
+    duration_s completes without a trip."""
     latencies_s: list[float] = field([0.0, 0.004, 0.008, 0.016, 0.024])
+    mass_min_kg: float = field(0.25, check=positive)
+    mass_max_kg: float = field(40.0, check=positive)
+    mass_tolerance_kg: float = field(0.25, check=positive, doc="issue 14 item 8")
     duration_s: float = field(8.0, check=positive)
+    # K(iw) for the linear model: the amplitude of the forced oscillation, full scale
+    # [assumption: 0.1 m, 3 mm on the rig, the size of the runaway's start]
+    stiffness_amplitude_full_m: float = field(0.1, check=positive)
 
 
 @dataclass(frozen=True)

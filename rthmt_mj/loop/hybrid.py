@@ -42,6 +42,19 @@ def deck_path(scenario: Scenario) -> Path:
     return path if path.is_absolute() else SCENARIOS_DIR / path
 
 
+def fem_system(scenario: Scenario):
+    """The scenario's numerical substructure: our FEM (``fem.backend = "rthmt"``) or MoorDyn
+    in a worker process (``"moordyn"``, rthmt_mj.fem.moordyn_backend; the deck's own mesh
+    and dtM, seabed friction as the deck sets it)."""
+    if scenario.fem.backend == "moordyn":
+        from ..fem.moordyn_backend import MoorDynSystem
+
+        return MoorDynSystem(deck_path(scenario))
+    return MooringSystem.from_moordyn(deck_path(scenario),
+                                      elements_per_line=scenario.fem.elements_per_line or None,
+                                      friction=scenario.fem.seabed_friction)
+
+
 def mooring_state(fem: MooringSystem):
     """Node positions and tensions of every line, full scale, for the viewer."""
     lines, tensions = [], []
@@ -123,9 +136,7 @@ class HybridRun:
         self.plc.write("GVL.scaleDisp", self.scales.length)
         self.plc.write("MAIN.scaleForce", self.scales.force)
         check_plc_scales(self.plc, self.scales)
-        self.fem = MooringSystem.from_moordyn(
-            deck_path(s), elements_per_line=s.fem.elements_per_line or None,
-            friction=s.fem.seabed_friction)
+        self.fem = fem_system(s)
         self.fem.warm_up()  # the kernel's first call must not land inside the 1 ms loop
         self.x0_coupled = self.fem.coupled_x0.reshape(-1, 3).copy()
         self.link = Link(s.link, s.cycle_s, self.rng)

@@ -12,7 +12,7 @@ from ..record.timeseries import TimeSeriesWriter, read_timeseries
 from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
-from .hybrid import CHANNELS, HybridRun, deck_path
+from .hybrid import CHANNELS, HybridRun, deck_path, fem_system
 from .reference import FloatingHull, PointMass, desired_force, simulate
 
 
@@ -28,8 +28,7 @@ def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int) -> np.n
     x = data["carriage_position_m"][:stop_i]
     i0 = int(np.searchsorted(t, start_s - 1e-9))
     offset = float(np.median(x[i0:] - data["surge_m"][i0:stop_i]))
-    fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
-                                     friction=s.fem.seabed_friction)
+    fem = fem_system(s)
     return desired_force(fem, t, x - offset, start_s, s.link.step_s / s.link.substeps,
                          for_scenario(s))
 
@@ -67,8 +66,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     start = result.release_time_s if result.release_time_s is not None else result.run_time_s
     i0 = int(np.searchsorted(t, start + 0.5 * dt))
     if s.reference.enabled and i0 < len(t) - 10:
-        fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
-                                         friction=s.fem.seabed_friction)
+        fem = fem_system(s)
         k = s.rig.spring_stiffness_n_per_m
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
@@ -203,34 +201,99 @@ def run_pullout(s: Scenario, run_dir) -> dict:
             "max_deviation": max(dev) if dev else None, "trip_cause": result.trip_cause}
 
 
-def run_stability_map(s: Scenario, run_dir) -> dict:
-    """Carriage mass against link latency: each cell a short RTHMT run, stable or tripped,
-    beside the boundary of the linearized delay model (rthmt_mj.loop.stability)."""
+def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: float) -> dict:
+    """One short RTHMT run of ``s`` at that carriage mass and link latency: stable when it
+    completes without a trip."""
     import dataclasses
 
-    from .stability import critical_mass, identify_fem, predicted_stable
+    cell = dataclasses.replace(
+        s, kind="rthmt", duration_s=duration_s,
+        rig=dataclasses.replace(s.rig, carriage_mass_kg=mass_kg),
+        link=dataclasses.replace(s.link, latency_s=latency_s),
+        reference=dataclasses.replace(s.reference, enabled=False))
+    result = HybridRun(cell).run()
+    return {"mass_kg": mass_kg, "latency_s": latency_s,
+            "stable": result.outcome == "completed", "trip_time_s": result.trip_time_s}
 
-    cells = []
-    for mass in s.map.masses_kg:
-        for latency in s.map.latencies_s:
-            cell = dataclasses.replace(
-                s, duration_s=s.map.duration_s,
-                rig=dataclasses.replace(s.rig, carriage_mass_kg=mass),
-                link=dataclasses.replace(s.link, latency_s=latency),
-                reference=dataclasses.replace(s.reference, enabled=False))
-            result = HybridRun(cell).run()
-            cells.append({"mass_kg": mass, "latency_s": latency,
-                          "stable": result.outcome == "completed",
-                          "trip_time_s": result.trip_time_s})
-    fem_model = identify_fem(s)
-    for cell in cells:
-        cell["predicted_stable"] = predicted_stable(s, fem_model, cell["mass_kg"], cell["latency_s"])
-    agree = sum(c["stable"] == c["predicted_stable"] for c in cells)
-    lat_max = max(s.map.latencies_s)
-    boundary = [(lat, critical_mass(s, fem_model, lat))
+
+def bisect_critical_mass(probe, lo_kg: float, hi_kg: float, tol_kg: float) -> tuple[dict, list]:
+    """Bisection on the carriage mass: ``probe(mass)`` -> dict with "stable". Returns
+    ({"critical_mass_kg", "bracket_kg"}, probes); the critical mass is the bracket's middle,
+    None with a note when the bracket's ends do not straddle the boundary."""
+    probes = [probe(hi_kg)]
+    if not probes[-1]["stable"]:
+        return {"critical_mass_kg": None, "bracket_kg": [hi_kg, None],
+                "note": f"unstable at mass_max_kg = {hi_kg}"}, probes
+    probes.append(probe(lo_kg))
+    if probes[-1]["stable"]:
+        return {"critical_mass_kg": None, "bracket_kg": [None, lo_kg],
+                "note": f"stable at mass_min_kg = {lo_kg}"}, probes
+    while hi_kg - lo_kg > tol_kg:
+        mid = 0.5 * (lo_kg + hi_kg)
+        probes.append(probe(mid))
+        if probes[-1]["stable"]:
+            hi_kg = mid
+        else:
+            lo_kg = mid
+    return {"critical_mass_kg": 0.5 * (lo_kg + hi_kg), "bracket_kg": [lo_kg, hi_kg]}, probes
+
+
+def run_stability_map(s: Scenario, run_dir) -> dict:
+    """The stability boundary: at each latency the twin's critical carriage mass by bisection
+    (short RTHMT runs, stable or tripped) beside the linear model's (rthmt_mj.loop.stability:
+    drive loops, friction's equivalent damping, the link chain, K(i w) of the FEM)."""
+    from .stability import critical_mass, fem_stiffness, friction_damping
+
+    mp = s.map
+    model = fem_stiffness(s, amplitude_full_m=mp.stiffness_amplitude_full_m)
+    rows, probes = [], []
+    for latency in mp.latencies_s:
+        twin, cells = bisect_critical_mass(
+            lambda mass: probe_stable(s, mass, latency, mp.duration_s),
+            mp.mass_min_kg, mp.mass_max_kg, mp.mass_tolerance_kg)
+        predicted = critical_mass(s, model, latency)
+        for c in cells:
+            c["predicted_stable"] = c["mass_kg"] > predicted
+        probes += cells
+        m_twin = twin["critical_mass_kg"]
+        rows.append({"latency_s": latency, "twin_critical_mass_kg": m_twin,
+                     "twin_bracket_kg": twin["bracket_kg"], "note": twin.get("note"),
+                     "model_critical_mass_kg": predicted,
+                     "model_no_friction_kg": critical_mass(s, model, latency, friction=False),
+                     "error_pct": 100.0 * (predicted - m_twin) / m_twin if m_twin else None})
+    agree = sum(c["stable"] == c["predicted_stable"] for c in probes)
+    lat_max = max(mp.latencies_s)
+    boundary = [(float(lat), critical_mass(s, model, float(lat)))
                 for lat in np.linspace(0.0, lat_max, 25)]
-    pq.write_table(pa.table({k: [c[k] for c in cells] for k in
+    pq.write_table(pa.table({k: [c[k] for c in probes] for k in
                              ("mass_kg", "latency_s", "stable", "predicted_stable")}),
                    run_dir.path / "stability_map.parquet")
-    return {"outcome": "completed", "cells": cells, "fem_linear_model": fem_model,
-            "boundary": boundary, "agreement": agree / len(cells), "simulated_time_s": None}
+    _boundary_plot(rows, boundary, run_dir.path / "stability_boundary.png")
+    errors = [abs(r["error_pct"]) for r in rows if r["error_pct"] is not None]
+    return {"outcome": "completed", "critical_mass": rows, "cells": probes,
+            "fem_linear_model": model, "friction_damping_n_s_per_m": friction_damping(s, model),
+            "boundary": boundary, "agreement": agree / len(probes),
+            "max_error_pct": max(errors) if errors else None, "simulated_time_s": None}
+
+
+def _boundary_plot(rows, boundary, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    lat = [r["latency_s"] * 1e3 for r in rows]
+    ax.errorbar(lat, [r["twin_critical_mass_kg"] or np.nan for r in rows],
+                yerr=[0.5 * ((r["twin_bracket_kg"][1] or 0) - (r["twin_bracket_kg"][0] or 0))
+                      for r in rows], fmt="o", capsize=3, label="twin (bisection)")
+    ax.plot([b[0] * 1e3 for b in boundary], [b[1] for b in boundary], "k-",
+            label="linear model")
+    ax.set_xlabel("link latency [ms]")
+    ax.set_ylabel("critical carriage mass [kg]")
+    ax.set_title("Stability boundary: lighter carriages run away")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
