@@ -58,7 +58,8 @@ def _cmd_bridge(args) -> int:
     cfg = BridgeConfig(args.ams_net_id, args.ip, args.port, str(args.deck) if args.deck else "",
                        args.steps, args.step_s, args.substeps, args.max_late_steps,
                        args.inject_nan_at, args.inject_late_at,
-                       symbols=load_symbols(args.symbols), length_scale=args.length_scale)
+                       symbols=load_symbols(args.symbols), length_scale=args.length_scale,
+                       backend=args.backend)
     try:
         if args.roundtrip_bench:
             result = roundtrip_bench(cfg, args.steps)
@@ -191,6 +192,8 @@ def build_parser() -> argparse.ArgumentParser:
     bridge.add_argument("--ip", default="127.0.0.1")
     bridge.add_argument("--port", type=int, default=851, help="AMS port of the PLC runtime")
     bridge.add_argument("--deck", type=Path, default=None)
+    bridge.add_argument("--backend", choices=("rthmt", "moordyn"), default="rthmt",
+                        help="the numerical substructure: our FEM or MoorDyn (worker process)")
     bridge.add_argument("--symbols", type=Path, default=None)
     bridge.add_argument("--steps", type=int, default=0, help="0: until the PLC ends the run")
     bridge.add_argument("--step-s", type=float, default=0.008, help="link step, model time")

@@ -51,6 +51,8 @@ class BridgeConfig:
     # the PLC's length scale (its scaleDisp): full-scale time runs sqrt(lambda) slower; the
     # surge and force cross the link at full scale, so time is all the bridge scales
     length_scale: float = RIG.length
+    # the numerical substructure: our FEM or MoorDyn (a worker process, the deck's dtM)
+    backend: str = "rthmt"
 
 
 class Connection:
@@ -139,7 +141,12 @@ def step_to(fem, x0, fem_t: float, h: float, clock_full: float, lead: float, x: 
 
 def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
     """Returns the step statistics; raises BridgeFault (with an exit code) on a fault."""
-    fem = MooringSystem.from_moordyn(cfg.deck)
+    if cfg.backend == "moordyn":
+        from ..fem.moordyn_backend import MoorDynSystem
+
+        fem = MoorDynSystem(cfg.deck)
+    else:
+        fem = MooringSystem.from_moordyn(cfg.deck)
     x0 = fem.coupled_x0.reshape(-1, 3).copy()
     # warm up before the first real step: the compiled kernel loads on its first call
     fem.initialize(x0.ravel())

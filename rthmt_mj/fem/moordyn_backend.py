@@ -114,6 +114,7 @@ class MoorDynSystem:
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
         self._conn = _Pipe(self._proc.stdout, self._proc.stdin)
         self._last = np.zeros_like(self.coupled_x0)
+        self.substeps_taken = 0  # MoorDyn sub-steps internally at dtM; never split here
 
     @classmethod
     def from_moordyn(cls, path, **kwargs) -> "MoorDynSystem":

@@ -44,6 +44,15 @@ def tracking(desired: np.ndarray, achieved: np.ndarray, dt_s: float) -> dict:
             "J3_pct": 100.0 * float(np.abs(err).max()) / peak if peak > 0 else None}
 
 
+def lag_parts(desired, command, spring, ring, dt_s: float) -> dict:
+    """J1 split along the chain: desired -> command (the link and the FEM's view of the
+    surge), command -> springs' force (the mooring drive), springs -> rings (the ring's
+    filter and sampling)."""
+    return {"desired_to_command": _lag(desired, command, dt_s),
+            "command_to_spring": _lag(command, spring, dt_s),
+            "spring_to_ring": _lag(spring, ring, dt_s)}
+
+
 def command_spring_diagnostics(command: np.ndarray, spring: np.ndarray, dt_s: float) -> dict:
     """The PLC's force command (the FEM's force as it arrived) against the springs' force on
     the carriage: how well the mooring drive follows its command, link delay excluded. A

@@ -9,12 +9,14 @@ mooring drive's wagon x_d (the environmental drive holds).
   F_d = P(s) (Kv (r - x_d) - s x_d), P = C (1 + 1 / (Ti s)), C = force constant x Kp, on the
   wagon m_d s^2 x_d = F_d - k1 (x_d - x_c);
 * PLC (SurgeForce): r = E(s) [x_d + (F_cmd - F) / S], F = k1 x_d - (k1 + k2) x_c its
-  SumMooring from the encoders, S = springstiff = 95.8 N/m, E = exp(-s dt) the set point
-  reaching the drive one cycle after the scan (interpolated linearly over the cycle);
+  SumMooring from the encoders, S = springstiff = 95.8 N/m, E = exp(-2 s dt): MAIN calls
+  DriveCommandsLeft before SurgeForce, so the set point computed in one scan goes out in the
+  next, and the drive reaches it a cycle later (it interpolates linearly over the cycle);
 * FEM and link: F_cmd = -K(i w) H(i w) x_c. K is the lines' dynamic stiffness
   (rthmt_mj.fem.stiffness, k_real + i k_imag, full scale, converted by rthmt_mj.scaling),
-  H the link chain measured on the link model itself (link_response: the surge sampled every
-  link step, extrapolated over the FEM sub-steps, published, delayed, held by the PLC).
+  H the link chain measured on the link model itself (link_response: the surge one cycle old
+  -- MAIN scales FromPlc before ReadSurgePos updates it --, sampled every link step,
+  extrapolated over the FEM sub-steps, published, delayed, held by the PLC).
 
 The determinant of the 2 x 2 system is linear in m, so for each w the mass that puts a root
 at s = i w is m(w) = [c_f i w + k_s + k1 R21(w) / B(w)] / w^2; where m(w) is real and
@@ -40,7 +42,9 @@ from .hybrid import deck_path
 from .link import Link
 
 PLC_SPRINGSTIFF_N_PER_M = 95.8  # SurgeForce.springstiff [C.6]
-DEFAULT_FREQS_HZ = tuple(np.round(np.geomspace(0.3, 20.0, 36), 4))
+# the loop's band, model scale: 100 frequencies, 3.8 % apart (a coarser grid interpolated
+# across the lines' resonances moved the crossings: 36 points gave crossings that 100 do not)
+DEFAULT_FREQS_HZ = tuple(np.round(np.geomspace(0.5, 20.0, 100), 5))
 
 
 def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12,
@@ -65,10 +69,11 @@ def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12
         for k in range(n):
             held[k] = link.deliver(k)[0]
             if k % link_cycles == 0:
-                v = (x[k] - prev) / cfg.step_s
-                prev = x[k]
+                xs = x[k - 1] if k else 0.0  # the surge MAIN sends is a cycle old
+                v = (xs - prev) / cfg.step_s
+                prev = xs
                 for j in range(cfg.substeps):
-                    link.publish(x[k] + v * (j + 1) * h, t[k] + (j + 1) * h)
+                    link.publish(xs + v * (j + 1) * h, t[k] + (j + 1) * h)
         keep = t > 0.25 * t[-1]
         basis = np.column_stack([np.sin(w * t[keep]), np.cos(w * t[keep]), np.ones(keep.sum())])
         a, b, _ = np.linalg.lstsq(basis, held[keep], rcond=None)[0]
@@ -84,14 +89,22 @@ def fem_stiffness(s, freqs_hz=DEFAULT_FREQS_HZ, amplitude_full_m: float = 0.1,
     from ..fem.stiffness import dynamic_stiffness
 
     sc = for_scenario(s)
-    periods = [sc.time_to_full(1.0 / f) for f in freqs_hz]
+    freqs = [float(f) for f in freqs_hz]
+    wave = s.rthmt.waves == "sine"
+    if wave:  # K at the wave period too: the friction's equivalent damping needs it
+        freqs.append(1.0 / s.rthmt.wave_period_s)
+    periods = [sc.time_to_full(1.0 / f) for f in freqs]
     r = dynamic_stiffness(deck_path(s), periods, amplitude_full_m, axis="x",
                           elements_per_line=elements_per_line or s.fem.elements_per_line or None,
                           friction=s.fem.seabed_friction)
-    k = np.array(r["k_real_N_per_m"]) + 1j * np.array(r["k_imag_N_per_m"])
-    return {"freqs_hz": [float(f) for f in freqs_hz], "amplitude_full_m": amplitude_full_m,
-            "k_real_n_per_m": [sc.stiffness_to_model(v.real) for v in k],
-            "k_imag_n_per_m": [sc.stiffness_to_model(v.imag) for v in k]}
+    k = [complex(sc.stiffness_to_model(a), sc.stiffness_to_model(b))
+         for a, b in zip(r["k_real_N_per_m"], r["k_imag_N_per_m"])]
+    out = {"freqs_hz": freqs[:len(freqs_hz)], "amplitude_full_m": amplitude_full_m,
+           "k_real_n_per_m": [v.real for v in k[:len(freqs_hz)]],
+           "k_imag_n_per_m": [v.imag for v in k[:len(freqs_hz)]]}
+    if wave:
+        out["k_wave_n_per_m"] = [k[-1].real, k[-1].imag]
+    return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,26 +134,32 @@ def mass_at(w: np.ndarray, p: LoopParameters, K: np.ndarray, H: np.ndarray,
     ks = 2 * k1
     S = PLC_SPRINGSTIFF_N_PER_M
     P = p.velocity_c_n_s_per_m * (1 + 1 / (p.velocity_ti_s * s))
-    E = np.exp(-s * p.cycle_s)
+    E = np.exp(-2 * s * p.cycle_s)
     D = p.wagon_mass_kg * s ** 2 + P * s + P * p.kv_per_s + k1
     B = D - P * p.kv_per_s * E * (1 - k1 / S)
     R21 = -k1 - P * p.kv_per_s * E * (ks - K * H) / S
     return (friction_damping_n_s_per_m * s + ks + k1 * R21 / B) / w ** 2
 
 
-def wave_velocity_m_per_s(s, model: dict) -> float | None:
-    """The carriage's velocity amplitude under the environmental sine, frictionless: the
-    environmental spring k2 a_e against the FEM's K and the mass (the mooring drive makes the
-    springs' mooring share the FEM's force at the wave period)."""
-    if s.rthmt.waves != "sine":
+def wave_velocity_m_per_s(s, model: dict, mass_kg: float | None = None) -> float | None:
+    """The carriage's velocity amplitude V0 under the environmental sine: the environmental
+    spring's k2 a_e against the FEM's K at the wave period, the mass and the friction's
+    single-input describing function 4 F_k / (pi V0), solved for V0 by fixed point (the
+    mooring drive makes the springs' mooring share the FEM's force at the wave period)."""
+    if s.rthmt.waves != "sine" or "k_wave_n_per_m" not in model:
         return None
     w = 2 * math.pi / s.rthmt.wave_period_s
-    f = np.asarray(model["freqs_hz"])
-    kr = np.interp(w / (2 * math.pi), f, model["k_real_n_per_m"])
-    ki = np.interp(w / (2 * math.pi), f, model["k_imag_n_per_m"])
-    a_e = s.rthmt.wave_amplitude_counts * s.drive.position_bit_m
-    x = s.rig.spring_stiffness_n_per_m * a_e / abs(kr + 1j * ki - s.rig.carriage_mass_kg * w * w)
-    return w * x
+    kr, ki = model["k_wave_n_per_m"]
+    m = s.rig.carriage_mass_kg if mass_kg is None else mass_kg
+    force = s.rig.spring_stiffness_n_per_m * s.rthmt.wave_amplitude_counts * s.drive.position_bit_m
+    v = w * force / max(abs(kr + 1j * ki - m * w * w), 1e-9)
+    for _ in range(100):
+        c = 4 * s.rig.friction_kinetic_n / (math.pi * v) if v > 0 else 0.0
+        v_new = w * force / abs(kr - m * w * w + 1j * (ki + w * c))
+        if abs(v_new - v) < 1e-6:
+            break
+        v = 0.5 * (v + v_new)
+    return v
 
 
 def friction_damping(s, model: dict, velocity_m_per_s: float | None = None) -> float:
@@ -181,3 +200,87 @@ def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool
         if re > 0:
             masses.append(float(re))
     return max(masses)
+
+
+def _phase_delay_ms(z: complex, f_hz: float) -> float:
+    return -float(np.angle(z)) / (2 * math.pi * f_hz) * 1e3
+
+
+def delay_budget(s, f_hz: float) -> dict:
+    """J1's parts as the model predicts them at ``f_hz`` (phase delays, ms): the link chain
+    (the carriage's position to the force held in the PLC), the mooring drive (the springs' force against the
+    PLC's command, carriage held), the force ring (its Bessel filter, the ZOH of its
+    discretization and the 100 Hz sample-and-hold)."""
+    from ..rig.sensors import ForceRing
+    from scipy import signal
+
+    p = LoopParameters.of(s)
+    w = 2 * math.pi * f_hz
+    sj = 1j * w
+    k1 = p.spring_n_per_m
+    S = PLC_SPRINGSTIFF_N_PER_M
+    P = p.velocity_c_n_s_per_m * (1 + 1 / (p.velocity_ti_s * sj))
+    E = np.exp(-2 * sj * p.cycle_s)
+    D = p.wagon_mass_kg * sj ** 2 + P * sj + P * p.kv_per_s + k1
+    B = D - P * p.kv_per_s * E * (1 - k1 / S)
+    G = k1 * P * p.kv_per_s * E / (S * B)
+    H = link_response(s, [f_hz])[0]
+    ring = ForceRing(s.cycle_s)
+    b, a = signal.bessel(4, 2 * math.pi * 20.0, btype="low", analog=True, norm="mag")
+    _, hr = signal.freqs(b, a, [w])
+    hold_s = ring._hold_cycles * s.cycle_s
+    ring_ms = _phase_delay_ms(hr[0], f_hz) + 0.5 * s.cycle_s * 1e3 + 0.5 * (hold_s - s.cycle_s) * 1e3
+    return {"link_ms": _phase_delay_ms(H, f_hz),
+            "drive_ms": _phase_delay_ms(G, f_hz), "ring_ms": ring_ms}
+
+
+def loop_fem_response(s, freqs_hz, latency_s: float | None = None,
+                      amplitude_full_m: float = 0.1, periods: int = 8, seed: int = 0) -> np.ndarray:
+    """-K_loop(i w) H(i w) measured as one: the run's FEM (fem_system) behind the run's link
+    model, driven through HybridRun's exchange (the surge sampled every link step, its
+    backward-difference velocity, the sub-steps extrapolated, each force published, delayed,
+    held by the PLC), against the carriage position at the scan. Model scale (N/m); the
+    force is F = -(K H) x to the first harmonic. Unlike K(i w) H(i w) it keeps what the
+    FEM does with the sampled path's velocity (its line damping sees the backward
+    difference, half a link step late)."""
+    from ..fem.system import translate
+    from .hybrid import fem_system
+
+    cfg = s.link if latency_s is None else dataclasses.replace(s.link, latency_s=latency_s)
+    sc = for_scenario(s)
+    dt = s.cycle_s
+    link_cycles = int(round(cfg.step_s / dt))
+    h = cfg.step_s / cfg.substeps
+    h_full = sc.time_to_full(h)
+    fem = fem_system(s)
+    x0 = fem.coupled_x0.reshape(-1, 3).copy()
+    amp = sc.length_to_model(amplitude_full_m)
+    out = []
+    for f in freqs_hz:
+        n = int(max(periods / f, 1.0) / dt)
+        link = Link(cfg, dt, np.random.default_rng(seed))
+        f0 = sc.force_to_model(float(fem.initialize(x0.ravel()).reshape(-1, 3)[:, 0].sum()))
+        link.reset(f0)
+        w = 2 * math.pi * f
+        t = np.arange(n) * dt
+        ramp = np.clip(t * f / 2.0, 0.0, 1.0)  # two periods of ramp
+        x = amp * ramp * np.sin(w * t)
+        held = np.empty(n)
+        prev, t_fem = 0.0, 0.0
+        for k in range(n):
+            held[k] = link.deliver(k)[0]
+            if k % link_cycles == 0:
+                xs = x[k - 1] if k else 0.0  # the surge MAIN sends is a cycle old
+                v = (xs - prev) / cfg.step_s
+                prev = xs
+                xf, vf = sc.length_to_full(xs), sc.velocity_to_full(v)
+                for j in range(cfg.substeps):
+                    c, vel = translate(x0, xf + vf * j * h_full, vf)
+                    force = fem.step(c.ravel(), vel.ravel(), t_fem, h_full).reshape(-1, 3)
+                    t_fem += h_full
+                    link.publish(sc.force_to_model(float(force[:, 0].sum())), t[k] + (j + 1) * h)
+        keep = t > 3.0 / f
+        basis = np.column_stack([np.sin(w * t[keep]), np.cos(w * t[keep]), np.ones(keep.sum())])
+        a, b, _ = np.linalg.lstsq(basis, held[keep], rcond=None)[0]
+        out.append(-complex(a, b) / amp)
+    return np.array(out)
