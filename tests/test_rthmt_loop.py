@@ -43,12 +43,23 @@ def test_regular_run_completes_with_a_tracked_force():
     assert [name for _, name in result.sequence] == [
         "options", "drives on, enable, reset/halt", "calibrate spring offsets", "startRTHMT",
         "runRTHMT", "TurnOnWaves"]
-    assert m["J2"] < 0.1 and 0 < m["J1_ms"] < 30
+    # the benchmark's criteria (Silva et al. 2020): desired = a fresh FEM along the recorded
+    # motion, achieved = the force rings. Measured 2026-12-15: J1 23.9 ms, J2 4.8 %, J3 10.3 %.
+    # J1 is the chain: link + FEM view 6.0 ms, mooring drive 5.6 ms, ring filter and 100 Hz
+    # sampling (mixed with the unfiltered environmental term) 10.2 ms
+    assert 18.0 < m["J1_ms"] < 30.0
+    assert m["J2_pct"] < 8.0 and m["J3_pct"] < 15.0
+    # the link part, by hand from the link's configuration (not from its code): the surge
+    # MAIN sends is a cycle old (1 ms), the 2 ms latency, rounded up to the next cycle
+    # (+0.5 ms for the +-1 ms jitter), a value held 0-3 cycles until the next (1.5 ms), and a
+    # row's time is the end of its cycle, the scan that used the force its start (1 ms)
+    assert m["lag_parts_ms"]["desired_to_command"] == pytest.approx(
+        1.0 + 2.0 + 0.5 + 1.5 + 1.0, abs=1.0)
     assert m["link_hold_ms"]["mean"] == pytest.approx(4.0, abs=0.2)
     # the carriage moves, inside its +-0.4 m
     surge = data["surge_m"][data["t_s"] > 5]
     assert 0.05 < np.abs(surge).max() < 0.4
-    assert m["J4"] is not None and m["J5"] is not None
+    assert m["J4_pct"] is not None and m["J5_pct"] is not None
 
 
 def test_light_carriage_runs_away_and_trips_15_kg_does_not():
@@ -106,16 +117,39 @@ def test_friction_compensation_moves_decay_damping_towards_the_reference():
     assert abs(comp["damping_ratio"] - ref) < abs(plain["damping_ratio"] - ref)
 
 
-def test_linear_model_boundary_lies_between_the_thesis_masses():
+def test_link_chain_delay_is_the_hand_count():
+    # the link model's phase delay at 1 Hz: the cycle-old surge (1 ms), the latency, the
+    # round-up to the next cycle (0.5 ms with +-1 ms jitter), the 0-3 cycle hold (1.5 ms)
     from rthmt_mj.config import build
-    from rthmt_mj.loop.stability import critical_mass, identify_fem
+    from rthmt_mj.loop.stability import link_response
     from rthmt_mj.scenario import Scenario
 
     s = build(Scenario, {"kind": "rthmt"})
-    model = identify_fem(s)
-    m_crit = critical_mass(s, model)
-    assert 2.0 < m_crit < 15.0  # 2 kg runs away in the twin, 15 kg does not (thesis 8.1.2)
-    assert critical_mass(s, model, 0.032) > m_crit  # more delay asks more mass
+    for latency in (0.002, 0.016):
+        h = link_response(s, [1.0], latency)[0]
+        delay_ms = -np.angle(h) / (2 * math.pi) * 1e3
+        assert delay_ms == pytest.approx(1.0 + latency * 1e3 + 0.5 + 1.5, abs=0.3)
+        assert abs(h) == pytest.approx(1.0, abs=0.01)
+
+
+# The twin's critical masses from `rthmt run scenarios/stability_map.toml` (2026-12-15, this
+# branch: drive tuning "default", decks of hfem's f4c7dca): bisection to 0.25 kg, 10 s runs
+TWIN_CRITICAL_KG = {0.016: 8.56, 0.032: 11.20}
+
+
+def test_linear_model_boundary_meets_the_twin_at_long_latencies():
+    # the model's critical mass within 15 % of the twin's where the link delay dominates
+    # (16 and 32 ms); below 8 ms the model finds the loop stable where the twin runs away
+    # (docs/VALIDATION-loop.md: what the model lacks there)
+    from rthmt_mj.config import build
+    from rthmt_mj.loop.stability import critical_mass, fem_stiffness
+    from rthmt_mj.scenario import Scenario
+
+    s = build(Scenario, {"kind": "rthmt"})
+    model = fem_stiffness(s, np.geomspace(2.0, 6.0, 40))  # the runaway's band, 3.4 Hz
+    for latency, twin in TWIN_CRITICAL_KG.items():
+        assert critical_mass(s, model, latency) == pytest.approx(twin, rel=0.15)
+    assert critical_mass(s, model, 0.032) > critical_mass(s, model, 0.016)
 
 
 def test_pullout_matches_the_static_restoring_curve(tmp_path):
