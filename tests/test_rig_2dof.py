@@ -21,7 +21,7 @@ def run_2dof(*overrides, reference=False):
     hybrid = HybridRun2D(s)
     result = hybrid.run()
     data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}
-    m = metrics_2dof(s, result, data)
+    m = metrics_2dof(s, result, data, hybrid)
     if reference:
         m.update(reference_2dof(s, hybrid, result, data)["metrics"])
     return result, data, m
@@ -63,16 +63,19 @@ def test_2dof_run_off_axis_completes_with_a_sway_force():
     ratio = m["fem_force_y_rms_full_n"] / m["fem_force_x_rms_full_n"]
     assert ratio > 0.25  # tan 30 deg = 0.58 for a mooring alike in x and y
     assert m["sway_rms_m"] > 0.005
-    assert m["J2_x"] < 0.2 and m["J2_y"] < 0.2
+    # the mooring drives follow their commands (diagnostic) and the rings the desired force
+    assert m["command_spring_rms_error_ratio_x"] < 0.2
+    assert m["command_spring_rms_error_ratio_y"] < 0.2
+    assert m["J2_x_pct"] < 20.0 and m["J2_y_pct"] < 40.0
     # dry friction holds the carriage off the reference, the more on the less loaded axis
-    assert 0.05 < m["J4_x"] < m["J4_y"]
+    assert 5.0 < m["J4_x_pct"] < m["J4_y_pct"]
 
 
 def test_2dof_reference_is_what_the_rig_does_without_friction():
     m = run_2dof("duration_s=20", "rig.friction_static_n=0", "rig.friction_kinetic_n=0",
                  reference=True)[2]
     assert m["outcome"] == "completed"
-    assert m["J4_x"] < 0.05 and m["J4_y"] < 0.05
+    assert m["J4_x_pct"] < 5.0 and m["J4_y_pct"] < 5.0
 
 
 def test_2dof_head_on_waves_leave_sway_nearly_unloaded():

@@ -43,6 +43,8 @@ CHANNELS_2DOF = {
     "fem_force_x_full_n": "f8", "fem_force_y_full_n": "f8", "drive_left_m": "f8",
     "drive_right_m": "f8", "drive_front_m": "f8", "drive_back_m": "f8", "link_new": "u1",
     "trip": "u1",
+    # the force rings as SurgeForce combines them: the benchmark's achieved force per axis
+    "ring_mooring_x_n": "f8", "ring_mooring_y_n": "f8", "carriage_x_m": "f8", "carriage_y_m": "f8",
 }
 
 
@@ -194,9 +196,13 @@ class HybridRun2D:
             ach_y = (tb - k_spring * (drives[3] - e[3])) - tf
             tripped = bool(sym["GVL.bTrip"].get()) or plc.stopped
             x, y = rig.position_m()
+            inp = rig.inputs
+            ring_x = (inp["ring_2"] - k_spring * (drives[1] - e[1])) - inp["ring_1"]
+            ring_y = (inp["ring_4"] - k_spring * (drives[3] - e[3])) - inp["ring_3"]
             row = (rig.time_s, sym["MAIN.Surge"].get(), sym["MAIN.Sway"].get(),
                    sym["MAIN.ForceX"].get(), sym["MAIN.ForceY"].get(), ach_x, ach_y,
-                   self.last_force[0], self.last_force[1], *drives, new, tripped)
+                   self.last_force[0], self.last_force[1], *drives, new, tripped,
+                   ring_x, ring_y, x, y)
             if self.writer is not None:
                 self.writer.append(row)
             else:
@@ -241,13 +247,21 @@ def reference_2dof(s: Scenario, hybrid: HybridRun2D, result: HybridResult, data:
                       s.cycle_s, s.reference.fem_step_s, hybrid.scales)
     out = {"t_s": t[i0:], "surge_m": ref[:, 0], "sway_m": ref[:, 1]}
     m = {}
+    # J4/J5 over the window of J1-J3: after the start ramp, up to a trip
+    w = t[i0:i0 + stop] >= result.run_time_s + s.rthmt.rampstep_cycles * s.cycle_s
     for axis, name in ((0, "surge"), (1, "sway")):
-        r = criteria.response(data[f"{name}_m"][i0:i0 + stop], ref[:stop, axis])
-        m[f"J4_{'xy'[axis]}"], m[f"J5_{'xy'[axis]}"] = r["J4"], r["J5"]
+        r = criteria.response(data[f"{name}_m"][i0:i0 + stop][w], ref[:stop, axis][w])
+        m[f"J4_{'xy'[axis]}_pct"], m[f"J5_{'xy'[axis]}_pct"] = r["J4_pct"], r["J5_pct"]
     return {"metrics": m, "series": out}
 
 
-def metrics_2dof(s: Scenario, result: HybridResult, data: dict) -> dict:
+def metrics_2dof(s: Scenario, result: HybridResult, data: dict, hybrid=None) -> dict:
+    """J1-J3 per axis as rthmt_mj.loop.criteria defines them (desired: a fresh FEM along the
+    carriage's recorded surge and sway; achieved: the rings as FB_Axis combines them), the
+    command against the springs as command_spring_* diagnostics."""
+    from . import criteria
+    from .reference import desired_force
+
     t = data["t_s"]
     m = {"outcome": result.outcome, "trip_cause": result.trip_cause,
          "trip_time_s": result.trip_time_s, "drives_off_time_s": result.drives_off_time_s,
@@ -257,14 +271,31 @@ def metrics_2dof(s: Scenario, result: HybridResult, data: dict) -> dict:
     ramp_end = result.run_time_s + s.rthmt.rampstep_cycles * s.cycle_s
     end = result.trip_time_s if result.trip_time_s is not None else t[-1]
     w = (t >= ramp_end) & (t <= end)
-    if w.sum() > 100:
-        for axis, name in (("x", "surge"), ("y", "sway")):
+    if w.sum() > 1000:
+        stop_i = int(np.searchsorted(t, end, side="right"))
+        desired = None
+        if hybrid is not None:
+            start = result.start_time_s + s.cycle_s
+            i0 = int(np.searchsorted(t, start - 1e-9))
+            pos = np.column_stack([data["carriage_x_m"], data["carriage_y_m"]])[:stop_i]
+            enc = np.column_stack([data["surge_m"], data["sway_m"]])[:stop_i]
+            pos = pos - np.median(pos[i0:] - enc[i0:], axis=0)  # the encoders' frame
+            fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
+                                             friction=s.fem.seabed_friction)
+            desired = desired_force(fem, t[:stop_i], pos, start, s.link.step_s / s.link.substeps,
+                                    hybrid.scales, x0_coupled=hybrid.x0, axes=(0, 1))
+        ww = w[:stop_i]
+        for j, (axis, name) in enumerate((("x", "surge"), ("y", "sway"))):
             cmd = data[f"force_command_{axis}_n"][w]
             ach = data[f"force_achieved_{axis}_n"][w]
             m[f"{name}_rms_m"] = float(np.std(data[f"{name}_m"][w]))
             m[f"fem_force_{axis}_rms_full_n"] = float(np.std(data[f"fem_force_{axis}_full_n"][w]))
-            rms = float(np.sqrt(np.mean(cmd ** 2)))
-            m[f"J2_{axis}"] = float(np.sqrt(np.mean((ach - cmd) ** 2)) / rms) if rms > 0 else None
+            for key, value in criteria.command_spring_diagnostics(cmd, ach, s.cycle_s).items():
+                m[f"{key}_{axis}"] = value
+            if desired is not None:
+                ring = data[f"ring_mooring_{axis}_n"][:stop_i][ww]
+                for key, value in criteria.tracking(desired[ww, j], ring, s.cycle_s).items():
+                    m[key.replace("_ms", f"_{axis}_ms").replace("_pct", f"_{axis}_pct")] = value
     m["simulated_time_s"] = float(t[-1])
     return m
 
@@ -283,7 +314,7 @@ def run_rthmt_2dof(s: Scenario, run_dir, observer=None) -> dict:
         writer.close()
     table = read_timeseries(run_dir.path)
     data = {k: table.column(k).to_numpy() for k in table.column_names}
-    metrics = metrics_2dof(s, result, data)
+    metrics = metrics_2dof(s, result, data, hybrid)
     ref = reference_2dof(s, hybrid, result, data)
     if ref:
         import pyarrow as pa
