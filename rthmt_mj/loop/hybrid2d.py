@@ -284,10 +284,10 @@ def metrics_2dof(s: Scenario, result: HybridResult, data: dict, hybrid=None) -> 
                                              friction=s.fem.seabed_friction)
             desired = desired_force(fem, t[:stop_i], pos, start, s.link.step_s / s.link.substeps,
                                     hybrid.scales, x0_coupled=hybrid.x0, axes=(0, 1))
-        ww = w[:stop_i]
+        ww = w[:stop_i] & (np.isfinite(desired[:, 0]) if desired is not None else True)
         for j, (axis, name) in enumerate((("x", "surge"), ("y", "sway"))):
-            cmd = data[f"force_command_{axis}_n"][w]
-            ach = data[f"force_achieved_{axis}_n"][w]
+            cmd = data[f"force_command_{axis}_n"][:stop_i][ww]
+            ach = data[f"force_achieved_{axis}_n"][:stop_i][ww]
             m[f"{name}_rms_m"] = float(np.std(data[f"{name}_m"][w]))
             m[f"fem_force_{axis}_rms_full_n"] = float(np.std(data[f"fem_force_{axis}_full_n"][w]))
             for key, value in criteria.command_spring_diagnostics(cmd, ach, s.cycle_s).items():

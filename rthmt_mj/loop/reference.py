@@ -136,7 +136,7 @@ def desired_force(fem, t_s: np.ndarray, x_m: np.ndarray, start_s: float, step_s:
     x = np.asarray(x_m, float).reshape(len(t_s), -1)
     x0 = (fem.coupled_x0 if x0_coupled is None else x0_coupled).reshape(-1, 3).copy()
     i0 = int(np.searchsorted(t_s, start_s - 1e-9))
-    n_steps = int(np.ceil((t_s[-1] - t_s[i0]) / step_s - 1e-9))  # past the end: held there
+    n_steps = int((t_s[-1] - t_s[i0]) / step_s + 1e-9)  # whole steps: NaN after the last
     grid = t_s[i0] + step_s * np.arange(n_steps + 1)
     pos = np.column_stack([np.interp(grid, t_s, x[:, a]) for a in range(x.shape[1])])
     h_full = scales.time_to_full(step_s)

@@ -51,12 +51,13 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         stop_i = int(np.searchsorted(t, end, side="right"))
         desired = desired_series(s, data, result.start_time_s + dt, stop_i)
         data["force_desired_n"] = np.concatenate([desired, np.full(len(t) - stop_i, np.nan)])
-        w = window[:stop_i]
+        # the window where the desired force exists (the fresh FEM ends on its last whole step)
+        w = window[:stop_i] & np.isfinite(desired)
         ring = data["ring_mooring_n"][:stop_i][w]
         m.update(criteria.tracking(desired[w], ring, dt))
         # J1's parts, measured on the run (diagnostics): link + FEM, mooring drive, ring
-        m["lag_parts_ms"] = criteria.lag_parts(desired[w], data["force_command_n"][window],
-                                               data["force_achieved_n"][window], ring, dt)
+        m["lag_parts_ms"] = criteria.lag_parts(desired[w], data["force_command_n"][:stop_i][w],
+                                               data["force_achieved_n"][:stop_i][w], ring, dt)
         holds = criteria.hold_lengths(data["force_command_n"][window])
         if len(holds):
             m["link_hold_ms"] = {"mean": float(holds.mean() * dt * 1e3),
