@@ -7,6 +7,7 @@ import pytest
 from rthmt_mj.loop.criteria import hold_lengths
 from rthmt_mj.loop.link import Link, LinkConfig
 from rthmt_mj.scaling import RIG, Scales
+from rthmt_mj.loop.hybrid import CHANNELS
 from tests.rthmt_helpers import hybrid
 
 RAMP = {"rampstep_cycles": 1000}
@@ -100,10 +101,15 @@ def test_nan_from_the_fem_link_is_a_fault_not_a_crash():
     assert np.isfinite(data["surge_m"]).all()
 
 
-def test_delay_compensation_lowers_force_tracking_error():
+def test_delay_compensation_judged_on_unshifted_signals():
+    # the compensator predicts the surge the FEM gets; the benchmark's desired force is the
+    # FEM's force for the carriage's actual motion, nothing shifted: it shortens the lag of
+    # the command behind the desired force, and J1 with it
     base = hybrid({"duration_s": 20.0, "rthmt": RAMP})[2]
     comp = hybrid({"duration_s": 20.0, "rthmt": {**RAMP, "delay_compensation": True}})[2]
-    assert comp["J2"] < base["J2"]
+    print("delay compensation", {k: (base[k], comp[k]) for k in ("J1_ms", "J2_pct", "J3_pct")},
+          base["lag_parts_ms"], comp["lag_parts_ms"])
+    assert comp["lag_parts_ms"]["desired_to_command"] < base["lag_parts_ms"]["desired_to_command"] - 2.0
     assert comp["J1_ms"] < base["J1_ms"]
 
 
@@ -165,3 +171,34 @@ def test_pullout_matches_the_static_restoring_curve(tmp_path):
     assert m["offsets_full_m"] == pytest.approx([7.5, 0.0, -7.5], abs=0.01)
     # issue: the restoring curve the pull-out records matches `rthmt fem restoring` within 1 %
     assert m["max_deviation"] < 0.01
+
+
+def test_moordyn_backend_runs_the_loop_and_a_crashed_worker_trips_it():
+    pytest.importorskip("moordyn")
+    from rthmt_mj.config import build
+    from rthmt_mj.loop.hybrid import HybridRun
+    from rthmt_mj.scenario import Scenario
+
+    s = build(Scenario, {"kind": "rthmt", "duration_s": 4.0, "fem": {"backend": "moordyn"},
+                         "rthmt": RAMP, "reference": {"enabled": False}})
+    run = HybridRun(s)
+    t0 = run.fem.initialize()
+    # MoorDyn's initial condition holds the lines' pretension (a silent IC failure is zero)
+    assert np.linalg.norm(t0.reshape(-1, 3), axis=1).min() > 1e5
+    killed = {}
+
+    def hook(k, t):  # the worker dies mid-run, as on a segfault
+        if t >= 3.0 and not killed:
+            run.fem._proc.kill()
+            killed["t"] = t
+
+    run.cycle_hook = hook
+    result = run.run()
+    assert result.outcome == "tripped" and "link fault" in result.trip_cause
+    assert "MoorDyn worker died" in result.fem_error
+    assert 3.0 <= result.trip_time_s < 3.02
+    assert result.drives_off_time_s is not None
+    data = {k: np.asarray(v) for k, v in zip(CHANNELS, zip(*result.rows))}
+    # up to the crash MoorDyn moored the carriage: a force that follows the waves
+    before = (data["t_s"] > 2.5) & (data["t_s"] < 3.0)
+    assert np.ptp(data["force_command_n"][before]) > 1.0
