@@ -2,7 +2,7 @@
 
     name = "dry_vs_water"
     description = "..."
-    metrics = ["J4", "J5", "J2", "outcome"]
+    metrics = ["J4_pct", "J5_pct", "J2_pct", "outcome"]
     [[case]]
     label = "dry rig, 15 kg"
     scenario = "../rthmt_regular.toml"     # relative to this file
@@ -59,7 +59,7 @@ def load_comparison(path: str | Path):
         except ConfigError as exc:
             raise ConfigError(f"{exc}", src, f"{where}") from None
         cases.append(Case(c["label"], scenario, overrides))
-    metrics = table.get("metrics", ["J4", "J5", "outcome"])
+    metrics = table.get("metrics", ["J4_pct", "J5_pct", "outcome"])
     return table.get("name", path.stem), table.get("description", ""), metrics, cases
 
 
@@ -118,7 +118,7 @@ def comparison_plot(out: Path, rows: list[dict]) -> Path:
     grid = fig.add_gridspec(1 + len(rows), 1, height_ratios=[1.6] + [1.0] * len(rows))
     ax = fig.add_subplot(grid[0])
     x = np.arange(len(rows))
-    for j, (key, colour) in enumerate((("J4", "tab:blue"), ("J5", "tab:orange"))):
+    for j, (key, colour) in enumerate((("J4_pct", "tab:blue"), ("J5_pct", "tab:orange"))):
         vals = [r.get(key) if isinstance(r.get(key), (int, float)) else np.nan for r in rows]
         ax.bar(x + (j - 0.5) * 0.38, vals, 0.38, label=key, color=colour)
     ax.set_xticks(x, [r["label"] for r in rows], fontsize=8)

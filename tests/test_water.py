@@ -157,7 +157,7 @@ def test_rthmt_in_water_runs_in_waves_and_follows_the_reference():
     assert m["outcome"] == "completed", m["trip_cause"]
     assert np.abs(data["water_surge_n"]).max() > 50.0  # the sea pushes the hull
     assert np.abs(data["heave_m"]).max() < 0.1
-    assert m["J4"] < 0.1  # without dry friction the hybrid hull follows the reference
+    assert m["J4_pct"] < 10.0  # without dry friction the hybrid hull follows the reference
 
 
 def test_bad_water_input_names_the_key(tmp_path):

@@ -5,7 +5,7 @@ metrics to collect.
     scenario = "../instability.toml"     # relative to this file
     overrides = ["duration_s=8"]         # --set for every run
     seeds = [0]                          # or: seeds = 20 (0..19)
-    metrics = ["outcome", "trip_time_s", "J2"]
+    metrics = ["outcome", "trip_time_s", "J2_pct"]
     [grid]                               # every combination
     "rig.carriage_mass_kg" = [1.0, 2.0, 5.0, 15.0]
     [random]                             # `count` draws per seed, from the campaign's seed

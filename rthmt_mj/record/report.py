@@ -80,7 +80,7 @@ def _rthmt_report(run_dir: Path, summary: dict, table, plt):
     axes[3].set_xlabel("time [s], model scale")
     ax = axes[4]
     ax.axis("off")
-    keys = ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
+    keys = ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct",
             "link_delay_ms", "link_hold_ms", "damping_ratio", "reference_damping_ratio",
             "loop_real_time_factor")
     lines = [f"{summary['scenario']['name']} ({summary['scenario']['kind']}), "
@@ -90,8 +90,9 @@ def _rthmt_report(run_dir: Path, summary: dict, table, plt):
             v = m[key]
             v = f"{v:.4g}" if isinstance(v, float) else v
             lines.append(f"{key} = {v}")
-    lines.append("J1 delay commanded->achieved spring force; J2/J3 RMS/peak force error; "
-                 "J4/J5 RMS/peak surge error against the reference (normalized)")
+    lines.append("J1 lag of the rings' force behind the desired (a fresh FEM along the carriage's "
+                 "motion); J2/J3 std/peak force error, J4/J5 std/peak surge error against the "
+                 "reference, in % (docs/criteria.md)")
     if m.get("outcome") == "tripped" and "software limit" in str(m.get("trip_cause")):
         lines.append("Why it ran away: on fast motions the FEM force is mostly line damping and "
                      "inertia, and it reaches the carriage")
