@@ -192,6 +192,9 @@ def _check(s: Scenario, source: str) -> None:
         if s.rthmt.waves == "series":
             raise ConfigError("the 2-DOF rig runs the environmental sine or no waves", source,
                               "rthmt.waves")
+        if s.fem.backend != "rthmt":
+            raise ConfigError("the 2-DOF rig runs our FEM only (its start needs the lines' "
+                              "horizontal equilibrium from our statics)", source, "fem.backend")
     if s.water.waves != "none" and r.model != "hull_in_water.xml":
         raise ConfigError("waves in the basin need a hull: rig.model = \"hull_in_water.xml\"",
                           source, "water.waves")

@@ -17,7 +17,10 @@ DRIVE_ON = 0b1110_0000_0000_0000
 
 
 def run_2dof(*overrides, reference=False):
-    s = load_scenario(SCENARIOS / "rthmt_2dof.toml", list(overrides))
+    # the rig's mechanics at the coarse mesh and 15 kg the 2-DOF loop is stable with (fast);
+    # the shipped scenario's converged mesh and heavier carriage: docs/VALIDATION-loop.md
+    s = load_scenario(SCENARIOS / "rthmt_2dof.toml",
+                      ["fem.elements_per_line=20", "rig.carriage_mass_kg=15", *overrides])
     hybrid = HybridRun2D(s)
     result = hybrid.run()
     data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}
@@ -96,6 +99,7 @@ def test_2dof_set_point_limit_trips_all_four_drives():
 @pytest.mark.parametrize("override, key", [
     ('rig.model="hull_in_water.xml"', "rig.model"),
     ('rthmt.waves="series"', "rthmt.waves"),
+    ('fem.backend="moordyn"', "fem.backend"),
 ])
 def test_2dof_scenario_refuses_what_it_cannot_run(override, key):
     from rthmt_mj.errors import ConfigError
