@@ -202,38 +202,6 @@ def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool
     return max(masses)
 
 
-def _phase_delay_ms(z: complex, f_hz: float) -> float:
-    return -float(np.angle(z)) / (2 * math.pi * f_hz) * 1e3
-
-
-def delay_budget(s, f_hz: float) -> dict:
-    """J1's parts as the model predicts them at ``f_hz`` (phase delays, ms): the link chain
-    (the carriage's position to the force held in the PLC), the mooring drive (the springs' force against the
-    PLC's command, carriage held), the force ring (its Bessel filter, the ZOH of its
-    discretization and the 100 Hz sample-and-hold)."""
-    from ..rig.sensors import ForceRing
-    from scipy import signal
-
-    p = LoopParameters.of(s)
-    w = 2 * math.pi * f_hz
-    sj = 1j * w
-    k1 = p.spring_n_per_m
-    S = PLC_SPRINGSTIFF_N_PER_M
-    P = p.velocity_c_n_s_per_m * (1 + 1 / (p.velocity_ti_s * sj))
-    E = np.exp(-2 * sj * p.cycle_s)
-    D = p.wagon_mass_kg * sj ** 2 + P * sj + P * p.kv_per_s + k1
-    B = D - P * p.kv_per_s * E * (1 - k1 / S)
-    G = k1 * P * p.kv_per_s * E / (S * B)
-    H = link_response(s, [f_hz])[0]
-    ring = ForceRing(s.cycle_s)
-    b, a = signal.bessel(4, 2 * math.pi * 20.0, btype="low", analog=True, norm="mag")
-    _, hr = signal.freqs(b, a, [w])
-    hold_s = ring._hold_cycles * s.cycle_s
-    ring_ms = _phase_delay_ms(hr[0], f_hz) + 0.5 * s.cycle_s * 1e3 + 0.5 * (hold_s - s.cycle_s) * 1e3
-    return {"link_ms": _phase_delay_ms(H, f_hz),
-            "drive_ms": _phase_delay_ms(G, f_hz), "ring_ms": ring_ms}
-
-
 def loop_fem_response(s, freqs_hz, latency_s: float | None = None,
                       amplitude_full_m: float = 0.1, periods: int = 8, seed: int = 0) -> np.ndarray:
     """-K_loop(i w) H(i w) measured as one: the run's FEM (fem_system) behind the run's link
