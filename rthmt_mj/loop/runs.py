@@ -13,12 +13,25 @@ from ..record.timeseries import TimeSeriesWriter, read_timeseries
 from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
-from .hybrid import CHANNELS, HybridRun, deck_path
-from .reference import FloatingHull, PointMass, simulate
+from .hybrid import CHANNELS, HybridRun, deck_path, fem_system
+from .reference import FloatingHull, PointMass, desired_force, simulate
 
 
 def _columns(table) -> dict:
     return {k: table.column(k).to_numpy() for k in table.column_names}
+
+
+def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int) -> np.ndarray:
+    """The benchmark's desired force for the first ``stop_i`` samples (NaN before the FEM
+    started): a fresh FEM of the run's deck and mesh along the carriage's true position,
+    put in the encoder's frame (the FEM's surge is the encoder's, zeroed at start-up)."""
+    t = data["t_s"][:stop_i]
+    x = data["carriage_position_m"][:stop_i]
+    i0 = int(np.searchsorted(t, start_s - 1e-9))
+    offset = float(np.median(x[i0:] - data["surge_m"][i0:stop_i]))
+    fem = fem_system(s)
+    return desired_force(fem, t, x - offset, start_s, s.link.step_s / s.link.substeps,
+                         for_scenario(s))
 
 
 def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
@@ -32,17 +45,20 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     end = result.trip_time_s if result.trip_time_s is not None else t[-1]
     window = (t >= ramp_end) & (t <= end)
     if window.sum() > 1000:
-        # the force wanted now is the FEM's force for the carriage's present motion; with
-        # delay compensation the FEM sees the surge predicted delay_compensation_s ahead, so
-        # its force is that many cycles early (a time shift, for a time-invariant FEM)
-        command = data["force_command_n"]
-        if s.rthmt.delay_compensation:
-            from .plc_setup import delay_compensation_horizon_s
-
-            shift = int(round(delay_compensation_horizon_s(s) / dt))
-            if shift:
-                command = np.concatenate([np.full(shift, command[0]), command[:-shift]])
-        m.update(criteria.tracking(command[window], data["force_achieved_n"][window], dt))
+        # the benchmark (Silva et al. 2020): achieved = the force rings as SurgeForce combines
+        # them, desired = a fresh FEM driven along the carriage's recorded motion
+        m.update(criteria.command_spring_diagnostics(data["force_command_n"][window],
+                                                     data["force_achieved_n"][window], dt))
+        stop_i = int(np.searchsorted(t, end, side="right"))
+        desired = desired_series(s, data, result.start_time_s + dt, stop_i)
+        data["force_desired_n"] = np.concatenate([desired, np.full(len(t) - stop_i, np.nan)])
+        # the window where the desired force exists (the fresh FEM ends on its last whole step)
+        w = window[:stop_i] & np.isfinite(desired)
+        ring = data["ring_mooring_n"][:stop_i][w]
+        m.update(criteria.tracking(desired[w], ring, dt))
+        # J1's parts, measured on the run (diagnostics): link + FEM, mooring drive, ring
+        m["lag_parts_ms"] = criteria.lag_parts(desired[w], data["force_command_n"][:stop_i][w],
+                                               data["force_achieved_n"][:stop_i][w], ring, dt)
         # the mooring drive's set point against its actual position, as fig. 8.7 compares them
         m["drive_lag_ms"] = lag_ms(data["target_left_m"][window],
                                   data["drive_left_m"][window], dt)
@@ -52,15 +68,14 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
                                  "min": float(holds.min() * dt * 1e3),
                                  "max": float(holds.max() * dt * 1e3)}
     else:
-        m.update({"J1_ms": None, "J2": None, "J3": None})
+        m.update({"J1_ms": None, "J2_pct": None, "J3_pct": None})
     delays = np.array(result.link_delays_s)
     m["link_delay_ms"] = float(delays.mean() * 1e3) if len(delays) else None
     reference = {}
     start = result.release_time_s if result.release_time_s is not None else result.run_time_s
     i0 = int(np.searchsorted(t, start + 0.5 * dt))
     if s.reference.enabled and i0 < len(t) - 10:
-        fem = MooringSystem.from_moordyn(deck_path(s), elements_per_line=s.fem.elements_per_line or None,
-                                         friction=s.fem.seabed_friction)
+        fem = fem_system(s)
         k = s.rig.spring_stiffness_n_per_m
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
@@ -75,8 +90,10 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales)
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
-        if stop > 100:
-            m.update(criteria.response(data["surge_m"][i0:i0 + stop], ref[:stop]))
+        # J4/J5 over the same window as J1-J3: after the start ramp, up to a trip
+        w = window[i0:i0 + stop]
+        if w.sum() > 100:
+            m.update(criteria.response(data["surge_m"][i0:i0 + stop][w], ref[:stop][w]))
         if s.rthmt.decay_release_m:
             # equilibrium: where the carriage stood before the pull-out (zero mooring force)
             rest = float(data["surge_m"][int(np.searchsorted(t, result.run_time_s))])
@@ -92,7 +109,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         m["trip_analysis"] = classify_trip(data, result.trip_time_s, result.trip_cause,
                                            dataclasses.asdict(s), result.fem_error,
                                            start_s=result.run_time_s or 0.0)
-    for key in ("J1_ms", "J2", "J3", "J4", "J5"):
+    for key in criteria.KEYS:
         m.setdefault(key, None)
     return m, reference
 
@@ -131,6 +148,10 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
     if reference:
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")
+    if "force_desired_n" in data:  # the benchmark's two forces, for the report and checks
+        pq.write_table(pa.table({"t_s": data["t_s"], "force_desired_n": data["force_desired_n"],
+                                 "force_achieved_n": data["ring_mooring_n"]}),
+                       run_dir.path / "criteria.parquet")
     metrics["simulated_time_s"] = float(data["t_s"][-1])
     return metrics
 
@@ -197,34 +218,99 @@ def run_pullout(s: Scenario, run_dir) -> dict:
             "max_deviation": max(dev) if dev else None, "trip_cause": result.trip_cause}
 
 
-def run_stability_map(s: Scenario, run_dir) -> dict:
-    """Carriage mass against link latency: each cell a short RTHMT run, stable or tripped,
-    beside the boundary of the linearized delay model (rthmt_mj.loop.stability)."""
+def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: float) -> dict:
+    """One short RTHMT run of ``s`` at that carriage mass and link latency: stable when it
+    completes without a trip."""
     import dataclasses
 
-    from .stability import critical_mass, identify_fem, predicted_stable
+    cell = dataclasses.replace(
+        s, kind="rthmt", duration_s=duration_s,
+        rig=dataclasses.replace(s.rig, carriage_mass_kg=mass_kg),
+        link=dataclasses.replace(s.link, latency_s=latency_s),
+        reference=dataclasses.replace(s.reference, enabled=False))
+    result = HybridRun(cell).run()
+    return {"mass_kg": mass_kg, "latency_s": latency_s,
+            "stable": result.outcome == "completed", "trip_time_s": result.trip_time_s}
 
-    cells = []
-    for mass in s.map.masses_kg:
-        for latency in s.map.latencies_s:
-            cell = dataclasses.replace(
-                s, duration_s=s.map.duration_s,
-                rig=dataclasses.replace(s.rig, carriage_mass_kg=mass),
-                link=dataclasses.replace(s.link, latency_s=latency),
-                reference=dataclasses.replace(s.reference, enabled=False))
-            result = HybridRun(cell).run()
-            cells.append({"mass_kg": mass, "latency_s": latency,
-                          "stable": result.outcome == "completed",
-                          "trip_time_s": result.trip_time_s})
-    fem_model = identify_fem(s)
-    for cell in cells:
-        cell["predicted_stable"] = predicted_stable(s, fem_model, cell["mass_kg"], cell["latency_s"])
-    agree = sum(c["stable"] == c["predicted_stable"] for c in cells)
-    lat_max = max(s.map.latencies_s)
-    boundary = [(lat, critical_mass(s, fem_model, lat))
+
+def bisect_critical_mass(probe, lo_kg: float, hi_kg: float, tol_kg: float) -> tuple[dict, list]:
+    """Bisection on the carriage mass: ``probe(mass)`` -> dict with "stable". Returns
+    ({"critical_mass_kg", "bracket_kg"}, probes); the critical mass is the bracket's middle,
+    None with a note when the bracket's ends do not straddle the boundary."""
+    probes = [probe(hi_kg)]
+    if not probes[-1]["stable"]:
+        return {"critical_mass_kg": None, "bracket_kg": [hi_kg, None],
+                "note": f"unstable at mass_max_kg = {hi_kg}"}, probes
+    probes.append(probe(lo_kg))
+    if probes[-1]["stable"]:
+        return {"critical_mass_kg": None, "bracket_kg": [None, lo_kg],
+                "note": f"stable at mass_min_kg = {lo_kg}"}, probes
+    while hi_kg - lo_kg > tol_kg:
+        mid = 0.5 * (lo_kg + hi_kg)
+        probes.append(probe(mid))
+        if probes[-1]["stable"]:
+            hi_kg = mid
+        else:
+            lo_kg = mid
+    return {"critical_mass_kg": 0.5 * (lo_kg + hi_kg), "bracket_kg": [lo_kg, hi_kg]}, probes
+
+
+def run_stability_map(s: Scenario, run_dir) -> dict:
+    """The stability boundary: at each latency the twin's critical carriage mass by bisection
+    (short RTHMT runs, stable or tripped) beside the linear model's (rthmt_mj.loop.stability:
+    drive loops, friction's equivalent damping, the link chain, K(i w) of the FEM)."""
+    from .stability import critical_mass, fem_stiffness, friction_damping
+
+    mp = s.map
+    model = fem_stiffness(s, amplitude_full_m=mp.stiffness_amplitude_full_m)
+    rows, probes = [], []
+    for latency in mp.latencies_s:
+        twin, cells = bisect_critical_mass(
+            lambda mass: probe_stable(s, mass, latency, mp.duration_s),
+            mp.mass_min_kg, mp.mass_max_kg, mp.mass_tolerance_kg)
+        predicted = critical_mass(s, model, latency)
+        for c in cells:
+            c["predicted_stable"] = c["mass_kg"] > predicted
+        probes += cells
+        m_twin = twin["critical_mass_kg"]
+        rows.append({"latency_s": latency, "twin_critical_mass_kg": m_twin,
+                     "twin_bracket_kg": twin["bracket_kg"], "note": twin.get("note"),
+                     "model_critical_mass_kg": predicted,
+                     "model_no_friction_kg": critical_mass(s, model, latency, friction=False),
+                     "error_pct": 100.0 * (predicted - m_twin) / m_twin if m_twin else None})
+    agree = sum(c["stable"] == c["predicted_stable"] for c in probes)
+    lat_max = max(mp.latencies_s)
+    boundary = [(float(lat), critical_mass(s, model, float(lat)))
                 for lat in np.linspace(0.0, lat_max, 25)]
-    pq.write_table(pa.table({k: [c[k] for c in cells] for k in
+    pq.write_table(pa.table({k: [c[k] for c in probes] for k in
                              ("mass_kg", "latency_s", "stable", "predicted_stable")}),
                    run_dir.path / "stability_map.parquet")
-    return {"outcome": "completed", "cells": cells, "fem_linear_model": fem_model,
-            "boundary": boundary, "agreement": agree / len(cells), "simulated_time_s": None}
+    _boundary_plot(rows, boundary, run_dir.path / "stability_boundary.png")
+    errors = [abs(r["error_pct"]) for r in rows if r["error_pct"] is not None]
+    return {"outcome": "completed", "critical_mass": rows, "cells": probes,
+            "fem_linear_model": model, "friction_damping_n_s_per_m": friction_damping(s, model),
+            "boundary": boundary, "agreement": agree / len(probes),
+            "max_error_pct": max(errors) if errors else None, "simulated_time_s": None}
+
+
+def _boundary_plot(rows, boundary, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    lat = [r["latency_s"] * 1e3 for r in rows]
+    ax.errorbar(lat, [r["twin_critical_mass_kg"] or np.nan for r in rows],
+                yerr=[0.5 * ((r["twin_bracket_kg"][1] or 0) - (r["twin_bracket_kg"][0] or 0))
+                      for r in rows], fmt="o", capsize=3, label="twin (bisection)")
+    ax.plot([b[0] * 1e3 for b in boundary], [b[1] for b in boundary], "k-",
+            label="linear model")
+    ax.set_xlabel("link latency [ms]")
+    ax.set_ylabel("critical carriage mass [kg]")
+    ax.set_title("Stability boundary: lighter carriages run away")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
