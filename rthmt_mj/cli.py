@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .errors import ConfigError, RthmtError
+from .errors import EXIT_FAILED, EXIT_INTERRUPTED, ConfigError, RthmtError, outcome_exit_code
 
 
 def _cmd_run(args) -> int:
@@ -24,7 +24,7 @@ def _cmd_run(args) -> int:
         print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
-    return 0
+    return outcome_exit_code(summary["outcome"])  # docs/cli-exit-codes.md
 
 
 def _cmd_twin(args) -> int:
@@ -44,7 +44,9 @@ def _cmd_twin(args) -> int:
                                       args.ads_server, args.ads_cpu))
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
-    return 0 if summary["outcome"] == "completed" else 1
+    if summary.get("trip_cause"):
+        print(f"  cause: {summary['trip_cause']}")
+    return outcome_exit_code(summary["outcome"])
 
 
 def _cmd_bridge(args) -> int:
@@ -128,16 +130,21 @@ def _cmd_sweep(args) -> int:
             print(f"\r{done}/{total} runs, {wall:.0f} s, about {left:.0f} s left", end="",
                   flush=True)
 
-    table, rows = run_campaign(campaign, out, args.workers, args.scheduler, progress)
+    table, rows, interrupted = run_campaign(campaign, out, args.workers, args.scheduler,
+                                            progress)
     if show:
         print()
     failed = [r for r in rows if r["status"] == "failed"]
     print(f"campaign folder: {out}")
-    print(f"table: {table} ({len(rows)} runs, {len(failed)} failed, "
+    print(f"table: {table} ({len(rows)} of {len(campaign.runs)} runs, {len(failed)} failed, "
           f"{sum(1 for r in rows if r.get('reused'))} reused)")
     for r in failed:
         print(f"  failed {r['run_id']}: {r['error']}")
-    return 0
+    if interrupted:
+        print("rthmt: interrupted: finished runs are kept; run the same command to resume",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return EXIT_FAILED if failed else 0  # tripped runs are results, not failures
 
 
 def _cmd_compare(args) -> int:
@@ -148,7 +155,13 @@ def _cmd_compare(args) -> int:
     rows = run_comparison(args.comparison, out)
     print(f"comparison folder: {out}")
     print(markdown_table(rows, metrics), end="")
-    return 0
+    failed = []
+    for row in rows:  # each case's outcome is in its folder's summary.json
+        summary = json.loads((out / row["folder"] / "summary.json").read_text())
+        if summary.get("outcome") == "failed":
+            failed.append(row["label"])
+            print(f"  failed {row['label']}: {summary.get('error')}")
+    return EXIT_FAILED if failed else 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -252,11 +265,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except RthmtError as exc:
-        print(f"rthmt: error: {exc}", file=sys.stderr)
-        return 2
+        print(f"rthmt: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return exc.exit_code  # 2 bad input, 7 a run failed (rthmt_mj.errors)
     except KeyboardInterrupt:
         print("rthmt: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .config import check_keys, load_toml
-from .errors import ConfigError
+from .errors import ConfigError, RunFailed
 from .scenario import load_scenario
 
 KEYS = {"name", "description", "metrics", "case"}
@@ -80,7 +80,10 @@ def run_comparison(path: str | Path, out: Path) -> list[dict]:
             summary = json.loads(summary_path.read_text())
         else:
             scenario = load_scenario(case.scenario, case.overrides)
-            run_scenario(scenario, out_dir=folder, source=str(case.scenario), report=False)
+            try:
+                run_scenario(scenario, out_dir=folder, source=str(case.scenario), report=False)
+            except RunFailed:  # recorded (outcome failed, the error); the comparison goes on
+                pass
             summary = json.loads(summary_path.read_text())
         m = summary.get("metrics", summary)
         rows.append({"label": case.label, "folder": folder.name,

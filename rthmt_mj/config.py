@@ -6,6 +6,7 @@ Each config section is a frozen dataclass whose fields carry SI units in their n
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
 import types
 import typing
@@ -47,8 +48,9 @@ def _type_name(tp) -> str:
     return getattr(tp, "__name__", str(tp))
 
 
-def _coerce(value: Any, tp, key: str, source: str | None):
-    """Check ``value`` against the annotation ``tp``; ints are accepted for floats."""
+def _coerce(value: Any, tp, key: str, source: str | None, allow_inf: bool = False):
+    """Check ``value`` against the annotation ``tp``; ints are accepted for floats. A float
+    must be finite (NaN never; an infinity only where the default is one, ``allow_inf``)."""
     origin = typing.get_origin(tp)
     if origin in (typing.Union, types.UnionType):
         args = typing.get_args(tp)
@@ -59,7 +61,7 @@ def _coerce(value: Any, tp, key: str, source: str | None):
             if arg is type(None):
                 continue
             try:
-                return _coerce(value, arg, key, source)
+                return _coerce(value, arg, key, source, allow_inf)
             except ConfigError as exc:
                 errors.append(str(exc))
         raise ConfigError(f"expected {' or '.join(_type_name(a) for a in args)}, got {value!r}",
@@ -79,7 +81,10 @@ def _coerce(value: Any, tp, key: str, source: str | None):
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"expected a number, got {type(value).__name__} {value!r}", source, key)
-        return float(value)
+        value = float(value)
+        if math.isnan(value) or (math.isinf(value) and not allow_inf):
+            raise ConfigError(f"must be a finite number, got {value!r}", source, key)
+        return value
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"expected an integer, got {type(value).__name__} {value!r}",
@@ -107,7 +112,9 @@ def build(cls, table: dict, *, source: str | None = None, prefix: str = ""):
         if name not in fields:
             known = ", ".join(sorted(fields))
             raise ConfigError(f"unknown key (known here: {known})", source, key)
-        kwargs[name] = _coerce(value, hints[name], key, source)
+        default = fields[name].default
+        allow_inf = isinstance(default, float) and math.isinf(default)
+        kwargs[name] = _coerce(value, hints[name], key, source, allow_inf)
     obj = cls(**kwargs)
     for name, f in fields.items():
         check = f.metadata.get("check")
@@ -124,19 +131,11 @@ def to_dict(obj) -> dict:
 
 
 def load_toml(path: str | Path, what: str = "scenario file") -> dict:
-    """Read a TOML file; a missing file or a syntax error names the file (and line)."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{what} not found", str(path)) from None
-    except OSError as exc:
-        raise ConfigError(f"cannot read: {exc.strerror}", str(path)) from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        # tomllib's message already carries "(at line L, column C)".
-        raise ConfigError(f"TOML syntax error: {exc}", str(path)) from None
+    """Read a TOML file through rthmt_mj.inputs: a missing, unreadable, binary, non-UTF-8,
+    too large or too deep file, or a syntax error, names the file (and line)."""
+    from .inputs import read_toml
+
+    return read_toml(path, what)
 
 
 def check_keys(table: dict, known, source: str, prefix: str = "") -> None:
@@ -154,6 +153,8 @@ def parse_value(text: str) -> Any:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
+    except RecursionError:
+        raise ConfigError("value nested too deeply", "--set") from None
 
 
 def apply_overrides(table: dict, overrides: list[str], source: str = "--set") -> dict:

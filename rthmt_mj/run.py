@@ -10,7 +10,8 @@ import dataclasses
 import time
 from pathlib import Path
 
-from .errors import ConfigError, RthmtError
+from . import guard
+from .errors import ConfigError, RthmtError, RunFailed
 from .experiments.dry import RUNNERS
 from .experiments.harness import Bench
 from .record.run_dir import RunDir, new_run_dir
@@ -51,12 +52,16 @@ def _preflight(scenario: Scenario, source: str) -> None:
         bench.rig.check_springs_at_start()
         if scenario.kind == "decay":
             c = scenario.rig
+            # the release scatters (decay.release_scatter_m, 1 sigma): 4 sigma must stay in
+            # the linear range too, or a draw of the seed fails the run half-way
+            reach = scenario.decay.release_offset_m + 4 * scenario.decay.release_scatter_m
             for length in bench.rig.model.spring_lengths_m():
                 for sign in (1, -1):
-                    stretched = length + sign * scenario.decay.release_offset_m
+                    stretched = length + sign * reach
                     if not c.spring_linear_min_m <= stretched <= c.spring_linear_max_m:
                         raise SpringRangeError(
-                            f"a release from {scenario.decay.release_offset_m} m puts a spring at "
+                            f"a release from {scenario.decay.release_offset_m} m "
+                            f"(+ 4 x {scenario.decay.release_scatter_m} m scatter) puts a spring at "
                             f"{stretched:.3f} m, outside its linear range "
                             f"{c.spring_linear_min_m}-{c.spring_linear_max_m} m")
     except SpringRangeError as exc:
@@ -97,13 +102,46 @@ def _progress_printer():
 def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Path = Path("runs"),
                  source: str = "<scenario>", report: bool = True,
                  viewer: Viewer = Viewer(), ads=None) -> tuple[Path, dict]:
+    """Run ``scenario`` into a new run folder. Bad input (ConfigError) leaves no folder; a
+    fault during the run writes summary.json (outcome failed, the error) and raises
+    RunFailed; SIGINT writes it with outcome interrupted and raises KeyboardInterrupt. The
+    outcome (completed, tripped) is in the summary; rthmt_mj.errors maps it to an exit code."""
     _preflight(scenario, source)
     path = Path(out_dir) if out_dir else new_run_dir(runs_root, scenario.name or scenario.kind)
     if path.exists() and any(path.iterdir()):
         raise ConfigError(f"output folder {path} exists and is not empty", source, "--out")
+    created = not path.exists()
     run = RunDir(path)
     summary = {"scenario": dataclasses.asdict(scenario), "source": source,
                "outcome": "failed", "metrics": {}}
+    caught = guard.RunGuard()
+    try:
+        with caught:
+            _execute(scenario, run, summary, viewer, ads)
+    except ConfigError:
+        # found late (while building the run): bad input leaves no folder
+        run.remove(created)
+        raise
+    except BaseException as exc:
+        _note_stop(summary, exc)
+        _finish(run, summary, caught)
+        if isinstance(exc, (KeyboardInterrupt, guard.Terminated)):
+            raise KeyboardInterrupt from None
+        if not isinstance(exc, Exception):
+            raise
+        (path / "error.txt").write_text(guard.format_exception(exc), encoding="utf-8")
+        raise RunFailed(f"run failed ({path}): {summary['error']}") from None
+    _finish(run, summary, caught)
+    if report:
+        from .record.report import make_html, make_report
+
+        make_report(path)
+        make_html(path)
+    return path, summary
+
+
+def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads) -> None:
+    path = run.path
     wall = time.perf_counter()
     logger = None
     if viewer.wanted:
@@ -140,7 +178,6 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
             if logger is not None:
                 logger.close()
                 summary["rerun_samples"] = logger.counts
-            run.write_json("summary.json", summary)
     else:
         from .loop import runs
 
@@ -174,17 +211,28 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
             if logger is not None:
                 logger.close()
                 summary["rerun_samples"] = logger.counts
-            run.write_json("summary.json", summary)
             if progress is not None:
                 import sys
 
                 print(file=sys.stderr)
-    if report:
-        from .record.report import make_html, make_report
 
-        make_report(path)
-        make_html(path)
-    return path, summary
+
+def _note_stop(summary: dict, exc: BaseException) -> None:
+    """An interrupt or an exception into the summary, as one line."""
+    if isinstance(exc, (KeyboardInterrupt, guard.Terminated)):
+        summary["outcome"] = "interrupted"
+        summary["error"] = "interrupted (SIGINT)" if isinstance(exc, KeyboardInterrupt) \
+            else "interrupted (SIGTERM)"
+    else:
+        summary["outcome"] = "failed"
+        summary.setdefault("error", guard.one_line(exc))
+
+
+def _finish(run: RunDir, summary: dict, caught: "guard.RunGuard") -> None:
+    """Warnings caught during the run into summary.json; no empty timeseries/ left."""
+    summary["warnings"] = list(summary.get("warnings", [])) + caught.warnings()
+    guard.tidy_timeseries(run.timeseries)
+    run.write_json("summary.json", summary)
 
 
 def run_file(path: str | Path, overrides=(), seed=None, out_dir=None, report=True,

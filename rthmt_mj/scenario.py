@@ -6,6 +6,7 @@ A scenario file holds only what differs from these defaults. ``load_scenario`` r
 from __future__ import annotations
 
 import dataclasses
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -162,13 +163,106 @@ def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None 
     table = apply_overrides(table, list(overrides), source)
     if seed is not None:
         table["seed"] = seed
-    table.setdefault("name", path.stem)
+    # the file's name, made a plain folder name; a name given in the file is checked as is
+    table.setdefault("name", re.sub(r"[^A-Za-z0-9_.+-]+", "_", path.stem).lstrip("._+-")[:MAX_NAME]
+                     or "scenario")
     scenario = build(Scenario, table, source=source)
     _check(scenario, source)
     return scenario
 
 
+# Bounds on values that no field check covers: each keeps a run finite in time and memory or
+# its physics meaningful; the reason stands beside each (docs/cli-exit-codes.md lists them).
+MAX_DURATION_S = 86_400.0  # a day of model time: days of computing at the twin's speed
+MAX_CYCLE_S = 0.1  # a PLC task cycle; TwinCAT's are 1-10 ms
+MIN_PHYSICS_STEP_S = 1e-6  # below it a run of seconds is billions of MuJoCo steps
+MAX_LINK_S = 1.0  # link step, latency, jitter, late: the thesis' link is 8 ms, delays a few ms
+MAX_ELEMENTS_PER_LINE = 500  # the banded FEM's cost grows with it; decks use 20-60
+MAX_WAVE_COMPONENTS = 5000  # a JONSWAP sea is well resolved by 100-500 components
+MAX_CYCLES = 100_000_000  # counters and cycles (watchdog, ramp, settle): over a day at 1 ms
+MAX_MAP_CELLS = 400  # stability map: each cell is a simulation of map.duration_s
+MAX_NAME = 80  # characters in a run name (file names allow 255 with the time stamp)
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]*")
+
+
+def check_name(name: str, source: str, key: str = "name") -> None:
+    """A run or campaign name becomes a folder name: no path separators, no '..', bounded."""
+    if len(name) > MAX_NAME:
+        raise ConfigError(f"at most {MAX_NAME} characters, got {len(name)}", source, key)
+    if name and (not NAME_PATTERN.fullmatch(name) or ".." in name):
+        raise ConfigError(f"{name!r} is not a folder name: use letters, digits and _ . + - "
+                          "(no path separators, no '..')", source, key)
+
+
+def _range(value, source, key, low=None, high=None, low_open=False):
+    from .inputs import number
+
+    number(value, source, key, low=low, high=high, low_open=low_open)
+
+
+def _check_values(s: Scenario, source: str) -> None:
+    """Range checks the field checks do not make (the issue-20 list of unchecked values)."""
+    check_name(s.name, source)
+    if not 0 <= s.seed < 2 ** 63:
+        raise ConfigError(f"must be >= 0 (a numpy seed), got {s.seed}", source, "seed")
+    _range(s.duration_s, source, "duration_s", high=MAX_DURATION_S)
+    _range(s.cycle_s, source, "cycle_s", high=MAX_CYCLE_S)
+    _range(s.rig.physics_step_s, source, "rig.physics_step_s", low=MIN_PHYSICS_STEP_S)
+    if s.duration_s / s.cycle_s > MAX_CYCLES:
+        raise ConfigError(f"duration_s / cycle_s is more than {MAX_CYCLES} cycles", source,
+                          "duration_s")
+    if s.duration_s < 10 * s.cycle_s:
+        raise ConfigError(f"must be at least 10 PLC cycles ({10 * s.cycle_s:g} s)", source,
+                          "duration_s")
+    d = s.drive
+    if d.kv_per_s is not None:
+        _range(d.kv_per_s, source, "drive.kv_per_s", low=0, low_open=True, high=1e4)
+    if d.velocity_limit_m_per_s is not None:
+        _range(d.velocity_limit_m_per_s, source, "drive.velocity_limit_m_per_s", low=0,
+               low_open=True, high=100.0)
+    k = s.link
+    for key in ("step_s", "latency_s", "jitter_s", "late_s"):
+        _range(getattr(k, key), source, f"link.{key}", low=0, high=MAX_LINK_S)
+    for key in ("drop_probability", "late_probability"):
+        _range(getattr(k, key), source, f"link.{key}", low=0, high=1)
+    if not 0 < k.substeps <= 1000:
+        raise ConfigError(f"must be 1-1000, got {k.substeps}", source, "link.substeps")
+    r = s.rthmt
+    for key, low in (("watchdog_cycles", 0), ("rampstep_cycles", 1)):
+        value = getattr(r, key)
+        if not low <= value <= MAX_CYCLES:
+            raise ConfigError(f"must be {low}-{MAX_CYCLES}, got {value}"
+                              + (" (0 would divide the start ramp by zero)" if low else ""),
+                              source, f"rthmt.{key}")
+    _range(r.wave_heading_deg, source, "rthmt.wave_heading_deg", low=-360, high=360)
+    _range(abs(r.wave_amplitude_counts), source, "rthmt.wave_amplitude_counts", high=1e9)
+    if not 0 <= s.pullout.settle_cycles <= MAX_CYCLES:
+        raise ConfigError(f"must be 0-{MAX_CYCLES}", source, "pullout.settle_cycles")
+    if s.pullout.max_offset_m / s.pullout.step_m > MAX_CYCLES:
+        raise ConfigError("pullout.max_offset_m / step_m is too many cycles", source,
+                          "pullout.step_m")
+    if not 0 <= s.fem.elements_per_line <= MAX_ELEMENTS_PER_LINE:
+        raise ConfigError(f"must be 0 (the deck's NumSegs) to {MAX_ELEMENTS_PER_LINE}, got "
+                          f"{s.fem.elements_per_line}", source, "fem.elements_per_line")
+    if not 1 <= s.water.components <= MAX_WAVE_COMPONENTS:
+        raise ConfigError(f"must be 1-{MAX_WAVE_COMPONENTS}", source, "water.components")
+    _range(s.rig.end_switch_m, source, "rig.end_switch_m", low=0.05, high=5.0)
+    if s.kind == "stability_map":
+        m = s.map
+        if not m.masses_kg or not m.latencies_s:
+            raise ConfigError("needs at least one mass and one latency", source,
+                              "map.masses_kg" if not m.masses_kg else "map.latencies_s")
+        if len(m.masses_kg) * len(m.latencies_s) > MAX_MAP_CELLS:
+            raise ConfigError(f"more than {MAX_MAP_CELLS} cells", source, "map.masses_kg")
+        for i, v in enumerate(m.masses_kg):
+            _range(v, source, f"map.masses_kg[{i}]", low=0, low_open=True, high=1e4)
+        for i, v in enumerate(m.latencies_s):
+            _range(v, source, f"map.latencies_s[{i}]", low=0, high=MAX_LINK_S)
+        _range(m.duration_s, source, "map.duration_s", high=MAX_DURATION_S)
+
+
 def _check(s: Scenario, source: str) -> None:
+    _check_values(s, source)
     ratio = s.cycle_s / s.rig.physics_step_s
     if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
         raise ConfigError("the PLC cycle must be an integer multiple of rig.physics_step_s",

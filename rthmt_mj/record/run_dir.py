@@ -10,6 +10,9 @@ import numpy as np
 
 
 def new_run_dir(root: Path, name: str) -> Path:
+    """runs/STAMP-NAME; ``name`` must be a plain folder name (rthmt_mj.scenario.check_name)."""
+    if not name or "/" in name or "\\" in name or ".." in name or len(name) > 100:
+        raise ValueError(f"not a plain folder name: {name!r}")
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     base = Path(root) / f"{stamp}-{name}"
     path, k = base, 1
@@ -41,6 +44,17 @@ class RunDir:
     @property
     def timeseries(self) -> Path:
         return self.path / "timeseries"
+
+    def remove(self, created: bool) -> None:
+        """Undo the folder of a run refused before it started: delete it if this run made
+        it, else empty it (it was empty, run_scenario checks)."""
+        import shutil
+
+        if created:
+            shutil.rmtree(self.path, ignore_errors=True)
+        else:
+            for child in self.path.iterdir():
+                shutil.rmtree(child) if child.is_dir() else child.unlink()
 
     def write_json(self, name: str, data: dict) -> Path:
         final = self.path / name
