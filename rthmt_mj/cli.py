@@ -27,6 +27,10 @@ def _cmd_run(args) -> int:
     return outcome_exit_code(summary["outcome"])  # docs/cli-exit-codes.md
 
 
+def _csv(text: str | None) -> list[str] | None:
+    return [t.strip() for t in text.split(",") if t.strip()] if text else None
+
+
 def _cmd_twin(args) -> int:
     from .bridge.symbols import load_symbols
     from .run import run_scenario
@@ -34,6 +38,21 @@ def _cmd_twin(args) -> int:
 
     from .pacing import pin_cpu
 
+    import ipaddress
+
+    from .bridge.ams_server import net_id_bytes
+
+    try:
+        loopback = ipaddress.ip_address(args.ip).is_loopback
+        for net_id in [args.ams_net_id, *(_csv(args.ads_allow_net_ids) or [])]:
+            net_id_bytes(net_id)
+        for ip in _csv(args.ads_allow) or []:
+            ipaddress.ip_address(ip)
+    except ValueError as exc:
+        raise ConfigError(str(exc), "<command line>") from None
+    if not loopback and not args.ads_allow:
+        raise ConfigError(f"binding ADS to {args.ip} (not loopback) needs --ads-allow "
+                          "IP[,IP...]: ADS has no authentication", "<command line>", "--ip")
     scenario = load_scenario(args.scenario, args.set, args.seed)
     if scenario.kind != "rthmt":
         raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
@@ -41,7 +60,8 @@ def _cmd_twin(args) -> int:
     path, summary = run_scenario(scenario, args.out, source=str(args.scenario),
                                  report=not args.no_report,
                                  ads=(args.ip, args.ads_port, load_symbols(args.symbols),
-                                      args.ads_server, args.ads_cpu))
+                                      args.ads_server, args.ads_cpu, args.ams_net_id,
+                                      _csv(args.ads_allow), _csv(args.ads_allow_net_ids)))
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
     if summary.get("trip_cause"):
@@ -140,6 +160,12 @@ def _cmd_sweep(args) -> int:
           f"{sum(1 for r in rows if r.get('reused'))} reused)")
     for r in failed:
         print(f"  failed {r['run_id']}: {r['error']}")
+    from .campaign.runner import unknown_metrics
+
+    missing, known = unknown_metrics(campaign, out, rows)
+    for metric in missing:
+        print(f"rthmt: warning: {args.campaign}: key 'metrics': {metric!r} is in no run's "
+              f"summary.json (known: {', '.join(known)})", file=sys.stderr)
     if interrupted:
         print("rthmt: interrupted: finished runs are kept; run the same command to resume",
               file=sys.stderr)
@@ -193,6 +219,13 @@ def build_parser() -> argparse.ArgumentParser:
     twin.add_argument("--symbols", type=Path, default=None, help="symbol names (TOML)")
     twin.add_argument("--ads-server", choices=["rthmt", "pyads"], default="rthmt",
                       help="the AMS/TCP server: rthmt_mj's (default) or pyads' test server")
+    twin.add_argument("--ams-net-id", default="127.0.0.1.1.1",
+                      help="the AMS net id the twin answers to (the bridge's --ams-net-id)")
+    twin.add_argument("--ads-allow", default=None, metavar="IP[,IP...]",
+                      help="client addresses let in; required for an --ip other than "
+                      "loopback (ADS has no authentication)")
+    twin.add_argument("--ads-allow-net-ids", default=None, metavar="ID[,ID...]",
+                      help="client AMS net ids let in (TwinCAT's routes)")
     twin.add_argument("--cpu", type=int, default=None, help="run the twin's loop on this CPU")
     twin.add_argument("--ads-cpu", type=int, default=None,
                       help="run the ADS server on this CPU (the bridge's, on loopback)")

@@ -164,7 +164,7 @@ def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None 
     if seed is not None:
         table["seed"] = seed
     # the file's name, made a plain folder name; a name given in the file is checked as is
-    table.setdefault("name", re.sub(r"[^A-Za-z0-9_.+-]+", "_", path.stem).lstrip("._+-")[:MAX_NAME]
+    table.setdefault("name", re.sub(r"[^A-Za-z0-9_.+-]+|\.\.+", "_", path.stem).lstrip("._+-")[:MAX_NAME]
                      or "scenario")
     scenario = build(Scenario, table, source=source)
     _check(scenario, source)

@@ -32,10 +32,10 @@ def test_dask_local_cluster_and_process_pool_give_the_same_table(tmp_path):
     from distributed import LocalCluster
 
     campaign = load_campaign(_campaign(tmp_path))
-    pool_table, _ = run_campaign(campaign, tmp_path / "pool", workers=2)
+    pool_table, _, _ = run_campaign(campaign, tmp_path / "pool", workers=2)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:
-        dask_table, _ = run_campaign(campaign, tmp_path / "dask",
+        dask_table, _, _ = run_campaign(campaign, tmp_path / "dask",
                                      scheduler=cluster.scheduler_address)
     a, b = pd.read_parquet(pool_table), pd.read_parquet(dask_table)
     assert len(a) == len(b) == 4 and (a["status"] == "done").all()
@@ -69,7 +69,7 @@ def test_killed_campaign_resumes_without_redoing_finished_runs(tmp_path):
     proc.wait()
     finished = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("runs/*/summary.json")}
     assert 3 <= len(finished) < 8
-    table, rows = run_campaign(load_campaign(spec), out)
+    table, rows, _ = run_campaign(load_campaign(spec), out)
     assert len(rows) == 8 and all(r["status"] == "done" for r in rows)
     reused = {r["run_id"] for r in rows if r["reused"]}
     assert reused == set(finished)
@@ -79,7 +79,7 @@ def test_killed_campaign_resumes_without_redoing_finished_runs(tmp_path):
 
 def test_a_failing_run_is_recorded_and_the_campaign_goes_on(tmp_path):
     spec = _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [15.0, -1.0, 10.0]', seeds=1)
-    table, rows = run_campaign(load_campaign(spec), tmp_path / "c")
+    table, rows, _ = run_campaign(load_campaign(spec), tmp_path / "c")
     status = [r["status"] for r in rows]
     assert status == ["done", "failed", "done"]
     assert "must be > 0" in rows[1]["error"]

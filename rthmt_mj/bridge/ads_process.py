@@ -1,9 +1,12 @@
 """The ADS server process: the twin's symbols, served from the shared image.
 
-    python -m rthmt_mj.bridge.ads_process [--cpu N] [--pyads-testserver] SHM IP PORT CLOCK SURGE FORCE TIME FAULT END
+    python -m rthmt_mj.bridge.ads_process [--cpu N] [--pyads-testserver] [--net-id ID]
+        [--allow IP,IP] [--allow-net-ids ID,ID] SHM IP PORT CLOCK SURGE FORCE TIME FAULT END
 
-rthmt_mj.bridge.ams_server answers the requests (``--pyads-testserver`` as a first argument
-serves them with pyads' test server instead, for comparison: ``rthmt bench ads``).
+rthmt_mj.bridge.ams_server answers the requests (``--pyads-testserver`` serves them with
+pyads' test server instead, for comparison: ``rthmt bench ads``). ``--net-id``: the AMS net
+id served (requests for another are refused); ``--allow``/``--allow-net-ids``: the clients
+let in (required for a binding other than loopback). Options come before the positionals.
 """
 from __future__ import annotations
 
@@ -61,26 +64,38 @@ def _pyads_testserver(image, ip, port, names, stop):
 
 
 def main(argv: list[str]) -> int:
-    if argv[:1] == ["--cpu"]:
+    options: dict = {}
+    while argv and argv[0].startswith("--"):
+        flag = argv.pop(0)
+        if flag == "--pyads-testserver":
+            options[flag] = True
+        else:
+            options[flag] = argv.pop(0)
+    if "--cpu" in options:
         from ..pacing import pin_cpu
 
-        pin_cpu(int(argv[1]), "--ads-cpu")
-        argv = argv[2:]
-    testserver = argv[:1] == ["--pyads-testserver"]
-    if testserver:
-        argv = argv[1:]
+        pin_cpu(int(options["--cpu"]), "--ads-cpu")
     shm, ip, port, clock, surge, force, tim, fault, end = argv
     image = SharedImage(shm)
     names = ((clock, "clock", False), (surge, "surge", False), (force, "force", False),
              (tim, "time", False), (fault, "fault", True), (end, "end", True))
     stop: list = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    if testserver:
+    if options.get("--pyads-testserver"):
         _pyads_testserver(image, ip, port, names, stop)
     else:
         from .ams_server import AmsServer, Variable
 
-        server = AmsServer(image, [Variable(n, slot, b) for n, slot, b in names], ip, int(port))
+        def split(key):
+            return options[key].split(",") if options.get(key) else None
+
+        try:
+            server = AmsServer(image, [Variable(n, slot, b) for n, slot, b in names], ip,
+                               int(port), options.get("--net-id"), split("--allow"),
+                               split("--allow-net-ids"))
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr, flush=True)
+            return 2
         print("ready", flush=True)
         server.serve(lambda: bool(stop))
     image.buf = None

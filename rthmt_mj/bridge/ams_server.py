@@ -8,10 +8,23 @@ response objects, logging calls) and spends ~0.2 ms of Python per request, which
 bridge's round trip p99 over 1 ms on two cores. This one parses with precompiled structs and
 answers from a select loop; the wire format is the same (Beckhoff's AMS/TCP and ADS
 specification, as pyads' own test server implements it), so clients cannot tell them apart.
+
+Hardened against malformed input (issue 20): a request too short for its command, with
+sizes that do not add up, or for an unknown command or index group gets an ADS error code;
+a packet whose framing is broken (an AMS/TCP length below the AMS header, above
+MAX_PACKET_BYTES, or an AMS data length that disagrees with it) closes that connection. A
+request for another AMS net id or port is refused as TwinCAT's router refuses it
+(ERR_TARGET_MACHINE / ERR_TARGET_PORT in the AMS header). Memory is bounded: MAX_PACKET_BYTES
+buffered per connection, MAX_RESPONSE_BYTES per answer, MAX_SUM sub-commands per sum command,
+MAX_CONNECTIONS connections (beyond it, new ones are accepted and closed at once). An
+allow-list of client addresses and AMS net ids (TwinCAT's routes) is required for a binding
+other than loopback. ADS itself has no authentication: anyone who reaches the port and passes
+the allow-list can write the PLC's force.
 """
 from __future__ import annotations
 
-import select
+import ipaddress
+import selectors
 import socket
 import struct
 from dataclasses import dataclass
@@ -31,6 +44,18 @@ ERR_SERVICE_NOT_SUPPORTED = 0x701
 ERR_INVALID_GROUP = 0x702
 ERR_INVALID_OFFSET = 0x703
 ERR_SYMBOL_NOT_FOUND = 0x710
+ERR_INVALID_SIZE = 0x705  # ADSERR_DEVICE_INVALIDSIZE: parameter size not correct
+ERR_TARGET_PORT = 0x6  # ERR_TARGETPORTNOTFOUND (AMS router)
+ERR_TARGET_MACHINE = 0x7  # ERR_TARGETMACHINENOTFOUND (AMS router)
+PLC_PORT = 851  # TwinCAT 3's first PLC runtime
+
+# Bounds (why): the bridge's biggest request is a sum write of 4 symbols (~100 bytes) and
+# pyads' symbol-info answers are < 1 kB; 64 kB is far above every request a client of these
+# six symbols makes and keeps a flood of connections at MAX_CONNECTIONS x 64 kB of memory.
+MAX_PACKET_BYTES = 65536
+MAX_RESPONSE_BYTES = 65536
+MAX_SUM = 500  # TwinCAT's limit of sub-commands in one sum command
+MAX_CONNECTIONS = 16  # a bridge opens one or two
 ADST_REAL64, ADST_BIT = 5, 33
 
 _TCP = struct.Struct("<HI")  # reserved, length of the AMS packet
@@ -40,6 +65,14 @@ _III = struct.Struct("<III")
 _IIII = struct.Struct("<IIII")
 _D = struct.Struct("<d")
 _B = struct.Struct("<?")
+
+
+def net_id_bytes(text: str) -> bytes:
+    """'127.0.0.1.1.1' as the 6 bytes of an AMS header; ValueError if it is not one."""
+    parts = text.split(".")
+    if len(parts) != 6 or not all(p.isdigit() and int(p) < 256 for p in parts):
+        raise ValueError(f"not an AMS net id (six numbers 0-255 with dots): {text!r}")
+    return bytes(int(p) for p in parts)
 
 
 @dataclass
@@ -55,7 +88,19 @@ class Variable:
 
 class AmsServer:
     def __init__(self, image, variables: list[Variable], ip: str = "127.0.0.1",
-                 port: int = 48898):
+                 port: int = 48898, net_id: str | None = None,
+                 allow_ips: list[str] | None = None, allow_net_ids: list[str] | None = None):
+        """``net_id``: the AMS net id served (None: any); ``allow_ips`` / ``allow_net_ids``:
+        the clients let in (None: any; required for a binding other than loopback)."""
+        if not ipaddress.ip_address(ip).is_loopback and not allow_ips:
+            raise ValueError(f"binding ADS to {ip} (not loopback) needs an allow-list of "
+                             "client addresses: ADS has no authentication")
+        self.net_id = None if net_id is None else net_id_bytes(net_id)
+        self.allow_ips = None if allow_ips is None else set(allow_ips)
+        self.allow_net_ids = (None if allow_net_ids is None
+                              else {net_id_bytes(n) for n in allow_net_ids})
+        self.refused = 0  # connections refused (limit, allow-list)
+        self.dropped = 0  # connections closed for broken framing
         self.image = image
         self.vars = variables
         self.by_name = {v.name.lower(): i for i, v in enumerate(variables)}
@@ -64,7 +109,8 @@ class AmsServer:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         self.sock.bind((ip, port))
-        self.sock.listen(4)
+        self.sock.listen(64)
+        self.sock.setblocking(False)
         self.requests = 0
 
     # -------------------------------------------------------------- variable access
@@ -103,15 +149,31 @@ class AmsServer:
 
     # -------------------------------------------------------------- one request
     def handle(self, cmd: int, data: bytes) -> tuple[int, bytes]:
-        """(ADS result, response data after the result)."""
+        """(ADS result, response data after the result); a malformed request is an ADS error
+        (ERR_INVALID_SIZE), never an exception."""
+        try:
+            return self._handle(cmd, data)
+        except (struct.error, IndexError, ValueError, OverflowError):
+            return ERR_INVALID_SIZE, (_U32.pack(0) if cmd in (CMD_READ, CMD_READ_WRITE) else b"")
+
+    def _handle(self, cmd: int, data: bytes) -> tuple[int, bytes]:
         if cmd == CMD_READ_WRITE:
             group, offset, read_len, write_len = _IIII.unpack_from(data)
             wdata = data[16:16 + write_len]
+            if len(wdata) != write_len:
+                return ERR_INVALID_SIZE, _U32.pack(0)
+            if group in (IG_SUMUP_READ, IG_SUMUP_WRITE) and not (
+                    0 < offset <= MAX_SUM and len(wdata) >= 12 * offset):
+                return ERR_INVALID_SIZE, _U32.pack(0)
             if group == IG_SUMUP_READ:
                 snap = self.image.sample()
                 results, values = [], []
+                total = 4 * offset
                 for k in range(offset):
                     g, o, size = _III.unpack_from(wdata, 12 * k)
+                    total += size
+                    if total > MAX_RESPONSE_BYTES or total > read_len:
+                        return ERR_INVALID_SIZE, _U32.pack(0)
                     i = self._index(g, o)
                     if i is None:
                         results.append(ERR_SYMBOL_NOT_FOUND)
@@ -126,9 +188,13 @@ class AmsServer:
                 results = []
                 for k in range(offset):
                     g, o, size = _III.unpack_from(wdata, 12 * k)
+                    if pos + size > len(wdata):
+                        return ERR_INVALID_SIZE, _U32.pack(0)
                     i = self._index(g, o)
                     if i is None:
                         results.append(ERR_SYMBOL_NOT_FOUND)
+                    elif size < self.vars[i].size:
+                        results.append(ERR_INVALID_SIZE)
                     else:
                         self._set(i, wdata[pos:pos + size])
                         results.append(ERR_NONE)
@@ -144,6 +210,8 @@ class AmsServer:
             i = self._index(group, offset)
             if i is None:
                 return ERR_INVALID_GROUP, _U32.pack(0)
+            if wdata and len(wdata) < self.vars[i].size:
+                return ERR_INVALID_SIZE, _U32.pack(0)
             out = self._get(i, self.image.sample())[:read_len]
             if wdata:
                 self._set(i, wdata)
@@ -162,7 +230,10 @@ class AmsServer:
             i = self._index(group, offset)
             if i is None:
                 return ERR_INVALID_GROUP, b""
-            self._set(i, data[12:12 + length])
+            value = data[12:12 + length]
+            if len(value) != length or length < self.vars[i].size:
+                return ERR_INVALID_SIZE, b""
+            self._set(i, value)
             return ERR_NONE, b""
         if cmd == CMD_READ_STATE:
             return ERR_NONE, struct.pack("<HH", ADS_STATE_RUN, 0)
@@ -171,48 +242,101 @@ class AmsServer:
         return ERR_SERVICE_NOT_SUPPORTED, b""
 
     # -------------------------------------------------------------- the loop
+    def _answer(self, buf: bytearray, out: list) -> bool:
+        """Answer every whole packet in ``buf``; False when the framing is broken (the
+        connection is then closed)."""
+        while len(buf) >= 6:
+            reserved, length = _TCP.unpack_from(buf)
+            if reserved != 0 or not 32 <= length <= MAX_PACKET_BYTES:
+                return False
+            if len(buf) < 6 + length:
+                return True
+            target, tport, source, sport, cmd, _flags, dlen, _err, invoke = \
+                _AMS.unpack_from(buf, 6)
+            if dlen != length - 32:
+                return False
+            data = bytes(buf[38:38 + dlen])
+            del buf[:6 + length]
+            if self.net_id is not None and target != self.net_id:
+                result, body, err = None, b"", ERR_TARGET_MACHINE
+            elif tport != PLC_PORT:
+                result, body, err = None, b"", ERR_TARGET_PORT
+            elif self.allow_net_ids is not None and source not in self.allow_net_ids:
+                return False  # no route for this sender: TwinCAT's router drops it
+            else:
+                result, body = self.handle(cmd, data)
+                err = 0
+            payload = b"" if result is None else _U32.pack(result) + body
+            out.append(_TCP.pack(0, 32 + len(payload))
+                       + _AMS.pack(source, sport, target, tport, cmd, 0x0005,
+                                   len(payload), err, invoke) + payload)
+            self.requests += 1
+        return True
+
+    def _allowed(self, address) -> bool:
+        return self.allow_ips is None or address[0] in self.allow_ips
+
     def serve(self, stop) -> None:
-        """Serve until ``stop()`` is true (checked every 50 ms)."""
+        """Serve until ``stop()`` is true (checked every 50 ms). A connection whose requests
+        break the framing, or that raises anything unforeseen, is closed; the server goes on."""
+        sel = selectors.DefaultSelector()
+        sel.register(self.sock, selectors.EVENT_READ, None)
         clients: dict = {}
-        while not stop():
-            ready, _, _ = select.select([self.sock, *clients], [], [], 0.05)
-            for s in ready:
-                if s is self.sock:
-                    conn, _ = self.sock.accept()
-                    conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-                    clients[conn] = bytearray()
-                    continue
-                try:
-                    chunk = s.recv(65536)
-                except OSError:
-                    chunk = b""
-                if not chunk:
-                    clients.pop(s).clear()
-                    s.close()
-                    continue
-                buf = clients[s]
-                buf += chunk
-                out = []
-                while len(buf) >= 6:
-                    _, length = _TCP.unpack_from(buf)
-                    if len(buf) < 6 + length:
-                        break
-                    target, tport, source, sport, cmd, _flags, dlen, _err, invoke = \
-                        _AMS.unpack_from(buf, 6)
-                    data = bytes(buf[38:38 + dlen])
-                    del buf[:6 + length]
-                    result, body = self.handle(cmd, data)
-                    payload = _U32.pack(result) + body
-                    out.append(_TCP.pack(0, 32 + len(payload))
-                               + _AMS.pack(source, sport, target, tport, cmd, 0x0005,
-                                           len(payload), 0, invoke) + payload)
-                    self.requests += 1
-                if out:
+
+        def drop(conn):
+            sel.unregister(conn)
+            clients.pop(conn, None)
+            conn.close()
+
+        try:
+            while not stop():
+                for key, _ in sel.select(0.05):
+                    s = key.fileobj
+                    if s is self.sock:
+                        try:
+                            conn, address = self.sock.accept()
+                        except OSError:  # out of file descriptors, a reset in the backlog
+                            self.refused += 1
+                            continue
+                        if len(clients) >= MAX_CONNECTIONS or not self._allowed(address):
+                            self.refused += 1
+                            conn.close()
+                            continue
+                        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+                        conn.setblocking(False)
+                        clients[conn] = bytearray()
+                        sel.register(conn, selectors.EVENT_READ, None)
+                        continue
                     try:
-                        s.sendall(b"".join(out))
+                        chunk = s.recv(MAX_PACKET_BYTES)
+                    except BlockingIOError:
+                        continue
                     except OSError:
-                        clients.pop(s).clear()
-                        s.close()
-        for s in clients:
-            s.close()
-        self.sock.close()
+                        chunk = b""
+                    if not chunk:
+                        drop(s)
+                        continue
+                    buf = clients[s]
+                    buf += chunk
+                    out: list = []
+                    try:
+                        ok = self._answer(buf, out)
+                    except Exception:  # noqa: BLE001 - never let one client kill the server
+                        ok = False
+                    if not ok:
+                        self.dropped += 1
+                    try:
+                        if out:
+                            s.setblocking(True)
+                            s.settimeout(1.0)  # a client that does not read is dropped
+                            s.sendall(b"".join(out))
+                            s.setblocking(False)
+                    except OSError:
+                        ok = False
+                    if not ok:
+                        drop(s)
+        finally:
+            for s in list(clients):
+                s.close()
+            sel.close()
+            self.sock.close()

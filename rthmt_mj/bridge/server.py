@@ -17,7 +17,8 @@ import sys
 import time
 from multiprocessing import shared_memory
 
-from .symbols import Symbols
+from ..errors import ConfigError, RthmtError
+from .symbols import Symbols, check_types
 
 SLOTS = ("seq", "clock", "surge", "force", "time", "fault", "end")
 _D = struct.Struct("<d")
@@ -87,14 +88,26 @@ class TwinADSServer:
     """In the twin's process: owns the shared image and the server process."""
 
     def __init__(self, plc, symbols: Symbols | None = None, ip: str = "127.0.0.1",
-                 port: int = 48898, engine: str = "rthmt", cpu: int | None = None):
+                 port: int = 48898, engine: str = "rthmt", cpu: int | None = None,
+                 net_id: str | None = "127.0.0.1.1.1", allow: list[str] | None = None,
+                 allow_net_ids: list[str] | None = None):
+        """``net_id``: the AMS net id the twin answers to (the bridge's --ams-net-id);
+        ``allow``/``allow_net_ids``: the clients let in (TwinCAT's routes), required when
+        ``ip`` is not loopback (ADS has no authentication)."""
         self.plc = plc
         self.symbols = symbols or Symbols()
         s = self.symbols
         self.image = SharedImage()
-        self._sym = {slot: plc.symbol(name) for slot, name in (
-            ("clock", s.clock), ("surge", s.surge), ("force", s.force), ("time", s.time),
-            ("fault", s.fault), ("end", s.end))}
+        self._sym = {}
+        for slot in ("clock", "surge", "force", "time", "fault", "end"):
+            try:
+                self._sym[slot] = plc.symbol(getattr(s, slot))
+            except RthmtError as exc:
+                raise ConfigError(str(exc), "--symbols", slot) from None
+        check_types(s, {slot: getattr(sym.type, "name", str(sym.type))
+                        for slot, sym in self._sym.items()})
+        self.died = ""  # why the server process ended, if it did (the twin trips on it)
+        self._polls = 0
         for slot in ("force", "time", "fault", "end"):
             self.image.set(slot, float(self._sym[slot].get()))
         self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
@@ -103,6 +116,9 @@ class TwinADSServer:
             raise ValueError(f"unknown ADS server engine {engine!r} (rthmt or pyads)")
         self.engine = engine
         self.cpu = cpu  # pin the server process to this CPU (rthmt_mj.pacing.pin_cpu)
+        self.options = ((["--net-id", net_id] if net_id else [])
+                        + (["--allow", ",".join(allow)] if allow else [])
+                        + (["--allow-net-ids", ",".join(allow_net_ids)] if allow_net_ids else []))
         self.proc = None
 
     def start(self, timeout_s: float = 15.0) -> None:
@@ -114,7 +130,7 @@ class TwinADSServer:
             self.proc = subprocess.Popen(
                 [sys.executable, "-m", "rthmt_mj.bridge.ads_process"]
                 + (["--cpu", str(self.cpu)] if self.cpu is not None else [])
-                + (["--pyads-testserver"] if self.engine == "pyads" else [])
+                + (["--pyads-testserver"] if self.engine == "pyads" else self.options)
                 + [self.image.name, self.ip, str(self.port), s.clock, s.surge, s.force, s.time,
                    s.fault, s.end],
                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -123,7 +139,7 @@ class TwinADSServer:
                 return
             error = self.proc.stderr.read().strip().splitlines()[-1:] or ["no output"]
             self.proc.wait()
-            if time.monotonic() > give_up:
+            if self.proc.returncode == 2 or time.monotonic() > give_up:  # 2: bad options
                 from ..errors import RthmtError
 
                 raise RthmtError(f"the ADS server on {self.ip}:{self.port} did not start: "
@@ -139,9 +155,28 @@ class TwinADSServer:
                 self.proc.kill()
         self.image.close()
 
+    # the server process is polled every so many cycles (a waitpid: microseconds)
+    POLL_CYCLES = 50
+
+    def alive(self) -> bool:
+        """False once the server process has ended; ``died`` then says why."""
+        if self.died:
+            return False
+        if self.proc is None or self.proc.poll() is None:
+            return True
+        err = (self.proc.stderr.read() or "").strip().splitlines() if self.proc.stderr else []
+        self.died = (f"the ADS server process ended (exit code {self.proc.returncode}"
+                     + (f": {err[-1][:200]}" if err else "") + ")")
+        return False
+
     def sync_in(self) -> bool:
-        """Written values (force, time, fault) into the PLC; True when a new time arrived."""
+        """Written values (force, time, fault) into the PLC; True when a new time arrived.
+        A dead server sets the PLC's link fault: the rig trips, the run says why."""
         img, sym = self.image, self._sym
+        self._polls += 1
+        if self._polls % self.POLL_CYCLES == 0 and not self.alive():
+            sym["fault"].set(True)
+            return False
         new = img.get("time") != sym["time"].get()
         sym["force"].set(img.get("force"))
         sym["time"].set(img.get("time"))

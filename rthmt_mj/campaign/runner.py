@@ -23,13 +23,22 @@ def _metric(summary: dict, key: str):
 
 
 def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> dict:
-    """One campaign run in its own folder; never raises (a failure is a row)."""
+    """One campaign run in its own folder; never raises (a failure is a row, its outcome
+    "failed"; an interrupt is a row with status "interrupted")."""
     row = {"run_id": spec.run_id, "seed": spec.seed, **{f"param:{k}": v for k, v in spec.params.items()}}
     summary_path = Path(run_dir) / "summary.json"
+    summary = None
     if summary_path.exists():
-        summary = json.loads(summary_path.read_text())
-        row.update(status="done", error=None, reused=True)
-    else:
+        try:
+            summary = json.loads(summary_path.read_text())
+        except (OSError, ValueError):
+            summary = None
+        # a run that failed or was interrupted is run again on resume
+        if summary is not None and summary.get("outcome") not in ("failed", "interrupted"):
+            row.update(status="done", error=None, reused=True)
+        else:
+            summary = None
+    if summary is None:
         try:
             from ..run import run_scenario
             from ..scenario import load_scenario
@@ -41,10 +50,15 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
                 shutil.rmtree(run_dir)
             _, summary = run_scenario(s, Path(run_dir), source=scenario, report=False)
             row.update(status="done", error=None, reused=False)
+        except KeyboardInterrupt:
+            row.update(status="interrupted", error="interrupted", reused=False,
+                       **{f"metric:{key}": None for key in metrics})
+            return row
         except Exception as exc:  # noqa: BLE001 - recorded, the campaign goes on
-            row.update(status="failed", error=f"{type(exc).__name__}: {exc}", reused=False)
+            row.update(status="failed", error=" ".join(f"{type(exc).__name__}: {exc}".split()),
+                       reused=False)
             for key in metrics:
-                row[f"metric:{key}"] = None
+                row[f"metric:{key}"] = "failed" if key == "outcome" else None
             return row
     for key in metrics:
         value = _metric(summary, key)
@@ -52,43 +66,94 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
     return row
 
 
+def _ignore_sigint() -> None:
+    """Pool workers leave SIGINT to the campaign: it cancels what has not started, and each
+    started run finishes (a terminal's Ctrl-C reaches the workers' group: see run_campaign)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def run_campaign(campaign: Campaign, out_dir: Path, workers: int = 1,
-                 scheduler: str | None = None, progress=None) -> tuple[Path, list[dict]]:
+                 scheduler: str | None = None, progress=None) -> tuple[Path, list[dict], bool]:
+    """(table path, rows of the finished runs, interrupted). SIGINT stops the campaign:
+    runs not started are left out, finished ones are in the table, and rerunning the same
+    campaign resumes it."""
     out_dir = Path(out_dir)
     runs_dir = out_dir / "runs"
     runs_dir.mkdir(parents=True, exist_ok=True)
     jobs = [(str(campaign.scenario), spec, str(runs_dir / spec.run_id), campaign.metrics)
             for spec in campaign.runs]
     rows = []
+    interrupted = False
     t0 = time.perf_counter()
-    if scheduler:
-        from distributed import Client
 
-        with Client(scheduler) as client:
-            futures = [client.submit(run_one, *job, pure=False) for job in jobs]
-            for future in futures:
-                rows.append(future.result())
-                if progress:
-                    progress(len(rows), len(jobs), time.perf_counter() - t0)
-    elif workers <= 1:
-        for job in jobs:
-            rows.append(run_one(*job))
-            if progress:
-                progress(len(rows), len(jobs), time.perf_counter() - t0)
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(run_one, *job) for job in jobs]
-            for future in as_completed(futures):
-                rows.append(future.result())
-                if progress:
-                    progress(len(rows), len(jobs), time.perf_counter() - t0)
+    def done(row):
+        nonlocal interrupted
+        if row["status"] == "interrupted":
+            interrupted = True
+            return
+        rows.append(row)
+        if progress:
+            progress(len(rows), len(jobs), time.perf_counter() - t0)
+
+    try:
+        if scheduler:
+            from distributed import Client
+
+            with Client(scheduler) as client:
+                futures = [client.submit(run_one, *job, pure=False) for job in jobs]
+                try:
+                    for future in futures:
+                        done(future.result())
+                except KeyboardInterrupt:
+                    client.cancel(futures)
+                    raise
+        elif workers <= 1:
+            for job in jobs:
+                done(run_one(*job))
+                if interrupted:
+                    break
+        else:
+            with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
+                futures = [pool.submit(run_one, *job) for job in jobs]
+                try:
+                    for future in as_completed(futures):
+                        done(future.result())
+                except KeyboardInterrupt:
+                    for future in futures:
+                        future.cancel()
+                    for future in futures:  # the started runs finish and are kept
+                        if not future.cancelled():
+                            done(future.result())
+                    raise
+    except KeyboardInterrupt:
+        interrupted = True
     order = {spec.run_id: i for i, spec in enumerate(campaign.runs)}
     rows.sort(key=lambda r: order[r["run_id"]])
+    if not rows:
+        return out_dir / "campaign.parquet", rows, interrupted
     table_path = write_table(rows, out_dir / "campaign.parquet")
     from .plots import campaign_plots
 
     campaign_plots(campaign, rows, out_dir)
-    return table_path, rows
+    return table_path, rows, interrupted
+
+
+def unknown_metrics(campaign: Campaign, out_dir: Path, rows: list[dict]) -> tuple[list, list]:
+    """(metrics in no finished run's summary.json, the names it has): a metric's name can only
+    be known once a run of the scenario's kind has finished."""
+    for row in rows:
+        if row["status"] != "done":
+            continue
+        path = Path(out_dir) / "runs" / row["run_id"] / "summary.json"
+        try:
+            summary = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        known = sorted(set(summary) | set(summary.get("metrics", {})))
+        return [m for m in campaign.metrics if m not in known], known
+    return [], []
 
 
 def write_table(rows: list[dict], path: Path) -> Path:

@@ -25,7 +25,8 @@ import numpy as np
 
 from ..config import check_keys, load_toml
 from ..errors import ConfigError
-from ..scenario import load_scenario
+from ..inputs import count, number
+from ..scenario import check_name, load_scenario
 
 KEYS = {"name", "scenario", "overrides", "seeds", "metrics", "grid", "random", "description"}
 
@@ -52,46 +53,112 @@ def _fmt(value) -> str:
     return json.dumps(value)
 
 
+# A campaign expands to grid cells x seeds x random draws runs; each run is a simulation of
+# seconds to minutes, so 10 000 runs is days of computing: beyond it is a typo, not a plan.
+MAX_RUNS = 10_000
+MAX_SEED = 2 ** 63 - 1  # numpy's seeds are non-negative
+
+
+def _seed_list(value, src: str) -> list[int]:
+    if isinstance(value, int) and not isinstance(value, bool):
+        count(value, src, "seeds", low=1, high=MAX_RUNS)
+        return list(range(value))
+    if not isinstance(value, list) or not value:
+        raise ConfigError("must be an integer count (>= 1) or a non-empty list of integers",
+                          src, "seeds")
+    for i, seed in enumerate(value):
+        count(seed, src, f"seeds[{i}]", low=0, high=MAX_SEED)
+    return list(value)
+
+
+def _random_spec(key: str, spec, src: str) -> None:
+    where = f"random.{key}"
+    if not (isinstance(spec, dict) and len(spec) == 1
+            and next(iter(spec)) in ("uniform", "normal", "choice")):
+        raise ConfigError("must be {uniform = [lo, hi]}, {normal = [mean, sd]} or "
+                          "{choice = [...]}", src, where)
+    (kind, args), = spec.items()
+    if not isinstance(args, list):
+        raise ConfigError(f"{kind} needs a list, got {args!r}", src, where)
+    if kind == "choice":
+        if not args:
+            raise ConfigError("choice needs at least one value", src, where)
+        return
+    if len(args) != 2:
+        raise ConfigError(f"{kind} needs two numbers, got {args!r}", src, where)
+    a = number(args[0], src, f"{where}.{kind}[0]")
+    b = number(args[1], src, f"{where}.{kind}[1]")
+    if kind == "uniform" and a > b:
+        raise ConfigError(f"uniform needs lo <= hi, got {args!r}", src, where)
+    if kind == "normal" and b < 0:
+        raise ConfigError(f"normal needs a standard deviation >= 0, got {b!r}", src, where)
+
+
 def load_campaign(path: str | Path) -> Campaign:
+    """Read and check a campaign file (docs/campaigns.md); every error names the file and
+    key, and nothing runs before the whole file is checked."""
     path = Path(path)
     table = load_toml(path, "campaign file")
     src = str(path)
     check_keys(table, KEYS, src)
+    name = table.get("name", path.stem)
+    if not isinstance(name, str):
+        raise ConfigError("expected a string", src, "name")
+    check_name(name, src)
+    if not isinstance(table.get("description", ""), str):
+        raise ConfigError("expected a string", src, "description")
     if "scenario" not in table:
         raise ConfigError("missing", src, "scenario")
+    if not isinstance(table["scenario"], str) or not table["scenario"]:
+        raise ConfigError("expected the scenario file's path (a string)", src, "scenario")
     scenario = (path.parent / table["scenario"]).resolve()
-    base_overrides = list(table.get("overrides", []))
-    if not all(isinstance(o, str) for o in base_overrides):
+    base_overrides = table.get("overrides", [])
+    if not isinstance(base_overrides, list) or not all(isinstance(o, str) for o in base_overrides):
         raise ConfigError("must be a list of KEY=VALUE strings", src, "overrides")
-    seeds = table.get("seeds", [0])
-    if isinstance(seeds, int) and not isinstance(seeds, bool):
-        if seeds < 1:
-            raise ConfigError("must be >= 1", src, "seeds")
-        seeds = list(range(seeds))
-    if not isinstance(seeds, list) or not all(isinstance(s, int) for s in seeds):
-        raise ConfigError("must be an integer count or a list of integers", src, "seeds")
+    base_overrides = list(base_overrides)
+    seeds = _seed_list(table.get("seeds", [0]), src)
     metrics = table.get("metrics", ["outcome"])
+    if not isinstance(metrics, list) or not metrics or not all(
+            isinstance(m, str) and m for m in metrics):
+        raise ConfigError("must be a non-empty list of metric names (strings)", src, "metrics")
     grid = table.get("grid", {})
+    if not isinstance(grid, dict):
+        raise ConfigError("must be a table ([grid] with KEY = [values])", src, "grid")
     for key, values in grid.items():
         if not isinstance(values, list) or not values:
             raise ConfigError("must be a non-empty list", src, f"grid.{key}")
-    random = dict(table.get("random", {}))
-    count = int(random.pop("count", 0))
-    rseed = int(random.pop("seed", 0))
+    random = table.get("random", {})
+    if not isinstance(random, dict):
+        raise ConfigError("must be a table ([random] with count, seed and KEY = {...})", src,
+                          "random")
+    random = dict(random)
+    if random and "count" not in random:
+        raise ConfigError("missing: the number of draws per grid cell and seed (count = N)",
+                          src, "random.count")
+    n_draws = count(random.pop("count", 0), src, "random.count", low=1 if random else 0,
+                    high=MAX_RUNS)
+    rseed = count(random.pop("seed", 0), src, "random.seed", low=0, high=MAX_SEED)
+    if n_draws and not random:
+        raise ConfigError("count without any KEY = {uniform/normal/choice} to draw", src,
+                          "random.count")
     for key, spec in random.items():
-        if not (isinstance(spec, dict) and len(spec) == 1
-                and next(iter(spec)) in ("uniform", "normal", "choice")):
-            raise ConfigError("must be {uniform = [lo, hi]}, {normal = [mean, sd]} or "
-                              "{choice = [...]}", src, f"random.{key}")
+        _random_spec(key, spec, src)
+    cells = 1
+    for values in grid.values():
+        cells *= len(values)
+    total = cells * len(seeds) * max(n_draws, 1)
+    if total > MAX_RUNS:
+        raise ConfigError(f"{total} runs ({cells} grid cells x {len(seeds)} seeds x "
+                          f"{max(n_draws, 1)} draws); at most {MAX_RUNS}", src, "grid")
     rng = np.random.default_rng(rseed)
     combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())] or [{}]
     runs = []
     for combo in combos:
         for seed in seeds:
             draws_list = [{}]
-            if count:
+            if n_draws:
                 draws_list = []
-                for _ in range(count):
+                for _ in range(n_draws):
                     draw = {}
                     for key, spec in random.items():
                         (kind, args), = spec.items()
@@ -110,5 +177,4 @@ def load_campaign(path: str | Path) -> Campaign:
     # every run's scenario must load: bad keys are found before anything runs
     for run in runs[:1] + runs[-1:]:
         load_scenario(scenario, run.overrides, run.seed)
-    return Campaign(table.get("name", path.stem), path, scenario, metrics, runs,
-                    list(grid) + list(random))
+    return Campaign(name, path, scenario, metrics, runs, list(grid) + list(random))

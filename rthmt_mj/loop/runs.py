@@ -109,6 +109,8 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
     try:
         result = hybrid.run()
         loop_wall = time.perf_counter() - wall
+        if server is not None:
+            _ads_outcome(result, hybrid, server)
     finally:
         writer.close()
         if server is not None:
@@ -121,6 +123,20 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")
     metrics["simulated_time_s"] = float(data["t_s"][-1])
     return metrics
+
+
+def _ads_outcome(result, hybrid, server) -> None:
+    """A twin run is failed when no numerical side ever connected (RTHMT never started), and
+    a trip says so when the ADS server died (issue 20)."""
+    if server.died or not server.alive():
+        if result.outcome == "tripped":
+            result.trip_cause += f" ({server.died})"
+        else:
+            result.outcome, result.trip_cause = "failed", server.died
+    if not hybrid.external_ready and result.outcome == "completed":
+        result.outcome = "failed"
+        result.trip_cause = ("no numerical side connected: no force ever came over ADS, "
+                             "RTHMT never started (start `rthmt bridge`)")
 
 
 def run_pullout(s: Scenario, run_dir) -> dict:
