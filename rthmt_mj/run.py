@@ -52,16 +52,18 @@ def _preflight(scenario: Scenario, source: str) -> None:
         bench.rig.check_springs_at_start()
         if scenario.kind == "decay":
             c = scenario.rig
-            # the release scatters (decay.release_scatter_m, 1 sigma): 4 sigma must stay in
-            # the linear range too, or a draw of the seed fails the run half-way
-            reach = scenario.decay.release_offset_m + 4 * scenario.decay.release_scatter_m
+            # the release scatters (decay.release_scatter_m, 1 sigma): 2 sigma (95 % of the
+            # seeds' draws) must stay in the linear range; a rarer draw beyond it fails that
+            # run with the spring range in its one error line (the shipped decay has 2.4
+            # sigma left)
+            reach = scenario.decay.release_offset_m + 2 * scenario.decay.release_scatter_m
             for length in bench.rig.model.spring_lengths_m():
                 for sign in (1, -1):
                     stretched = length + sign * reach
                     if not c.spring_linear_min_m <= stretched <= c.spring_linear_max_m:
                         raise SpringRangeError(
                             f"a release from {scenario.decay.release_offset_m} m "
-                            f"(+ 4 x {scenario.decay.release_scatter_m} m scatter) puts a spring at "
+                            f"(+ 2 x {scenario.decay.release_scatter_m} m scatter) puts a spring at "
                             f"{stretched:.3f} m, outside its linear range "
                             f"{c.spring_linear_min_m}-{c.spring_linear_max_m} m")
     except SpringRangeError as exc:

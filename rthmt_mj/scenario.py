@@ -246,7 +246,16 @@ def _check_values(s: Scenario, source: str) -> None:
                           f"{s.fem.elements_per_line}", source, "fem.elements_per_line")
     if not 1 <= s.water.components <= MAX_WAVE_COMPONENTS:
         raise ConfigError(f"must be 1-{MAX_WAVE_COMPONENTS}", source, "water.components")
+    # the rail is about a metre; the end switches sit a few dm either side [6.4]
     _range(s.rig.end_switch_m, source, "rig.end_switch_m", low=0.05, high=5.0)
+    # a carriage of grams makes MuJoCo's step unstable at once; a 406 kg hull is the
+    # heaviest shipped (lambda 60), 10 t is far beyond any basin model
+    _range(s.rig.carriage_mass_kg, source, "rig.carriage_mass_kg", low=0.1, high=1e4)
+    if s.kind == "drive_step":
+        _range(abs(s.step.step_m), source, "step.step_m", low=0, low_open=True,
+               high=s.rig.end_switch_m)
+    if s.kind == "drive_sine":
+        _range(s.sine.amplitude_m, source, "sine.amplitude_m", high=s.rig.end_switch_m)
     if s.kind == "stability_map":
         m = s.map
         if not m.masses_kg or not m.latencies_s:
