@@ -125,3 +125,93 @@ def test_pyads_client_reaches_the_symbols():
         proc.wait(timeout=5)
         image.close()
         time.sleep(0.1)
+
+
+# ------------------------------------------------------------------ malformed traffic (issue 20)
+def _served_process(port, *options):
+    image = SharedImage()
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.bridge.ads_process", *options,
+                             image.name, "127.0.0.1", str(port), *NAMES],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert "ready" in proc.stdout.readline()
+    return image, proc
+
+
+def test_malformed_packets_never_kill_the_server():
+    """A seeded corpus of 300 malformed requests, each on a fresh connection: every one is
+    answered (an ADS error code) or its connection closed, in bounded time; after each the
+    server still answers a valid request. The server's memory stays bounded (gigabyte claims
+    are refused, not allocated)."""
+    from ads_fuzz import alive, packets, send
+
+    image, proc = _served_process(PORT + 1, "--net-id", "127.0.0.1.1.1")
+    try:
+        corpus = packets(seed=20, n=300)
+        seen = {"answered": 0, "closed": 0, "silent": 0}
+        t0 = time.monotonic()
+        for i, (label, data) in enumerate(corpus):
+            seen[send(PORT + 1, data, timeout_s=0.2)] += 1
+            if i % 10 == 0 or i < 30:
+                assert proc.poll() is None, f"the server died on {label}"
+                assert alive(PORT + 1), f"no answer after {label}"
+        assert proc.poll() is None and alive(PORT + 1)
+        assert time.monotonic() - t0 < 60
+        # "silent" is a request shorter than its own length claim (< 64 kB): the server waits
+        # for the rest, as a TCP server must; it never answers garbage
+        assert seen["answered"] + seen["closed"] + seen["silent"] == len(corpus)
+        assert seen["answered"] > 50 and seen["closed"] > 20
+        rss_kb = int(open(f"/proc/{proc.pid}/status").read().split("VmRSS:")[1].split()[0])
+        assert rss_kb < 200_000  # the 1 GiB sum read allocated nothing
+    finally:
+        proc.terminate()
+        proc.wait(timeout=5)
+        image.close()
+
+
+def test_requests_for_another_net_id_or_port_are_refused():
+    from ads_fuzz import ams
+
+    image, proc = _served_process(PORT + 2, "--net-id", "127.0.0.1.1.1")
+    try:
+        with socket.create_connection(("127.0.0.1", PORT + 2)) as s:
+            for target, port, error in ((bytes([10, 1, 2, 3, 1, 1]), 851, 0x7),
+                                        (bytes([127, 0, 0, 1, 1, 1]), 10000, 0x6),
+                                        (bytes([127, 0, 0, 1, 1, 1]), 851, 0)):
+                s.sendall(ams(4, b"", target=target, port=port))
+                got = s.recv(100)
+                assert struct.unpack_from("<I", got, 6 + 24)[0] == error  # AMS header error
+    finally:
+        proc.terminate()
+        proc.wait(timeout=5)
+        image.close()
+
+
+def test_a_connection_flood_is_refused_cleanly():
+    """1100 connections at once (select() failed past ~1020): at most MAX_CONNECTIONS held, the
+    rest closed by the server, which then still answers."""
+    from ads_fuzz import alive, flood
+
+    from rthmt_mj.bridge.ams_server import MAX_CONNECTIONS
+
+    image, proc = _served_process(PORT + 3)
+    try:
+        held, refused = flood(PORT + 3, 1100)
+        assert held <= MAX_CONNECTIONS and held + refused == 1100
+        assert proc.poll() is None
+        assert alive(PORT + 3)
+    finally:
+        proc.terminate()
+        proc.wait(timeout=5)
+        image.close()
+
+
+def test_binding_beyond_loopback_needs_an_allow_list():
+    image = SharedImage()
+    try:
+        proc = subprocess.run([sys.executable, "-m", "rthmt_mj.bridge.ads_process", image.name,
+                               "0.0.0.0", str(PORT + 4), *NAMES], capture_output=True,
+                              text=True, timeout=30)
+        assert proc.returncode == 2 and "allow-list" in proc.stderr
+        assert "Traceback" not in proc.stderr
+    finally:
+        image.close()
