@@ -53,13 +53,14 @@ def _cmd_twin(args) -> int:
     if not loopback and not args.ads_allow:
         raise ConfigError(f"binding ADS to {args.ip} (not loopback) needs --ads-allow "
                           "IP[,IP...]: ADS has no authentication", "<command line>", "--ip")
+    symbols = load_symbols(args.symbols)
     scenario = load_scenario(args.scenario, args.set, args.seed)
     if scenario.kind != "rthmt":
         raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
     pin_cpu(args.cpu)
     path, summary = run_scenario(scenario, args.out, source=str(args.scenario),
                                  report=not args.no_report,
-                                 ads=(args.ip, args.ads_port, load_symbols(args.symbols),
+                                 ads=(args.ip, args.ads_port, symbols,
                                       args.ads_server, args.ads_cpu, args.ams_net_id,
                                       _csv(args.ads_allow), _csv(args.ads_allow_net_ids)))
     print(f"run folder: {path}")

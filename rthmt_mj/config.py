@@ -16,6 +16,12 @@ from typing import Any
 from .errors import ConfigError
 
 
+# No parameter of the rig exceeds this in SI units (the largest, encoder counts, are ~1e7;
+# 1e9 s is "never" in pullout.toml): beyond it a value is a typo and would overflow the
+# cycle counts it is divided into. rthmt_mj.scenario.RANGES bounds each parameter closer.
+MAX_ABS = 1e9
+
+
 def positive(value: float) -> str | None:
     return None if value > 0 else "must be > 0"
 
@@ -84,6 +90,8 @@ def _coerce(value: Any, tp, key: str, source: str | None, allow_inf: bool = Fals
         value = float(value)
         if math.isnan(value) or (math.isinf(value) and not allow_inf):
             raise ConfigError(f"must be a finite number, got {value!r}", source, key)
+        if abs(value) > MAX_ABS and not math.isinf(value):
+            raise ConfigError(f"must be within +-{MAX_ABS:g}, got {value!r}", source, key)
         return value
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):

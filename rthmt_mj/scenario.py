@@ -185,6 +185,58 @@ MAX_NAME = 80  # characters in a run name (file names allow 255 with the time st
 NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]*")
 
 
+# Physical range of each parameter (low, high; both inclusive). The field checks say > 0 or
+# >= 0; these say what a rig of this kind (a 1 m rail, tens of newtons, a basin of metres)
+# can be. Each bound is generous, orders of magnitude around the shipped value: it catches
+# typos and absurd input, not unusual tests. [choice, issue 20]
+RANGES: dict[str, tuple[float, float]] = {
+    "rig.spring_stiffness_n_per_m": (1e-3, 1e5),
+    "rig.spring_preelongation_m": (0.0, 5.0), "rig.spring_length_home_m": (0.0, 5.0),
+    "rig.spring_linear_min_m": (0.0, 5.0), "rig.spring_linear_max_m": (0.0, 5.0),
+    "rig.friction_static_n": (0.0, 1e3), "rig.friction_kinetic_n": (0.0, 1e3),
+    "rig.stick_velocity_m_per_s": (0.0, 1.0), "rig.presliding_displacement_m": (0.0, 0.01),
+    "rig.drive_wagon_mass_kg": (0.01, 1e3), "rig.drive_wagon_friction_n": (0.0, 1e4),
+    "rig.start_position_scatter_m": (0.0, 0.2),
+    "drive.velocity_kp_a_per_m_per_s": (1e-3, 1e5), "drive.velocity_ti_s": (1e-5, 10.0),
+    "drive.force_constant_n_per_a": (1e-3, 1e3), "drive.peak_force_n": (1e-3, 1e5),
+    "drive.continuous_force_n": (1e-3, 1e5), "drive.thermal_time_constant_s": (1e-3, 1e5),
+    "drive.position_bit_m": (1e-12, 1e-3), "drive.velocity_raw_bit_m_per_s": (1e-12, 1e-2),
+    "decay.release_offset_m": (-1.0, 1.0), "decay.release_scatter_m": (0.0, 0.1),
+    "decay.rest_velocity_m_per_s": (1e-6, 1.0),
+    "friction.force_ramp_n_per_s": (1e-4, 1e4), "friction.breakaway_displacement_m": (1e-9, 0.1),
+    "friction.tow_speed_m_per_s": (1e-4, 10.0), "friction.tow_distance_m": (1e-3, 2.0),
+    "friction.tow_stiffness_n_per_m": (1e-3, 1e6), "friction.tow_damping_n_s_per_m": (0.0, 1e5),
+    "friction.settle_distance_m": (0.0, 2.0),
+    "sine.period_s": (0.01, 1e3), "sine.skip_periods": (0.0, 1e4),
+    "rthmt.wave_period_s": (0.01, 1e3), "rthmt.friction_compensation_n": (0.0, 1e3),
+    "rthmt.decay_release_m": (-1.0, 1.0), "rthmt.decay_pull_s": (1e-3, MAX_DURATION_S),
+    "rthmt.hs_full_m": (1e-3, 50.0), "rthmt.tp_full_s": (0.1, 60.0),
+    "rthmt.jonswap_gamma": (1.0, 10.0), "rthmt.env_force_amplitude_n": (1e-6, 1e4),
+    "reference.fem_step_s": (1e-5, 1.0),
+    "pullout.step_m": (1e-7, 0.1), "pullout.max_offset_m": (1e-3, 5.0),
+    "pullout.record_every_m": (1e-4, 5.0),
+    "map.duration_s": (0.01, MAX_DURATION_S),
+    "scale.length": (1.0, 1e3), "scale.force": (1.0, 1e5),
+    "water.density_kg_per_m3": (500.0, 2000.0), "water.depth_m": (0.01, 100.0),
+    "water.column_ca": (0.0, 10.0), "water.column_cd": (0.0, 10.0),
+    "water.pontoon_ca_heave": (0.0, 10.0), "water.pontoon_cd_heave": (0.0, 10.0),
+    "water.pontoon_ca_surge": (0.0, 10.0), "water.pontoon_cd_surge": (0.0, 10.0),
+    "water.wave_height_full_m": (1e-3, 50.0), "water.wave_period_full_s": (0.1, 60.0),
+    "water.hs_full_m": (1e-3, 50.0), "water.tp_full_s": (0.1, 60.0),
+    "water.jonswap_gamma": (1.0, 10.0), "water.drift_coefficient": (0.0, 10.0),
+    "water.waves_start_s": (0.0, MAX_DURATION_S), "water.ramp_s": (0.0, MAX_DURATION_S),
+}
+for _key in ("drives_on_s", "calibrate_s", "start_s", "run_s", "waves_s", "stop_after_trip_s",
+             "delay_compensation_s"):
+    RANGES[f"rthmt.{_key}"] = (0.0, 1e9)  # start-up times: 1e9 s is "never" (pullout.toml)
+
+
+def _get(obj, dotted: str):
+    for part in dotted.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
 def check_name(name: str, source: str, key: str = "name") -> None:
     """A run or campaign name becomes a folder name: no path separators, no '..', bounded."""
     if len(name) > MAX_NAME:
@@ -203,6 +255,8 @@ def _range(value, source, key, low=None, high=None, low_open=False):
 def _check_values(s: Scenario, source: str) -> None:
     """Range checks the field checks do not make (the issue-20 list of unchecked values)."""
     check_name(s.name, source)
+    for key, (low, high) in RANGES.items():
+        _range(_get(s, key), source, key, low=low, high=high)
     if not 0 <= s.seed < 2 ** 63:
         raise ConfigError(f"must be >= 0 (a numpy seed), got {s.seed}", source, "seed")
     _range(s.duration_s, source, "duration_s", high=MAX_DURATION_S)
