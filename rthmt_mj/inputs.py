@@ -9,7 +9,9 @@ turns each way a file can be unusable into one :class:`InputError` naming the fi
                                           # and nesting deeper than MAX_DEPTH
 
 A UTF-8 byte-order mark is dropped and CRLF line ends are accepted (harmless, as the TOML
-spec says). Numbers are checked where they are parsed with :func:`number`:
+spec says). Numbers are checked where they are parsed with :func:`number` (a value already
+parsed: an int or float; a deck reader converts its text with ``float(text)`` inside a
+``try`` and passes the float, or passes the text and gets "expected a number"):
 
     number(value, "bad.txt", "Diam", line=12, low=0, low_open=True, high=100)
     count(value, "bad.toml", "grid", high=MAX_RUNS)
@@ -110,7 +112,7 @@ def number(value, source: str | None, key: str | None = None, *, line: int | Non
            allow_inf: bool = False) -> float:
     """``value`` as a float, finite (unless ``allow_inf``) and within [low, high] (low
     exclusive with ``low_open``); otherwise an InputError naming source, line and key."""
-    if isinstance(value, bool):
+    if isinstance(value, (bool, str, bytes)):  # TOML strings are not numbers
         raise InputError(f"expected a number, got {value!r}", source, key, line)
     try:
         x = float(value)

@@ -50,6 +50,9 @@ class Campaign:
 
 
 def _fmt(value) -> str:
+    """A value as --set text (TOML): floats by repr, so an infinity stays one."""
+    if isinstance(value, float):
+        return repr(value)
     return json.dumps(value)
 
 
@@ -112,6 +115,9 @@ def load_campaign(path: str | Path) -> Campaign:
     if not isinstance(table["scenario"], str) or not table["scenario"]:
         raise ConfigError("expected the scenario file's path (a string)", src, "scenario")
     scenario = (path.parent / table["scenario"]).resolve()
+    if not scenario.is_file():
+        raise ConfigError(f"{scenario} is {'a directory' if scenario.is_dir() else 'not found'}"
+                          ", not a scenario file", src, "scenario")
     base_overrides = table.get("overrides", [])
     if not isinstance(base_overrides, list) or not all(isinstance(o, str) for o in base_overrides):
         raise ConfigError("must be a list of KEY=VALUE strings", src, "overrides")
@@ -127,6 +133,9 @@ def load_campaign(path: str | Path) -> Campaign:
     for key, values in grid.items():
         if not isinstance(values, list) or not values:
             raise ConfigError("must be a non-empty list", src, f"grid.{key}")
+        for i, v in enumerate(values):
+            if isinstance(v, float):
+                number(v, src, f"grid.{key}[{i}]")
     random = table.get("random", {})
     if not isinstance(random, dict):
         raise ConfigError("must be a table ([random] with count, seed and KEY = {...})", src,
@@ -174,7 +183,12 @@ def load_campaign(path: str | Path) -> Campaign:
                 overrides = base_overrides + [f"{k}={_fmt(v)}" for k, v in params.items()]
                 digest = hashlib.sha1(json.dumps([params, seed], sort_keys=True).encode()).hexdigest()[:10]
                 runs.append(RunSpec(f"run-{len(runs):04d}-{digest}", params, seed, overrides))
-    # every run's scenario must load: bad keys are found before anything runs
+    # the first and last run's scenario must load: bad keys are found before anything runs
     for run in runs[:1] + runs[-1:]:
-        load_scenario(scenario, run.overrides, run.seed)
+        try:
+            load_scenario(scenario, run.overrides, run.seed)
+        except ConfigError as exc:
+            what = ", ".join(f"{k}={_fmt(v)}" for k, v in run.params.items()) or "overrides"
+            raise ConfigError(f"{run.run_id} ({what}, seed {run.seed}): {exc}", src,
+                              "scenario") from None
     return Campaign(name, path, scenario, metrics, runs, list(grid) + list(random))

@@ -1,0 +1,166 @@
+"""The fuzzers as tests (issue 20 item 4): seeded mutants of scenario files and --set items,
+campaign files and symbol files (tests/fuzz_corpus.py), each refused with one line on
+stderr naming the file or key, exit code 2, no traceback, within a time bound, and no run
+folder left. The CLI runs in-process (rthmt_mj.cli.main, as `rthmt` does); a sample also
+runs as a real process, where MuJoCo or numpy output on the file descriptors would show."""
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import fuzz_corpus
+from rthmt_mj.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+BUDGET_S = 10  # a mutant taking longer counts as a hang
+COUNTS: dict = {}
+
+
+class Hang(Exception):
+    pass
+
+
+def _write(tmp: Path, mutant) -> list[str]:
+    for name, data in mutant.files.items():
+        if data is None:
+            (tmp / name).mkdir()
+        else:
+            (tmp / name).write_bytes(data)
+    return [a.replace("{dir}", str(tmp)) for a in mutant.args]
+
+
+def _run_in_process(args: list[str]) -> tuple[object, str]:
+    err, out = io.StringIO(), io.StringIO()
+
+    def alarm(*_):
+        raise Hang()
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, BUDGET_S)
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+            code = main(args)
+    except Hang:
+        code = "hang"
+    except SystemExit as exc:  # argparse
+        code = exc.code
+    except BaseException as exc:  # noqa: BLE001 - a traceback is what the test looks for
+        code = f"traceback: {type(exc).__name__}: {exc}"[:300]
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    return code, err.getvalue()
+
+
+def _verdict(code, err: str, tmp: Path, mutant, names: tuple) -> str:
+    if code == "hang":
+        return "hang"
+    if isinstance(code, str) and code.startswith("traceback") or "Traceback" in err:
+        return "traceback"
+    if code == 0:
+        return "silent acceptance"
+    lines = err.strip().splitlines()
+    left = [p.name for p in tmp.iterdir() if p.name not in mutant.files]
+    if code != 2:
+        return f"exit code {code}"
+    if len(lines) != 1 or not lines[0].startswith("rthmt: error: "):
+        return f"not one error line: {err[:300]!r}"
+    if not any(n in lines[0] for n in names):
+        return f"names neither file nor key: {lines[0][:200]}"
+    if left:
+        return f"left behind: {left}"
+    return "clean"
+
+
+def _check_kind(kind: str, mutants, tmp_path, monkeypatch, names) -> None:
+    counts = {"mutants": 0, "clean errors": 0, "tracebacks": 0, "hangs": 0,
+              "silent acceptances": 0, "other": 0}
+    bad = []
+    for i, mutant in enumerate(mutants):
+        tmp = tmp_path / f"m{i}"
+        tmp.mkdir()
+        monkeypatch.chdir(tmp)  # a default runs/ folder would appear here
+        args = _write(tmp, mutant)
+        code, err = _run_in_process(args)
+        verdict = _verdict(code, err, tmp, mutant, names)
+        counts["mutants"] += 1
+        key = {"clean": "clean errors", "traceback": "tracebacks", "hang": "hangs",
+               "silent acceptance": "silent acceptances"}.get(verdict, "other")
+        counts[key] += 1
+        if verdict != "clean":
+            bad.append(f"{mutant.label}: {verdict} ({code})")
+    COUNTS[kind] = counts
+    print(f"\n{kind}: {json.dumps(counts)}")
+    out = os.environ.get("RTHMT_FUZZ_COUNTS")
+    if out:  # for the note: the counts per kind
+        with open(out, "a") as f:
+            f.write(json.dumps({kind: counts}) + "\n")
+    assert not bad, "\n".join(bad[:40])
+
+
+def test_scenario_mutants_are_refused_cleanly(tmp_path, monkeypatch):
+    mutants = fuzz_corpus.scenario_mutants(seed=20, n=200)
+    _check_kind("scenarios", mutants, tmp_path, monkeypatch,
+                ("bad.toml", "nothing.toml", "--set"))
+
+
+def test_campaign_mutants_are_refused_cleanly(tmp_path, monkeypatch):
+    mutants = fuzz_corpus.campaign_mutants(seed=20, n=100)
+    _check_kind("campaigns", mutants, tmp_path, monkeypatch, ("bad.toml",))
+
+
+def test_symbol_mutants_are_refused_cleanly(tmp_path, monkeypatch):
+    mutants = fuzz_corpus.symbol_mutants(seed=20, n=60)
+    _check_kind("symbol files", mutants, tmp_path, monkeypatch, ("sym.toml", "none.toml"))
+
+
+@pytest.mark.parametrize("kind, label, text", fuzz_corpus.harmless(),
+                         ids=lambda v: v if isinstance(v, str) else None)
+def test_harmless_variants_load_as_the_original(tmp_path, kind, label, text):
+    path = tmp_path / "ok.toml"
+    path.write_bytes(text)
+    original = tmp_path / "orig.toml"
+    original.write_bytes(text.replace(b"\r\n", b"\n").removeprefix(b"\xef\xbb\xbf"))
+    if kind == "scenario":
+        from rthmt_mj.scenario import load_scenario, resolved
+
+        a, b = resolved(load_scenario(path)), resolved(load_scenario(
+            fuzz_corpus.SCENARIOS / "decay.toml"))
+        a.pop("name"), b.pop("name")
+        assert a == b
+    elif kind == "campaign":
+        from rthmt_mj.campaign.spec import load_campaign
+
+        assert [r.overrides for r in load_campaign(path).runs] == \
+            [r.overrides for r in load_campaign(original).runs]
+    else:
+        from rthmt_mj.bridge.symbols import Symbols, load_symbols
+
+        assert load_symbols(path) == Symbols()
+
+
+@pytest.mark.parametrize("kind", ["scenarios", "campaigns", "symbol files"])
+def test_a_sample_refused_by_a_real_process(tmp_path, kind):
+    """A real `python -m rthmt_mj.cli` on 4 mutants of each kind: one line on the process's
+    stderr (file descriptor 2), exit code 2, no folder."""
+    make = {"scenarios": fuzz_corpus.scenario_mutants, "campaigns": fuzz_corpus.campaign_mutants,
+            "symbol files": fuzz_corpus.symbol_mutants}[kind]
+    mutants = make(seed=20)
+    for i in (0, 7, len(mutants) // 2, len(mutants) - 3):
+        tmp = tmp_path / f"m{i}"
+        tmp.mkdir()
+        args = _write(tmp, mutants[i])
+        proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", *args], cwd=tmp,
+                              capture_output=True, text=True, timeout=60,
+                              env={**os.environ, "PYTHONPATH": str(ROOT)})
+        assert proc.returncode == 2, (mutants[i].label, proc.stderr)
+        assert len(proc.stderr.strip().splitlines()) == 1, (mutants[i].label, proc.stderr)
+        assert [p.name for p in tmp.iterdir() if p.name not in mutants[i].files] == []
