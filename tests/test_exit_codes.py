@@ -42,7 +42,7 @@ def test_tripped_is_6(tmp_path, capsys):
     """The link lost at 1 s: the PLC's watchdog trips the rig."""
     code = main(["run", str(SCEN / "rthmt_regular.toml"), "--out", str(tmp_path / "r"),
                  "--no-report", "--set", "duration_s=3", "--set", "link.fault=\"lost\"",
-                 "--set", "link.fault_time_s=1.0", "--set", "rthmt.stop_after_trip_s=0.2"])
+                 "--set", "link.fault_time_s=1.0", "--set", "rthmt.stop_after_trip_s=0.2", "--set", "reference.enabled=false"])
     summary = _summary(tmp_path / "r")
     assert (code, summary["outcome"]) == (EXIT_TRIPPED, "tripped")
     assert "watchdog" in summary["trip_cause"]
@@ -200,7 +200,8 @@ def test_twin_with_no_bridge_is_failed_not_completed(tmp_path):
     out = tmp_path / "t"
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "twin",
                            str(SCEN / "rthmt_regular.toml"), "--out", str(out), "--no-report",
-                           "--ads-port", "48961", "--set", "duration_s=1.5"],
+                           "--ads-port", "48961", "--set", "duration_s=1.5",
+                           "--set", "reference.enabled=false"],
                           capture_output=True, text=True, env=ENV, timeout=180)
     assert proc.returncode == EXIT_FAILED, proc.stderr
     summary = _summary(out)
