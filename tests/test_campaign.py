@@ -100,3 +100,14 @@ def test_shipped_campaigns_load():
         assert campaign.runs
     assert len(load_campaign(ROOT / "scenarios" / "campaigns" / "stability_map.toml").runs) == 35
     assert len(load_campaign(ROOT / "scenarios" / "campaigns" / "irregular_seeds.toml").runs) == 20
+
+
+def test_random_without_count_is_an_error(tmp_path):
+    """Issue 19 item 7: a [random] table without `count` ran nothing without a word."""
+    path = tmp_path / "c.toml"
+    path.write_text(f'scenario = "{ROOT / "scenarios" / "decay.toml"}"\n[random]\n'
+                    '"rig.friction_kinetic_n" = {uniform = [2.0, 4.0]}\n')
+    with pytest.raises(ConfigError, match=r"key 'random.count': missing"):
+        load_campaign(path)
+    path.write_text(path.read_text().replace("[random]\n", "[random]\ncount = 3\n"))
+    assert len(load_campaign(path).runs) == 3

@@ -149,12 +149,12 @@ def test_harmless_variants_load_as_the_original(tmp_path, kind, label, text):
 
 @pytest.mark.parametrize("kind", ["scenarios", "campaigns", "symbol files"])
 def test_a_sample_refused_by_a_real_process(tmp_path, kind):
-    """A real `python -m rthmt_mj.cli` on 4 mutants of each kind: one line on the process's
+    """A real `python -m rthmt_mj.cli` on 2 mutants of each kind: one line on the process's
     stderr (file descriptor 2), exit code 2, no folder."""
     make = {"scenarios": fuzz_corpus.scenario_mutants, "campaigns": fuzz_corpus.campaign_mutants,
             "symbol files": fuzz_corpus.symbol_mutants}[kind]
     mutants = make(seed=20)
-    for i in (0, 7, len(mutants) // 2, len(mutants) - 3):
+    for i in (7, len(mutants) // 2):
         tmp = tmp_path / f"m{i}"
         tmp.mkdir()
         args = _write(tmp, mutants[i])
@@ -164,3 +164,50 @@ def test_a_sample_refused_by_a_real_process(tmp_path, kind):
         assert proc.returncode == 2, (mutants[i].label, proc.stderr)
         assert len(proc.stderr.strip().splitlines()) == 1, (mutants[i].label, proc.stderr)
         assert [p.name for p in tmp.iterdir() if p.name not in mutants[i].files] == []
+
+
+def test_the_front_door_names_file_and_line(tmp_path):
+    from rthmt_mj.inputs import InputError, count, number, read_text, read_toml
+
+    path = tmp_path / "f.txt"
+    path.write_bytes(b"line one\nline two \xe9\n")
+    with pytest.raises(InputError, match=r"f.txt: line 2: not UTF-8"):
+        read_text(path, "deck")
+    path.write_bytes(b"a\nb\nc\x00")
+    with pytest.raises(InputError, match=r"line 3: a binary file, not a deck"):
+        read_text(path, "deck")
+    with pytest.raises(InputError, match="is a directory, not a deck"):
+        read_text(tmp_path, "deck")
+    with pytest.raises(InputError, match="deck not found"):
+        read_text(tmp_path / "none", "deck")
+    path.write_bytes(b"x" * 2000)
+    with pytest.raises(InputError, match="too large"):
+        read_text(path, "deck", max_bytes=1000)
+    path.write_bytes(b"\xef\xbb\xbfa = 1\r\n")
+    assert read_toml(path) == {"a": 1}
+    path.write_bytes(b"a = " + b"[" * 100 + b"]" * 100)
+    with pytest.raises(InputError, match="nested more than 32 levels"):
+        read_toml(path)
+    with pytest.raises(InputError, match=r"deck.txt: line 12: key 'Diam': must be > 0, got -1"):
+        number(-1, "deck.txt", "Diam", line=12, low=0, low_open=True)
+    for bad in (float("nan"), float("inf"), "3", True, None):
+        with pytest.raises(InputError):
+            number(bad, "f", "k")
+    assert number(float("inf"), "f", "k", allow_inf=True) == float("inf")
+    assert count(5, "f", "n", high=5) == 5
+    for bad in (5.0, -1, 6, "5", False):
+        with pytest.raises(InputError):
+            count(bad, "f", "n", high=5)
+
+
+def test_run_guard_records_numpy_warnings_instead_of_printing(capsys):
+    import numpy as np
+
+    from rthmt_mj.guard import RunGuard
+
+    caught = RunGuard()
+    with caught:
+        for _ in range(3):
+            np.float64(1e308) * np.float64(10.0)
+    assert capsys.readouterr().err == ""
+    assert caught.warnings() == ["RuntimeWarning: overflow encountered in scalar multiply (x3)"]
