@@ -226,3 +226,36 @@ def test_twin_refuses_a_force_symbol_of_the_wrong_type(tmp_path, capsys):
     assert code == EXIT_BAD_INPUT, err
     assert "key 'force'" in err and "BOOL" in err
     assert not (tmp_path / "t").exists()
+
+
+def _children(pid: int) -> list[int]:
+    try:
+        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
+    except OSError:
+        return []
+    return [int(p) for p in text.split()]
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="/proc")
+def test_twin_says_why_when_its_ads_server_dies(tmp_path):
+    """The ADS server process killed under the running twin: the twin notices within 50
+    cycles, and the run ends failed with the server's end as its cause (with a bridge
+    attached, the PLC's link fault trips the rig: drives off)."""
+    out = tmp_path / "t"
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.cli", "twin",
+                             str(SCEN / "rthmt_regular.toml"), "--out", str(out), "--no-report",
+                             "--ads-port", "48962", "--set", "duration_s=3",
+                             "--set", "reference.enabled=false"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+    from ads_fuzz import alive
+
+    assert _wait_for(lambda: alive(48962), 120)
+    servers = _children(proc.pid)
+    assert servers
+    for pid in servers:
+        os.kill(pid, signal.SIGKILL)
+    proc.communicate(timeout=120)
+    assert proc.returncode == EXIT_FAILED
+    summary = _summary(out)
+    assert summary["outcome"] == "failed"
+    assert "the ADS server process ended" in summary["trip_cause"]
