@@ -259,3 +259,24 @@ def test_twin_says_why_when_its_ads_server_dies(tmp_path):
     summary = _summary(out)
     assert summary["outcome"] == "failed"
     assert "the ADS server process ended" in summary["trip_cause"]
+
+
+def test_compare_records_a_failed_case_and_goes_on(tmp_path, capsys):
+    spec = tmp_path / "cmp.toml"
+    spec.write_text(f'''name = "codes"
+metrics = ["outcome"]
+[[case]]
+label = "fails"
+scenario = "{SCEN / 'decay.toml'}"
+overrides = ["rig.physics_step_s=0.01", "cycle_s=0.01", "duration_s=0.2"]
+[[case]]
+label = "completes"
+scenario = "{SCEN / 'drive_step.toml'}"
+overrides = ["duration_s=0.3"]
+''')
+    code = main(["compare", str(spec), "--out", str(tmp_path / "out")])
+    captured = capsys.readouterr()
+    assert code == EXIT_FAILED
+    assert "failed fails: SpringRangeError" in captured.out
+    rows = json.loads((tmp_path / "out" / "comparison.json").read_text())["rows"]
+    assert [r["outcome"] for r in rows] == ["failed", "completed"]
