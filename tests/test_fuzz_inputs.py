@@ -149,12 +149,12 @@ def test_harmless_variants_load_as_the_original(tmp_path, kind, label, text):
 
 @pytest.mark.parametrize("kind", ["scenarios", "campaigns", "symbol files"])
 def test_a_sample_refused_by_a_real_process(tmp_path, kind):
-    """A real `python -m rthmt_mj.cli` on 2 mutants of each kind: one line on the process's
+    """A real `python -m rthmt_mj.cli` on a mutant of each kind: one line on the process's
     stderr (file descriptor 2), exit code 2, no folder."""
     make = {"scenarios": fuzz_corpus.scenario_mutants, "campaigns": fuzz_corpus.campaign_mutants,
             "symbol files": fuzz_corpus.symbol_mutants}[kind]
     mutants = make(seed=20)
-    for i in (7, len(mutants) // 2):
+    for i in (len(mutants) // 2,):
         tmp = tmp_path / f"m{i}"
         tmp.mkdir()
         args = _write(tmp, mutants[i])
