@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .errors import ConfigError, RthmtError
+from .errors import EXIT_FAILED, EXIT_INTERRUPTED, ConfigError, RthmtError, outcome_exit_code
 
 
 def _cmd_run(args) -> int:
@@ -24,7 +24,11 @@ def _cmd_run(args) -> int:
         print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
-    return 0
+    return outcome_exit_code(summary["outcome"])  # docs/cli-exit-codes.md
+
+
+def _csv(text: str | None) -> list[str] | None:
+    return [t.strip() for t in text.split(",") if t.strip()] if text else None
 
 
 def _cmd_twin(args) -> int:
@@ -34,17 +38,36 @@ def _cmd_twin(args) -> int:
 
     from .pacing import pin_cpu
 
+    import ipaddress
+
+    from .bridge.ams_server import net_id_bytes
+
+    try:
+        loopback = ipaddress.ip_address(args.ip).is_loopback
+        for net_id in [args.ams_net_id, *(_csv(args.ads_allow_net_ids) or [])]:
+            net_id_bytes(net_id)
+        for ip in _csv(args.ads_allow) or []:
+            ipaddress.ip_address(ip)
+    except ValueError as exc:
+        raise ConfigError(str(exc), "<command line>") from None
+    if not loopback and not args.ads_allow:
+        raise ConfigError(f"binding ADS to {args.ip} (not loopback) needs --ads-allow "
+                          "IP[,IP...]: ADS has no authentication", "<command line>", "--ip")
+    symbols = load_symbols(args.symbols)
     scenario = load_scenario(args.scenario, args.set, args.seed)
     if scenario.kind != "rthmt":
         raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
     pin_cpu(args.cpu)
     path, summary = run_scenario(scenario, args.out, source=str(args.scenario),
                                  report=not args.no_report,
-                                 ads=(args.ip, args.ads_port, load_symbols(args.symbols),
-                                      args.ads_server, args.ads_cpu))
+                                 ads=(args.ip, args.ads_port, symbols,
+                                      args.ads_server, args.ads_cpu, args.ams_net_id,
+                                      _csv(args.ads_allow), _csv(args.ads_allow_net_ids)))
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
-    return 0 if summary["outcome"] == "completed" else 1
+    if summary.get("trip_cause"):
+        print(f"  cause: {summary['trip_cause']}")
+    return outcome_exit_code(summary["outcome"])
 
 
 def _cmd_bridge(args) -> int:
@@ -129,16 +152,27 @@ def _cmd_sweep(args) -> int:
             print(f"\r{done}/{total} runs, {wall:.0f} s, about {left:.0f} s left", end="",
                   flush=True)
 
-    table, rows = run_campaign(campaign, out, args.workers, args.scheduler, progress)
+    table, rows, interrupted = run_campaign(campaign, out, args.workers, args.scheduler,
+                                            progress)
     if show:
         print()
     failed = [r for r in rows if r["status"] == "failed"]
     print(f"campaign folder: {out}")
-    print(f"table: {table} ({len(rows)} runs, {len(failed)} failed, "
+    print(f"table: {table} ({len(rows)} of {len(campaign.runs)} runs, {len(failed)} failed, "
           f"{sum(1 for r in rows if r.get('reused'))} reused)")
     for r in failed:
         print(f"  failed {r['run_id']}: {r['error']}")
-    return 0
+    from .campaign.runner import unknown_metrics
+
+    missing, known = unknown_metrics(campaign, out, rows)
+    for metric in missing:
+        print(f"rthmt: warning: {args.campaign}: key 'metrics': {metric!r} is in no run's "
+              f"summary.json (known: {', '.join(known)})", file=sys.stderr)
+    if interrupted:
+        print("rthmt: interrupted: finished runs are kept; run the same command to resume",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return EXIT_FAILED if failed else 0  # tripped runs are results, not failures
 
 
 def _cmd_compare(args) -> int:
@@ -149,7 +183,13 @@ def _cmd_compare(args) -> int:
     rows = run_comparison(args.comparison, out)
     print(f"comparison folder: {out}")
     print(markdown_table(rows, metrics), end="")
-    return 0
+    failed = []
+    for row in rows:  # each case's outcome is in its folder's summary.json
+        summary = json.loads((out / row["folder"] / "summary.json").read_text())
+        if summary.get("outcome") == "failed":
+            failed.append(row["label"])
+            print(f"  failed {row['label']}: {summary.get('error')}")
+    return EXIT_FAILED if failed else 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -181,6 +221,13 @@ def build_parser() -> argparse.ArgumentParser:
     twin.add_argument("--symbols", type=Path, default=None, help="symbol names (TOML)")
     twin.add_argument("--ads-server", choices=["rthmt", "pyads"], default="rthmt",
                       help="the AMS/TCP server: rthmt_mj's (default) or pyads' test server")
+    twin.add_argument("--ams-net-id", default="127.0.0.1.1.1",
+                      help="the AMS net id the twin answers to (the bridge's --ams-net-id)")
+    twin.add_argument("--ads-allow", default=None, metavar="IP[,IP...]",
+                      help="client addresses let in; required for an --ip other than "
+                      "loopback (ADS has no authentication)")
+    twin.add_argument("--ads-allow-net-ids", default=None, metavar="ID[,ID...]",
+                      help="client AMS net ids let in (TwinCAT's routes)")
     twin.add_argument("--cpu", type=int, default=None, help="run the twin's loop on this CPU")
     twin.add_argument("--ads-cpu", type=int, default=None,
                       help="run the ADS server on this CPU (the bridge's, on loopback)")
@@ -255,11 +302,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except RthmtError as exc:
-        print(f"rthmt: error: {exc}", file=sys.stderr)
-        return 2
+        print(f"rthmt: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return exc.exit_code  # 2 bad input, 7 a run failed (rthmt_mj.errors)
     except KeyboardInterrupt:
         print("rthmt: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":
