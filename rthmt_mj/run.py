@@ -14,6 +14,7 @@ from .errors import ConfigError, RthmtError
 from .experiments.dry import RUNNERS
 from .experiments.harness import Bench
 from .record.run_dir import RunDir, new_run_dir
+from .record.summary import build_summary
 from .record.timeseries import read_timeseries
 from .rig.rig import SpringRangeError
 from .scenario import DRY_KINDS, Scenario, load_scenario
@@ -102,9 +103,17 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
     if path.exists() and any(path.iterdir()):
         raise ConfigError(f"output folder {path} exists and is not empty", source, "--out")
     run = RunDir(path)
-    summary = {"scenario": dataclasses.asdict(scenario), "source": source,
-               "outcome": "failed", "metrics": {}}
+    scenario_dict = dataclasses.asdict(scenario)
+    state = {"outcome": "failed", "metrics": {}, "extra": {}}
     wall = time.perf_counter()
+
+    def write_summary(simulated_s):
+        summary = build_summary(scenario_dict, source, state["outcome"], state["metrics"],
+                                wall_time_s=time.perf_counter() - wall,
+                                simulated_time_s=simulated_s, extra=state["extra"])
+        run.write_json("summary.json", summary)
+        return summary
+
     logger = None
     if viewer.wanted:
         from .record.rerun_log import RerunLogger
@@ -123,24 +132,19 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
         bench = Bench(scenario, run.timeseries)
         bench.observer = logger
         try:
-            metrics = RUNNERS[scenario.kind](bench, read_timeseries)
-            summary["outcome"] = "completed"
-            summary["metrics"] = metrics
+            state["metrics"] = RUNNERS[scenario.kind](bench, read_timeseries)
+            state["outcome"] = "completed"
         except RthmtError as exc:
-            summary["error"] = str(exc)
+            state["extra"]["error"] = str(exc)
             raise
         finally:
             bench.close()
-            elapsed = time.perf_counter() - wall
-            summary["wall_time_s"] = elapsed
-            summary["simulated_time_s"] = bench.rig.time_s
-            summary["real_time_factor"] = bench.rig.time_s / elapsed if elapsed > 0 else None
-            summary["warnings"] = [w for w in (bench.rig.spring_out_of_range,) if w]
-            summary["rows"] = bench.writer.rows_written
+            state["extra"]["warnings"] = [w for w in (bench.rig.spring_out_of_range,) if w]
+            state["extra"]["rows"] = bench.writer.rows_written
             if logger is not None:
                 logger.close()
-                summary["rerun_samples"] = logger.counts
-            run.write_json("summary.json", summary)
+                state["extra"]["rerun_samples"] = logger.counts
+            summary = write_summary(bench.rig.time_s)
     else:
         from .loop import runs
 
@@ -156,25 +160,16 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
                 metrics = runner(scenario, run, observer=logger)
             else:
                 metrics = runner(scenario, run)
-            summary["metrics"] = metrics
-            summary["outcome"] = metrics.get("outcome", "completed")
-            for key in ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
-                        "link_delay_ms", "damping_ratio"):
-                if key in metrics:
-                    summary[key] = metrics[key]
+            state["metrics"] = metrics
+            state["outcome"] = metrics.get("outcome", "completed")
         except RthmtError as exc:
-            summary["error"] = str(exc)
+            state["extra"]["error"] = str(exc)
             raise
         finally:
-            elapsed = time.perf_counter() - wall
-            summary["wall_time_s"] = elapsed
-            sim = summary["metrics"].get("simulated_time_s")
-            summary["simulated_time_s"] = sim
-            summary["real_time_factor"] = sim / elapsed if sim and elapsed > 0 else None
             if logger is not None:
                 logger.close()
-                summary["rerun_samples"] = logger.counts
-            run.write_json("summary.json", summary)
+                state["extra"]["rerun_samples"] = logger.counts
+            summary = write_summary(state["metrics"].get("simulated_time_s"))
             if progress is not None:
                 import sys
 

@@ -10,15 +10,28 @@ from ..plc.runtime import PLC
 
 ST_DIR = Path(__file__).resolve().parents[1] / "plc" / "st"
 
+# one name per drive, as in the plots: the left drive moors, the right one makes the waves
 TRIP_CAUSES = {
-    1: "left drive set point beyond its software limit",
-    2: "right drive set point beyond its software limit",
-    3: "left drive position beyond its software limit",
-    4: "right drive position beyond its software limit",
+    1: "mooring drive (left) set point beyond its software limit",
+    2: "environmental drive (right) set point beyond its software limit",
+    3: "mooring drive (left) position beyond its software limit",
+    4: "environmental drive (right) position beyond its software limit",
     5: "carriage surge beyond +-0.4 m",
     6: "link fault",
     7: "link watchdog: no new force",
 }
+
+
+def software_limits_m(plc, position_bit_m: float) -> dict:
+    """The ST program's software limits in metres (its counts times the encoder bit), as
+    the PLC holds them: for the report to draw beside the drives."""
+    def pair(prog, side):
+        return [plc.read(f"{prog}.Minlimit{side}Drive") * position_bit_m,
+                plc.read(f"{prog}.Maxlimit{side}Drive") * position_bit_m]
+    surge = plc.read("DriveCommandsLeft.SurgeLimit")
+    return {"mooring_drive_left_m": pair("DriveCommandsLeft", "Left"),
+            "environmental_drive_right_m": pair("DriveCommandsRight", "Right"),
+            "carriage_surge_m": [-surge, surge]}
 
 
 def rig_plc(cycle_s: float = 0.001) -> PLC:

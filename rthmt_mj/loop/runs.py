@@ -13,6 +13,7 @@ from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
 from .hybrid import CHANNELS, HybridRun, deck_path
+from .plc_setup import software_limits_m
 from .reference import FloatingHull, PointMass, simulate
 
 
@@ -117,6 +118,7 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
     data = _columns(read_timeseries(run_dir.path))
     metrics, reference = rthmt_metrics(s, result, data)
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
+    metrics["software_limits_m"] = software_limits_m(hybrid.plc, s.drive.position_bit_m)
     if reference:
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")
     metrics["simulated_time_s"] = float(data["t_s"][-1])

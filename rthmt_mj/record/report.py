@@ -1,114 +1,59 @@
-"""report.png of a run folder, made from the stored time series and summary.json."""
+"""report.png (and report.svg beside it) of a run folder, made from the stored time series
+and summary.json; report.html, one page with both."""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-
+from ..scaling import Scales
+from .figure import legend_beside, mark_trip, pyplot, save_figure, text_panel, time_axes, wrap
+from .report_rthmt import ENVIRONMENTAL, MOORING, rthmt_figure
 from .timeseries import read_timeseries
 
 
 def _panels(kind: str):
     """(title, [(column, label)], y label) per panel, by scenario kind."""
-    surge = ("Carriage surge (encoder)", [("surge_m", "surge")], "m")
-    rings = ("Spring forces", [("spring_left_n", "left spring"), ("ring_left_n", "left force ring"),
-                               ("spring_right_n", "right spring"), ("ring_right_n", "right force ring")], "N")
-    drives = ("Drives: set point and actual", [("target_left_m", "left set point"),
-                                               ("drive_left_m", "left actual"),
-                                               ("target_right_m", "right set point"),
-                                               ("drive_right_m", "right actual")], "m")
+    surge = ("Carriage surge (encoder)", [("surge_m", "surge")], "surge [m]")
+    rings = ("Spring forces", [("spring_left_n", "left spring"),
+                               ("ring_left_n", "left force ring"),
+                               ("spring_right_n", "right spring"),
+                               ("ring_right_n", "right force ring")], "force [N]")
+    drives = ("Drives: set point and actual", [("target_left_m", f"{MOORING}\nset point"),
+                                               ("drive_left_m", f"{MOORING}\nactual"),
+                                               ("target_right_m", f"{ENVIRONMENTAL}\nset point"),
+                                               ("drive_right_m", f"{ENVIRONMENTAL}\nactual")],
+              "position [m]")
     pull = ("Pull / tow force on the carriage", [("external_force_n", "force ring on the rope"),
-                                                 ("friction_bound_n", "friction limit in force")], "N")
-    force = ("Drive forces", [("drive_left_force_n", "left"), ("drive_right_force_n", "right")], "N")
+                                                 ("friction_bound_n", "friction limit in force")],
+            "force [N]")
+    force = ("Drive forces", [("drive_left_force_n", MOORING),
+                              ("drive_right_force_n", ENVIRONMENTAL)], "force [N]")
+    velocity = ("Carriage velocity", [("carriage_velocity_m_per_s", "velocity")],
+                "velocity [m/s]")
     return {
         "decay": [surge, rings, drives],
         "friction_static": [surge, pull],
-        "friction_kinetic": [surge, ("Carriage velocity", [("carriage_velocity_m_per_s", "velocity")], "m/s"), pull],
+        "friction_kinetic": [surge, velocity, pull],
         "drive_sine": [drives, force],
         "drive_step": [drives, force],
-        "rthmt_2dof": [("Carriage (encoders)", [("surge_m", "surge"), ("sway_m", "sway")], "m"),
+        "rthmt_2dof": [("Carriage (encoders)", [("surge_m", "surge"), ("sway_m", "sway")],
+                        "position [m]"),
                        ("Mooring force: FEM command and springs", [
                            ("force_command_x_n", "x command"), ("force_achieved_x_n", "x springs"),
-                           ("force_command_y_n", "y command"), ("force_achieved_y_n", "y springs")], "N"),
-                       ("Drives", [("drive_left_m", "left"), ("drive_right_m", "right"),
-                                   ("drive_front_m", "front"), ("drive_back_m", "back")], "m")],
+                           ("force_command_y_n", "y command"), ("force_achieved_y_n", "y springs")],
+                        "force [N], model scale"),
+                       ("Drives", [("drive_left_m", "surge mooring drive (left)"),
+                                   ("drive_right_m", "surge environmental drive (right)"),
+                                   ("drive_front_m", "sway mooring drive (front)"),
+                                   ("drive_back_m", "sway environmental drive (back)")], "position [m]")],
     }.get(kind, [surge, rings, drives])
-
-
-def _rthmt_report(run_dir: Path, summary: dict, table, plt):
-    t = table.column("t_s").to_numpy()
-    col = lambda name: table.column(name).to_numpy()  # noqa: E731
-    m = summary["metrics"]
-    sc = summary["scenario"]
-    floater = "hull" if sc["rig"].get("model") == "hull_in_water.xml" else "carriage"
-    force_scale = sc.get("scale", {}).get("force", 34.0)
-    fig, axes = plt.subplots(5, 1, figsize=(11, 15),
-                             gridspec_kw={"height_ratios": [3, 3, 3, 2, 1.8]})
-    ax = axes[0]
-    ax.plot(t, col("surge_m"), lw=1, label=f"{floater} surge (encoder)")
-    ref = run_dir / "reference.parquet"
-    if ref.exists():
-        import pyarrow.parquet as pq
-
-        r = pq.read_table(ref)
-        ax.plot(r.column("t_s").to_numpy(), r.column("surge_m").to_numpy(), lw=1, ls="--",
-                label="numerical reference (ideal actuators, no friction, no delay)")
-    ax.set_title("Surge, model scale")
-    ax.set_ylabel("m")
-    ax = axes[1]
-    ax.plot(t, col("force_command_n"), lw=1, label=f"FEM force / {force_scale:g}^3 (command)")
-    ax.plot(t, col("ring_mooring_n"), lw=1, label="spring force, force rings (mooring part)")
-    ax.plot(t, col("force_achieved_n"), lw=0.8, alpha=0.7, label="spring force, true")
-    ax.set_title(f"Mooring force on the {floater}: FEM against springs")
-    ax.set_ylabel("N")
-    ax = axes[2]
-    ax.plot(t, col("target_left_m"), lw=1, label="mooring drive set point")
-    ax.plot(t, col("drive_left_m"), lw=1, label="mooring drive actual")
-    ax.plot(t, col("target_right_m"), lw=1, label="environmental drive set point")
-    ax.plot(t, col("drive_right_m"), lw=1, label="environmental drive actual")
-    ax.set_title("Drives: set point against actual position")
-    ax.set_ylabel("m")
-    ax = axes[3]
-    ax.plot(t, col("link_delay_ms"), lw=0.8, label="delay of the force in hand")
-    ax.set_title("Link: delay of each FEM force when it reached the PLC")
-    ax.set_ylabel("ms")
-    for a in axes[:4]:
-        a.grid(alpha=0.3)
-        a.legend(loc="upper right", fontsize=8)
-        if m.get("trip_time_s") is not None:
-            a.axvline(m["trip_time_s"], color="red", lw=1)
-    axes[3].set_xlabel("time [s], model scale")
-    ax = axes[4]
-    ax.axis("off")
-    keys = ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2", "J3", "J4", "J5",
-            "link_delay_ms", "link_hold_ms", "damping_ratio", "reference_damping_ratio",
-            "loop_real_time_factor")
-    lines = [f"{summary['scenario']['name']} ({summary['scenario']['kind']}), "
-             f"{summary['scenario']['rig']['carriage_mass_kg']} kg {floater}"]
-    for key in keys:
-        if key in m and m[key] is not None:
-            v = m[key]
-            v = f"{v:.4g}" if isinstance(v, float) else v
-            lines.append(f"{key} = {v}")
-    lines.append("J1 delay commanded->achieved spring force; J2/J3 RMS/peak force error; "
-                 "J4/J5 RMS/peak surge error against the reference (normalized)")
-    if m.get("outcome") == "tripped" and "software limit" in str(m.get("trip_cause")):
-        lines.append("Why it ran away: on fast motions the FEM force is mostly line damping and "
-                     "inertia, and it reaches the carriage")
-        lines.append("10-15 ms late (link, hold, drive). A damping force that lags the velocity "
-                     "feeds energy into a light carriage:")
-        lines.append("the command oscillates and grows until the mooring drive's set point "
-                     "passes its limit (README: 'Why a light carriage runs away').")
-    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
-    fig.tight_layout()
-    return fig
 
 
 def _table_report(run_dir: Path, summary: dict, plt):
     import pyarrow.parquet as pq
 
     kind = summary["scenario"]["kind"]
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig, ax = plt.subplots(figsize=(11, 6), layout="constrained")
     if kind == "pullout":
         r = pq.read_table(run_dir / "restoring.parquet")
         ax.plot(r.column("offset_full_m").to_numpy(), r.column("force_statics_full_n").to_numpy() / 1e3,
@@ -137,29 +82,51 @@ def _table_report(run_dir: Path, summary: dict, plt):
         ax.set_ylabel("carriage mass [kg]")
         ax.set_title(f"Stability map (agreement {100 * summary['metrics']['agreement']:.0f} %)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
+    legend_beside(ax)
     return fig
 
 
 def make_report(run_dir: str | Path) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    """report.png and report.svg of a run folder."""
+    plt = pyplot()
     run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text())
     kind = summary["scenario"]["kind"]
     if kind in ("pullout", "stability_map"):
-        return _save(_table_report(run_dir, summary, plt), run_dir, plt)
-    table = read_timeseries(run_dir)
-    if kind == "rthmt":
-        return _save(_rthmt_report(run_dir, summary, table, plt), run_dir, plt)
+        fig = _table_report(run_dir, summary, plt)
+    elif kind == "rthmt":
+        fig = rthmt_figure(run_dir, summary, read_timeseries(run_dir), plt)
+    else:
+        fig = _panel_report(run_dir, summary, read_timeseries(run_dir), plt)
+    return save_figure(fig, run_dir / "report.png")
+
+
+def _panel_report(run_dir: Path, summary: dict, table, plt):
+    kind = summary["scenario"]["kind"]
+    sc = summary["scenario"]
     t = table.column("t_s").to_numpy()
     panels = _panels(kind)
-    fig, axes = plt.subplots(len(panels) + 1, 1, figsize=(11, 3.0 * (len(panels) + 1)),
-                             gridspec_kw={"height_ratios": [3] * len(panels) + [1.6]})
+    lines = [f"{sc.get('name')} ({kind}): {summary['outcome']}"]
+    for key in ("trip_cause", "trip_time_s"):
+        if summary.get(key) is not None:
+            lines.append(f"{key} = {summary[key]}")
+    for key, value in summary["metrics"].items():
+        if isinstance(value, list):
+            value = "[" + ", ".join(f"{v:.4g}" if isinstance(v, float) else str(v)
+                                    for v in value[:8]) + (" ..." if len(value) > 8 else "") + "]"
+        elif isinstance(value, float):
+            value = f"{value:.4g}"
+        lines.append(f"{key} = {value}")
+    for warning in summary.get("warnings", []):
+        lines.append(f"warning: {warning}")
+    lines = wrap(lines)
+    # a full-scale clock for the hybrid runs; the dry tests have none
+    time_scale = Scales(**sc["scale"]).time if "scale" in sc else None
+    fig = plt.figure(figsize=(12, 3.2 * len(panels) + 0.6 + 0.15 * len(lines)),
+                     layout="constrained")
+    grid = fig.add_gridspec(len(panels) + 1, 1,
+                            height_ratios=[3] * len(panels) + [0.2 + 0.16 * len(lines)])
+    axes = [fig.add_subplot(grid[i]) for i in range(len(panels) + 1)]
     ref_path = run_dir / "reference.parquet"
     ref = None
     if kind == "rthmt_2dof" and ref_path.exists():
@@ -172,36 +139,15 @@ def make_report(run_dir: str | Path) -> Path:
         if ref is not None and i == 0:  # the carriage against its numerical reference
             for column in ("surge_m", "sway_m"):
                 ax.plot(ref.column("t_s").to_numpy(), ref.column(column).to_numpy(), lw=0.8,
-                        ls="--", label=f"{column[:-2]}, numerical reference")
+                        ls="--", label=f"{column[:-2]}, numerical\nreference")
         ax.set_title(title)
         ax.set_ylabel(unit)
-        ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8)
-    axes[-2].set_xlabel("time [s], model scale")
-    ax = axes[-1]
-    ax.axis("off")
-    lines = [f"{summary['scenario']['name']} ({kind}): {summary['outcome']}"]
-    for key, value in summary["metrics"].items():
-        if isinstance(value, list):
-            value = "[" + ", ".join(f"{v:.4f}" if isinstance(v, float) else str(v)
-                                    for v in value[:8]) + (" ..." if len(value) > 8 else "") + "]"
-        elif isinstance(value, float):
-            value = f"{value:.4g}"
-        lines.append(f"{key} = {value}")
-    for warning in summary.get("warnings", []):
-        lines.append(f"warning: {warning}")
-    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
-    fig.tight_layout()
-    return _save(fig, run_dir, plt)
-
-
-def _save(fig, run_dir: Path, plt) -> Path:
-    out = run_dir / "report.png"
-    tmp = run_dir / "report.tmp.png"
-    fig.savefig(tmp, dpi=90)
-    plt.close(fig)
-    tmp.replace(out)
-    return out
+        mark_trip(ax, summary.get("trip_time_s"))
+        time_axes(ax, time_scale)
+        legend_beside(ax)
+        ax.set_xlim(t[0], t[-1])
+    text_panel(axes[-1], lines)
+    return fig
 
 
 def make_html(run_dir: str | Path) -> Path:
