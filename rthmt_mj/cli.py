@@ -113,25 +113,23 @@ def _cmd_bench(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    import os
-
+    from .campaign.results import results_table
     from .campaign.runner import run_campaign
     from .campaign.spec import load_campaign
+    from .progress import Progress
 
     campaign = load_campaign(args.campaign)
     out = args.out or Path("runs") / f"campaign-{campaign.name}"
-    show = sys.stdout.isatty() and not os.environ.get("CI")
+    bar = Progress("sweep", len(campaign.runs))
+    bar.stage("runs done")
 
     def progress(done, total, wall):
-        if show:
-            left = wall / done * (total - done)
-            print(f"\r{done}/{total} runs, {wall:.0f} s, about {left:.0f} s left", end="",
-                  flush=True)
+        bar.advance(done - bar.done)
 
     table, rows = run_campaign(campaign, out, args.workers, args.scheduler, progress)
-    if show:
-        print()
+    bar.close()
     failed = [r for r in rows if r["status"] == "failed"]
+    print(results_table(rows, campaign.metrics), end="")
     print(f"campaign folder: {out}")
     print(f"table: {table} ({len(rows)} runs, {len(failed)} failed, "
           f"{sum(1 for r in rows if r.get('reused'))} reused)")

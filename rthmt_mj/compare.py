@@ -68,23 +68,32 @@ def _slug(text: str) -> str:
 
 
 def run_comparison(path: str | Path, out: Path) -> list[dict]:
+    from .progress import Progress
     from .run import run_scenario
 
     name, description, metrics, cases = load_comparison(path)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
+    # one line per case (each run prints its own progress line below it)
+    bar = Progress("compare", len(cases))
     for i, case in enumerate(cases, 1):
         folder = out / f"{i}-{_slug(case.label)}"
         summary_path = folder / "summary.json"
         if summary_path.exists():
             summary = json.loads(summary_path.read_text())
+            bar.advance(reused=True)
         else:
+            bar.stage(f"running case {i}: {case.label}")
+            bar.close()
             scenario = load_scenario(case.scenario, case.overrides)
             run_scenario(scenario, out_dir=folder, source=str(case.scenario), report=False)
             summary = json.loads(summary_path.read_text())
+            bar.advance()
         m = summary.get("metrics", summary)
         rows.append({"label": case.label, "folder": folder.name,
                      **{k: m.get(k, summary.get(k)) for k in metrics}})
+    bar.stage("plotting")
+    bar.close()
     (out / "comparison.json").write_text(json.dumps({"name": name, "description": description,
                                                      "rows": rows}, indent=2))
     (out / "comparison.md").write_text(markdown_table(rows, metrics))

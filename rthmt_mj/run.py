@@ -97,7 +97,8 @@ def _progress_printer():
 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Path = Path("runs"),
                  source: str = "<scenario>", report: bool = True,
-                 viewer: Viewer = Viewer(), ads=None) -> tuple[Path, dict]:
+                 viewer: Viewer = Viewer(), ads=None, quiet: bool = False) -> tuple[Path, dict]:
+    """``quiet``: no progress line (a campaign shows its own)."""
     _preflight(scenario, source)
     path = Path(out_dir) if out_dir else new_run_dir(runs_root, scenario.name or scenario.kind)
     if path.exists() and any(path.iterdir()):
@@ -127,7 +128,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
         logger = RerunLogger(list(channels), scenario.name,
                              save_path=path / "recording.rrd" if viewer.save else None,
                              spawn=viewer.spawn, connect=viewer.connect, cycle_s=scenario.cycle_s)
-    progress = _progress_printer()
+    progress = None if quiet else _progress_printer()
     if scenario.kind in DRY_KINDS:
         bench = Bench(scenario, run.timeseries)
         bench.observer = logger

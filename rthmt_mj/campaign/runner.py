@@ -39,13 +39,16 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
                 import shutil
 
                 shutil.rmtree(run_dir)
-            _, summary = run_scenario(s, Path(run_dir), source=scenario, report=False)
+            _, summary = run_scenario(s, Path(run_dir), source=scenario, report=True,
+                                      quiet=True)
             row.update(status="done", error=None, reused=False)
         except Exception as exc:  # noqa: BLE001 - recorded, the campaign goes on
             row.update(status="failed", error=f"{type(exc).__name__}: {exc}", reused=False)
             for key in metrics:
                 row[f"metric:{key}"] = None
             return row
+    row["outcome"] = summary.get("outcome")  # every run's, for the heat map and the table
+    row["trip_time_s"] = summary.get("trip_time_s")
     for key in metrics:
         value = _metric(summary, key)
         row[f"metric:{key}"] = value if not isinstance(value, (dict, list)) else json.dumps(value)
