@@ -81,16 +81,26 @@ def save_figure(fig, path: Path, dpi: int = 100, svg: bool = True) -> Path:
 
 
 def texts_outside(fig) -> list[str]:
-    """The visible texts of a drawn figure that reach past its edge (for tests and a
-    last check)."""
+    """What of a drawn figure reaches past its edge (for tests and a last check): each axes
+    with its drawn tick labels, titles and legend, and every other visible text. (Tick labels
+    are checked through their axes: matplotlib keeps labels of ticks outside the view, which
+    it does not draw.)"""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     box = fig.bbox
-    bad = []
+
+    def outside(e):
+        return e.x0 < box.x0 - 1 or e.y0 < box.y0 - 1 or e.x1 > box.x1 + 1 or e.y1 > box.y1 + 1
+
+    all_axes = list(fig.axes) + [c for ax in fig.axes for c in getattr(ax, "child_axes", [])]
+    ticks = {id(label) for ax in all_axes for axis in (ax.xaxis, ax.yaxis)
+             for tick in axis.get_major_ticks() + axis.get_minor_ticks()
+             for label in (tick.label1, tick.label2)}
+    bad = [f"axes {ax.get_title()!r}" for ax in fig.axes
+           if ax.get_visible() and outside(ax.get_tightbbox(renderer))]
     for text in fig.findobj(lambda a: hasattr(a, "get_text") and hasattr(a, "get_window_extent")):
-        if not text.get_visible() or not text.get_text().strip():
+        if id(text) in ticks or not text.get_visible() or not text.get_text().strip():
             continue
-        e = text.get_window_extent(renderer)
-        if e.x0 < box.x0 - 1 or e.y0 < box.y0 - 1 or e.x1 > box.x1 + 1 or e.y1 > box.y1 + 1:
+        if outside(text.get_window_extent(renderer)):
             bad.append(text.get_text())
     return bad
