@@ -17,9 +17,11 @@ def _cmd_run(args) -> int:
 
     viewer = Viewer(save=args.rerun, spawn=args.rerun_spawn, connect=args.rerun_connect)
     path, summary = run_file(args.scenario, args.set, args.seed, args.out,
-                             report=not args.no_report, viewer=viewer)
+                             report=not args.no_report, viewer=viewer, watch=args.watch)
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
+    if summary.get("trip_cause"):
+        print(f"  trip at {summary['trip_time_s']} s: {summary['trip_cause']}")
     for key, value in summary["metrics"].items():
         print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
@@ -78,16 +80,24 @@ def _cmd_bridge(args) -> int:
 
 
 def _cmd_view(args) -> int:
-    import shutil
-    import subprocess
+    from .record.viewer import no_display_hint, open_native, serve_web
 
     rrd = args.run_dir / "recording.rrd"
     if not rrd.exists():
         raise RthmtError(f"{rrd}: no recording (run the scenario with --rerun)")
-    exe = shutil.which("rerun")
-    if exe is None:
-        raise RthmtError("the Rerun viewer ('rerun', from rerun-sdk) is not on PATH")
-    return subprocess.call([exe, str(rrd)])
+    if args.web:
+        return serve_web(rrd, args.bind, args.web_port, args.grpc_port)
+    hint = no_display_hint()
+    if hint:
+        raise RthmtError(hint)
+    return open_native(rrd)
+
+
+def _cmd_keys(args) -> int:
+    from .keys import format_keys, keys
+
+    print(format_keys(keys(args.section, args.kind)), end="")
+    return 0
 
 
 def _cmd_report(args) -> int:
@@ -157,7 +167,8 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a scenario (scenarios/*.toml)")
     run.add_argument("scenario", type=Path)
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a scenario key, e.g. rig.carriage_mass_kg=5 (repeatable)")
+                     help="override a scenario key, e.g. rig.carriage_mass_kg=5 (repeatable); "
+                          "every key, its unit and default: rthmt keys [SECTION]")
     run.add_argument("--seed", type=int, default=None)
     run.add_argument("--out", type=Path, default=None, help="run folder (default: runs/...)")
     run.add_argument("--no-report", action="store_true", help="skip report.png/.html")
@@ -165,7 +176,19 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--rerun-spawn", action="store_true", help="open the Rerun viewer live")
     run.add_argument("--rerun-connect", default=None, metavar="ADDR",
                      help="stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy")
+    run.add_argument("--watch", action="append", default=[], metavar="SYMBOL",
+                     help="record a PLC symbol (e.g. GVL.motorpos2) every cycle into the time "
+                          "series, as a column of its name (repeatable; kind rthmt)")
+    run.epilog = "Scenario keys for --set: `rthmt keys` (all), `rthmt keys SECTION`, " \
+                 "`rthmt keys --kind KIND`."
     run.set_defaults(func=_cmd_run)
+
+    keys = sub.add_parser("keys", help="list the scenario keys (for --set and scenario files): "
+                          "type, default, unit, documentation")
+    keys.add_argument("section", nargs="?", default=None,
+                      help="one section (rig, drive, link, rthmt, ...; top: the top-level keys)")
+    keys.add_argument("--kind", default=None, help="the sections a kind of run reads")
+    keys.set_defaults(func=_cmd_keys)
 
     twin = sub.add_parser("twin", help="run the twin (rig + PLC) in real time, serving its "
                           "PLC over ADS for `rthmt bridge`")
@@ -206,8 +229,16 @@ def build_parser() -> argparse.ArgumentParser:
                         help="run the bridge on this CPU (on loopback: the twin's --ads-cpu)")
     bridge.set_defaults(func=_cmd_bridge)
 
-    view = sub.add_parser("view", help="open a finished run's Rerun recording")
+    view = sub.add_parser("view", help="open a finished run's Rerun recording (--web: in a "
+                          "browser, for machines without a display)")
     view.add_argument("run_dir", type=Path)
+    view.add_argument("--web", action="store_true",
+                      help="serve Rerun's web viewer over HTTP instead of opening the native one")
+    view.add_argument("--bind", default="127.0.0.1",
+                      help="address to serve on (0.0.0.0: every interface)")
+    view.add_argument("--web-port", type=int, default=9090, help="HTTP port of the web viewer")
+    view.add_argument("--grpc-port", type=int, default=9876,
+                      help="port of the gRPC server holding the recording")
     view.set_defaults(func=_cmd_view)
 
     report = sub.add_parser("report", help="make report.png and report.html of a run again")

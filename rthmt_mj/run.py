@@ -20,9 +20,17 @@ from .rig.rig import SpringRangeError
 from .scenario import DRY_KINDS, Scenario, load_scenario
 
 
-def _preflight(scenario: Scenario, source: str) -> None:
+def _preflight(scenario: Scenario, source: str, watch=()) -> None:
     """Build the rig once and check its start state (springs inside their linear range);
-    read the FEM deck of a hybrid run."""
+    read the FEM deck of a hybrid run; find the PLC symbols to watch."""
+    if watch:
+        if scenario.kind != "rthmt":
+            raise RthmtError(f"--watch: a {scenario.kind} run has no ST PLC to watch "
+                             "(kind = \"rthmt\" has)")
+        from .loop.plc_setup import rig_plc
+        from .record.watch import watch_channels
+
+        watch_channels(rig_plc(scenario.cycle_s), list(watch))
     if scenario.kind not in DRY_KINDS:
         from .fem.deck import DeckError, read_deck
         from .loop.hybrid import deck_path
@@ -97,9 +105,11 @@ def _progress_printer():
 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Path = Path("runs"),
                  source: str = "<scenario>", report: bool = True,
-                 viewer: Viewer = Viewer(), ads=None, quiet: bool = False) -> tuple[Path, dict]:
-    """``quiet``: no progress line (a campaign shows its own)."""
-    _preflight(scenario, source)
+                 viewer: Viewer = Viewer(), ads=None, quiet: bool = False,
+                 watch: list[str] = ()) -> tuple[Path, dict]:
+    """``quiet``: no progress line (a campaign shows its own); ``watch``: PLC symbols to
+    record every cycle (kind rthmt)."""
+    _preflight(scenario, source, watch)
     path = Path(out_dir) if out_dir else new_run_dir(runs_root, scenario.name or scenario.kind)
     if path.exists() and any(path.iterdir()):
         raise ConfigError(f"output folder {path} exists and is not empty", source, "--out")
@@ -156,7 +166,8 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
                   "rthmt_2dof": run_rthmt_2dof}[scenario.kind]
         try:
             if scenario.kind == "rthmt":
-                metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads)
+                metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads,
+                                 watch=watch)
             elif scenario.kind == "rthmt_2dof":
                 metrics = runner(scenario, run, observer=logger)
             else:
@@ -184,7 +195,8 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
 
 
 def run_file(path: str | Path, overrides=(), seed=None, out_dir=None, report=True,
-             viewer: Viewer = Viewer()):
+             viewer: Viewer = Viewer(), watch=()):
     scenario = load_scenario(path, overrides, seed)
     source = str(path)
-    return run_scenario(scenario, out_dir, source=source, report=report, viewer=viewer)
+    return run_scenario(scenario, out_dir, source=source, report=report, viewer=viewer,
+                        watch=watch)

@@ -165,6 +165,7 @@ class HybridRun:
         self.cycle_hook = None  # f(k, t) before each scan, for scripted modes (pull-out)
         self.observer = None  # e.g. a RerunLogger: .cycle(k, row, ...), .event(t, text)
         self.progress = None  # f(simulated_s, total_s), called once a simulated second
+        self.watched = []  # getters of PLC symbols recorded after CHANNELS (rthmt run --watch)
 
     # ------------------------------------------------------------------ FEM and link
     def _start_fem(self, t_s: float) -> None:
@@ -235,6 +236,7 @@ class HybridRun:
         if generic_scene:  # the hull: its own model drawn, not rig.xml's wagons
             self.observer.attach(mdl.model, d)
         home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
+        watched = self.watched
         for k in range(n):
             t = k * s.cycle_s
             steps = ()
@@ -300,6 +302,8 @@ class HybridRun:
                    rig.stiction.bound_n, qp[q_h] if q_h is not None else 0.0,
                    qp[q_p] if q_p is not None else 0.0,
                    hydro.last_loads[0] if hydro is not None else 0.0)
+            if watched:
+                row += tuple(get() for get in watched)
             if self.writer is not None:
                 self.writer.append(row)
             else:

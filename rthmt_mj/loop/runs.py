@@ -9,6 +9,7 @@ import pyarrow.parquet as pq
 
 from ..fem.system import MooringSystem
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
+from ..record.watch import watch_channels
 from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
@@ -86,11 +87,15 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     return m, reference
 
 
-def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> dict:
+def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
+              watch: list[str] = ()) -> dict:
     """``ads``: (ip, port, Symbols[, engine, cpu]) to serve the PLC over ADS and run in real time, the FEM
-    being an external `rthmt bridge`."""
-    writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS)
-    hybrid = HybridRun(s, writer)
+    being an external `rthmt bridge`. ``watch``: PLC symbols recorded every cycle as columns
+    of their own name."""
+    hybrid = HybridRun(s)
+    channels, hybrid.watched = watch_channels(hybrid.plc, list(watch))
+    writer = TimeSeriesWriter(run_dir.timeseries, {**CHANNELS, **channels})
+    hybrid.writer = writer
     hybrid.observer = observer
     hybrid.progress = progress
     server = None

@@ -18,10 +18,24 @@ def _run(args) -> int:
             raise RthmtError(f"--set: expected VAR=VALUE, got {item!r}")
         name, text = item.split("=", 1)
         plc.write(name.strip(), parse_value(text.strip()))
+    trace = None
+    if args.trace:
+        from ..record.watch import watch_channels
+
+        if not args.watch:
+            raise RthmtError("--trace: name the variables to trace with --watch VAR")
+        _, getters = watch_channels(plc, args.watch)
+        trace = []
     for _ in range(args.cycles):
         plc.scan()
+        if trace is not None:  # the scope: every watched variable after every scan
+            trace.append((plc.cycles, *(get() for get in getters)))
         if plc.stopped:
             break
+    if trace is not None:
+        from ..record.watch import write_trace
+
+        write_trace(args.trace, args.watch, trace, args.cycle_ms / 1e3)
     values = {name: plc.read(name) for name in args.watch}
     result = {"cycles": plc.cycles, "values": values}
     if plc.stopped:
@@ -48,5 +62,8 @@ def register(sub) -> None:
     p.add_argument("--program", default=None, help="PROGRAM to run (default: the first)")
     p.add_argument("--set", action="append", default=[], metavar="VAR=VALUE")
     p.add_argument("--watch", action="append", default=[], metavar="VAR")
+    p.add_argument("--trace", type=Path, default=None, metavar="FILE",
+                   help="write every --watch variable after every cycle to FILE "
+                        "(CSV; Parquet for a .parquet name)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_run)

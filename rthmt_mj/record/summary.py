@@ -12,20 +12,8 @@ from __future__ import annotations
 
 import math
 
-# Sections of the scenario each kind reads (the others keep their defaults and are left out).
-# Every kind has the rig and its drives; a hull brings its basin.
-SECTIONS = {
-    "decay": ("decay",),
-    "friction_static": ("friction",),
-    "friction_kinetic": ("friction",),
-    "drive_sine": ("sine",),
-    "drive_step": ("step",),
-    "rthmt": ("fem", "link", "rthmt", "reference", "scale"),
-    "pullout": ("fem", "link", "rthmt", "pullout", "scale"),
-    "stability_map": ("fem", "link", "rthmt", "map", "scale"),
-    "rthmt_2dof": ("fem", "link", "rthmt", "reference", "scale"),
-}
-ALWAYS = ("rig", "drive")
+from ..keys import ALWAYS, SECTIONS_BY_KIND as SECTIONS
+
 # The run's status: at the top of summary.json, not repeated among the metrics.
 STATUS_KEYS = ("outcome", "trip_cause", "trip_time_s")
 
