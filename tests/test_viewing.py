@@ -5,6 +5,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -108,3 +109,62 @@ def test_progress_stays_quiet_off_a_terminal(tmp_path):
     assert "real time" not in proc.stderr and "\r" not in proc.stderr
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert summary["outcome"] == "completed"
+
+
+def test_view_without_a_display_points_to_the_web_viewer(rthmt_run):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "view", str(rthmt_run)],
+                          capture_output=True, text=True, cwd=ROOT, env=env)
+    assert proc.returncode == 2
+    assert "no display found" in proc.stderr and "rthmt view RUN --web" in proc.stderr
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_view_web_serves_the_recording_to_a_headless_browser(rthmt_run, tmp_path):
+    """The page serves, the viewer starts in Chromium and streams the recording from the
+    gRPC server that `rthmt view --web` started (the viewer draws on a WebGL canvas, so the
+    browser's console is what says it got the data)."""
+    import signal
+    import urllib.request
+
+    exe = _chromium()
+    web, grpc = _free_port(), _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.cli", "view", str(rthmt_run),
+                             "--web", "--web-port", str(web), "--grpc-port", str(grpc)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    try:
+        line = proc.stdout.readline()
+        assert line.startswith("serving") and f":{web}/?url=" in line, proc.stderr.read()
+        url = line.split("open ", 1)[1].strip()
+        with urllib.request.urlopen(url, timeout=10) as reply:
+            assert reply.status == 200 and "<title>Rerun Viewer</title>" in reply.read().decode()
+        if exe is None:
+            if os.environ.get("CI"):
+                pytest.fail("chromium is missing; .ci/run installs Debian's chromium")
+            pytest.skip("chromium not installed here (.ci/run installs it)")
+        page = subprocess.run([exe, "--headless", "--no-sandbox", "--enable-unsafe-swiftshader",
+                               "--use-angle=swiftshader", "--enable-logging=stderr", "--v=0",
+                               "--disable-background-networking", "--no-first-run",
+                               f"--user-data-dir={tmp_path / 'chrome'}",
+                               "--virtual-time-budget=60000", "--dump-dom", url],
+                              capture_output=True, text=True, timeout=180)
+        assert page.returncode == 0, page.stderr[-2000:]
+        assert '<canvas id="the_canvas_id" class="visible"' in page.stdout
+        console = [ln for ln in page.stderr.splitlines() if "CONSOLE" in ln]
+        assert any("Streaming messages from gRPC endpoint" in ln and f"port: {grpc}" in ln
+                   for ln in console)
+        assert not any("Rerun has crashed" in ln or "Failed to start" in ln for ln in console)
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=30)
+    # the server and the viewer binary under it are gone
+    time.sleep(0.5)
+    with pytest.raises(OSError):
+        urllib.request.urlopen(f"http://127.0.0.1:{web}/", timeout=2)

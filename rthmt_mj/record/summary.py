@@ -17,8 +17,8 @@ from ..keys import ALWAYS, SECTIONS_BY_KIND as SECTIONS
 # The run's status: at the top of summary.json, not repeated among the metrics.
 STATUS_KEYS = ("outcome", "trip_cause", "trip_time_s")
 
-# Significant digits. Simulated times are multiples of the 0.5 ms physics step: kept to the
-# microsecond. Criteria and physical results are measured on a twin with its own model
+# Significant digits. The times of events (trip_time_s, drives_off_time_s, ...) fall on the
+# 0.5 ms physics step: kept to the microsecond. Criteria and physical results are measured on a twin with its own model
 # errors (a few per cent): 4 digits. Wall times and speeds vary from run to run: 3 digits.
 TIME_RESOLUTION_S = 1e-6
 METRIC_DIGITS = 4
@@ -40,7 +40,7 @@ def _round(value, key: str = "", digits: int = METRIC_DIGITS):
         return value
     if not math.isfinite(value):
         return None
-    if key.endswith("_s") and not key.startswith("wall"):
+    if key.endswith("_time_s") and not key.startswith("wall"):
         return round_sig(round(value / TIME_RESOLUTION_S) * TIME_RESOLUTION_S, 7)
     return round_sig(value, digits)
 
