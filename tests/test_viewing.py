@@ -24,7 +24,11 @@ def rthmt_run(tmp_path_factory):
 
 
 def _counts(rrd: Path) -> dict:
+    import warnings
+
     from rerun.chunk import RrdReader
+
+    warnings.filterwarnings("ignore", "RRD file has no footer")  # a saved stream has none
 
     counts = {}
     for chunk in RrdReader(rrd).stream():
@@ -84,12 +88,13 @@ def test_report_html_loads_without_console_errors_and_shows_its_plots(rthmt_run)
 
 
 def test_report_command_remakes_png_and_html(rthmt_run):
-    for name in ("report.png", "report.html"):
+    for name in ("report.png", "report.svg", "report.html"):
         (rthmt_run / name).unlink()
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "report", str(rthmt_run)],
                           capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     assert (rthmt_run / "report.png").stat().st_size > 20_000
+    assert "<svg" in (rthmt_run / "report.svg").read_text()[:2000]
     html = (rthmt_run / "report.html").read_text()
     assert "J2" in html and "data:image/png;base64," in html
 
@@ -127,6 +132,64 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _pull(proxy: str, path: Path, timeout_s: float = 60.0) -> Path:
+    """Save what a Rerun gRPC server streams (`rerun --connect URL --save FILE`), until the
+    file stops growing."""
+    import signal
+
+    proc = subprocess.Popen(["rerun", "--connect", proxy, "--save", str(path)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline, size, still = time.monotonic() + timeout_s, -1, 0
+    try:
+        while time.monotonic() < deadline and still < 4:
+            time.sleep(0.5)
+            now = path.stat().st_size if path.exists() else -1
+            still = still + 1 if now == size and now > 0 else 0
+            size = now
+    finally:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    return path
+
+
+def _browser_console(exe: str, url: str, profile: Path, until: str, timeout_s: float = 150.0):
+    """The console lines of a headless Chromium showing ``url``, read as they come until one
+    contains ``until`` (the viewer's Wasm takes seconds to compile on a loaded machine, which
+    --dump-dom's virtual time does not wait for)."""
+    import signal
+    import threading
+
+    browser = subprocess.Popen([exe, "--headless", "--no-sandbox", "--enable-unsafe-swiftshader",
+                                "--use-angle=swiftshader", "--enable-logging=stderr", "--v=0",
+                                "--disable-background-networking", "--no-first-run",
+                                "--remote-debugging-port=0", f"--user-data-dir={profile}", url],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               start_new_session=True)
+    lines, found = [], threading.Event()
+
+    def read():
+        for line in browser.stderr:
+            if "CONSOLE" in line:
+                lines.append(line.strip())
+                if until in line:
+                    found.set()
+        found.set()
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    try:
+        found.wait(timeout_s)
+    finally:
+        os.killpg(browser.pid, signal.SIGKILL)
+        browser.wait()
+    return lines
+
+
 def test_view_web_serves_the_recording_to_a_headless_browser(rthmt_run, tmp_path):
     """The page serves, the viewer starts in Chromium and streams the recording from the
     gRPC server that `rthmt view --web` started (the viewer draws on a WebGL canvas, so the
@@ -145,21 +208,18 @@ def test_view_web_serves_the_recording_to_a_headless_browser(rthmt_run, tmp_path
         url = line.split("open ", 1)[1].strip()
         with urllib.request.urlopen(url, timeout=10) as reply:
             assert reply.status == 200 and "<title>Rerun Viewer</title>" in reply.read().decode()
+        # what the server streams to a viewer is the run's recording, chunk for chunk
+        copy = _pull(f"rerun+http://127.0.0.1:{grpc}/proxy", tmp_path / "copy.rrd")
+        assert _counts(copy) == _counts(rthmt_run / "recording.rrd")
         if exe is None:
             if os.environ.get("CI"):
                 pytest.fail("chromium is missing; .ci/run installs Debian's chromium")
             pytest.skip("chromium not installed here (.ci/run installs it)")
-        page = subprocess.run([exe, "--headless", "--no-sandbox", "--enable-unsafe-swiftshader",
-                               "--use-angle=swiftshader", "--enable-logging=stderr", "--v=0",
-                               "--disable-background-networking", "--no-first-run",
-                               f"--user-data-dir={tmp_path / 'chrome'}",
-                               "--virtual-time-budget=60000", "--dump-dom", url],
-                              capture_output=True, text=True, timeout=180)
-        assert page.returncode == 0, page.stderr[-2000:]
-        assert '<canvas id="the_canvas_id" class="visible"' in page.stdout
-        console = [ln for ln in page.stderr.splitlines() if "CONSOLE" in ln]
+        console = _browser_console(exe, url, tmp_path / "chrome",
+                                   until="Streaming messages from gRPC endpoint")
+        assert any("Wasm loaded. Starting app" in ln for ln in console), console[-20:]
         assert any("Streaming messages from gRPC endpoint" in ln and f"port: {grpc}" in ln
-                   for ln in console)
+                   for ln in console), console[-20:]
         assert not any("Rerun has crashed" in ln or "Failed to start" in ln for ln in console)
     finally:
         proc.send_signal(signal.SIGINT)
