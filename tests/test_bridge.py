@@ -102,10 +102,11 @@ def test_lost_connection_trips_the_watchdog_and_keeps_the_recording(tmp_path):
     assert summary["outcome"] == "tripped"
     assert "watchdog" in summary["trip_cause"]
     m = summary["metrics"]
-    assert m["drives_off_time_s"] is not None and m["drives_off_time_s"] - m["trip_time_s"] < 0.005
+    trip_s = summary["trip_time_s"]  # the run's status, beside the outcome
+    assert m["drives_off_time_s"] is not None and m["drives_off_time_s"] - trip_s < 0.005
     data = pd.read_parquet(tmp_path / "twin" / "timeseries")
-    assert data["t_s"].iloc[-1] >= m["trip_time_s"] + 0.9  # recorded past the trip
-    assert (data["trip"].astype(bool) == (data["t_s"] >= m["trip_time_s"] - 1e-9)).all()
+    assert data["t_s"].iloc[-1] >= trip_s + 0.9  # recorded past the trip
+    assert (data["trip"].astype(bool) == (data["t_s"] >= trip_s - 1e-9)).all()
 
 
 @pytest.mark.parametrize("flag, code, cause", [("--inject-nan-at", 4, "link fault"),

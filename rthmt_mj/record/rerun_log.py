@@ -13,10 +13,12 @@ SERIES = {  # channel -> (entity, label)
     "force_command_n": ("series/force/fem_command", "FEM force, model scale [N]"),
     "ring_mooring_n": ("series/force/springs_rings", "spring force, rings [N]"),
     "force_achieved_n": ("series/force/springs_true", "spring force, true [N]"),
-    "target_left_m": ("series/drive/mooring_set_point", "mooring drive set point [m]"),
-    "drive_left_m": ("series/drive/mooring_actual", "mooring drive actual [m]"),
-    "target_right_m": ("series/drive/environment_set_point", "environmental set point [m]"),
-    "drive_right_m": ("series/drive/environment_actual", "environmental actual [m]"),
+    "target_left_m": ("series/drive/mooring_set_point", "mooring drive (left) set point [m]"),
+    "drive_left_m": ("series/drive/mooring_actual", "mooring drive (left) actual [m]"),
+    "target_right_m": ("series/drive/environment_set_point",
+                       "environmental drive (right) set point [m]"),
+    "drive_right_m": ("series/drive/environment_actual",
+                      "environmental drive (right) actual [m]"),
     "link_delay_ms": ("series/link/delay_ms", "link delay [ms]"),
     "spring_left_n": ("series/force/spring_left", "left spring [N]"),
     "spring_right_n": ("series/force/spring_right", "right spring [N]"),
@@ -27,8 +29,8 @@ SERIES = {  # channel -> (entity, label)
     "force_command_y_n": ("series/force/fem_command_y", "FEM force y, model scale [N]"),
     "force_achieved_x_n": ("series/force/springs_x", "springs x [N]"),
     "force_achieved_y_n": ("series/force/springs_y", "springs y [N]"),
-    "drive_front_m": ("series/drive/sway_mooring_actual", "sway mooring drive [m]"),
-    "drive_back_m": ("series/drive/sway_environment_actual", "sway environmental drive [m]"),
+    "drive_front_m": ("series/drive/sway_mooring_actual", "sway mooring drive (front) [m]"),
+    "drive_back_m": ("series/drive/sway_environment_actual", "sway environmental drive (back) [m]"),
 }
 
 
