@@ -21,8 +21,10 @@ class Progress:
     """``done of total`` with elapsed time and, once something is done, the time left at the
     rate so far. ``stage(text)`` names what runs now."""
 
-    def __init__(self, label: str, total: int, stream=None, enabled: bool | None = None):
-        self.label, self.total = label, total
+    def __init__(self, label: str, total: int, stream=None, enabled: bool | None = None,
+                 estimate: bool = True):
+        """``estimate``: show the time left (for steps of about equal length)."""
+        self.label, self.total, self.estimate = label, total, estimate
         self.stream = stream or sys.stderr
         self.enabled = interactive(self.stream) if enabled is None else enabled
         self.start = time.perf_counter()
@@ -34,7 +36,7 @@ class Progress:
     def line(self) -> str:
         wall = time.perf_counter() - self.start
         parts = [f"{self.label}: {self.done}/{self.total}", f"{_clock(wall)}"]
-        if 0 < self.counted_done and self.done < self.total:
+        if self.estimate and 0 < self.counted_done and self.done < self.total:
             per = wall / self.counted_done
             parts.append(f"about {_clock(per * (self.total - self.done))} left")
         if self.text:

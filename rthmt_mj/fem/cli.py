@@ -69,25 +69,32 @@ def _dynamic(args) -> int:
 
 
 def _bench(args) -> int:
+    from ..progress import Progress
     from . import analysis
 
+    # stages: our FEM; with --vs-moordyn our tensions and one MoorDyn run per dtM
+    bar = Progress("fem bench", 1 + (1 + len(args.moordyn_dtm) if args.vs_moordyn else 0),
+                   estimate=False)  # stages of unequal length: no time left
+    bar.stage("rthmt_mj FEM")
     ours = analysis.bench(str(args.deck), args.duration, args.dt, args.amplitude, args.period,
                           **_mesh(args))
+    bar.advance()
     result = {"deck": str(args.deck), "fem": ours}
     if args.vs_moordyn:
-        result["moordyn"] = _moordyn_bench(args, ours)
+        result["moordyn"] = _moordyn_bench(args, ours, bar)
         best = max((r for r in result["moordyn"]["runs"] if r.get("stable")),
                    key=lambda r: r["dtM_s"], default=None)
         if best:
             result["moordyn"]["largest_stable_dtM_s"] = best["dtM_s"]
             result["ratio_vs_moordyn_largest_stable_dtM"] = ours["real_time_factor"] / best["real_time_factor"]
             result["max_fairlead_tension_deviation"] = best["max_fairlead_tension_deviation"]
+    bar.close()
     ours.pop("fairlead_tension_N", None)
     _print(result, True if args.json else False)
     return 0
 
 
-def _moordyn_bench(args, ours: dict) -> dict:
+def _moordyn_bench(args, ours: dict, bar=None) -> dict:
     """MoorDyn on the same deck, mesh and motion, at several dtM, in child processes."""
     from . import moordyn_ref
     from .system import MooringSystem
@@ -103,11 +110,17 @@ def _moordyn_bench(args, ours: dict) -> dict:
     # our dynamic tension extremes for the comparison
     from .analysis import dynamic
 
+    if bar is not None:
+        bar.stage("rthmt_mj FEM tensions")
     mine = dynamic(str(args.deck), "x", args.amplitude, args.period, args.period,
                    args.duration, args.dt, **_mesh(args))
+    if bar is not None:
+        bar.advance()
     runs = []
     with tempfile.TemporaryDirectory() as tmp:
         for dtm in args.moordyn_dtm:
+            if bar is not None:
+                bar.stage(f"MoorDyn at dtM = {dtm:g} s")
             path = write_variant(args.deck, Path(tmp) / f"deck_{dtm}.txt", dtm_s=dtm,
                                  segments={k: int(c) for k, c in enumerate(counts)})
             task = {"deck": str(path), "x0": ms.coupled_x0.tolist(), "dt_s": args.dt,
@@ -119,6 +132,9 @@ def _moordyn_bench(args, ours: dict) -> dict:
             except RthmtError as exc:
                 runs.append({"dtM_s": dtm, "stable": False, "error": str(exc)})
                 continue
+            finally:
+                if bar is not None:
+                    bar.advance()
             values = ref["fairlead_tension_max_N"] + ref["fairlead_tension_min_N"]
             stable = all(np.isfinite(values)) and max(values) < 1e9
             dev = max(abs(a - b) / b for a, b in zip(
