@@ -116,6 +116,8 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
     run = RunDir(path)
     scenario_dict = dataclasses.asdict(scenario)
     state = {"outcome": "failed", "metrics": {}, "extra": {}}
+    if watch:
+        state["extra"]["watched_plc_symbols"] = list(watch)  # columns of the time series
     wall = time.perf_counter()
 
     def write_summary(simulated_s):

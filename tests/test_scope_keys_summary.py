@@ -47,6 +47,17 @@ def test_watched_symbols_are_columns_of_the_time_series(watched_run):
     np.testing.assert_allclose(np.diff(data["MAIN.PlcTime"]), 0.001, atol=1e-9)
 
 
+def test_the_report_has_a_panel_per_watched_symbol(watched_run):
+    import xml.etree.ElementTree as ET
+
+    assert cli("report", watched_run).returncode == 0
+    root = ET.parse(watched_run / "report.svg").getroot()
+    texts = ["".join(el.itertext()) for el in root.iter() if el.tag.endswith("text")]
+    for name in ("GVL.motorpos2", "GVL.bTrip", "MAIN.PlcTime"):
+        assert f"PLC symbol {name} (rthmt run --watch)" in texts
+    assert texts.count("time [s], model scale") == 3 + 3
+
+
 def test_an_unknown_watched_symbol_is_a_one_line_error_before_anything_is_written(tmp_path):
     proc = cli("run", ROOT / "scenarios" / "rthmt_regular.toml", "--out", tmp_path / "r",
                "--watch", "GVL.nope")

@@ -59,9 +59,23 @@ def rthmt_figure(run_dir: Path, summary: dict, table, plt):
     info = _info_lines(summary, floater)
     story = trip_explanation(summary, table)
     text = wrap(info + ([""] + story if story else []))
-    fig = plt.figure(figsize=(12, 17 + 0.14 * len(text)), layout="constrained")
-    grid = fig.add_gridspec(5, 1, height_ratios=[3, 3, 3, 2.4, 0.2 + 0.16 * len(text)])
-    axes = [fig.add_subplot(grid[i]) for i in range(5)]
+    # the PLC scope: symbols recorded with --watch, one panel each after the drives
+    scope = [name for name in summary.get("watched_plc_symbols", [])
+             if name in table.column_names]
+    ratios = [3, 3, 3] + [2] * len(scope) + [2.4, 0.2 + 0.16 * len(text)]
+    fig = plt.figure(figsize=(12, 17 + 2.4 * len(scope) + 0.14 * len(text)),
+                     layout="constrained")
+    grid = fig.add_gridspec(len(ratios), 1, height_ratios=ratios)
+    panels = [fig.add_subplot(grid[i]) for i in range(len(ratios))]
+    axes = panels[:3] + panels[3 + len(scope):]
+    for ax, name in zip(panels[3:3 + len(scope)], scope):
+        ax.plot(t, col(name).astype(float), lw=1, label=name)
+        ax.set_title(f"PLC symbol {name} (rthmt run --watch)")
+        ax.set_ylabel(name)
+        mark_trip(ax, trip_s)
+        time_axes(ax, Scales(**sc["scale"]).time if "scale" in sc else None)
+        legend_beside(ax)
+        ax.set_xlim(t[0], t[-1])
 
     ax = axes[0]
     ax.plot(t, col("surge_m"), lw=1, label=f"{floater} surge (encoder)")
