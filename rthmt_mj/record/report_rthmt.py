@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib.ticker import MultipleLocator
 
 from ..scaling import Scales
 from .figure import (LIMIT_COLOUR, TRIP_COLOUR, legend_beside, mark_trip, text_panel, time_axes,
@@ -129,11 +130,13 @@ def rthmt_figure(run_dir: Path, summary: dict, table, plt):
     delays = col("link_delay_ms")[new]
     if len(delays):
         step_ms = 1e3 * sc["cycle_s"]
-        edges = np.arange(np.floor(delays.min() / step_ms) - 0.5,
-                          np.ceil(delays.max() / step_ms) + 1.5) * step_ms
+        # a bin per PLC cycle (forces arrive at the start of a cycle)
+        lo, hi = (int(np.round(v / step_ms)) for v in (delays.min(), delays.max()))
+        edges = (np.arange(lo, hi + 2) - 0.5) * step_ms
         ax.hist(delays, bins=edges, color="tab:blue", rwidth=0.85,
                 label=f"{len(delays)} forces,\nmean {delays.mean():.2f} ms")
-        ax.set_xlim(edges[0] - step_ms, edges[-1] + step_ms)
+        ax.set_xlim(edges[0] - 0.5 * step_ms, edges[-1] + 0.5 * step_ms)
+        ax.xaxis.set_major_locator(MultipleLocator(step_ms))
         legend_beside(ax)
     else:
         ax.text(0.5, 0.5, "no FEM force reached the PLC in this run", ha="center",
