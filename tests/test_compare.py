@@ -15,7 +15,7 @@ def write(tmp_path, text):
     return path
 
 
-def test_comparison_runs_each_case_and_reuses_finished_ones(tmp_path):
+def test_comparison_runs_each_case_and_reuses_finished_ones(tmp_path, capfd):
     path = write(tmp_path, f"""
 name = "t"
 metrics = ["natural_period_s", "outcome"]
@@ -30,6 +30,7 @@ overrides = ["duration_s=10"]
 """)
     out = tmp_path / "out"
     rows = run_comparison(path, out)
+    assert capfd.readouterr().err == ""  # no progress off a terminal
     assert [r["label"] for r in rows] == ["dry decay", "hull decay"]
     assert all(r["outcome"] == "completed" for r in rows)
     # a heavier floater on the same springs swings slower

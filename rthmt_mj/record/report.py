@@ -163,7 +163,14 @@ def make_html(run_dir: str | Path) -> Path:
         make_report(run_dir)
     image = base64.b64encode(png.read_bytes()).decode("ascii")
     rows = []
-    flat = {k: v for k, v in summary.items() if k not in ("scenario", "metrics")}
+    flat = {}
+    for key, value in summary.items():
+        if key in ("scenario", "metrics"):
+            continue
+        if key in ("timing", "software_limits_m") and isinstance(value, dict):
+            flat.update({f"{key}.{k}": v for k, v in value.items()})
+        else:
+            flat[key] = value
     flat.update(summary.get("metrics", {}))
     for key, value in flat.items():
         if isinstance(value, float):
