@@ -103,10 +103,27 @@ def _rows(cls, fields, prefix: str) -> list[dict]:
     out = []
     for f in fields:
         default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
-        doc = " ".join(x for x in (f.metadata.get("doc", ""), notes.get(f.name, "")) if x)
+        parts = [x.rstrip(".") for x in (f.metadata.get("doc", ""), notes.get(f.name, "")) if x]
+        doc = ". ".join(parts) + ("." if parts else "")
         out.append({"key": prefix + f.name, "type": _type_name(hints[f.name]),
-                    "default": default, "unit": unit_of(f.name), "doc": doc})
+                    "default": default, "unit": unit_of(f.name), "doc": doc,
+                    "allowed": _allowed(f, hints[f.name])})
     return out
+
+
+def _allowed(f, tp) -> str:
+    """What the field's check accepts, in its own words ("must be > 0", "must be one of
+    'sine', ...") as it says when it refuses a value."""
+    check = f.metadata.get("check")
+    if check is None:
+        return ""
+    probe = {float: -1.0, int: -1, str: "\x00"}.get(tp)
+    if probe is None:
+        return ""
+    try:
+        return check(probe) or ""
+    except Exception:  # noqa: BLE001 - a check that cannot judge the probe says nothing
+        return ""
 
 
 def format_keys(rows: list[dict], width: int = 100) -> str:
@@ -118,7 +135,8 @@ def format_keys(rows: list[dict], width: int = 100) -> str:
             str(r["default"]).lower() if isinstance(r["default"], bool) else repr(r["default"])
             if isinstance(r["default"], str) else str(r["default"]))
         unit = f" [{r['unit']}]" if r["unit"] else ""
-        lines.append(f"{r['key']} = {default}{unit}  ({r['type']})")
+        allowed = f", {r['allowed']}" if r.get("allowed") else ""
+        lines.append(f"{r['key']} = {default}{unit}  ({r['type']}{allowed})")
         if r["doc"]:
             lines += textwrap.wrap(r["doc"], width, initial_indent="    ",
                                    subsequent_indent="    ")
