@@ -113,7 +113,9 @@ def test_keys_lists_every_scenario_key_with_unit_default_and_doc():
     assert "Both springs are alike" in by_key["rig.spring_preelongation_m"]["doc"]
     proc = cli("keys", "link")
     assert proc.returncode == 0
-    assert proc.stdout.splitlines()[0].startswith("link.step_s = 0.008 [s]  (number)")
+    assert proc.stdout.splitlines()[0] == "link.step_s = 0.008 [s]  (number, must be > 0)"
+    assert "link.fault = 'none'  (string, must be one of 'none', 'lost', 'frozen', 'nan')" \
+        in proc.stdout
     assert all(line.startswith(("link.", "    ")) for line in proc.stdout.splitlines())
     bad = cli("keys", "nope")
     assert bad.returncode == 2 and "sections: top, rig, drive" in bad.stderr
