@@ -147,7 +147,8 @@ def distributions(campaign, rows: list[dict]):
                         transform=ax.transAxes, wrap=True,
                         bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "0.7"})
         ax.set_ylabel("runs")
-        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+        if ax.get_yticks().size:  # an empty panel keeps no ticks
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
     fig.suptitle(f"{campaign.name}: {n} runs ({seeds} seed{'s' * (seeds > 1)} x "
                  f"{sets} parameter set{'s' * (sets > 1)})", fontsize=10)
