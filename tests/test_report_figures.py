@@ -7,7 +7,6 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from rthmt_mj.campaign.plots import distributions, heatmap
@@ -129,6 +128,7 @@ def test_distributions_count_all_runs_and_explain_empty_panels():
     assert sum(p.get_height() for p in j2_ax.patches) == 4
     assert j2_ax.get_xlabel() == "J2 [normalized error]" and j2_ax.get_ylabel() == "runs"
     assert "4 runs (2 seeds x 4 parameter sets)" in fig._suptitle.get_text()
+    assert texts_outside(fig) == []
     plt.close(fig)
     empty = [dict(r, **{"metric:J2": None, "status": "failed"}) for r in _rows()]
     fig = distributions(_Campaign, empty)
@@ -161,4 +161,17 @@ def test_sweep_prints_the_table_and_every_run_has_its_report(tmp_path):
     assert "\r" not in proc.stderr  # no progress off a terminal
     reports = list((tmp_path / "out" / "runs").glob("*/report.png"))
     assert len(reports) == 2
-    assert all(np.isfinite(p.stat().st_size) and p.stat().st_size > 10_000 for p in reports)
+    assert all(p.stat().st_size > 10_000 for p in reports)
+    # a dry run's report follows the same habits: legends beside, nothing past the edge
+    from rthmt_mj.record.report import _panel_report
+
+    plt = pyplot()
+    run = reports[0].parent
+    fig = _panel_report(run, json.loads((run / "summary.json").read_text()),
+                        read_timeseries(run), plt)
+    assert texts_outside(fig) == []
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes[:-1]:
+        assert ax.get_legend().get_window_extent(renderer).x0 >= ax.get_window_extent(renderer).x1
+        assert ax.get_xlabel() == "time [s], model scale"
+    plt.close(fig)
