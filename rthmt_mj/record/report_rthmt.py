@@ -51,7 +51,6 @@ def _limits(ax, pair, label):
 def rthmt_figure(run_dir: Path, summary: dict, table, plt):
     col = lambda name: table.column(name).to_numpy()  # noqa: E731
     t = col("t_s")
-    m = summary["metrics"]
     sc = summary["scenario"]
     floater = "hull" if sc["rig"].get("model") == "hull_in_water.xml" else "carriage"
     scales = Scales(**sc["scale"]) if "scale" in sc else Scales()
