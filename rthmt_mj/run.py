@@ -15,14 +15,23 @@ from .errors import ConfigError, RthmtError, RunFailed
 from .experiments.dry import RUNNERS
 from .experiments.harness import Bench
 from .record.run_dir import RunDir, new_run_dir
+from .record.summary import build_summary
 from .record.timeseries import read_timeseries
 from .rig.rig import SpringRangeError
 from .scenario import DRY_KINDS, Scenario, load_scenario
 
 
-def _preflight(scenario: Scenario, source: str) -> None:
+def _preflight(scenario: Scenario, source: str, watch=()) -> None:
     """Build the rig once and check its start state (springs inside their linear range);
-    read the FEM deck of a hybrid run."""
+    read the FEM deck of a hybrid run; find the PLC symbols to watch."""
+    if watch:
+        if scenario.kind != "rthmt":
+            raise RthmtError(f"--watch: a {scenario.kind} run has no ST PLC to watch "
+                             "(kind = \"rthmt\" has)")
+        from .loop.plc_setup import rig_plc
+        from .record.watch import watch_channels
+
+        watch_channels(rig_plc(scenario.cycle_s), list(watch))
     if scenario.kind not in DRY_KINDS:
         from .fem.deck import DeckError, read_deck
         from .loop.hybrid import deck_path
@@ -36,9 +45,6 @@ def _preflight(scenario: Scenario, source: str) -> None:
             raise ConfigError("must be a whole number of PLC cycles", source, "link.step_s")
         if scenario.link.substeps < 1:
             raise ConfigError("must be >= 1", source, "link.substeps")
-        from .loop.plc_constants import check_rig_constants
-
-        check_rig_constants(scenario, source)
     bench = Bench(scenario, None)
     hydro = bench.rig.model.hydro
     if hydro is not None:
@@ -106,37 +112,43 @@ def _progress_printer():
 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Path = Path("runs"),
                  source: str = "<scenario>", report: bool = True,
-                 viewer: Viewer = Viewer(), ads=None) -> tuple[Path, dict]:
+                 viewer: Viewer = Viewer(), ads=None, quiet: bool = False,
+                 watch: list[str] = ()) -> tuple[Path, dict]:
     """Run ``scenario`` into a new run folder. Bad input (ConfigError) leaves no folder; a
     fault during the run writes summary.json (outcome failed, the error) and raises
     RunFailed; SIGINT writes it with outcome interrupted and raises KeyboardInterrupt. The
-    outcome (completed, tripped) is in the summary; rthmt_mj.errors maps it to an exit code."""
-    _preflight(scenario, source)
+    outcome (completed, tripped) is in the summary; rthmt_mj.errors maps it to an exit code.
+    ``quiet``: no progress line (a campaign shows its own); ``watch``: PLC symbols to record
+    every cycle (kind rthmt)."""
+    _preflight(scenario, source, watch)
     path = Path(out_dir) if out_dir else new_run_dir(runs_root, scenario.name or scenario.kind)
     if path.exists() and any(path.iterdir()):
         raise ConfigError(f"output folder {path} exists and is not empty", source, "--out")
     created = not path.exists()
     run = RunDir(path)
-    summary = {"scenario": dataclasses.asdict(scenario), "source": source,
-               "outcome": "failed", "metrics": {}}
+    scenario_dict = dataclasses.asdict(scenario)
+    # what the run finds, gathered here; _finish writes it as summary.json (record/summary.py)
+    summary = {"outcome": "failed", "metrics": {}}
+    if watch:
+        summary["watched_plc_symbols"] = list(watch)  # columns of the time series
     caught = guard.RunGuard()
     try:
         with caught:
-            _execute(scenario, run, summary, viewer, ads)
+            _execute(scenario, run, summary, viewer, ads, quiet, watch)
     except ConfigError:
         # found late (while building the run): bad input leaves no folder
         run.remove(created)
         raise
     except BaseException as exc:
         _note_stop(summary, exc)
-        _finish(run, summary, caught)
+        summary = _finish(run, summary, caught, scenario_dict, source)
         if isinstance(exc, (KeyboardInterrupt, guard.Terminated)):
             raise KeyboardInterrupt from None
         if not isinstance(exc, Exception):
             raise
         (path / "error.txt").write_text(guard.format_exception(exc), encoding="utf-8")
         raise RunFailed(f"run failed ({path}): {summary['error']}") from None
-    _finish(run, summary, caught)
+    summary = _finish(run, summary, caught, scenario_dict, source)
     if report:
         from .record.report import make_html, make_report
 
@@ -145,7 +157,8 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
     return path, summary
 
 
-def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads) -> None:
+def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads,
+             quiet: bool = False, watch=()) -> None:
     path = run.path
     wall = time.perf_counter()
     logger = None
@@ -161,7 +174,7 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
         logger = RerunLogger(list(channels), scenario.name,
                              save_path=path / "recording.rrd" if viewer.save else None,
                              spawn=viewer.spawn, connect=viewer.connect, cycle_s=scenario.cycle_s)
-    progress = _progress_printer()
+    progress = None if quiet else _progress_printer()
     if scenario.kind in DRY_KINDS:
         bench = Bench(scenario, run.timeseries)
         bench.observer = logger
@@ -177,7 +190,6 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
             elapsed = time.perf_counter() - wall
             summary["wall_time_s"] = elapsed
             summary["simulated_time_s"] = bench.rig.time_s
-            summary["real_time_factor"] = bench.rig.time_s / elapsed if elapsed > 0 else None
             summary["warnings"] = [w for w in (bench.rig.spring_out_of_range,) if w]
             summary["rows"] = bench.writer.rows_written
             if logger is not None:
@@ -193,17 +205,14 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
                   "rthmt_2dof": run_rthmt_2dof}[scenario.kind]
         try:
             if scenario.kind == "rthmt":
-                metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads)
+                metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads,
+                                 watch=watch)
             elif scenario.kind == "rthmt_2dof":
                 metrics = runner(scenario, run, observer=logger)
             else:
                 metrics = runner(scenario, run)
             summary["metrics"] = metrics
             summary["outcome"] = metrics.get("outcome", "completed")
-            for key in ("outcome", "trip_cause", "trip_time_s", "J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct",
-                        "link_delay_ms", "damping_ratio"):
-                if key in metrics:
-                    summary[key] = metrics[key]
         except RthmtError as exc:
             summary["error"] = str(exc)
             raise
@@ -212,7 +221,6 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
             summary["wall_time_s"] = elapsed
             sim = summary["metrics"].get("simulated_time_s")
             summary["simulated_time_s"] = sim
-            summary["real_time_factor"] = sim / elapsed if sim and elapsed > 0 else None
             if logger is not None:
                 logger.close()
                 summary["rerun_samples"] = logger.counts
@@ -233,15 +241,24 @@ def _note_stop(summary: dict, exc: BaseException) -> None:
         summary.setdefault("error", guard.one_line(exc))
 
 
-def _finish(run: RunDir, summary: dict, caught: "guard.RunGuard") -> None:
-    """Warnings caught during the run into summary.json; no empty timeseries/ left."""
-    summary["warnings"] = list(summary.get("warnings", [])) + caught.warnings()
+def _finish(run: RunDir, found: dict, caught: "guard.RunGuard", scenario: dict,
+            source: str) -> dict:
+    """What the run found, with the warnings caught during it, written as summary.json
+    (record/summary.py lays it out); no empty timeseries/ left. Returns that summary."""
+    found = dict(found)
+    found["warnings"] = list(found.get("warnings", [])) + caught.warnings()
     guard.tidy_timeseries(run.timeseries)
+    outcome, metrics = found.pop("outcome"), found.pop("metrics")
+    wall_s, sim_s = found.pop("wall_time_s", 0.0), found.pop("simulated_time_s", None)
+    summary = build_summary(scenario, source, outcome, metrics, wall_time_s=wall_s,
+                            simulated_time_s=sim_s, extra=found)
     run.write_json("summary.json", summary)
+    return summary
 
 
 def run_file(path: str | Path, overrides=(), seed=None, out_dir=None, report=True,
-             viewer: Viewer = Viewer()):
+             viewer: Viewer = Viewer(), watch=()):
     scenario = load_scenario(path, overrides, seed)
     source = str(path)
-    return run_scenario(scenario, out_dir, source=source, report=report, viewer=viewer)
+    return run_scenario(scenario, out_dir, source=source, report=report, viewer=viewer,
+                        watch=watch)

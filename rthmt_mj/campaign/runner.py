@@ -48,7 +48,8 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
                 import shutil
 
                 shutil.rmtree(run_dir)
-            _, summary = run_scenario(s, Path(run_dir), source=scenario, report=False)
+            _, summary = run_scenario(s, Path(run_dir), source=scenario, report=True,
+                                      quiet=True)
             row.update(status="done", error=None, reused=False)
         except KeyboardInterrupt:
             row.update(status="interrupted", error="interrupted", reused=False,
@@ -60,6 +61,8 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
             for key in metrics:
                 row[f"metric:{key}"] = "failed" if key == "outcome" else None
             return row
+    row["outcome"] = summary.get("outcome")  # every run's, for the heat map and the table
+    row["trip_time_s"] = summary.get("trip_time_s")
     for key in metrics:
         value = _metric(summary, key)
         row[f"metric:{key}"] = value if not isinstance(value, (dict, list)) else json.dumps(value)

@@ -10,10 +10,12 @@ import pyarrow.parquet as pq
 from ..experiments.metrics import lag_ms
 from ..fem.system import MooringSystem
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
+from ..record.watch import watch_channels
 from ..scaling import for_scenario
 from ..scenario import Scenario
 from . import criteria
 from .hybrid import CHANNELS, HybridRun, deck_path, fem_system
+from .plc_setup import software_limits_m
 from .reference import FloatingHull, PointMass, desired_force, simulate
 
 
@@ -114,11 +116,15 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
     return m, reference
 
 
-def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> dict:
+def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
+              watch: list[str] = ()) -> dict:
     """``ads``: (ip, port, Symbols[, engine, cpu]) to serve the PLC over ADS and run in real time, the FEM
-    being an external `rthmt bridge`."""
-    writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS)
-    hybrid = HybridRun(s, writer)
+    being an external `rthmt bridge`. ``watch``: PLC symbols recorded every cycle as columns
+    of their own name."""
+    hybrid = HybridRun(s)
+    channels, hybrid.watched = watch_channels(hybrid.plc, list(watch))
+    writer = TimeSeriesWriter(run_dir.timeseries, {**CHANNELS, **channels})
+    hybrid.writer = writer
     hybrid.observer = observer
     hybrid.progress = progress
     server = None
@@ -148,6 +154,7 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None) -> d
     data = _columns(read_timeseries(run_dir.path))
     metrics, reference = rthmt_metrics(s, result, data)
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
+    metrics["software_limits_m"] = software_limits_m(hybrid.plc, s.drive.position_bit_m)
     if reference:
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")
     if "force_desired_n" in data:  # the benchmark's two forces, for the report and checks

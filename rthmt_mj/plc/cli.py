@@ -65,10 +65,24 @@ def _run(args) -> int:
             plc.write(name.strip(), st_value(text))
         except RthmtError as exc:
             raise RthmtError(f"--set {name.strip()}: {exc}") from None
+    trace = None
+    if args.trace:
+        from ..record.watch import watch_channels
+
+        if not args.watch:
+            raise RthmtError("--trace: name the variables to trace with --watch VAR")
+        _, getters = watch_channels(plc, args.watch)
+        trace = []
     for _ in range(args.cycles):
         plc.scan()
+        if trace is not None:  # the scope: every watched variable after every scan
+            trace.append((plc.cycles, *(get() for get in getters)))
         if plc.stopped:
             break
+    if trace is not None:
+        from ..record.watch import write_trace
+
+        write_trace(args.trace, args.watch, trace, args.cycle_ms / 1e3)
     values = {name: _shown(sym.get(), name) for name, sym in watched}
     result = {"cycles": plc.cycles, "values": values}
     if plc.stopped:
@@ -110,6 +124,9 @@ def register(sub) -> None:
     p.add_argument("--program", default=None, help="PROGRAM to run (default: the first)")
     p.add_argument("--set", action="append", default=[], metavar="VAR=VALUE")
     p.add_argument("--watch", action="append", default=[], metavar="VAR")
+    p.add_argument("--trace", type=Path, default=None, metavar="FILE",
+                   help="write every --watch variable after every cycle to FILE "
+                        "(CSV; Parquet for a .parquet name)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_run)
     e = psub.add_parser("export", help="write ST sources as a TwinCAT 3 PLC project "
