@@ -11,6 +11,7 @@ from pathlib import Path
 
 from .config import ConfigError, apply_overrides, build, field, load_toml, non_negative, one_of, positive
 from .loop.link import LinkConfig
+from .rig.optical import TrackingConfig
 from .rig.params import DriveConfig, RigConfig
 from .water.params import WaterConfig
 
@@ -152,6 +153,8 @@ class Scenario:
     map: MapConfig = field(MapConfig())
     scale: ScaleConfig = field(ScaleConfig())
     water: WaterConfig = field(WaterConfig())
+    # the floater's surge sensor: encoder on the rail, optical tracking (QTM) in water
+    tracking: TrackingConfig = field(TrackingConfig())
 
 
 def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None = None) -> Scenario:
@@ -184,6 +187,9 @@ def _check(s: Scenario, source: str) -> None:
     if s.water.waves != "none" and r.model != "hull_in_water.xml":
         raise ConfigError("waves in the basin need a hull: rig.model = \"hull_in_water.xml\"",
                           source, "water.waves")
+    if s.kind == "rthmt_2dof" and s.tracking.sensor == "tracking":
+        raise ConfigError("the 2-DOF rig's PLC reads its encoders only", source,
+                          "tracking.sensor")
     if r.spring_linear_min_m >= r.spring_linear_max_m:
         raise ConfigError("must be below rig.spring_linear_max_m", source, "rig.spring_linear_min_m")
 

@@ -16,6 +16,7 @@ import numpy as np
 from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..pacing import Pacer
 from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
+from ..rig.optical import uses_tracking
 from ..rig.rig import Commands, Rig
 from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
@@ -23,6 +24,7 @@ from .environment import irregular_force_series
 from .link import Link
 from .plc_constants import rig_constants_1dof, write_rig_constants
 from .plc_setup import TRIP_CAUSES, appendix_e, rig_plc
+from .tracking import TrackingInLoop
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -35,6 +37,8 @@ CHANNELS = {
     "link_new": "u1", "link_delay_ms": "f8", "trip": "u1", "status_left": "u2",
     "status_right": "u2", "friction_bound_n": "f8",
     "heave_m": "f8", "pitch_rad": "f8", "water_surge_n": "f8",  # the hull's (0 for the carriage)
+    "tracker_x_m": "f8",  # the newest optical frame's surge at the PLC (NaN: none, dropout)
+    "surge_true_m": "f8",  # the floater's surge from its rest, as measured by nothing
 }
 
 
@@ -126,6 +130,10 @@ class HybridRun:
         check_plc_scales(self.plc, self.scales)
         # the rig's springs, offsets, limits and feed-forward too (rthmt_mj/loop/plc_constants)
         write_rig_constants(self.plc, rig_constants_1dof(s))
+        # in water the floater's surge comes from optical tracking (rthmt_mj/loop/tracking)
+        mdl = self.rig.model
+        self.tracking = (TrackingInLoop(s, self.plc, mdl.model, mdl.data, mdl.floater_body)
+                         if uses_tracking(s.tracking, s.rig.model) else None)
         self.fem = MooringSystem.from_moordyn(
             deck_path(s), elements_per_line=s.fem.elements_per_line or None,
             friction=s.fem.seabed_friction)
@@ -238,6 +246,7 @@ class HybridRun:
         if generic_scene:  # the hull: its own model drawn, not rig.xml's wagons
             self.observer.attach(mdl.model, d)
         home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
+        zero_m = rig.carriage_zero_m
         for k in range(n):
             t = k * s.cycle_s
             steps = ()
@@ -276,6 +285,7 @@ class HybridRun:
             if self.cycle_hook is not None:
                 self.cycle_hook(k, t)
             plc.write_inputs(vars(rig.inputs))
+            tracker_x = self.tracking.cycle(t) if self.tracking is not None else math.nan
             if self.series is not None:
                 self.sym_series.set(float(self.series[k]))
             out = plc.scan()
@@ -302,7 +312,8 @@ class HybridRun:
                    new, delay_ms, tripped, inp.wStatusWord1, inp.wStatusWord2,
                    rig.stiction.bound_n, qp[q_h] if q_h is not None else 0.0,
                    qp[q_p] if q_p is not None else 0.0,
-                   hydro.last_loads[0] if hydro is not None else 0.0)
+                   hydro.last_loads[0] if hydro is not None else 0.0, tracker_x,
+                   qp[q_c] - zero_m)
             if self.writer is not None:
                 self.writer.append(row)
             else:

@@ -19,6 +19,7 @@ TRIP_CAUSES = {
     6: "link fault",
     7: "link watchdog: no new force",
     8: "NaN force or surge",
+    9: "optical tracking lost",
 }
 
 

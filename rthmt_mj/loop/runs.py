@@ -75,13 +75,16 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales)
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
+        # the floater's true surge, not the sensor's: with optical tracking the PLC's surge
+        # is a filtered, delayed measurement (the encoder's differs by its 1 um bit)
+        true = data["surge_true_m"]
         if stop > 100:
-            m.update(criteria.response(data["surge_m"][i0:i0 + stop], ref[:stop]))
+            m.update(criteria.response(true[i0:i0 + stop], ref[:stop]))
         if s.rthmt.decay_release_m:
             # equilibrium: where the carriage stood before the pull-out (zero mooring force)
-            rest = float(data["surge_m"][int(np.searchsorted(t, result.run_time_s))])
+            rest = float(data["surge_true_m"][int(np.searchsorted(t, result.run_time_s))])
             m["damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop],
-                                                        data["surge_m"][i0:i0 + stop], rest)
+                                                        true[i0:i0 + stop], rest)
             m["reference_damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], ref[:stop],
                                                                   rest)
     if result.outcome == "tripped" and result.trip_time_s is not None:

@@ -16,7 +16,8 @@ VAR_GLOBAL
     // Added: safety trip shared by both drives; TripCause 1 = left set point beyond its
     // software limit, 2 = right set point, 3 = left drive position, 4 = right drive position,
     // 5 = carriage surge beyond +-SurgeLimit, 6 = link fault (MAIN.bLinkFault),
-    // 7 = link watchdog (no new force for MAIN.WatchdogCycles), 8 = NaN force or surge
+    // 7 = link watchdog (no new force for MAIN.WatchdogCycles), 8 = NaN force or surge,
+    // 9 = optical tracking lost for longer than ReadTracking.nTripCycles
     bTrip : BOOL := FALSE;
     TripCause : INT := 0;
     // Added: the drives' control words (the listing declared them in DriveCommandsLeft and
@@ -26,4 +27,9 @@ VAR_GLOBAL
     wCtrlWord2 AT %Q* : UINT;
     // Added: monitor of the drive correction, GL.scopeDx in appendix E
     scopeDx : LREAL;
+    // Added: the floater's surge from optical tracking (ReadTracking, thesis ch. 10), used
+    // instead of the carriage encoder's when bUseQTM (in water); bQTMHold: it is holding
+    SurgePosQTM : LREAL;
+    bUseQTM : BOOL := FALSE;
+    bQTMHold : BOOL;
 END_VAR

@@ -68,6 +68,7 @@ ELSIF GVL.runRHTMT AND WatchdogCycles > 0 THEN
 END_IF
 
 DriveCommandsLeft();
+ReadTracking(); // Added: optical tracking, before ReadSurgePos reads it
 ReadSurgePos();
 SurgeForce();
 EnvironmentalForcing(); // listing: Enviromentalforcing

@@ -39,7 +39,13 @@ ELSIF zero = TRUE THEN
   GVL.Surgepos := fValue;
   GVL.FromPlc := GVL.Surgepos;
 ELSIF EMT = TRUE THEN
-  GVL.Surgepos := GVL.SurgePosLM10;
+  // Added: in water the floater's surge comes from optical tracking (ReadTracking), not the
+  // carriage encoder (thesis ch. 10, further work)
+  IF GVL.bUseQTM THEN
+    GVL.Surgepos := GVL.SurgePosQTM;
+  ELSE
+    GVL.Surgepos := GVL.SurgePosLM10;
+  END_IF
   GVL.FromPlc := GVL.Surgepos;
 END_IF
 

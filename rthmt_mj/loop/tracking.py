@@ -1,0 +1,71 @@
+"""The optical tracker in the loop: its settings into the PLC, its frames into the %I* image
+every cycle, and its share of the loop delay (rthmt_mj/rig/optical.py, ReadTracking.st)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..rig.optical import OpticalTracker, TrackingConfig, process_image, uses_tracking
+
+# the tracker draws from its own stream, so that switching the sensor leaves the link's
+# jitter and the rig's scatter as they were (a comparison changes one thing)
+TRACKER_STREAM = 21
+
+
+def filter_settings(cfg: TrackingConfig, cycle_s: float) -> dict:
+    """ReadTracking's settings from the scenario's [tracking] (PLC symbol -> value)."""
+    frame_cycles = 1.0 / (cfg.frame_rate_hz * cycle_s)
+    return {
+        "ReadTracking.bFilter": cfg.filter,
+        "ReadTracking.fCutoff_Hz": cfg.filter_cutoff_hz,
+        "ReadTracking.fMaxResidual_mm": cfg.filter_max_residual_mm,
+        "ReadTracking.fGate_m": cfg.filter_gate_m,
+        "ReadTracking.fMaxSpeed_m_per_s": cfg.filter_max_speed_m_per_s,
+        "ReadTracking.nHoldCycles": int(math.ceil(cfg.hold_frames * frame_cycles)),
+        "ReadTracking.nTripCycles": int(math.ceil(cfg.trip_after_s / cycle_s)),
+    }
+
+
+def filter_delay_s(cfg: TrackingConfig) -> float:
+    """Low-frequency delay of the first-order low-pass, 1 / (2 pi f_c); 0 when it is off."""
+    return 1.0 / (2.0 * math.pi * cfg.filter_cutoff_hz) if cfg.filter else 0.0
+
+
+def sensor_delay_s(s) -> float:
+    """The surge's extra delay in the loop when the tracker measures it: the frame's mean
+    latency and hold, and the filter's; 0 with the encoder (read every cycle)."""
+    if not uses_tracking(s.tracking, s.rig.model):
+        return 0.0
+    tracker = OpticalTracker(s.tracking, s.cycle_s, np.random.default_rng(0))
+    return tracker.mean_delay_s() + filter_delay_s(s.tracking)
+
+
+class TrackingInLoop:
+    """The tracker on the floater body of a rig model, feeding ReadTracking's inputs."""
+
+    def __init__(self, s, plc, model, data, body: str):
+        self.tracker = OpticalTracker(s.tracking, s.cycle_s,
+                                      np.random.default_rng([s.seed, TRACKER_STREAM]))
+        self.plc, self.data = plc, data
+        import mujoco
+
+        self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+        self.sent = None
+        for name, value in filter_settings(s.tracking, s.cycle_s).items():
+            plc.write(name, value)
+        plc.write("GVL.bUseQTM", True)
+        self.image = process_image(None)
+
+    def cycle(self, t_s: float) -> float:
+        """Capture if a frame is due, deliver what has arrived; returns the newest arrived
+        frame's surge (m, NaN on a dropout or before the first frame)."""
+        tr, d = self.tracker, self.data
+        if tr.due(t_s):
+            tr.capture(t_s, d.xpos[self.body], d.xmat[self.body])
+        frame = tr.cycle(t_s)
+        if frame is not self.sent:
+            self.sent = frame
+            self.image = process_image(frame)
+        self.plc.write_inputs(self.image)
+        return self.image["qtm_x_mm"] * 1e-3
