@@ -64,7 +64,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         k = s.rig.spring_stiffness_n_per_m
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
-        surge0 = float(data["surge_m"][i0])
+        surge0 = float(data["surge_true_m"][i0])
         scales = for_scenario(s)
         if s.rig.model == "hull_in_water.xml":
             # the same hull in the same waves (same seed), the force at its deck hooks

@@ -64,8 +64,12 @@ def identify_fem(s, freqs_hz=DEFAULT_FREQS_HZ) -> dict:
 
 
 def effective_delay_s(s, latency_s: float | None = None) -> float:
+    """The link's delay, plus the surge sensor's when it is optical tracking (its frame
+    latency, frame hold and filter, rthmt_mj/loop/tracking.py)."""
+    from .tracking import sensor_delay_s
+
     latency = s.link.latency_s if latency_s is None else latency_s
-    return latency + 0.5 * s.link.step_s / s.link.substeps + s.cycle_s
+    return latency + 0.5 * s.link.step_s / s.link.substeps + s.cycle_s + sensor_delay_s(s)
 
 
 def critical_mass(s, fem_model: dict, latency_s: float | None = None) -> float:
