@@ -9,9 +9,11 @@ The model, per frame n (capture instant t_n = n / frame_rate_hz, counted from th
 * the pose is the body's pose at t_n (the middle of the exposure) relative to its rest pose
   (the QTM origin is calibrated at the floater's rest: [assumption]);
 * Gaussian noise on each position axis (``noise_mm``) and each angle (``noise_deg``);
-* occlusion: a dropout starts with rate ``dropout_rate_per_s`` and lasts an exponentially
-  distributed ``dropout_mean_s``; a dropped frame still comes (its counter counts) but the body
-  is not tracked: NaN pose and residual, as QTM streams a body it lost;
+* occlusion: dropouts start as a Poisson process of rate ``dropout_rate_per_s`` in time and
+  last an exponentially distributed ``dropout_mean_s``, whatever the frame rate (the markers
+  are hidden, not the frames: the same seed hides the same stretches at 25 and 400 Hz); a
+  frame captured inside one still comes (its counter counts) but the body is not tracked:
+  NaN pose and residual, as QTM streams a body it lost;
 * outliers: with rate ``outlier_rate_per_s`` a frame's position is off by ``outlier_mm``
   (Gaussian per axis) and its residual reads ``outlier_residual_fraction`` of that offset;
 * the frame arrives exposure / 2 + processing + network + U(0, jitter) after t_n, rounded up
@@ -133,7 +135,10 @@ class OpticalTracker:
         self.delay_s = 0.5 * cfg.exposure_s + cfg.processing_s + cfg.network_s
         self.next_capture_s = 0.0
         self.number = 0
-        self.dropout_until_s = -math.inf
+        # occlusions from their own stream, so that they do not depend on the frame rate
+        self._occlusion_rng = np.random.default_rng(int(rng.integers(2 ** 62)))
+        self.dropout_from_s, self.dropout_until_s = -math.inf, -math.inf
+        self._next_dropout()
         self.in_flight: deque[Frame] = deque()
         self.latest: Frame | None = None
         self.origin_m = None
@@ -144,6 +149,19 @@ class OpticalTracker:
         """Capture to the PLC: the frame's latency plus half a frame of hold, mean."""
         return (self.delay_s + 0.5 * self.cfg.jitter_s + 0.5 * self.cycle_s
                 + 0.5 * self.period_s)
+
+    def _next_dropout(self) -> None:
+        c, r = self.cfg, self._occlusion_rng
+        if c.dropout_rate_per_s <= 0:
+            self.dropout_from_s = self.dropout_until_s = math.inf
+            return
+        start = max(self.dropout_until_s, 0.0) + r.exponential(1.0 / c.dropout_rate_per_s)
+        self.dropout_from_s, self.dropout_until_s = start, start + r.exponential(c.dropout_mean_s)
+
+    def occluded(self, t_s: float) -> bool:
+        while t_s >= self.dropout_until_s:
+            self._next_dropout()
+        return t_s >= self.dropout_from_s
 
     def due(self, t_s: float) -> bool:
         return t_s + 1e-9 >= self.next_capture_s
@@ -158,13 +176,11 @@ class OpticalTracker:
         self.number += 1
         self.next_capture_s = self.number * self.period_s
         dt = self.period_s
-        if t_s >= self.dropout_until_s and rng.random() < c.dropout_rate_per_s * dt:
-            self.dropout_until_s = t_s + rng.exponential(c.dropout_mean_s)
         jitter = rng.uniform(0.0, c.jitter_s) if c.jitter_s else 0.0
         arrival = t_s + self.delay_s + jitter
         arrival = math.ceil(arrival / self.cycle_s - 1e-9) * self.cycle_s
         stamp = int(round(t_s * 1e6))
-        if t_s < self.dropout_until_s:
+        if self.occluded(t_s):
             frame = Frame(self.number, stamp, NAN3, NAN3, (math.nan,) * 9, math.nan, arrival,
                           tracked=False)
         else:
