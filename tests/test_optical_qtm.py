@@ -1,0 +1,143 @@
+"""The twin's QTM real-time stream (rthmt_mj/bridge/qtm_server.py) read by Qualisys' own
+Python SDK, qtm-rt, as a basin's software would read QTM. Loopback only, bounded in time."""
+from __future__ import annotations
+
+import asyncio
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+from rthmt_mj.bridge.qtm_server import QTMServer
+from rthmt_mj.rig.optical import OpticalTracker, TrackingConfig
+
+qtm_rt = pytest.importorskip("qtm_rt")
+
+RATE_HZ = 100.0
+N_FRAMES = 30
+TIMEOUT_S = 10.0
+FLOAT32_MM = 1e-3  # float32 of a few hundred mm
+
+
+def _tracker():
+    # dropouts often enough that some frames of 30 are not tracked
+    cfg = TrackingConfig(frame_rate_hz=RATE_HZ, dropout_rate_per_s=3.0, dropout_mean_s=0.03,
+                         outlier_rate_per_s=0.0)
+    tr = OpticalTracker(cfg, 0.001, np.random.default_rng(7))
+    tr.keep_frames = True
+    return tr
+
+
+async def _produce(server, tracker, n):
+    """The tracker on a hull surging 50 mm at 0.5 Hz and pitching 2 deg, one frame per
+    1 / RATE_HZ of wall time, as QTM streams."""
+    t = 0.0
+    while tracker.number < n:
+        x = 0.05 * math.sin(math.pi * t)
+        a = math.radians(2.0) * math.sin(math.pi * t)
+        rot = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+        tracker.capture(t, (x, 0.0, 0.0), rot)
+        server.publish(tracker.frames[-1])
+        t += 1.0 / RATE_HZ
+        await asyncio.sleep(1.0 / RATE_HZ)
+
+
+async def _session(components):
+    server = QTMServer(RATE_HZ, body_name="hull")
+    await server.start()
+    tracker = _tracker()
+    got = []
+    try:
+        conn = await asyncio.wait_for(qtm_rt.connect("127.0.0.1", port=server.port), TIMEOUT_S)
+        assert conn is not None
+        xml = await conn.get_parameters(parameters=["general", "6d"])
+        root = ET.fromstring(xml)
+        names = [b.findtext("Name") for b in root.iter("Body")]
+        freq = float(root.find("General/Frequency").text)
+        producer = asyncio.ensure_future(_produce(server, tracker, N_FRAMES))
+        done = asyncio.get_running_loop().create_future()
+
+        def on_packet(p):
+            got.append(p)
+            if len(got) >= N_FRAMES // 2 and not done.done():
+                done.set_result(None)
+
+        await conn.stream_frames(components=components, on_packet=on_packet)
+        await asyncio.wait_for(done, TIMEOUT_S)
+        await conn.stream_frames_stop()
+        await asyncio.wait_for(producer, TIMEOUT_S)
+        current = await conn.get_current_frame(components=["6dres"])
+        conn.disconnect()
+    finally:
+        await server.stop()
+    return names, freq, got, tracker, current
+
+
+def test_qtm_rt_streams_the_trackers_6d_residual_frames():
+    names, freq, got, tracker, current = asyncio.run(_session(["6dres"]))
+    assert names == ["hull"] and freq == RATE_HZ
+    numbers = [p.framenumber for p in got]
+    assert numbers == list(range(numbers[0], numbers[0] + len(numbers)))  # none skipped
+    by_number = {f.number: f for f in tracker.frames}
+    lost = 0
+    for p in got:
+        f = by_number[p.framenumber]
+        assert p.timestamp == f.timestamp_us
+        info, bodies = p.get_6d_residual()
+        assert info.body_count == 1
+        pos, rot, res = bodies[0]
+        if not f.tracked:
+            lost += 1
+            assert math.isnan(pos.x) and math.isnan(res.residual)
+            continue
+        assert (pos.x, pos.y, pos.z) == pytest.approx(f.position_mm, abs=FLOAT32_MM)
+        assert rot.matrix == pytest.approx(f.rotation, abs=1e-6)
+        assert res.residual == pytest.approx(f.residual_mm, abs=1e-6)
+        # the column-major matrix turns the body's x axis by the pitch it was given
+        pitch = math.degrees(math.atan2(rot.matrix[2 * 3 + 0], rot.matrix[0]))
+        assert pitch == pytest.approx(f.euler_deg[1], abs=1e-3)
+    assert 0 < lost < len(got)  # the stream carries dropouts as NaN bodies
+    # the latest frame on request
+    _, bodies = current.get_6d_residual()
+    assert current.framenumber == tracker.number
+
+
+def test_qtm_rt_euler_component_and_decimation():
+    async def session():
+        server = QTMServer(RATE_HZ)
+        await server.start()
+        tracker = _tracker()
+        got = []
+        try:
+            conn = await asyncio.wait_for(qtm_rt.connect("127.0.0.1", port=server.port), TIMEOUT_S)
+            done = asyncio.get_running_loop().create_future()
+
+            def on_packet(p):
+                got.append(p)
+                if len(got) >= 5 and not done.done():
+                    done.set_result(None)
+
+            producer = asyncio.ensure_future(_produce(server, tracker, N_FRAMES))
+            await conn.stream_frames(frames="frequencydivisor:4", components=["6deuler"],
+                                     on_packet=on_packet)
+            await asyncio.wait_for(done, TIMEOUT_S)
+            await conn.stream_frames_stop()
+            producer.cancel()
+            with pytest.raises(qtm_rt.QRTCommandException):
+                await conn.get_current_frame(components=["3d"])  # the twin measures 6D only
+            conn.disconnect()
+        finally:
+            await server.stop()
+        return got, tracker
+
+    got, tracker = asyncio.run(session())
+    numbers = [p.framenumber for p in got]
+    assert np.all(np.diff(numbers) == 4)
+    by_number = {f.number: f for f in tracker.frames}
+    for p in got:
+        _, bodies = p.get_6d_euler()
+        pos, euler = bodies[0]
+        f = by_number[p.framenumber]
+        if f.tracked:
+            assert (euler.a1, euler.a2, euler.a3) == pytest.approx(f.euler_deg, abs=1e-4)
