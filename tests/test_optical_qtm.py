@@ -141,3 +141,42 @@ def test_qtm_rt_euler_component_and_decimation():
         f = by_number[p.framenumber]
         if f.tracked:
             assert (euler.a1, euler.a2, euler.a3) == pytest.approx(f.euler_deg, abs=1e-4)
+
+
+def test_a_running_loop_publishes_to_a_threaded_server():
+    """The server in its own thread, fed from another thread as the twin's loop feeds it."""
+    import threading
+
+    server = QTMServer(RATE_HZ)
+    server.start_thread()
+    tracker = _tracker()
+    got = []
+
+    async def client():
+        conn = await asyncio.wait_for(qtm_rt.connect("127.0.0.1", port=server.port), TIMEOUT_S)
+        done = asyncio.get_running_loop().create_future()
+        loop = asyncio.get_running_loop()
+
+        def on_packet(p):
+            got.append(p.framenumber)
+            if len(got) >= 10 and not done.done():
+                done.set_result(None)
+
+        def feed():  # the loop's thread
+            for k in range(N_FRAMES):
+                tracker.capture(k / RATE_HZ, (0.001 * k, 0.0, 0.0), np.eye(3))
+                server.publish(tracker.frames[-1])
+                threading.Event().wait(1.0 / RATE_HZ)
+
+        feeding = loop.run_in_executor(None, feed)
+        # the SDK takes the first data packet as the answer to streamframes
+        await conn.stream_frames(components=["6d"], on_packet=on_packet)
+        await asyncio.wait_for(feeding, TIMEOUT_S)
+        await asyncio.wait_for(done, TIMEOUT_S)
+        conn.disconnect()
+
+    try:
+        asyncio.run(client())
+    finally:
+        server.stop_thread()
+    assert got == list(range(got[0], got[0] + len(got)))

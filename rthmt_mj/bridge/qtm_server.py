@@ -23,6 +23,7 @@ from __future__ import annotations
 import asyncio
 import math
 import struct
+import threading
 from xml.sax.saxutils import escape
 
 from ..rig.optical import Frame
@@ -114,6 +115,29 @@ class QTMServer:
         if self._server is not None:
             self._server.close()
             await self._server.wait_closed()
+
+    def start_thread(self, timeout_s: float = 5.0) -> None:
+        """Serve from a daemon thread with its own event loop (a running twin publishes
+        from its loop's thread: ``TrackingInLoop.on_frame = server.publish``)."""
+        ready = threading.Event()
+        self._thread_loop = asyncio.new_event_loop()
+
+        def serve():
+            asyncio.set_event_loop(self._thread_loop)
+            self._thread_loop.run_until_complete(self.start())
+            ready.set()
+            self._thread_loop.run_forever()
+
+        self._thread = threading.Thread(target=serve, name="qtm-rt", daemon=True)
+        self._thread.start()
+        if not ready.wait(timeout_s):
+            raise RuntimeError("the QTM RT server did not start")
+
+    def stop_thread(self, timeout_s: float = 5.0) -> None:
+        loop = self._thread_loop
+        asyncio.run_coroutine_threadsafe(self.stop(), loop).result(timeout_s)
+        loop.call_soon_threadsafe(loop.stop)
+        self._thread.join(timeout_s)
 
     def publish(self, frame: Frame) -> None:
         """A new frame, from the loop's thread or any other."""

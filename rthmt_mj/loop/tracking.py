@@ -56,6 +56,7 @@ class TrackingInLoop:
             plc.write(name, value)
         plc.write("GVL.bUseQTM", True)
         self.image = process_image(None)
+        self.on_frame = None  # f(frame) as each frame arrives, e.g. QTMServer.publish
 
     def cycle(self, t_s: float) -> float:
         """Capture if a frame is due, deliver what has arrived; returns the newest arrived
@@ -67,5 +68,7 @@ class TrackingInLoop:
         if frame is not self.sent:
             self.sent = frame
             self.image = process_image(frame)
+            if self.on_frame is not None:
+                self.on_frame(frame)
         self.plc.write_inputs(self.image)
         return self.image["qtm_x_mm"] * 1e-3
