@@ -6,8 +6,9 @@
 // at most fMaxResidual_mm and it lies within fGate_m + fMaxSpeed_m_per_s x (time since the
 // last accepted frame) of that frame; a first-order low-pass at fCutoff_Hz runs every cycle
 // on the accepted value, held between frames; bHold flags nHoldCycles without an accepted
-// frame, bTrip nTripCycles. bEnable = FALSE passes the newest tracked frame unfiltered (no
-// gate, no low-pass); a frame without the body still holds the last value.
+// frame, bLostTooLong nTripCycles (named apart from GVL.bTrip, which ReadTracking sets).
+// bEnable = FALSE passes the newest tracked frame unfiltered (no gate, no low-pass); a frame
+// without the body still holds the last value.
 FUNCTION_BLOCK FB_PoseFilter
 VAR_INPUT
     nFrame : UDINT; // the tracker's frame counter: a new value is a new frame
@@ -26,7 +27,7 @@ VAR_OUTPUT
     fPos_m : LREAL; // filtered coordinate (0 until the first accepted frame)
     bValid : BOOL; // a frame has been accepted since the start
     bHold : BOOL; // no accepted frame for more than nHoldCycles: the output holds
-    bTrip : BOOL; // no accepted frame for more than nTripCycles
+    bLostTooLong : BOOL; // no accepted frame for more than nTripCycles
     nAccepted : UDINT;
     nRejected : UDINT; // tracked frames refused by the residual or the jump gate
     nLost : UDINT; // frames without the body (occluded markers)
@@ -69,7 +70,7 @@ IF bNew THEN
     END_IF
 END_IF
 bHold := nSince > nHoldCycles;
-bTrip := nSince > nTripCycles;
+bLostTooLong := nSince > nTripCycles;
 IF bValid THEN
     IF bEnable THEN
         fAlpha := 1.0 - EXP(-2.0 * 3.141592653589793 * fCutoff_Hz * fCycle_s);

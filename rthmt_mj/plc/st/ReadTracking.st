@@ -32,7 +32,7 @@ fbSurge(nFrame := nFrame, fRaw_m := REAL_TO_LREAL(fX_mm) * 0.001,
         nTripCycles := nTripCycles);
 GVL.SurgePosQTM := fbSurge.fPos_m;
 GVL.bQTMHold := fbSurge.bHold;
-IF GVL.bUseQTM AND GVL.runRHTMT AND fbSurge.bTrip AND NOT GVL.bTrip THEN
+IF GVL.bUseQTM AND GVL.runRHTMT AND fbSurge.bLostTooLong AND NOT GVL.bTrip THEN
     GVL.bTrip := TRUE;
     GVL.TripCause := 9;
 END_IF
