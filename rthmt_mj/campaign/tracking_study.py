@@ -57,10 +57,17 @@ def delay_margin_s(s, fem_model, mass_kg: float) -> float:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--out")
+    ap.add_argument("--table", nargs="+", metavar="ROWS_JSON",
+                    help="only print the table of finished studies' rows.json")
     ap.add_argument("--duration", type=float, default=None, help="s; default: the scenario's")
     ap.add_argument("--case", choices=list(CASES), action="append")
     args = ap.parse_args(argv)
+    if args.table:
+        print(table_from(args.table))
+        return 0
+    if not args.out:
+        ap.error("--out is required")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -81,6 +88,7 @@ def main(argv=None) -> int:
                    "trip_cause": m.get("trip_cause"), "J1_ms": m.get("J1_ms"),
                    "J2": m.get("J2"), "J4": m.get("J4"),
                    "damping_ratio": m.get("damping_ratio"),
+                   "reference_damping_ratio": m.get("reference_damping_ratio"),
                    "loop_delay_ms": 1e3 * stability.effective_delay_s(s),
                    "critical_mass_kg": stability.critical_mass(s, fem_model),
                    "mass_kg": mass,
@@ -97,13 +105,31 @@ def _f(v, fmt):
 
 
 def table(rows) -> str:
-    lines = ["| case | surge sensor | outcome | J1 (ms) | J2 | J4 | loop delay (ms) | "
-             "critical mass (kg) | delay margin (ms) |", "|---|---|---|---|---|---|---|---|---|"]
+    """The markdown table of docs/optical-tracking.md from the study's rows."""
+    lines = ["| case | surge sensor | outcome | J1 (ms) | J2 | J4 | damping ratio (reference) | "
+             "loop delay (ms) | critical mass (kg) |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['case']} | {r['sensor']} | {r['outcome']} | {_f(r['J1_ms'], '.1f')} | "
-                     f"{_f(r['J2'], '.3f')} | {_f(r['J4'], '.4f')} | {r['loop_delay_ms']:.1f} | "
-                     f"{r['critical_mass_kg']:.1f} | {r['delay_margin_ms']:.0f} |")
+        out = r["outcome"] if r["outcome"] == "completed" else f"{r['outcome']}: {r['trip_cause']}"
+        lines.append(f"| {r['case']} | {r['sensor']} | {out} | {_f(r['J1_ms'], '.1f')} | "
+                     f"{_f(r['J2'], '.3f')} | {_f(r['J4'], '.4f')} | "
+                     f"{_f(r.get('damping_ratio'), '.3f')} ({_f(r.get('reference_damping_ratio'), '.3f')}) | "
+                     f"{r['loop_delay_ms']:.1f} | "
+                     f"{r['critical_mass_kg']:.2f} |")
     return "\n".join(lines)
+
+
+def table_from(paths) -> str:
+    rows = []
+    for p in paths:
+        found = json.loads(Path(p).read_text())
+        for r in found:  # rows written before the reference's damping was kept
+            if "reference_damping_ratio" not in r:
+                name = r["sensor"].replace(" ", "_").replace(",", "")
+                summary = next(Path(p).parent.glob(f"*_{name}/summary.json"))
+                r["reference_damping_ratio"] = json.loads(summary.read_text())["metrics"].get(
+                    "reference_damping_ratio")
+        rows += found
+    return table(rows)
 
 
 if __name__ == "__main__":
