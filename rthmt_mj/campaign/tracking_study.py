@@ -62,6 +62,8 @@ def main(argv=None) -> int:
                     help="only print the table of finished studies' rows.json")
     ap.add_argument("--duration", type=float, default=None, help="s; default: the scenario's")
     ap.add_argument("--case", choices=list(CASES), action="append")
+    ap.add_argument("--only", action="append", metavar="TEXT",
+                    help="only the sensor variants whose name contains TEXT (repeatable)")
     args = ap.parse_args(argv)
     if args.table:
         print(table_from(args.table))
@@ -75,6 +77,8 @@ def main(argv=None) -> int:
     for case in args.case or CASES:
         path = SCENARIOS / CASES[case]
         for name, sets in variants():
+            if args.only and not any(o in name for o in args.only):
+                continue
             if args.duration is not None:
                 sets = sets + [f"duration_s={args.duration}"]
             s = load_scenario(path, sets)
