@@ -144,8 +144,11 @@ def test_rthmt_decay_damping_in_water_and_on_the_dry_rig():
     decay = ["rthmt.waves=\"none\"", "rthmt.decay_release_m=0.15"]
     dry = hybrid_file(SCENARIOS / "rthmt_regular.toml", decay + ["duration_s=16",
                                                                   "rthmt.rampstep_cycles=200"])[2]
+    # the hull's surge through the encoder, as this test was made: optical tracking's own
+    # effect on the decay is measured in docs/optical-tracking.md (tests/test_optical.py)
     water = hybrid_file(SCENARIOS / "rthmt_in_water.toml",
-                        decay + ["water.waves=\"none\"", "duration_s=100"])[2]
+                        decay + ["water.waves=\"none\"", "duration_s=100",
+                                 "tracking.sensor=\"encoder\""])[2]
     assert dry["damping_ratio"] > 0.3
     assert water["damping_ratio"] < 0.1
     assert water["outcome"] == "completed"
@@ -154,7 +157,8 @@ def test_rthmt_decay_damping_in_water_and_on_the_dry_rig():
 
 
 def test_rthmt_in_water_runs_in_waves_and_follows_the_reference():
-    result, data, m = hybrid_file(SCENARIOS / "rthmt_in_water.toml")
+    # the encoder, as this test was made (tracking: docs/optical-tracking.md)
+    result, data, m = hybrid_file(SCENARIOS / "rthmt_in_water.toml", ["tracking.sensor=\"encoder\""])
     assert m["outcome"] == "completed", m["trip_cause"]
     assert np.abs(data["water_surge_n"]).max() > 50.0  # the sea pushes the hull
     assert np.abs(data["heave_m"]).max() < 0.1
