@@ -38,7 +38,7 @@ CHANNELS = {
     "status_right": "u2", "friction_bound_n": "f8",
     "heave_m": "f8", "pitch_rad": "f8", "water_surge_n": "f8",  # the hull's (0 for the carriage)
     "tracker_x_m": "f8",  # the newest optical frame's surge at the PLC (NaN: none, dropout)
-    "surge_true_m": "f8",  # the floater's surge from its rest, as measured by nothing
+    "surge_true_m": "f8",  # the floater's true surge from its rest (no sensor)
 }
 
 
