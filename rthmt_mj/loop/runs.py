@@ -81,7 +81,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         k = s.rig.spring_stiffness_n_per_m
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
-        surge0 = float(data["surge_m"][i0])
+        surge0 = float(data["surge_true_m"][i0])
         scales = for_scenario(s)
         if s.rig.model == "hull_in_water.xml":
             # the same hull in the same waves (same seed), the force at its deck hooks
@@ -92,15 +92,18 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales)
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
-        # J4/J5 over the same window as J1-J3: after the start ramp, up to a trip
+        # J4/J5 over the same window as J1-J3 (after the start ramp, up to a trip), on the
+        # floater's true surge, not the sensor's: with optical tracking the PLC's surge is a
+        # filtered, delayed measurement (the encoder's differs by its 1 um bit)
+        true = data["surge_true_m"]
         w = window[i0:i0 + stop]
         if w.sum() > 100:
-            m.update(criteria.response(data["surge_m"][i0:i0 + stop][w], ref[:stop][w]))
+            m.update(criteria.response(true[i0:i0 + stop][w], ref[:stop][w]))
         if s.rthmt.decay_release_m:
             # equilibrium: where the carriage stood before the pull-out (zero mooring force)
-            rest = float(data["surge_m"][int(np.searchsorted(t, result.run_time_s))])
+            rest = float(data["surge_true_m"][int(np.searchsorted(t, result.run_time_s))])
             m["damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop],
-                                                        data["surge_m"][i0:i0 + stop], rest)
+                                                        true[i0:i0 + stop], rest)
             m["reference_damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop], ref[:stop],
                                                                   rest)
     if result.outcome == "tripped" and result.trip_time_s is not None:

@@ -126,6 +126,15 @@ class LoopParameters:
                    s.rig.friction_kinetic_n)
 
 
+def effective_delay_s(s, latency_s: float | None = None) -> float:
+    """The link's delay, plus the surge sensor's when it is optical tracking (its frame
+    latency, frame hold and filter, rthmt_mj/loop/tracking.py)."""
+    from .tracking import sensor_delay_s
+
+    latency = s.link.latency_s if latency_s is None else latency_s
+    return latency + 0.5 * s.link.step_s / s.link.substeps + s.cycle_s + sensor_delay_s(s)
+
+
 def mass_at(w: np.ndarray, p: LoopParameters, K: np.ndarray, H: np.ndarray,
             friction_damping_n_s_per_m: float = 0.0) -> np.ndarray:
     """m(w) (complex): the carriage mass that puts a root of the loop at s = i w."""
