@@ -21,9 +21,13 @@ def _cmd_run(args) -> int:
     print(f"run folder: {path}")
     print(f"outcome: {summary['outcome']}")
     if summary.get("trip_cause"):
-        print(f"  trip at {summary['trip_time_s']} s: {summary['trip_cause']}")
+        print(f"  cause: {summary['trip_cause']} (at {summary.get('trip_time_s')} s)")
+    found = summary["metrics"].get("trip_analysis")
+    if isinstance(found, dict) and found.get("text"):
+        print(f"  why: {found['text']}")  # classified from the run's own series
     for key, value in summary["metrics"].items():
-        print(f"  {key}: {value}")
+        if key != "trip_analysis":
+            print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
     return outcome_exit_code(summary["outcome"])  # docs/cli-exit-codes.md

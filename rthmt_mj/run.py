@@ -45,6 +45,9 @@ def _preflight(scenario: Scenario, source: str, watch=()) -> None:
             raise ConfigError("must be a whole number of PLC cycles", source, "link.step_s")
         if scenario.link.substeps < 1:
             raise ConfigError("must be >= 1", source, "link.substeps")
+        from .loop.plc_constants import check_rig_constants
+
+        check_rig_constants(scenario, source)
     bench = Bench(scenario, None)
     hydro = bench.rig.model.hydro
     if hydro is not None:

@@ -9,7 +9,6 @@ import sys
 import pytest
 
 from rthmt_mj.plc import stdlib
-from rthmt_mj.plc.errors import PlcFault
 from rthmt_mj.plc.iomap import IOMap
 from rthmt_mj.plc.runtime import PLC
 

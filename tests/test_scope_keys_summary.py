@@ -142,7 +142,7 @@ def test_summary_has_the_sections_of_its_kind_metrics_once_and_rounded(watched_r
     assert sections == {"rig", "drive", "fem", "link", "rthmt", "reference", "scale"}
     for key in ("outcome", "trip_cause", "trip_time_s"):
         assert key in s and key not in s["metrics"]
-    for key in ("J1_ms", "J2", "link_delay_ms"):
+    for key in ("J1_ms", "J2_pct", "link_delay_ms"):
         assert key in s["metrics"] and key not in s
     assert set(s["timing"]) == {"simulated_time_s", "wall_time_s",
                                 "real_time_factor_whole_run", "real_time_factor_loop"}

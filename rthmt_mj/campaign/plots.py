@@ -20,6 +20,8 @@ def axis_label(key: str) -> str:
     for suffix, unit in sorted(units, key=lambda u: -len(u[0])):
         if key.endswith(suffix):
             return f"{key} [{unit}]"
+    if key.endswith("_pct"):  # J2_pct..J5_pct: the benchmark's criteria in per cent
+        return f"{key} [%]"
     if key in ("J2", "J3", "J4", "J5") or key.startswith(("J2_", "J3_", "J4_", "J5_")):
         return f"{key} [normalized error]"
     return key

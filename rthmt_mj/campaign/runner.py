@@ -22,6 +22,14 @@ def _metric(summary: dict, key: str):
     return summary.get("metrics", {}).get(key)
 
 
+def _finished_summary(path: Path) -> dict | None:
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return summary if summary.get("outcome") not in (None, "failed", "interrupted") else None
+
+
 def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> dict:
     """One campaign run in its own folder; never raises (a failure is a row, its outcome
     "failed"; an interrupt is a row with status "interrupted")."""
@@ -36,6 +44,10 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
         # a run that failed or was interrupted is run again on resume
         if summary is not None and summary.get("outcome") not in ("failed", "interrupted"):
             row.update(status="done", error=None, reused=True)
+            if not (Path(run_dir) / "report.png").exists():  # interrupted while reporting
+                from ..record.report import make_report
+
+                make_report(Path(run_dir))
         else:
             summary = None
     if summary is None:
@@ -52,9 +64,14 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
                                       quiet=True)
             row.update(status="done", error=None, reused=False)
         except KeyboardInterrupt:
-            row.update(status="interrupted", error="interrupted", reused=False,
-                       **{f"metric:{key}": None for key in metrics})
-            return row
+            summary = _finished_summary(summary_path)
+            if summary is None:
+                row.update(status="interrupted", error="interrupted", reused=False,
+                           **{f"metric:{key}": None for key in metrics})
+                return row
+            # the run itself had finished (its summary.json written) when the interrupt came
+            # during its report: a result; a resume makes the report
+            row.update(status="done", error=None, reused=False)
         except Exception as exc:  # noqa: BLE001 - recorded, the campaign goes on
             row.update(status="failed", error=" ".join(f"{type(exc).__name__}: {exc}".split()),
                        reused=False)

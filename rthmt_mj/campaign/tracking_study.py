@@ -39,16 +39,25 @@ def floater_mass_kg(s) -> float:
     return s.rig.carriage_mass_kg + (mdl.hydro.added_mass_surge_kg if mdl.hydro else 0.0)
 
 
+def loop_latency_s(s) -> float:
+    """The link's latency plus the surge sensor's delay (frame latency, hold, filter): the
+    linear model's link chain sees the sensor as latency in front of the FEM."""
+    from ..loop.tracking import sensor_delay_s
+
+    return s.link.latency_s + sensor_delay_s(s)
+
+
 def delay_margin_s(s, fem_model, mass_kg: float) -> float:
     """Extra loop delay (s) before the linear model's critical mass reaches ``mass_kg``."""
-    if stability.critical_mass(s, fem_model) >= mass_kg:
+    base = loop_latency_s(s)
+    if stability.critical_mass(s, fem_model, base) >= mass_kg:
         return 0.0
     lo, hi = 0.0, 2.0
-    if stability.critical_mass(s, fem_model, s.link.latency_s + hi) < mass_kg:
+    if stability.critical_mass(s, fem_model, base + hi) < mass_kg:
         return hi
     for _ in range(30):
         mid = 0.5 * (lo + hi)
-        if stability.critical_mass(s, fem_model, s.link.latency_s + mid) < mass_kg:
+        if stability.critical_mass(s, fem_model, base + mid) < mass_kg:
             lo = mid
         else:
             hi = mid
@@ -83,18 +92,19 @@ def main(argv=None) -> int:
                 sets = sets + [f"duration_s={args.duration}"]
             s = load_scenario(path, sets)
             if fem_model is None:
-                fem_model = stability.identify_fem(s)
+                fem_model = stability.fem_stiffness(s)
             folder = out / f"{path.stem}_{name.replace(' ', '_').replace(',', '')}"
             _, summary = run_file(path, sets, out_dir=folder, report=False)
             m = summary["metrics"]
             mass = floater_mass_kg(s)
             row = {"case": case, "sensor": name, "outcome": m.get("outcome"),
                    "trip_cause": m.get("trip_cause"), "J1_ms": m.get("J1_ms"),
-                   "J2": m.get("J2"), "J4": m.get("J4"),
+                   "J2_pct": m.get("J2_pct"), "J4_pct": m.get("J4_pct"),
                    "damping_ratio": m.get("damping_ratio"),
                    "reference_damping_ratio": m.get("reference_damping_ratio"),
                    "loop_delay_ms": 1e3 * stability.effective_delay_s(s),
-                   "critical_mass_kg": stability.critical_mass(s, fem_model),
+                   "critical_mass_kg": stability.critical_mass(s, fem_model,
+                                                               loop_latency_s(s)),
                    "mass_kg": mass,
                    "delay_margin_ms": 1e3 * delay_margin_s(s, fem_model, mass)}
             rows.append(row)
@@ -110,12 +120,12 @@ def _f(v, fmt):
 
 def table(rows) -> str:
     """The markdown table of docs/optical-tracking.md from the study's rows."""
-    lines = ["| case | surge sensor | outcome | J1 (ms) | J2 | J4 | damping ratio (reference) | "
+    lines = ["| case | surge sensor | outcome | J1 (ms) | J2 (%) | J4 (%) | damping ratio (reference) | "
              "loop delay (ms) | critical mass (kg) |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out = r["outcome"] if r["outcome"] == "completed" else f"{r['outcome']}: {r['trip_cause']}"
         lines.append(f"| {r['case']} | {r['sensor']} | {out} | {_f(r['J1_ms'], '.1f')} | "
-                     f"{_f(r['J2'], '.3f')} | {_f(r['J4'], '.4f')} | "
+                     f"{_f(r.get('J2_pct'), '.3g')} | {_f(r.get('J4_pct'), '.3g')} | "
                      f"{_f(r.get('damping_ratio'), '.3f')} ({_f(r.get('reference_damping_ratio'), '.3f')}) | "
                      f"{r['loop_delay_ms']:.1f} | "
                      f"{r['critical_mass_kg']:.2f} |")

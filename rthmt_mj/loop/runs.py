@@ -8,7 +8,6 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..experiments.metrics import lag_ms
-from ..fem.system import MooringSystem
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
 from ..record.watch import watch_channels
 from ..scaling import for_scenario

@@ -19,27 +19,27 @@ from .figure import (LIMIT_COLOUR, TRIP_COLOUR, legend_beside, mark_trip, text_p
 MOORING = "mooring drive (left)"
 ENVIRONMENTAL = "environmental drive (right)"
 
-SUMMARY_KEYS = ("J1_ms", "J2", "J3", "J4", "J5", "link_delay_ms", "link_hold_ms",
-                "damping_ratio", "reference_damping_ratio", "drives_off_time_s",
-                "end_stop_time_s", "fem_error")
-CRITERIA_NOTE = ("J1 delay commanded -> achieved spring force; J2/J3 RMS/peak force error; "
-                 "J4/J5 RMS/peak surge error against the numerical reference (normalized)")
+SUMMARY_KEYS = ("J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct", "link_delay_ms",
+                "link_hold_ms", "drive_lag_ms", "damping_ratio", "reference_damping_ratio",
+                "drives_off_time_s", "end_stop_time_s", "fem_error")
+CRITERIA_NOTE = ("J1 lag of the rings' force behind the desired (a fresh FEM along the "
+                 "carriage's motion); J2/J3 std/peak force error, J4/J5 std/peak surge error "
+                 "against the reference, in % (docs/criteria.md)")
 
 
 def trip_explanation(summary: dict, table) -> list[str]:
-    """What the trip was and why, as lines of text: the hook where the trip analysis of a
-    run goes. Empty for a run that did not trip."""
-    if summary.get("outcome") != "tripped":
+    """What the trip was and why, as lines of text, from the run's own time series
+    (rthmt_mj/record/trip_analysis.py). Empty for a run that did not trip."""
+    if summary.get("outcome") != "tripped" or summary.get("trip_time_s") is None:
         return []
-    lines = [f"Trip at {summary.get('trip_time_s', float('nan')):.3f} s: "
-             f"{summary.get('trip_cause')}"]
-    if "software limit" in str(summary.get("trip_cause")):
-        lines.append("Why it ran away: on fast motions the FEM force is mostly line damping and "
-                     "inertia, and it reaches the carriage 10-15 ms late (link, hold, drive). A "
-                     "damping force that lags the velocity feeds energy into a light carriage: "
-                     "the command oscillates and grows until the mooring drive's set point "
-                     "passes its limit (README: 'Why a light carriage runs away').")
-    return lines
+    from .trip_analysis import classify_trip
+
+    m = summary.get("metrics", {})
+    found = m.get("trip_analysis") or classify_trip(
+        {c: table.column(c).to_numpy() for c in table.column_names}, summary["trip_time_s"],
+        summary.get("trip_cause"), summary["scenario"], m.get("fem_error"))
+    return [f"Trip at {summary['trip_time_s']:.3f} s: {summary.get('trip_cause')}",
+            "Why it tripped: " + found["text"]]
 
 
 def _limits(ax, pair, label):
