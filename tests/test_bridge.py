@@ -146,3 +146,40 @@ def test_a_late_read_is_caught_up_in_steps_of_the_same_length():
         forces.append(fx)
         assert sum(taken) == 6
     assert forces[1] == pytest.approx(forces[0], rel=1e-6)
+
+
+def test_a_symbol_the_plc_lacks_is_bad_input_at_once(monkeypatch):
+    """The PLC answers 'symbol not found' (0x710): a wrong name in --symbols, refused at
+    once with the name, not retried for connect_timeout_s as a PLC still starting is."""
+    import pyads
+
+    from rthmt_mj.bridge import client
+    from rthmt_mj.errors import ConfigError
+
+    class FakeConnection:
+        def __init__(self, *args):
+            pass
+
+        def open(self):
+            pass
+
+        def get_handle(self, name):
+            if name == "MAIN.NoSuchForce":
+                raise pyads.ADSError(err_code=client.ADSERR_SYMBOL_NOT_FOUND)
+            return 1
+
+        def release_handle(self, handle):
+            pass
+
+        def close(self):
+            pass
+
+    for name in ("open_port", "set_local_address", "add_route"):
+        monkeypatch.setattr(pyads, name, lambda *a, **k: None)
+    monkeypatch.setattr(pyads, "Connection", FakeConnection)
+    cfg = client.BridgeConfig("127.0.0.1.1.1", "127.0.0.1", 851, str(DECK), connect_timeout_s=30.0,
+                              symbols=client.Symbols(force="MAIN.NoSuchForce"))
+    start = time.monotonic()
+    with pytest.raises(ConfigError, match="no symbol 'MAIN.NoSuchForce'"):
+        client.connect(cfg)
+    assert time.monotonic() - start < 1.0

@@ -18,7 +18,7 @@ DRIVE_ON = 0b1110_0000_0000_0000
 
 def run_2dof(*overrides, reference=False):
     # the rig's mechanics at the coarse mesh and 15 kg the 2-DOF loop is stable with (fast);
-    # the shipped scenario's converged mesh and heavier carriage: docs/VALIDATION-loop.md
+    # the shipped scenario's converged mesh and heavier carriage: docs/VALIDATION.md, Loop
     s = load_scenario(SCENARIOS / "rthmt_2dof.toml",
                       ["fem.elements_per_line=20", "rig.carriage_mass_kg=15", *overrides])
     hybrid = HybridRun2D(s)

@@ -146,7 +146,7 @@ TWIN_CRITICAL_KG = {0.016: 8.56, 0.032: 11.20}
 def test_linear_model_boundary_meets_the_twin_at_long_latencies():
     # the model's critical mass within 15 % of the twin's where the link delay dominates
     # (16 and 32 ms); below 8 ms the model finds the loop stable where the twin runs away
-    # (docs/VALIDATION-loop.md: what the model lacks there)
+    # (docs/VALIDATION.md, Loop: what the model lacks there)
     from rthmt_mj.config import build
     from rthmt_mj.loop.stability import critical_mass, fem_stiffness
     from rthmt_mj.scenario import Scenario

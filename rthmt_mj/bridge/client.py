@@ -18,11 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import RthmtError
+from ..errors import ConfigError, RthmtError
 from ..fem.system import FEMDivergence, MooringSystem, translate
 from ..pacing import Pacer
 from ..scaling import RIG, Scales
 from .symbols import Symbols
+
+ADSERR_SYMBOL_NOT_FOUND = 0x710  # ADSERR_DEVICE_SYMBOLNOTFOUND (Beckhoff ADS return codes)
 
 EXIT_LOST, EXIT_FEM, EXIT_LATE = 3, 4, 5
 
@@ -71,8 +73,17 @@ class Connection:
         self.conn = pyads.Connection(cfg.ams_net_id, cfg.port, cfg.ip)
         self.conn.open()
         s = cfg.symbols
-        self.h = {name: self.conn.get_handle(name)
-                  for name in (s.surge, s.force, s.time, s.fault, s.end, s.clock)}
+        self.h = {}
+        for name in (s.surge, s.force, s.time, s.fault, s.end, s.clock):
+            try:
+                self.h[name] = self.conn.get_handle(name)
+            except pyads.ADSError as exc:
+                if getattr(exc, "err_code", None) != ADSERR_SYMBOL_NOT_FOUND:
+                    raise
+                self.close()
+                # the PLC answered: a wrong name, not a PLC still starting (no retrying)
+                raise ConfigError(f"the PLC at {cfg.ip} ({cfg.ams_net_id}) has no symbol "
+                                  f"'{name}' (ADS error 0x710)", "--symbols") from None
         self.s = s
 
     def read_surge(self) -> float:
@@ -108,11 +119,14 @@ class Connection:
 
 
 def connect(cfg: BridgeConfig) -> Connection:
-    """Connect, retrying for ``connect_timeout_s`` (the PLC may still be starting)."""
+    """Connect, retrying for ``connect_timeout_s`` (the PLC may still be starting); a symbol
+    the PLC does not have is bad input at once."""
     give_up = time.monotonic() + cfg.connect_timeout_s
     while True:
         try:
             return Connection(cfg)
+        except ConfigError:
+            raise
         except Exception as exc:  # noqa: BLE001 - any failure to connect
             if time.monotonic() > give_up:
                 raise BridgeFault(f"cannot connect to {cfg.ams_net_id} at {cfg.ip}:{cfg.port}: "

@@ -435,16 +435,16 @@ def _check_spans(deck: Deck) -> None:
         for start, nxt in ((line.point_a, line), (line.point_b, line)):
             pid, cur = start, nxt
             while deck.points[pid].kind == "free" and len(attached.get(pid, [])) == 2:
-                cur = next(l for l in attached[pid] if l is not cur)
+                cur = next(x for x in attached[pid] if x is not cur)
                 if cur in members:
                     break
                 members.append(cur)
                 pid = cur.point_b if cur.point_a == pid else cur.point_a
             ends.append(pid)
-        seen.update(l.id for l in members)
+        seen.update(m.id for m in members)
         if any(deck.points[e].kind == "free" for e in ends):
             continue
-        length = sum(l.length_m for l in members)
+        length = sum(m.length_m for m in members)
         span = math.dist(deck.points[ends[0]].position_m, deck.points[ends[1]].position_m)
         if span > 1.5 * length:
             raise DeckError(deck.path, line.source_line,

@@ -291,7 +291,7 @@ def run_stability_map(s: Scenario, run_dir) -> dict:
     rows, probes = [], []
     for latency in mp.latencies_s:
         twin, cells = bisect_critical_mass(
-            lambda mass: probe_stable(s, mass, latency, mp.duration_s),
+            lambda mass, latency=latency: probe_stable(s, mass, latency, mp.duration_s),
             mp.mass_min_kg, mp.mass_max_kg, mp.mass_tolerance_kg)
         predicted = critical_mass(s, model, latency)
         for c in cells:
