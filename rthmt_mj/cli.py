@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from . import proctime  # noqa: F401 - anchors process_age_s's fallback clock early
 from .errors import EXIT_FAILED, EXIT_INTERRUPTED, ConfigError, RthmtError, outcome_exit_code
 
 

@@ -145,7 +145,9 @@ def test_summary_has_the_sections_of_its_kind_metrics_once_and_rounded(watched_r
     for key in ("J1_ms", "J2_pct", "link_delay_ms"):
         assert key in s["metrics"] and key not in s
     assert set(s["timing"]) == {"simulated_time_s", "wall_time_s",
-                                "real_time_factor_whole_run", "real_time_factor_loop"}
+                                "real_time_factor_whole_run", "real_time_factor_loop",
+                                "loop_start_s", "loop_wall_s"}
+    assert 0 < s["timing"]["loop_start_s"] < s["timing"]["wall_time_s"] + 60
     for value in _floats(s["metrics"]):
         assert value == round_sig(value, 4), value
     assert s["software_limits_m"]["mooring_drive_left_m"] == [-0.4, 0.4]

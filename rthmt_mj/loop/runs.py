@@ -142,6 +142,9 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
         observer.seabed(hybrid.fem.env.depth_m, 1500.0)
     import time
 
+    from ..proctime import process_age_s
+
+    loop_start_s = process_age_s()  # start-up cost: process start to the 1 ms loop
     wall = time.perf_counter()
     try:
         result = hybrid.run()
@@ -156,6 +159,8 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
     data = _columns(read_timeseries(run_dir.path))
     metrics, reference = rthmt_metrics(s, result, data)
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
+    metrics["loop_start_s"] = loop_start_s
+    metrics["loop_wall_s"] = loop_wall
     metrics["software_limits_m"] = software_limits_m(hybrid.plc, s.drive.position_bit_m)
     if reference:
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")

@@ -4,7 +4,8 @@ digits it means, only the scenario sections the run's kind uses.
     {"outcome": "tripped", "trip_cause": "...", "trip_time_s": 4.304,
      "metrics": {"J2": 0.7926, ...},
      "timing": {"simulated_time_s": ..., "wall_time_s": ...,
-                "real_time_factor_whole_run": ..., "real_time_factor_loop": ...},
+                "real_time_factor_whole_run": ..., "real_time_factor_loop": ...,
+                "loop_start_s": ..., "loop_wall_s": ...},
      "software_limits_m": {...}, "warnings": [...], "rows": ..., "source": ...,
      "scenario": {"kind": ..., "duration_s": ..., "rig": {...}, ...}}
 """
@@ -68,12 +69,16 @@ def build_summary(scenario: dict, source: str, outcome: str, metrics: dict, *,
     limits = metrics.pop("software_limits_m", None)
     metrics.pop("simulated_time_s", None)
     loop_rtf = metrics.pop("loop_real_time_factor", loop_rtf)
+    # start-up: seconds from the process start to the 1 ms loop (rthmt_mj/proctime.py), and
+    # the loop's own wall time (kind rthmt)
+    loop_timing = {k: metrics.pop(k) for k in ("loop_start_s", "loop_wall_s") if k in metrics}
     summary["metrics"] = _round(metrics)
     timing = {"simulated_time_s": simulated_time_s, "wall_time_s": wall_time_s,
               "real_time_factor_whole_run": (simulated_time_s / wall_time_s
                                              if simulated_time_s and wall_time_s > 0 else None)}
     if loop_rtf is not None:
         timing["real_time_factor_loop"] = loop_rtf
+    timing.update(loop_timing)
     summary["timing"] = {k: _round(v, k, WALL_DIGITS) if k != "simulated_time_s"
                          else _round(v, k) for k, v in timing.items()}
     if limits:
