@@ -58,30 +58,76 @@ def bench_plc(args) -> dict:
             "real_time_factor_at_1ms": round(n / wall / 1000, 1)}
 
 
+# What each number of `rthmt bench rthmt` includes (printed with the numbers).
+RTHMT_INCLUDES = {
+    "process_wall_s": "the whole `rthmt run` as a user runs it: interpreter start, imports, "
+                      "PLC load/compile, FEM build and kernel load/compile, the loop, the "
+                      "numerical reference, summary and report; measured by this process "
+                      "around the subprocess",
+    "loop_start_s": "process start (kernel start time, rthmt_mj/proctime.py) to the first "
+                    "1 ms cycle: start-up alone (summary.json timing.loop_start_s)",
+    "loop_wall_s": "the 1 ms loop alone, with its time-series recording "
+                   "(summary.json timing.loop_wall_s)",
+    "real_time_factor_loop": "simulated s / loop_wall_s (summary.json timing.real_time_factor_loop)",
+    "real_time_factor_process": "simulated s / process_wall_s",
+}
+
+
 def bench_rthmt(args) -> dict:
-    """rthmt_regular (two-line deck, 15 kg, 5 s sine): the hybrid loop alone, in memory, and
-    the whole run with recording and the numerical reference."""
+    """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
+    fresh process: cold (an empty PLC cache folder and an empty numba cache folder) and then
+    warm (the same folders again). One run each, not a best of several."""
+    import json
+    import os
+    import subprocess
+    import sys
     import tempfile
     from pathlib import Path
 
-    from .loop.hybrid import HybridRun
-    from .run import run_scenario
-    from .scenario import load_scenario
-
     path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
-    scenario = load_scenario(path, [f"duration_s={args.seconds}"])
-    run = HybridRun(scenario)  # compiling the PLC and loading the FEM kernel are not the loop
-    t0 = time.perf_counter()
-    run.run()
-    loop_wall = time.perf_counter() - t0
+    out = {"simulated_s": args.seconds, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        _, summary = run_scenario(scenario, Path(tmp) / "run", source=str(path), report=False)
-        full_wall = time.perf_counter() - t0
-    return {"simulated_s": args.seconds,
-            "loop_real_time_factor": round(args.seconds / loop_wall, 1),
-            "run_with_recording_and_reference_real_time_factor": round(args.seconds / full_wall, 1),
-            "outcome": summary["outcome"]}
+        env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba")
+        os.makedirs(env["RTHMT_PLC_CACHE"])
+        os.makedirs(env["NUMBA_CACHE_DIR"])
+        for label in ("cold", "warm"):
+            run_dir = Path(tmp) / label
+            cmd = [sys.executable, "-m", "rthmt_mj.cli", "run", str(path), "--set",
+                   f"duration_s={args.seconds}", "--out", str(run_dir)]
+            t0 = time.perf_counter()
+            done = subprocess.run(cmd, env=env, capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            summary_path = run_dir / "summary.json"
+            if not summary_path.exists():
+                out["runs"][label] = {"error": (done.stderr.strip().splitlines() or ["?"])[-1]}
+                continue
+            timing = json.loads(summary_path.read_text())["timing"]
+            sim = timing["simulated_time_s"]
+            out["runs"][label] = {
+                "process_wall_s": round(wall, 3),
+                "loop_start_s": timing.get("loop_start_s"),
+                "loop_wall_s": timing.get("loop_wall_s"),
+                "real_time_factor_loop": timing.get("real_time_factor_loop"),
+                "real_time_factor_process": round(sim / wall, 2),
+                "exit_code": done.returncode}
+    out["includes"] = RTHMT_INCLUDES
+    out["table"] = _table(out["runs"], RTHMT_INCLUDES)
+    return out
+
+
+def _table(runs: dict, includes: dict) -> str:
+    """Rows: the measured quantities; columns: the runs; then what each row includes."""
+    labels = list(runs)
+    lines = [f"{'':26s}" + "".join(f"{lab:>10s}" for lab in labels)]
+    for key in includes:
+        cells = []
+        for lab in labels:
+            value = runs[lab].get(key, runs[lab].get("error", "-"))
+            cells.append(f"{value:>10}" if not isinstance(value, str) else f"{value[:9]:>10s}")
+        lines.append(f"{key:26s}" + "".join(cells))
+    lines.append("")
+    lines += [f"{key}: {text}" for key, text in includes.items()]
+    return "\n".join(lines)
 
 
 def bench_sweep(args) -> dict:
@@ -111,8 +157,10 @@ def bench_sweep(args) -> dict:
 
 
 def bench_rerun(args) -> dict:
-    """rthmt_regular's hybrid loop with and without the Rerun recording (same machine, same
-    run, alternating)."""
+    """rthmt_regular's hybrid loop (in this process, after building the run: no PLC compile, no
+    kernel load) with and without the Rerun recording to an .rrd file, alternating, two runs
+    each; the real-time factors are the best (shortest wall) of the two, and each run's own
+    factor is reported too."""
     import tempfile
     from pathlib import Path
 
@@ -136,9 +184,13 @@ def bench_rerun(args) -> dict:
                     run.observer.close()
                 walls[mode].append(time.perf_counter() - t0)
     rtf = {m: args.seconds / min(w) for m, w in walls.items()}
-    return {"real_time_factor_without": round(rtf["without"], 1),
-            "real_time_factor_with_rerun": round(rtf["with"], 1),
-            "ratio": round(rtf["with"] / rtf["without"], 3)}
+    return {"real_time_factor_without_best_of_2": round(rtf["without"], 1),
+            "real_time_factor_with_rerun_best_of_2": round(rtf["with"], 1),
+            "ratio_best_of_2": round(rtf["with"] / rtf["without"], 3),
+            "real_time_factor_each_run_without": [round(args.seconds / w, 1) for w in walls["without"]],
+            "real_time_factor_each_run_with_rerun": [round(args.seconds / w, 1) for w in walls["with"]],
+            "includes": "the 1 ms loop alone (HybridRun.run), in this process; not the PLC "
+                        "compile, the kernel load, the reference or the summary"}
 
 
 def bench_ads(args) -> dict:

@@ -145,6 +145,8 @@ def _cmd_bench(args) -> int:
     result = bench.BENCHES[args.what](args)
     if args.json:
         print(json.dumps(result, indent=2))
+    elif "table" in result:  # a benchmark that says what each of its numbers includes
+        print(result["table"])
     else:
         for key, value in result.items():
             print(f"{key}: {value}")

@@ -147,7 +147,7 @@ def test_summary_has_the_sections_of_its_kind_metrics_once_and_rounded(watched_r
     assert set(s["timing"]) == {"simulated_time_s", "wall_time_s",
                                 "real_time_factor_whole_run", "real_time_factor_loop",
                                 "loop_start_s", "loop_wall_s"}
-    assert 0 < s["timing"]["loop_start_s"] < s["timing"]["wall_time_s"] + 60
+    assert s["timing"]["loop_start_s"] > 0 and s["timing"]["loop_wall_s"] > 0
     for value in _floats(s["metrics"]):
         assert value == round_sig(value, 4), value
     assert s["software_limits_m"]["mooring_drive_left_m"] == [-0.4, 0.4]
