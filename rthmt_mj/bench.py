@@ -75,7 +75,7 @@ RTHMT_INCLUDES = {
 
 def bench_rthmt(args) -> dict:
     """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
-    fresh process: cold (an empty PLC cache folder and an empty numba cache folder) and then
+    fresh process: cold (empty PLC, numba and force-ring filter cache folders) and then
     warm (the same folders again). One run each, not a best of several."""
     import json
     import os
@@ -87,7 +87,8 @@ def bench_rthmt(args) -> dict:
     path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
     out = {"simulated_s": args.seconds, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba")
+        env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba",
+                   RTHMT_FILTER_CACHE=f"{tmp}/filters")
         os.makedirs(env["RTHMT_PLC_CACHE"])
         os.makedirs(env["NUMBA_CACHE_DIR"])
         for label in ("cold", "warm"):

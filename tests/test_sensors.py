@@ -40,3 +40,16 @@ def test_force_ring_holds_between_100_hz_samples():
     assert values[9] < 0.01
     assert 0.1 < values[15] < 0.4 and 0.6 < values[25] < 0.9 and values[35] > 0.95
     assert values[-1] == pytest.approx(1.0, abs=0.02)
+
+
+def test_force_ring_filter_from_the_cache_is_the_design_bit_for_bit(tmp_path, monkeypatch):
+    from rthmt_mj.rig import sensors
+
+    monkeypatch.setenv("RTHMT_FILTER_CACHE", str(tmp_path))
+    fresh = sensors._design(4, 20.0, 0.001)
+    first = sensors.design_sos(4, 20.0, 0.001)  # designs and writes
+    assert len(list(tmp_path.glob("*.json"))) == 1
+    second = sensors.design_sos(4, 20.0, 0.001)  # reads
+    assert first == fresh and second == fresh
+    next(tmp_path.glob("*.json")).write_text("not json")  # damaged: designed again
+    assert sensors.design_sos(4, 20.0, 0.001) == fresh

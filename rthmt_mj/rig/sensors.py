@@ -1,10 +1,11 @@
 """What the PLC reads: the carriage encoder (UDINT), drive counts (DINT), force rings (REAL)."""
 from __future__ import annotations
 
+import json
 import math
+import os
 import warnings
-
-from scipy import signal
+from pathlib import Path
 
 UDINT_MOD = 1 << 32
 CARRIAGE_BIT_M = 1e-6  # 1 um per bit [C.5]
@@ -23,6 +24,60 @@ def surge_from_counts(counts: int) -> float:
     return -counts * CARRIAGE_BIT_M
 
 
+def _filter_cache_dir() -> Path | None:
+    """Designed filters on disk: importing scipy.signal costs about 1 s of a run's start-up
+    (issue 22), the design itself microseconds. $RTHMT_FILTER_CACHE if set ('off' disables
+    it), else $XDG_CACHE_HOME/rthmt_mj/filters, else ~/.cache/rthmt_mj/filters."""
+    env = os.environ.get("RTHMT_FILTER_CACHE")
+    if env is not None:
+        return None if env.strip().lower() in ("", "off", "0", "no") else Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "rthmt_mj" / "filters"
+
+
+def _design(order: int, cutoff_hz: float, cycle_s: float) -> list[tuple[float, ...]]:
+    """Analog Bessel low-pass (magnitude-normalized at the cut-off), discretized exactly
+    (zero-order hold) at the PLC cycle, as second-order sections (b0, b1, b2, a0, a1, a2)."""
+    from scipy import signal
+
+    zpk = signal.bessel(order, 2 * math.pi * cutoff_hz, btype="low", analog=True,
+                        norm="mag", output="zpk")
+    # Exact ZOH discretization, then second-order sections run in plain floats: the filter
+    # runs every 1 ms cycle for two rings, where numpy's per-call overhead would dominate.
+    ss = signal.cont2discrete(signal.zpk2ss(*zpk), cycle_s, method="zoh")[:4]
+    with warnings.catch_warnings():
+        # ZOH makes the numerator strictly proper; scipy warns about its ~1e-17 lead term.
+        warnings.simplefilter("ignore", signal.BadCoefficients)
+        sos = signal.zpk2sos(*signal.ss2zpk(*ss))
+    return [tuple(float(v) for v in row) for row in sos]
+
+
+def design_sos(order: int, cutoff_hz: float, cycle_s: float) -> list[tuple[float, ...]]:
+    """_design's result, read from the filter cache when a previous process designed the same
+    filter with the same scipy (floats stored by repr: read back bit for bit)."""
+    folder = _filter_cache_dir()
+    if folder is None:
+        return _design(order, cutoff_hz, cycle_s)
+    import scipy  # the package alone: scipy.signal is imported only to design
+
+    key = f"bessel-mag-zoh-o{order}-fc{cutoff_hz!r}-dt{cycle_s!r}-scipy{scipy.__version__}"
+    path = folder / f"{key}.json"
+    try:
+        rows = json.loads(path.read_text())
+        return [tuple(float(v) for v in row) for row in rows]
+    except (OSError, ValueError, TypeError):
+        pass  # absent or damaged: designed again and rewritten
+    sos = _design(order, cutoff_hz, cycle_s)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(sos))
+        os.replace(tmp, path)  # atomic: a reader sees no half-written file
+    except OSError:
+        pass  # a read-only cache costs only the start-up time
+    return sos
+
+
 class ForceRing:
     """HBM MX840 channel: analog Bessel low-pass, 20 Hz cut-off, sampled at 100 Hz [6.2.7].
 
@@ -33,16 +88,8 @@ class ForceRing:
 
     def __init__(self, cycle_s: float, cutoff_hz: float = 20.0, sample_hz: float = 100.0,
                  order: int = 4):
-        zpk = signal.bessel(order, 2 * math.pi * cutoff_hz, btype="low", analog=True,
-                            norm="mag", output="zpk")
-        # Exact ZOH discretization, then second-order sections run in plain floats: the filter
-        # runs every 1 ms cycle for two rings, where numpy's per-call overhead would dominate.
-        ss = signal.cont2discrete(signal.zpk2ss(*zpk), cycle_s, method="zoh")[:4]
-        with warnings.catch_warnings():
-            # ZOH makes the numerator strictly proper; scipy warns about its ~1e-17 lead term.
-            warnings.simplefilter("ignore", signal.BadCoefficients)
-            sos = signal.zpk2sos(*signal.ss2zpk(*ss))
-        self._sos = [tuple(float(v) for v in row) for row in sos]
+        sos = design_sos(order, cutoff_hz, cycle_s)
+        self._sos = sos
         self._state = [[0.0, 0.0] for _ in self._sos]
         self._hold_cycles = max(1, int(round(1.0 / (sample_hz * cycle_s))))
         self._count = 0
