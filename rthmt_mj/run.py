@@ -136,7 +136,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None, runs_root: Pat
         summary["watched_plc_symbols"] = list(watch)  # columns of the time series
     caught = guard.RunGuard()
     try:
-        with caught:
+        with caught, _one_blas_thread():
             _execute(scenario, run, summary, viewer, ads, quiet, watch)
     except ConfigError:
         # found late (while building the run): bad input leaves no folder
@@ -231,6 +231,14 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
                 import sys
 
                 print(file=sys.stderr)
+
+
+def _one_blas_thread():
+    """A run is one thread at the 1 ms pace: BLAS's worker threads only spin between its
+    small matrix products (pyproject.toml says what they cost)."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
 
 
 def _note_stop(summary: dict, exc: BaseException) -> None:

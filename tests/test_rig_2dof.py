@@ -17,10 +17,11 @@ DRIVE_ON = 0b1110_0000_0000_0000
 
 
 def run_2dof(*overrides, reference=False):
-    # the rig's mechanics at the coarse mesh and 15 kg the 2-DOF loop is stable with (fast);
-    # the shipped scenario's converged mesh and heavier carriage: docs/VALIDATION.md, Loop
+    # the rig's mechanics at the coarse mesh (fast) with the scenario's 40 kg carriage and RTHMT
+    # tuning (15 kg runs away in sway with that tuning: rthmt_2dof.toml);
+    # the shipped scenario's converged mesh: docs/VALIDATION.md, Loop
     s = load_scenario(SCENARIOS / "rthmt_2dof.toml",
-                      ["fem.elements_per_line=20", "rig.carriage_mass_kg=15", *overrides])
+                      ["fem.elements_per_line=20", *overrides])
     hybrid = HybridRun2D(s)
     result = hybrid.run()
     data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}

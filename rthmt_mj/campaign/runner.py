@@ -70,8 +70,8 @@ def run_one(scenario: str, spec: RunSpec, run_dir: str, metrics: list[str]) -> d
                            **{f"metric:{key}": None for key in metrics})
                 return row
             # the run itself had finished (its summary.json written) when the interrupt came
-            # during its report: a result; a resume makes the report
-            row.update(status="done", error=None, reused=False)
+            # during its report: a result (a resume makes the report), and the campaign stops
+            row.update(status="done", error=None, reused=False, _interrupted=True)
         except Exception as exc:  # noqa: BLE001 - recorded, the campaign goes on
             row.update(status="failed", error=" ".join(f"{type(exc).__name__}: {exc}".split()),
                        reused=False)
@@ -113,6 +113,8 @@ def run_campaign(campaign: Campaign, out_dir: Path, workers: int = 1,
         if row["status"] == "interrupted":
             interrupted = True
             return
+        if row.pop("_interrupted", False):
+            interrupted = True
         rows.append(row)
         if progress:
             progress(len(rows), len(jobs), time.perf_counter() - t0)
