@@ -6,7 +6,7 @@ from pathlib import Path
 
 import blark.transform as T
 
-from . import checks
+from . import checks, oop
 from .errors import PLCCompileError
 from .frontend import Unit, parse_file
 from .model import POU, ArrayT, FBT, PtrT, RefT, Var, _int_literal, _lower
@@ -53,7 +53,9 @@ class Compiler:
                 pending_impl.append(unit)
             elif isinstance(item, T.Method):
                 self._add_method(item, unit)
-            elif isinstance(item, (T.Property, T.Action)):
+            elif isinstance(item, T.Property):
+                oop.add_property(self, item, unit)
+            elif isinstance(item, T.Action):
                 raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
                                       unit.file, unit.file_line(item.meta.line))
             else:
@@ -64,6 +66,8 @@ class Compiler:
             target = self.pous.get(owner)
             if target is None and "." in owner:  # FB.Method/implementation of a .TcPOU
                 fb, _, method = owner.partition(".")
+                if method.count(".") == 1 and method.split(".")[1] in oop.ACCESSORS:
+                    method = oop.accessor_key(*method.split("."))  # FB.Prop.Get
                 target = self.pous[fb].methods.get(method) if fb in self.pous else None
             if target is None:
                 raise PLCCompileError("implementation without a declaration", unit.file)
@@ -96,6 +100,7 @@ class Compiler:
                                           f"already", pou.file, var.line)
             pou.vars = {**base.vars, **pou.vars}
             pou.methods = {**base.methods, **pou.methods}
+            pou.properties = {**base.properties, **pou.properties}
             done.add(pou.name)
 
         for pou in list(self.pous.values()):
@@ -189,14 +194,15 @@ class Compiler:
             raise PLCCompileError("ABSTRACT methods are not supported", unit.file, line)
         self._add_pou(item, unit, owner=owner)
 
-    def _add_pou(self, item, unit: Unit, owner: str | None = None) -> None:
-        kind = {T.Program: "program", T.FunctionBlock: "function_block",
-                T.Function: "function", T.Method: "method"}[type(item)]
+    def _add_pou(self, item, unit: Unit, owner: str | None = None, kind: str | None = None,
+                 name: str | None = None) -> None:
+        kind = kind or {T.Program: "program", T.FunctionBlock: "function_block",
+                        T.Function: "function", T.Method: "method"}[type(item)]
         line = unit.file_line(item.meta.line)
         if kind == "function_block" and item.implements:
             raise PLCCompileError("FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
                                   unit.file, line)
-        name = _lower(item.name)
+        name = name or _lower(item.name)
         fb = self.pous[owner] if owner else None
         if (name in fb.methods) if fb else (name in self.pous):
             raise PLCCompileError(f"POU '{item.name}' is defined twice", unit.file, line)

@@ -74,6 +74,8 @@ class POU:
     methods: dict = field(default_factory=dict)  # a FUNCTION_BLOCK's METHODs (kind 'method')
     owner: str | None = None  # a METHOD's function block
     extends: str | None = None  # a FUNCTION_BLOCK's base block (lowercase)
+    properties: dict = field(default_factory=dict)  # PROPERTY key -> name as written
+    prop: str | None = None  # a PROPERTY GET: the property's name (its result variable)
 
 
 class ProjectSymbols:

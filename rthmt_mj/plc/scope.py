@@ -93,8 +93,8 @@ class Scope(Expressions, Statements):
         """Resolve an unqualified name: (code, type) or ('program'|'gvl', name)."""
         key = name.lower()
         if self.pou is not None:
-            if self.function and key == self.pou.name:
-                return f"v_{key}", self.pou.return_type
+            if self.function and (key == self.pou.name or key == self.pou.prop):
+                return f"v_{self.pou.name}", self.pou.return_type
             var = self.pou.vars.get(key)
             if var is not None:
                 self._check_constant(var, name, node, write)
@@ -110,6 +110,8 @@ class Scope(Expressions, Statements):
             if var is not None:
                 self._check_constant(var, name, node, write)
                 return f"self.v_{key}" + (".v" if var.section == "in_out" else ""), var.type
+        if fb is not None and key in fb.properties:  # the block's own PROPERTY
+            return self.property_access("self", fb, key, name, node, write)
         if key == "this" and fb is not None:
             return ("this", fb.name)
         owner_block = self.c.pous.get(self.pou.owner) if self.pou is not None and \
@@ -144,7 +146,20 @@ class Scope(Expressions, Statements):
         if write and var.constant:
             raise self.error(f"'{name}' is a VAR CONSTANT and cannot be written", node)
 
+    def property_access(self, code, fb, key, shown, node, write):
+        """A PROPERTY: read calls its GET; a write is ('prop_set', instance, SET) for the
+        assignment to call."""
+        acc = fb.methods.get(("set__" if write else "get__") + key)
+        if acc is None:
+            raise self.error(f"PROPERTY '{shown}' of {fb.display} has no "
+                             f"{'SET' if write else 'GET'}", node)
+        if write:
+            return ("prop_set", code, acc)
+        return f"{code}.m_{acc.name}()", acc.return_type
+
     def member(self, base, field_name: str, node, write: bool = False, path: str = ""):
+        if base[0] == "prop_set":
+            raise self.error(f"a PROPERTY ('{path}') can only be assigned whole", node)
         code, typ = base
         key = field_name.lower()
         shown = f"{path}.{field_name}" if path else field_name
@@ -164,6 +179,8 @@ class Scope(Expressions, Statements):
             return f"P_{typ}.v_{key}", var.type
         if code == "this":
             var = self.c.pous[typ].vars.get(key)
+            if var is None and key in self.c.pous[typ].properties:
+                return self.property_access("self", self.c.pous[typ], key, shown, node, write)
             if var is None:
                 raise self.error(f"'{self.c.pous[typ].display}' has no variable "
                                  f"'{field_name}'", node)
@@ -193,6 +210,8 @@ class Scope(Expressions, Statements):
                 return f"{code}.v_{key}", ELEMENTARY[std.TYPES[key]]
             fb = self.c.pous[typ.name]
             var = fb.vars.get(key)
+            if var is None and key in fb.properties:
+                return self.property_access(code, fb, key, shown, node, write)
             if var is None:
                 raise self.error(f"'{fb.display}' has no member '{field_name}'", node)
             if fb.kind == "struct":

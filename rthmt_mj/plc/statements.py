@@ -41,6 +41,12 @@ class Statements:
         res = self.variable(target, write=True)
         if res[0] in ("program", "gvl", "enum", "this", "super"):
             raise self.error("cannot assign to a program, a global list or a type", target)
+        if res[0] == "prop_set":  # inst.Prop := x calls the PROPERTY's SET
+            _, obj, setter = res
+            arg = next(iter(setter.vars.values()))
+            out.add(ind, f"{obj}.m_{setter.name}(v_{arg.name}="
+                         f"{self.coerce(code, typ, arg.type)})", origin)
+            return
         if res[0] == "bit":
             _, base, btyp, bit = res
             value = self.coerce(code, typ, BOOL)

@@ -1,0 +1,61 @@
+"""Object-oriented parts of function blocks beyond METHODs: PROPERTYs (a GET and a SET
+accessor, each compiled as a method of the block) and INTERFACEs with IMPLEMENTS."""
+from __future__ import annotations
+
+from .errors import PLCCompileError
+
+ACCESSORS = ("get", "set")
+
+
+def accessor_key(prop: str, accessor: str) -> str:
+    """The method key of a PROPERTY's accessor: 'get__value' for Value.GET (IEC identifiers
+    cannot hold a double underscore, so it never meets a METHOD's name)."""
+    return f"{accessor.lower()}__{prop.lower()}"
+
+
+def split_property_name(compiler, item, unit) -> tuple[str | None, str, str]:
+    """(owner block, property name as written, 'get'/'set') of a PROPERTY unit: a .TcPOU
+    names FB.Prop.Get in its identifier; a .st file writes `PROPERTY Prop.GET : T` after the
+    block's END_FUNCTION_BLOCK."""
+    line = unit.file_line(item.meta.line)
+    ident = (unit.identifier or "").split("/")[0]
+    parts = ident.split(".")
+    if len(parts) >= 3 and parts[-1].lower() in ACCESSORS:
+        return parts[0].lower(), parts[1], parts[-1].lower()
+    name_parts = str(item.name).split(".")
+    if len(name_parts) != 2 or name_parts[1].lower() not in ACCESSORS:
+        raise PLCCompileError(f"PROPERTY {item.name}: write its accessors as "
+                              f"'PROPERTY {name_parts[0]}.GET : type' and "
+                              f"'PROPERTY {name_parts[0]}.SET : type' (or as Get/Set elements "
+                              "of a .TcPOU)", unit.file, line)
+    return compiler._last_fb.get(unit.file), name_parts[0], name_parts[1].lower()
+
+
+def add_property(compiler, item, unit) -> None:
+    """A PROPERTY accessor becomes a METHOD of its block: the GET returns the value assigned
+    to the property's name; the SET takes the assigned value as its input of that name."""
+    from .model import Var
+    line = unit.file_line(item.meta.line)
+    owner, name, accessor = split_property_name(compiler, item, unit)
+    fb = compiler.pous.get(owner) if owner else None
+    if fb is None or fb.kind != "function_block":
+        raise PLCCompileError(f"PROPERTY {name} follows no FUNCTION_BLOCK", unit.file, line)
+    if item.return_type is None:
+        raise PLCCompileError(f"PROPERTY {name} has no type", unit.file, line)
+    if name.lower() in fb.vars:
+        raise PLCCompileError(f"PROPERTY {name}: '{name}' is a variable of {fb.display} "
+                              "already", unit.file, line)
+    key = accessor_key(name, accessor)
+    if key in fb.methods:
+        raise PLCCompileError(f"PROPERTY {name}.{accessor.upper()} is defined twice",
+                              unit.file, line)
+    compiler._add_pou(item, unit, owner=owner, kind="method", name=key)
+    pou = fb.methods[key]
+    pou.display = f"{name}.{accessor.upper()}"
+    pou.prop = name.lower()
+    if accessor == "set":  # the value assigned: an input named as the property
+        pou.vars = {name.lower(): Var(name.lower(), name, pou.return_type, None, "input", None,
+                                      line), **pou.vars}
+        pou.return_type = None
+        pou.prop = None
+    fb.properties[name.lower()] = name
