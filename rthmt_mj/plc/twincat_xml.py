@@ -127,17 +127,41 @@ def _pou_xml(part: Part) -> str:
             "    <Implementation>",
             f"      <ST>{_cdata(part.implementation or '')}</ST>",
             "    </Implementation>"]
+    props: dict[str, list[Part]] = {}
     for child in part.children:
-        tag = "Method" if child.kind == "method" else "Property"
-        rows += [f'    <{tag} Name={quoteattr(child.name)} '
-                 f'Id="{_guid(tag, part.name, child.name)}">',
+        if child.kind == "property":  # Value.GET, Value.SET: one <Property> with Get/Set
+            props.setdefault(child.name.split(".")[0], []).append(child)
+            continue
+        rows += [f'    <Method Name={quoteattr(child.name)} '
+                 f'Id="{_guid("Method", part.name, child.name)}">',
                  f"      <Declaration>{_cdata(child.declaration)}</Declaration>",
                  "      <Implementation>",
                  f"        <ST>{_cdata(child.implementation or '')}</ST>",
                  "      </Implementation>",
-                 f"    </{tag}>"]
+                 "    </Method>"]
+    for name, accessors in props.items():
+        rows += _property_xml(part.name, name, accessors)
     rows += ["  </POU>", "</TcPlcObject>", ""]
     return "\n".join(rows)
+
+
+def _property_xml(fb: str, name: str, accessors: list[Part]) -> list[str]:
+    """A PROPERTY as TwinCAT stores it: its header `PROPERTY Name : type` as the Declaration,
+    then a <Get> and/or <Set> with their own variable blocks and implementation."""
+    first, _, _ = accessors[0].declaration.partition("\n")
+    header = re.sub(r"(?i)(PROPERTY\s+(?:\w+\s+)?\w+)\.(GET|SET)\b", r"\1", first.strip())
+    rows = [f'    <Property Name={quoteattr(name)} Id="{_guid("Property", fb, name)}">',
+            f"      <Declaration>{_cdata(header + chr(10))}</Declaration>"]
+    for acc in accessors:
+        tag = acc.name.split(".")[-1].capitalize()
+        rest = acc.declaration.partition("\n")[2]
+        rows += [f'      <{tag} Name="{tag}" Id="{_guid(tag, fb, name)}">',
+                 f"        <Declaration>{_cdata(rest)}</Declaration>",
+                 "        <Implementation>",
+                 f"          <ST>{_cdata(acc.implementation or '')}</ST>",
+                 "        </Implementation>",
+                 f"      </{tag}>"]
+    return rows + ["    </Property>"]
 
 
 def _decl_xml(tag: str, part: Part) -> str:

@@ -1,0 +1,143 @@
+"""Issue 15 item 6: PROPERTYs (GET/SET) and INTERFACEs with IMPLEMENTS, as TwinCAT runs them."""
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from rthmt_mj.plc.errors import PLCCompileError
+from rthmt_mj.plc.runtime import PLC
+from rthmt_mj.plc.twincat_xml import export_project
+
+FB_PROP = """FUNCTION_BLOCK FB_Tank
+VAR
+    level_mm : INT;
+    count : INT;
+END_VAR
+level_mm := level_mm + 1;
+END_FUNCTION_BLOCK
+
+PROPERTY Level.GET : INT
+VAR
+    half : INT;
+END_VAR
+half := level_mm / 2;
+Level := half * 2 + 1;
+END_PROPERTY
+
+PROPERTY Level.SET : INT
+level_mm := Level;
+count := count + 1;
+END_PROPERTY
+
+PROPERTY Sets.GET : INT
+Sets := THIS^.count;
+END_PROPERTY
+"""
+MAIN_PROP = """PROGRAM MAIN
+VAR
+    t : FB_Tank;
+    before : INT;
+    after : INT;
+    nSets : INT;
+END_VAR
+t.Level := 10;
+before := t.Level;
+t();
+after := t.Level;
+nSets := t.Sets;
+END_PROGRAM
+"""
+
+
+def _files(tmp_path, **texts):
+    out = []
+    for name, text in texts.items():
+        (tmp_path / f"{name}.st").write_text(text)
+        out.append(tmp_path / f"{name}.st")
+    return out
+
+
+def _run(sources, scans=1, program="MAIN"):
+    plc = PLC.from_files(sources, [program])
+    for _ in range(scans):
+        plc.scan()
+    return plc
+
+
+def test_property_get_and_set_run_their_bodies(tmp_path):
+    plc = _run(_files(tmp_path, FB_Tank=FB_PROP, MAIN=MAIN_PROP), scans=2)
+    # SET stores 10; GET computes (10/2)*2+1 = 11; the body adds 1: (11/2)*2+1 = 11
+    assert plc.read("MAIN.before") == 11 and plc.read("MAIN.after") == 11
+    assert plc.read("MAIN.nSets") == 2  # one SET a scan, read through THIS^ in a GET
+    assert plc.read("MAIN.t.level_mm") == 11
+
+
+def test_property_inside_its_block_and_inherited(tmp_path):
+    fb = FB_PROP + """
+FUNCTION_BLOCK FB_Big EXTENDS FB_Tank
+VAR_OUTPUT
+    seen : INT;
+END_VAR
+Level := 100;
+seen := Level;
+END_FUNCTION_BLOCK
+"""
+    main = """PROGRAM MAIN
+VAR
+    b : FB_Big;
+    r : INT;
+END_VAR
+b();
+r := b.Level;
+END_PROGRAM
+"""
+    plc = _run(_files(tmp_path, FB=fb, MAIN=main))
+    assert plc.read("MAIN.b.seen") == 101 and plc.read("MAIN.r") == 101
+
+
+def test_property_round_trip_through_a_twincat_project(tmp_path):
+    sources = _files(tmp_path, FB_Tank=FB_PROP, MAIN=MAIN_PROP)
+    export_project(sources, tmp_path / "proj")
+    pou = ET.parse(tmp_path / "proj" / "POUs" / "FB_Tank.TcPOU").getroot().find("POU")
+    props = {p.get("Name"): p for p in pou.findall("Property")}
+    assert set(props) == {"Level", "Sets"}
+    assert props["Level"].find("Declaration").text.strip() == "PROPERTY Level : INT"
+    assert props["Level"].find("Get/Implementation/ST").text.startswith("half := level_mm / 2;")
+    assert props["Level"].find("Set/Implementation/ST").text.startswith("level_mm := Level;")
+    assert props["Sets"].find("Set") is None
+    a = _run(sources, scans=3)
+    b = _run([tmp_path / "proj" / "RigPLC.plcproj"], scans=3)
+    for name in ("MAIN.before", "MAIN.after", "MAIN.nSets", "MAIN.t.level_mm"):
+        assert a.read(name) == b.read(name)
+    assert sorted(a.project.source.splitlines()) == sorted(b.project.source.splitlines())
+
+
+@pytest.mark.parametrize("main_body, needle", [
+    ("t.Sets := 3;", "PROPERTY 't.Sets' of FB_Tank has no SET"),
+    ("before := t.Nope;", "'FB_Tank' has no member 'Nope'"),
+    ("before := t.Level.x;", "selected from a value that has no members"),
+])
+def test_property_misuse_is_refused(tmp_path, main_body, needle):
+    main = MAIN_PROP.replace("t.Level := 10;", main_body)
+    with pytest.raises(PLCCompileError) as info:
+        PLC.from_files(_files(tmp_path, FB_Tank=FB_PROP, MAIN=main), ["MAIN"])
+    first = str(info.value).split("\n")
+    assert needle in first[0] and "MAIN.st:" in first[0]
+    assert "^" in str(info.value)  # the caret under the column
+
+
+def test_a_property_without_get_is_refused_on_read(tmp_path):
+    fb = FB_PROP.replace("PROPERTY Sets.GET : INT\nSets := THIS^.count;\nEND_PROPERTY\n",
+                         "PROPERTY Sets.SET : INT\ncount := Sets;\nEND_PROPERTY\n")
+    with pytest.raises(PLCCompileError, match="PROPERTY 't.Sets' of FB_Tank has no GET"):
+        PLC.from_files(_files(tmp_path, FB_Tank=fb, MAIN=MAIN_PROP), ["MAIN"])
+
+
+@pytest.mark.parametrize("decl, needle", [
+    ("PROPERTY Level : INT", "write its accessors as 'PROPERTY Level.GET : type'"),
+    ("PROPERTY level_mm.GET : INT", "'level_mm' is a variable of FB_Tank already"),
+    ("PROPERTY Sets.GET : INT", "PROPERTY Sets.GET is defined twice"),
+])
+def test_property_declaration_errors(tmp_path, decl, needle):
+    fb = FB_PROP + f"\n{decl}\nlevel_mm := 1;\nEND_PROPERTY\n"
+    with pytest.raises(PLCCompileError, match=needle):
+        PLC.from_files(_files(tmp_path, FB_Tank=fb, MAIN=MAIN_PROP), ["MAIN"])
