@@ -38,6 +38,8 @@ class CodeGen:
         for pou in self.pous.values():
             if pou.kind == "function":
                 self._gen_function(out, pou)
+            elif pou.kind == "interface":
+                continue  # signatures only: an interface variable holds a block instance
             else:
                 self._gen_class(out, pou)
         out.add(0, "G = Globals()")  # after the classes its members may be instances of
@@ -51,7 +53,8 @@ class CodeGen:
             self._check_type(typ.elem, file, line)
         elif isinstance(typ, FBT):
             if typ.name.upper() not in stdlib.STANDARD_FBS and (
-                    typ.name not in self.pous or self.pous[typ.name].kind not in ("function_block", "struct")):
+                    typ.name not in self.pous or self.pous[typ.name].kind not in ("function_block", "struct",
+                                                                    "interface")):
                 raise PLCCompileError(f"unknown type '{typ}'", file, line)
 
     def _gen_class(self, out: _Lines, pou: POU) -> None:

@@ -55,6 +55,8 @@ class Compiler:
                 self._add_method(item, unit)
             elif isinstance(item, T.Property):
                 oop.add_property(self, item, unit)
+            elif isinstance(item, T.Interface):
+                oop.add_interface(self, item, unit)
             elif isinstance(item, T.Action):
                 raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
                                       unit.file, unit.file_line(item.meta.line))
@@ -74,6 +76,7 @@ class Compiler:
             target.body = list(unit.item.statements)
             target.body_unit = unit
         self._resolve_inheritance()
+        oop.check_implements(self)
 
     def _resolve_inheritance(self) -> None:
         """EXTENDS: a derived block has its base's variables (first) and methods (its own
@@ -187,7 +190,7 @@ class Compiler:
         ident = (unit.identifier or "").split("/")[0]
         owner = ident.split(".")[0].lower() if "." in ident else self._last_fb.get(unit.file)
         if owner is None or owner not in self.pous or \
-                self.pous[owner].kind != "function_block":
+                self.pous[owner].kind not in ("function_block", "interface"):
             raise PLCCompileError(f"METHOD {item.name} follows no FUNCTION_BLOCK", unit.file,
                                   line)
         if item.access is not None and "abstract" in str(item.access).lower():
@@ -199,9 +202,6 @@ class Compiler:
         kind = kind or {T.Program: "program", T.FunctionBlock: "function_block",
                         T.Function: "function", T.Method: "method"}[type(item)]
         line = unit.file_line(item.meta.line)
-        if kind == "function_block" and item.implements:
-            raise PLCCompileError("FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
-                                  unit.file, line)
         name = name or _lower(item.name)
         fb = self.pous[owner] if owner else None
         if (name in fb.methods) if fb else (name in self.pous):
@@ -209,6 +209,8 @@ class Compiler:
         pou = POU(kind, name, str(item.name), unit.file, unit, item, owner=owner)
         if kind == "function_block" and item.extends:
             pou.extends = str(item.extends.interfaces[0]).lower()
+        if kind == "function_block" and item.implements:
+            pou.implements = [str(i).lower() for i in item.implements.interfaces]
         sections = {T.VariableDeclarations: "var", T.InputDeclarations: "input",
                     T.OutputDeclarations: "output", T.InputOutputDeclarations: "in_out",
                     T.TemporaryVariableDeclarations: "temp", T.StaticDeclarations: "stat",

@@ -7,7 +7,7 @@ import re
 
 import blark.transform as T
 
-from . import checks
+from . import checks, oop
 from .calls import Calls
 from .model import BOOL, LREAL, REAL, TIME, ArrayT, FBT, PtrT, RefT, _int_literal
 from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary, to_real32, wrap_signed, wrap_unsigned
@@ -266,6 +266,9 @@ class Expressions(Calls):
     def coerce(self, code: str, src, dst, explicit: bool = False, node=None) -> str:
         node = node if node is not None else getattr(self, "cur_node", None)
         if isinstance(dst, (ArrayT, FBT, PtrT, RefT)) or dst is None:
+            if isinstance(dst, FBT) and isinstance(src, FBT) and src != dst and \
+                    oop.is_interface(self.c, dst) and oop.implements(self.c, src.name, dst.name):
+                return code  # an interface variable holds (a reference to) the instance
             if src != dst:
                 raise self.error(f"cannot assign {src} to {dst}", node)
             return code

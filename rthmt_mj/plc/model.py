@@ -75,6 +75,7 @@ class POU:
     owner: str | None = None  # a METHOD's function block
     extends: str | None = None  # a FUNCTION_BLOCK's base block (lowercase)
     properties: dict = field(default_factory=dict)  # PROPERTY key -> name as written
+    implements: list = field(default_factory=list)  # a FUNCTION_BLOCK's INTERFACEs
     prop: str | None = None  # a PROPERTY GET: the property's name (its result variable)
 
 

@@ -38,7 +38,7 @@ def add_property(compiler, item, unit) -> None:
     line = unit.file_line(item.meta.line)
     owner, name, accessor = split_property_name(compiler, item, unit)
     fb = compiler.pous.get(owner) if owner else None
-    if fb is None or fb.kind != "function_block":
+    if fb is None or fb.kind not in ("function_block", "interface"):
         raise PLCCompileError(f"PROPERTY {name} follows no FUNCTION_BLOCK", unit.file, line)
     if item.return_type is None:
         raise PLCCompileError(f"PROPERTY {name} has no type", unit.file, line)
@@ -59,3 +59,66 @@ def add_property(compiler, item, unit) -> None:
         pou.return_type = None
         pou.prop = None
     fb.properties[name.lower()] = name
+
+
+def add_interface(compiler, item, unit) -> None:
+    """An INTERFACE: a POU of kind 'interface' whose METHODs and PROPERTYs (written after
+    END_INTERFACE in a .st file, as blark writes them) are signatures only."""
+    from .model import POU
+    line = unit.file_line(item.meta.line)
+    name = str(item.name)
+    key = name.lower()
+    if key in compiler.pous or key in compiler.types:
+        raise PLCCompileError(f"POU '{name}' is defined twice", unit.file, line)
+    if item.extends is not None:
+        raise PLCCompileError("INTERFACE EXTENDS is not supported", unit.file, line)
+    if item.declarations:
+        raise PLCCompileError("an INTERFACE declares METHODs and PROPERTYs only, not variables",
+                              unit.file, line)
+    compiler.pous[key] = POU("interface", key, name, unit.file, unit, item)
+    compiler._last_fb[unit.file] = key
+
+
+def is_interface(compiler, typ) -> bool:
+    pou = compiler.pous.get(getattr(typ, "name", None))
+    return pou is not None and pou.kind == "interface"
+
+
+def implements(compiler, fb_name: str, itf: str) -> bool:
+    """Whether the block (or a base it EXTENDS) IMPLEMENTS the interface."""
+    pou = compiler.pous.get(fb_name)
+    while pou is not None:
+        if itf in pou.implements:
+            return True
+        pou = compiler.pous.get(pou.extends) if pou.extends else None
+    return False
+
+
+def _signature(m) -> tuple:
+    return (tuple(str(v.type) for v in m.vars.values() if v.section == "input"),
+            str(m.return_type))
+
+
+def check_implements(compiler) -> None:
+    """Every METHOD and PROPERTY accessor of each INTERFACE a block IMPLEMENTS is in the block
+    (its own or its base's), with the same inputs and result type, as TwinCAT requires."""
+    for fb in compiler.pous.values():
+        if fb.kind != "function_block":
+            continue
+        line = fb.unit.file_line(fb.decl.meta.line)
+        for key in fb.implements:
+            itf = compiler.pous.get(key)
+            if itf is None or itf.kind != "interface":
+                raise PLCCompileError(f"FUNCTION_BLOCK {fb.display} implements '{key}', which "
+                                      "is not an INTERFACE", fb.file, line)
+            for mkey, sig in itf.methods.items():
+                what = f"PROPERTY {sig.display}" if "__" in mkey else f"METHOD {sig.display}"
+                own = fb.methods.get(mkey)
+                if own is None:
+                    raise PLCCompileError(f"FUNCTION_BLOCK {fb.display} does not implement "
+                                          f"{what} of INTERFACE {itf.display}", fb.file, line)
+                if _signature(own) != _signature(sig):
+                    raise PLCCompileError(f"{what} of FUNCTION_BLOCK {fb.display} differs from "
+                                          f"its declaration in INTERFACE {itf.display} (inputs "
+                                          "and result type must be the same)", own.file,
+                                          own.unit.file_line(own.decl.meta.line))

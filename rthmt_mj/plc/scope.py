@@ -55,6 +55,8 @@ class Scope(Expressions, Statements):
         if isinstance(typ, FBT):
             if typ.name.upper() in stdlib.STANDARD_FBS:
                 return f"STD.FB_{typ.name.upper()}()"
+            if self.c.pous.get(typ.name) is not None and self.c.pous[typ.name].kind == "interface":
+                return "None"  # an interface variable: null until a block instance is assigned
             return f"PB_{typ.name}()"
         raise self.error(f"no default for {typ}")
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import blark.transform as T
 
-from . import stdlib
+from . import oop, stdlib
 import re
 
 from .model import BOOL, FBT, ArrayT, RefT, _Lines, _lower
@@ -59,7 +59,8 @@ class Statements:
         if _PLAIN.fullmatch(tcode):
             raise self.error("cannot assign to a constant", target)
         value = self.coerce(code, typ, ttype)
-        if isinstance(ttype, (FBT, ArrayT)):  # a copy of the whole structure, as TwinCAT's
+        # a copy of the whole structure, as TwinCAT's (an interface variable: a reference)
+        if isinstance(ttype, (FBT, ArrayT)) and not oop.is_interface(self.c, ttype):  # as TwinCAT's
             value = f"STD.clone({value})"    # memory copy
         out.add(ind, f"{tcode} = {value}", origin)
 
