@@ -141,3 +141,137 @@ def test_property_declaration_errors(tmp_path, decl, needle):
     fb = FB_PROP + f"\n{decl}\nlevel_mm := 1;\nEND_PROPERTY\n"
     with pytest.raises(PLCCompileError, match=needle):
         PLC.from_files(_files(tmp_path, FB_Tank=fb, MAIN=MAIN_PROP), ["MAIN"])
+
+
+ITF = """INTERFACE I_Sensor
+END_INTERFACE
+
+METHOD Read : INT
+VAR_INPUT
+    k : INT;
+END_VAR
+END_METHOD
+
+PROPERTY Ok.GET : BOOL
+END_PROPERTY
+
+FUNCTION_BLOCK FB_S IMPLEMENTS I_Sensor
+VAR
+    n : INT;
+END_VAR
+n := n + 1;
+END_FUNCTION_BLOCK
+
+METHOD Read : INT
+VAR_INPUT
+    k : INT;
+END_VAR
+Read := n * k;
+END_METHOD
+
+PROPERTY Ok.GET : BOOL
+Ok := n > 1;
+END_PROPERTY
+
+FUNCTION_BLOCK FB_T IMPLEMENTS I_Sensor
+END_FUNCTION_BLOCK
+
+METHOD Read : INT
+VAR_INPUT
+    k : INT;
+END_VAR
+Read := -k;
+END_METHOD
+
+PROPERTY Ok.GET : BOOL
+Ok := TRUE;
+END_PROPERTY
+
+FUNCTION_BLOCK FB_U EXTENDS FB_T
+END_FUNCTION_BLOCK
+
+METHOD Read : INT
+VAR_INPUT
+    k : INT;
+END_VAR
+Read := 100 + k;
+END_METHOD
+"""
+MAIN_ITF = """PROGRAM MAIN
+VAR
+    s : FB_S;
+    t : FB_T;
+    u : FB_U;
+    itf : I_Sensor;
+    r1 : INT;
+    r2 : INT;
+    r3 : INT;
+    b1 : BOOL;
+    b2 : BOOL;
+END_VAR
+s();
+itf := s;
+r1 := itf.Read(3);
+b1 := itf.Ok;
+itf := t;
+r2 := itf.Read(3);
+itf := u;
+r3 := itf.Read(k := 3);
+b2 := itf.Ok;
+END_PROGRAM
+"""
+
+
+def test_an_interface_variable_calls_the_instance_it_holds(tmp_path):
+    plc = _run(_files(tmp_path, ITF=ITF, MAIN=MAIN_ITF), scans=2)
+    assert plc.read("MAIN.r1") == 6  # FB_S after 2 calls: n = 2, 2 * 3
+    assert plc.read("MAIN.b1") is True
+    assert plc.read("MAIN.r2") == -3  # FB_T's Read
+    assert plc.read("MAIN.r3") == 103 and plc.read("MAIN.b2") is True  # FB_U overrides Read
+    # the interface holds a reference, not a copy: a later call of s shows through it
+    main = MAIN_ITF.replace("b2 : BOOL;", "b2 : BOOL;\n    r4 : INT;").replace(
+        "itf := t;", "s();\nr4 := itf.Read(1);\nitf := t;")
+    plc = _run(_files(tmp_path, ITF=ITF, MAIN=main))
+    assert plc.read("MAIN.r4") == 2  # s called twice in this scan (a copy would give 1)
+
+
+@pytest.mark.parametrize("change, needle, where", [
+    (("Read : INT\nVAR_INPUT\n    k : INT;\nEND_VAR\nRead := -k;",
+      "Rd : INT\nVAR_INPUT\n    k : INT;\nEND_VAR\nRd := -k;"),
+     "FUNCTION_BLOCK FB_T does not implement METHOD Read of INTERFACE I_Sensor", "ITF.st:31:32:"),
+    (("PROPERTY Ok.GET : BOOL\nOk := TRUE;", "PROPERTY Okay.GET : BOOL\nOkay := TRUE;"),
+     "FUNCTION_BLOCK FB_T does not implement PROPERTY Ok.GET of INTERFACE I_Sensor",
+     "ITF.st:31:32:"),
+    (("Read : INT\nVAR_INPUT\n    k : INT;\nEND_VAR\nRead := -k;",
+      "Read : INT\nVAR_INPUT\n    k : LREAL;\nEND_VAR\nRead := 1;"),
+     "METHOD Read of FUNCTION_BLOCK FB_T differs from its declaration in INTERFACE I_Sensor",
+     "ITF.st:34:1:"),
+    (("FB_T IMPLEMENTS I_Sensor", "FB_T IMPLEMENTS FB_S"),
+     "FUNCTION_BLOCK FB_T implements 'FB_S', which is not an INTERFACE", "ITF.st:31:32:"),
+])
+def test_a_missing_or_different_implementation_is_a_compile_error(tmp_path, change, needle,
+                                                                   where):
+    itf = ITF.replace(*change)
+    with pytest.raises(PLCCompileError) as info:
+        PLC.from_files(_files(tmp_path, ITF=itf, MAIN=MAIN_ITF), ["MAIN"])
+    text = str(info.value)
+    assert needle in text.split("\n")[0] and where in text.split("\n")[0]
+    assert "^" in text
+
+
+@pytest.mark.parametrize("main_change, needle", [
+    (("itf := s;", "itf := 5;"), "cannot assign an integer literal to I_Sensor"),
+    (("s : FB_S;", "s : TON;"), "cannot assign TON to I_Sensor"),
+    (("r1 := itf.Read(3);", "r1 := itf.n;"), "'I_Sensor' has no member 'n'"),
+])
+def test_interface_misuse_is_refused(tmp_path, main_change, needle):
+    main = MAIN_ITF.replace(*main_change)
+    with pytest.raises(PLCCompileError) as info:
+        PLC.from_files(_files(tmp_path, ITF=ITF, MAIN=main), ["MAIN"])
+    assert needle in str(info.value).split("\n")[0] and "MAIN.st:" in str(info.value)
+
+
+def test_a_null_interface_call_stops_the_plc(tmp_path):
+    main = MAIN_ITF.replace("itf := s;\n", "")
+    plc = _run(_files(tmp_path, ITF=ITF, MAIN=main))
+    assert plc.stopped

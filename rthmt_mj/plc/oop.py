@@ -99,6 +99,14 @@ def _signature(m) -> tuple:
             str(m.return_type))
 
 
+def _column(file: str, line: int | None, word: str) -> int:
+    """The column of ``word`` on the source line (1 if not found): where the caret points."""
+    import linecache
+    text = linecache.getline(file, line or 0).lower()
+    at = text.find(word.lower())
+    return at + 1 if at >= 0 else 1
+
+
 def check_implements(compiler) -> None:
     """Every METHOD and PROPERTY accessor of each INTERFACE a block IMPLEMENTS is in the block
     (its own or its base's), with the same inputs and result type, as TwinCAT requires."""
@@ -108,17 +116,19 @@ def check_implements(compiler) -> None:
         line = fb.unit.file_line(fb.decl.meta.line)
         for key in fb.implements:
             itf = compiler.pous.get(key)
+            col = _column(fb.file, line, key)
             if itf is None or itf.kind != "interface":
-                raise PLCCompileError(f"FUNCTION_BLOCK {fb.display} implements '{key}', which "
-                                      "is not an INTERFACE", fb.file, line)
+                shown = itf.display if itf is not None else key
+                raise PLCCompileError(f"FUNCTION_BLOCK {fb.display} implements '{shown}', which "
+                                      "is not an INTERFACE", fb.file, line, col)
             for mkey, sig in itf.methods.items():
                 what = f"PROPERTY {sig.display}" if "__" in mkey else f"METHOD {sig.display}"
                 own = fb.methods.get(mkey)
                 if own is None:
                     raise PLCCompileError(f"FUNCTION_BLOCK {fb.display} does not implement "
-                                          f"{what} of INTERFACE {itf.display}", fb.file, line)
+                                          f"{what} of INTERFACE {itf.display}", fb.file, line, col)
                 if _signature(own) != _signature(sig):
                     raise PLCCompileError(f"{what} of FUNCTION_BLOCK {fb.display} differs from "
                                           f"its declaration in INTERFACE {itf.display} (inputs "
                                           "and result type must be the same)", own.file,
-                                          own.unit.file_line(own.decl.meta.line))
+                                          own.unit.file_line(own.decl.meta.line), 1)

@@ -59,9 +59,10 @@ class Statements:
         if _PLAIN.fullmatch(tcode):
             raise self.error("cannot assign to a constant", target)
         value = self.coerce(code, typ, ttype)
-        # a copy of the whole structure, as TwinCAT's (an interface variable: a reference)
-        if isinstance(ttype, (FBT, ArrayT)) and not oop.is_interface(self.c, ttype):  # as TwinCAT's
-            value = f"STD.clone({value})"    # memory copy
+        # a copy of the whole structure, as TwinCAT's memory copy (an interface variable
+        # holds a reference to the instance instead)
+        if isinstance(ttype, (FBT, ArrayT)) and not oop.is_interface(self.c, ttype):
+            value = f"STD.clone({value})"
         out.add(ind, f"{tcode} = {value}", origin)
 
     def condition(self, node) -> str:
