@@ -275,3 +275,35 @@ def test_a_null_interface_call_stops_the_plc(tmp_path):
     main = MAIN_ITF.replace("itf := s;\n", "")
     plc = _run(_files(tmp_path, ITF=ITF, MAIN=main))
     assert plc.stopped
+
+
+def test_an_interface_as_an_input_of_another_block(tmp_path):
+    user = """FUNCTION_BLOCK FB_User
+VAR_INPUT
+    src : I_Sensor;
+END_VAR
+VAR_OUTPUT
+    y : INT;
+END_VAR
+y := src.Read(2);
+END_FUNCTION_BLOCK
+
+PROGRAM P2
+VAR
+    s : FB_S;
+    u : FB_User;
+    r : INT;
+END_VAR
+s();
+u(src := s);
+r := u.y;
+END_PROGRAM
+"""
+    plc = _run(_files(tmp_path, ITF=ITF, USER=user), scans=3, program="P2")
+    assert plc.read("P2.r") == 6  # n = 3 after three scans, times 2
+
+
+def test_interface_comparisons_are_refused(tmp_path):
+    main = MAIN_ITF.replace("b1 := itf.Ok;", "b1 := itf = 0;")
+    with pytest.raises(PLCCompileError, match="cannot compare I_Sensor with an integer literal"):
+        PLC.from_files(_files(tmp_path, ITF=ITF, MAIN=main), ["MAIN"])
