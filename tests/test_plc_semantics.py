@@ -209,7 +209,7 @@ def test_syntax_errors_give_file_line_column(tmp_path, src, needle):
 
 @pytest.mark.parametrize("src, needle", [
     ("FUNCTION_BLOCK B EXTENDS A\nEND_FUNCTION_BLOCK\n", "FUNCTION_BLOCK B extends 'A', which is not a function block"),
-    ("FUNCTION_BLOCK B IMPLEMENTS I_X\nEND_FUNCTION_BLOCK\n", "IMPLEMENTS (interfaces) is not supported"),
+    ("FUNCTION_BLOCK B IMPLEMENTS I_X\nEND_FUNCTION_BLOCK\n", "implements 'I_X', which is not an INTERFACE"),
     ("PROGRAM T\nVAR\n p : POINTER TO POINTER TO INT;\nEND_VAR\nEND_PROGRAM\n",
      "pointers to pointers"),
     ("PROGRAM T\nVAR\n x : INT;\nEND_VAR\nx := y;\nEND_PROGRAM\n", "unknown name 'y'"),

@@ -118,7 +118,8 @@ def check_implements(compiler) -> None:
             itf = compiler.pous.get(key)
             col = _column(fb.file, line, key)
             if itf is None or itf.kind != "interface":
-                shown = itf.display if itf is not None else key
+                shown = itf.display if itf is not None else next(
+                    (str(i) for i in fb.decl.implements.interfaces if str(i).lower() == key), key)
                 raise PLCCompileError(f"FUNCTION_BLOCK {fb.display} implements '{shown}', which "
                                       "is not an INTERFACE", fb.file, line, col)
             for mkey, sig in itf.methods.items():
