@@ -307,3 +307,58 @@ def test_interface_comparisons_are_refused(tmp_path):
     main = MAIN_ITF.replace("b1 := itf.Ok;", "b1 := itf = 0;")
     with pytest.raises(PLCCompileError, match="cannot compare I_Sensor with an integer literal"):
         PLC.from_files(_files(tmp_path, ITF=ITF, MAIN=main), ["MAIN"])
+
+
+FB_ACT = """FUNCTION_BLOCK FB_Count
+VAR_OUTPUT
+    n : INT;
+END_VAR
+Bump();
+END_FUNCTION_BLOCK
+
+ACTION Bump:
+n := n + 1;
+END_ACTION
+
+ACTION Reset:
+n := 0;
+END_ACTION
+"""
+MAIN_ACT = """PROGRAM MAIN
+VAR
+    c : FB_Count;
+    seen : INT;
+END_VAR
+c();
+c.Bump();
+seen := c.n;
+IF c.n >= 5 THEN
+    c.Reset();
+END_IF
+END_PROGRAM
+"""
+
+
+def test_actions_of_a_block_in_st_and_through_a_twincat_project(tmp_path):
+    sources = _files(tmp_path, FB_Count=FB_ACT, MAIN=MAIN_ACT)
+    export_project(sources, tmp_path / "proj")
+    pou = ET.parse(tmp_path / "proj" / "POUs" / "FB_Count.TcPOU").getroot().find("POU")
+    assert [a.get("Name") for a in pou.findall("Action")] == ["Bump", "Reset"]
+    assert pou.find("Action/Implementation/ST").text.strip() == "n := n + 1;"
+    for src in (sources, [tmp_path / "proj" / "RigPLC.plcproj"]):
+        plc = PLC.from_files(src, ["MAIN"])
+        seen = []
+        for _ in range(4):
+            plc.scan()
+            seen.append(plc.read("MAIN.seen"))
+        assert seen == [2, 4, 6, 2]  # two Bumps a scan (body and MAIN); Reset at 6
+
+
+@pytest.mark.parametrize("extra, needle", [
+    ("PROGRAM P\nEND_PROGRAM\nACTION A:\nEND_ACTION\n",
+     "ACTION A belongs to PROGRAM P: only ACTIONs of function blocks are supported"),
+    ("ACTION n:\nEND_ACTION\n", "ACTION n: 'n' is defined in FB_Count already"),
+])
+def test_action_refusals(tmp_path, extra, needle):
+    with pytest.raises(PLCCompileError, match=needle):
+        PLC.from_files(_files(tmp_path, FB_Count=FB_ACT + extra, MAIN=MAIN_ACT), ["MAIN"])

@@ -31,6 +31,7 @@ class Compiler:
         self.enums: dict[str, tuple] = {}  # ENUM name -> (base type, {value: int})
         self.enum_display: dict[tuple, str] = {}
         self._last_fb: dict[str, str] = {}  # file -> its last FUNCTION_BLOCK (for METHODs)
+        self._last_pou: dict[str, str] = {}  # file -> its last POU (for ACTIONs)
         self._tmp = 0
 
     # ------------------------------------------------------------------ collection
@@ -57,9 +58,9 @@ class Compiler:
                 oop.add_property(self, item, unit)
             elif isinstance(item, T.Interface):
                 oop.add_interface(self, item, unit)
-            elif isinstance(item, T.Action):
-                raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
-                                      unit.file, unit.file_line(item.meta.line))
+            elif isinstance(item, T.Action):  # in a .st file: of the block before it
+                oop.add_action(self, str(item.name), self._last_pou.get(unit.file), item.body,
+                               item, unit, unit.file_line(item.meta.line))
             else:
                 raise PLCCompileError(f"{type(item).__name__} is not supported",
                                       unit.file, unit.file_line(getattr(item.meta, "line", None)))
@@ -71,6 +72,12 @@ class Compiler:
                 if method.count(".") == 1 and method.split(".")[1] in oop.ACCESSORS:
                     method = oop.accessor_key(*method.split("."))  # FB.Prop.Get
                 target = self.pous[fb].methods.get(method) if fb in self.pous else None
+                if target is None and "/" not in (unit.identifier or "") and fb in self.pous:
+                    # an <Action> of a .TcPOU: an implementation only, named FB.Action
+                    name = unit.identifier.split(".", 1)[1]
+                    oop.add_action(self, name, fb, unit.item, unit.item, unit, unit.file_line(
+                        getattr(unit.item.meta, "line", None)))
+                    continue
             if target is None:
                 raise PLCCompileError("implementation without a declaration", unit.file)
             target.body = list(unit.item.statements)
@@ -245,6 +252,7 @@ class Compiler:
             return
         if kind == "function_block":
             self._last_fb[unit.file] = name
+        self._last_pou[unit.file] = name
         self.pous[name] = pou
 
     def _declare(self, decl, section: str, unit: Unit) -> list[Var]:

@@ -133,3 +133,23 @@ def check_implements(compiler) -> None:
                                           f"its declaration in INTERFACE {itf.display} (inputs "
                                           "and result type must be the same)", own.file,
                                           own.unit.file_line(own.decl.meta.line), 1)
+
+
+def add_action(compiler, name: str, owner: str | None, body, decl, unit, line) -> None:
+    """An ACTION of a function block: a METHOD without variables or result (it works on the
+    block's own variables), called `inst.A()` or `A()` inside the block. In a .st file it
+    follows END_FUNCTION_BLOCK; in a .TcPOU it is an <Action> child (only an implementation)."""
+    from .model import POU
+    fb = compiler.pous.get(owner) if owner else None
+    if fb is None or fb.kind != "function_block":
+        what = f"{fb.kind.upper()} {fb.display}" if fb is not None else "no FUNCTION_BLOCK"
+        raise PLCCompileError(f"ACTION {name} belongs to {what}: only ACTIONs of function "
+                              "blocks are supported", unit.file, line)
+    key = name.lower()
+    if key in fb.methods or key in fb.vars:
+        raise PLCCompileError(f"ACTION {name}: '{name}' is defined in {fb.display} already",
+                              unit.file, line)
+    pou = POU("method", key, name, unit.file, unit, decl, owner=owner)
+    pou.body = list(body.statements) if body is not None else []
+    pou.body_unit = unit
+    fb.methods[key] = pou

@@ -89,11 +89,11 @@ def _parts_of(path: Path) -> list[Part]:
                 name = str(getattr(decl, "name", None) or path.stem)
                 parts.append(Part("dut", name, text.strip("\n") + "\n", source=str(path)))
             elif isinstance(item, (T.Program, T.FunctionBlock, T.Function, T.Method,
-                                   T.Property)):
+                                   T.Property, T.Action)):
                 kind = {T.Program: "program", T.FunctionBlock: "function_block",
                         T.Function: "function", T.Method: "method",
-                        T.Property: "property"}[type(item)]
-                blocks = [b for b in item.declarations]
+                        T.Property: "property", T.Action: "action"}[type(item)]
+                blocks = list(getattr(item, "declarations", ()))
                 if blocks:
                     decl_end = max(b.meta.end_pos for b in blocks) - offset
                 else:  # no VAR block: the header line
@@ -104,7 +104,7 @@ def _parts_of(path: Path) -> list[Part]:
                         decl_end = src.find("\n", start) + 1 - offset
                 decl, impl = _split_pou(text, decl_end)
                 part = Part(kind, str(item.name), decl, impl, source=str(path))
-                if kind in ("method", "property"):
+                if kind in ("method", "property", "action"):
                     owner = next((p for p in reversed(parts) if p.kind == "function_block"),
                                  None)
                     if owner is None:
@@ -131,6 +131,14 @@ def _pou_xml(part: Part) -> str:
     for child in part.children:
         if child.kind == "property":  # Value.GET, Value.SET: one <Property> with Get/Set
             props.setdefault(child.name.split(".")[0], []).append(child)
+            continue
+        if child.kind == "action":  # an implementation only
+            rows += [f'    <Action Name={quoteattr(child.name)} '
+                     f'Id="{_guid("Action", part.name, child.name)}">',
+                     "      <Implementation>",
+                     f"        <ST>{_cdata(child.implementation or '')}</ST>",
+                     "      </Implementation>",
+                     "    </Action>"]
             continue
         rows += [f'    <Method Name={quoteattr(child.name)} '
                  f'Id="{_guid("Method", part.name, child.name)}">',
