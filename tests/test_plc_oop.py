@@ -115,6 +115,7 @@ def test_property_round_trip_through_a_twincat_project(tmp_path):
     ("t.Sets := 3;", "PROPERTY 't.Sets' of FB_Tank has no SET"),
     ("before := t.Nope;", "'FB_Tank' has no member 'Nope'"),
     ("before := t.Level.x;", "selected from a value that has no members"),
+    ("before := ADR(t.Level) <> 0;", "PROPERTY 't.Level' has no address"),
 ])
 def test_property_misuse_is_refused(tmp_path, main_body, needle):
     main = MAIN_PROP.replace("t.Level := 10;", main_body)

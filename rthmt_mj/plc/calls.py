@@ -107,7 +107,7 @@ class Calls:
             if len(args) != 1 or not isinstance(args[0], (T.SimpleVariable,
                                                            T.MultiElementVariable)):
                 raise self.error(f"{up} takes one variable", node)
-            res = self.variable(args[0], write=True)
+            res = self.address_of(args[0])
             if res[0] in ("bit", "program", "gvl", "enum", "this", "super"):
                 raise self.error(f"{up} of this is not supported", node)
             return self.reference(args[0], res[1]), PtrT(res[1])

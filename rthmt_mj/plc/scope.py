@@ -148,9 +148,20 @@ class Scope(Expressions, Statements):
         if write and var.constant:
             raise self.error(f"'{name}' is a VAR CONSTANT and cannot be written", node)
 
+    def address_of(self, node):
+        """The variable whose address ADR, REF= or a VAR_IN_OUT argument takes."""
+        self.addressing = True
+        try:
+            return self.variable(node, write=True)
+        finally:
+            self.addressing = False
+
     def property_access(self, code, fb, key, shown, node, write):
         """A PROPERTY: read calls its GET; a write is ('prop_set', instance, SET) for the
         assignment to call."""
+        if getattr(self, "addressing", False):
+            raise self.error(f"PROPERTY '{shown}' has no address (ADR, REF= and VAR_IN_OUT "
+                             "need a variable)", node)
         acc = fb.methods.get(("set__" if write else "get__") + key)
         if acc is None:
             raise self.error(f"PROPERTY '{shown}' of {fb.display} has no "

@@ -287,7 +287,7 @@ class Statements:
     def reference(self, node, typ) -> str:
         """A VAR_IN_OUT argument: a reference to the caller's variable (TwinCAT passes its
         address), so every write through it shows at once in the variable itself."""
-        res = self.variable(node, write=True)
+        res = self.address_of(node)
         if res[0] in ("bit", "program", "gvl", "enum", "this", "super"):
             raise self.error("a VAR_IN_OUT argument must be a whole variable", node)
         code, vtype = res
