@@ -6,7 +6,7 @@ from pathlib import Path
 
 import blark.transform as T
 
-from . import checks
+from . import checks, oop
 from .errors import PLCCompileError
 from .frontend import Unit, parse_file
 from .model import POU, ArrayT, FBT, PtrT, RefT, Var, _int_literal, _lower
@@ -31,6 +31,7 @@ class Compiler:
         self.enums: dict[str, tuple] = {}  # ENUM name -> (base type, {value: int})
         self.enum_display: dict[tuple, str] = {}
         self._last_fb: dict[str, str] = {}  # file -> its last FUNCTION_BLOCK (for METHODs)
+        self._last_pou: dict[str, str] = {}  # file -> its last POU (for ACTIONs)
         self._tmp = 0
 
     # ------------------------------------------------------------------ collection
@@ -53,9 +54,13 @@ class Compiler:
                 pending_impl.append(unit)
             elif isinstance(item, T.Method):
                 self._add_method(item, unit)
-            elif isinstance(item, (T.Property, T.Action)):
-                raise PLCCompileError(f"{type(item).__name__.upper()} is not supported",
-                                      unit.file, unit.file_line(item.meta.line))
+            elif isinstance(item, T.Property):
+                oop.add_property(self, item, unit)
+            elif isinstance(item, T.Interface):
+                oop.add_interface(self, item, unit)
+            elif isinstance(item, T.Action):  # in a .st file: of the block before it
+                oop.add_action(self, str(item.name), self._last_pou.get(unit.file), item.body,
+                               item, unit, unit.file_line(item.meta.line))
             else:
                 raise PLCCompileError(f"{type(item).__name__} is not supported",
                                       unit.file, unit.file_line(getattr(item.meta, "line", None)))
@@ -64,12 +69,21 @@ class Compiler:
             target = self.pous.get(owner)
             if target is None and "." in owner:  # FB.Method/implementation of a .TcPOU
                 fb, _, method = owner.partition(".")
+                if method.count(".") == 1 and method.split(".")[1] in oop.ACCESSORS:
+                    method = oop.accessor_key(*method.split("."))  # FB.Prop.Get
                 target = self.pous[fb].methods.get(method) if fb in self.pous else None
+                if target is None and "/" not in (unit.identifier or "") and fb in self.pous:
+                    # an <Action> of a .TcPOU: an implementation only, named FB.Action
+                    name = unit.identifier.split(".", 1)[1]
+                    oop.add_action(self, name, fb, unit.item, unit.item, unit, unit.file_line(
+                        getattr(unit.item.meta, "line", None)))
+                    continue
             if target is None:
                 raise PLCCompileError("implementation without a declaration", unit.file)
             target.body = list(unit.item.statements)
             target.body_unit = unit
         self._resolve_inheritance()
+        oop.check_implements(self)
 
     def _resolve_inheritance(self) -> None:
         """EXTENDS: a derived block has its base's variables (first) and methods (its own
@@ -96,6 +110,7 @@ class Compiler:
                                           f"already", pou.file, var.line)
             pou.vars = {**base.vars, **pou.vars}
             pou.methods = {**base.methods, **pou.methods}
+            pou.properties = {**base.properties, **pou.properties}
             done.add(pou.name)
 
         for pou in list(self.pous.values()):
@@ -182,27 +197,27 @@ class Compiler:
         ident = (unit.identifier or "").split("/")[0]
         owner = ident.split(".")[0].lower() if "." in ident else self._last_fb.get(unit.file)
         if owner is None or owner not in self.pous or \
-                self.pous[owner].kind != "function_block":
+                self.pous[owner].kind not in ("function_block", "interface"):
             raise PLCCompileError(f"METHOD {item.name} follows no FUNCTION_BLOCK", unit.file,
                                   line)
         if item.access is not None and "abstract" in str(item.access).lower():
             raise PLCCompileError("ABSTRACT methods are not supported", unit.file, line)
         self._add_pou(item, unit, owner=owner)
 
-    def _add_pou(self, item, unit: Unit, owner: str | None = None) -> None:
-        kind = {T.Program: "program", T.FunctionBlock: "function_block",
-                T.Function: "function", T.Method: "method"}[type(item)]
+    def _add_pou(self, item, unit: Unit, owner: str | None = None, kind: str | None = None,
+                 name: str | None = None) -> None:
+        kind = kind or {T.Program: "program", T.FunctionBlock: "function_block",
+                        T.Function: "function", T.Method: "method"}[type(item)]
         line = unit.file_line(item.meta.line)
-        if kind == "function_block" and item.implements:
-            raise PLCCompileError("FUNCTION_BLOCK IMPLEMENTS (interfaces) is not supported",
-                                  unit.file, line)
-        name = _lower(item.name)
+        name = name or _lower(item.name)
         fb = self.pous[owner] if owner else None
         if (name in fb.methods) if fb else (name in self.pous):
             raise PLCCompileError(f"POU '{item.name}' is defined twice", unit.file, line)
         pou = POU(kind, name, str(item.name), unit.file, unit, item, owner=owner)
         if kind == "function_block" and item.extends:
             pou.extends = str(item.extends.interfaces[0]).lower()
+        if kind == "function_block" and item.implements:
+            pou.implements = [str(i).lower() for i in item.implements.interfaces]
         sections = {T.VariableDeclarations: "var", T.InputDeclarations: "input",
                     T.OutputDeclarations: "output", T.InputOutputDeclarations: "in_out",
                     T.TemporaryVariableDeclarations: "temp", T.StaticDeclarations: "stat",
@@ -237,6 +252,7 @@ class Compiler:
             return
         if kind == "function_block":
             self._last_fb[unit.file] = name
+        self._last_pou[unit.file] = name
         self.pous[name] = pou
 
     def _declare(self, decl, section: str, unit: Unit) -> list[Var]:

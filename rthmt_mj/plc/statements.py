@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import blark.transform as T
 
-from . import stdlib
+from . import oop, stdlib
 import re
 
 from .model import BOOL, FBT, ArrayT, RefT, _Lines, _lower
@@ -41,6 +41,12 @@ class Statements:
         res = self.variable(target, write=True)
         if res[0] in ("program", "gvl", "enum", "this", "super"):
             raise self.error("cannot assign to a program, a global list or a type", target)
+        if res[0] == "prop_set":  # inst.Prop := x calls the PROPERTY's SET
+            _, obj, setter = res
+            arg = next(iter(setter.vars.values()))
+            out.add(ind, f"{obj}.m_{setter.name}(v_{arg.name}="
+                         f"{self.coerce(code, typ, arg.type)})", origin)
+            return
         if res[0] == "bit":
             _, base, btyp, bit = res
             value = self.coerce(code, typ, BOOL)
@@ -53,8 +59,10 @@ class Statements:
         if _PLAIN.fullmatch(tcode):
             raise self.error("cannot assign to a constant", target)
         value = self.coerce(code, typ, ttype)
-        if isinstance(ttype, (FBT, ArrayT)):  # a copy of the whole structure, as TwinCAT's
-            value = f"STD.clone({value})"    # memory copy
+        # a copy of the whole structure, as TwinCAT's memory copy (an interface variable
+        # holds a reference to the instance instead)
+        if isinstance(ttype, (FBT, ArrayT)) and not oop.is_interface(self.c, ttype):
+            value = f"STD.clone({value})"
         out.add(ind, f"{tcode} = {value}", origin)
 
     def condition(self, node) -> str:
@@ -279,7 +287,7 @@ class Statements:
     def reference(self, node, typ) -> str:
         """A VAR_IN_OUT argument: a reference to the caller's variable (TwinCAT passes its
         address), so every write through it shows at once in the variable itself."""
-        res = self.variable(node, write=True)
+        res = self.address_of(node)
         if res[0] in ("bit", "program", "gvl", "enum", "this", "super"):
             raise self.error("a VAR_IN_OUT argument must be a whole variable", node)
         code, vtype = res

@@ -89,11 +89,11 @@ def _parts_of(path: Path) -> list[Part]:
                 name = str(getattr(decl, "name", None) or path.stem)
                 parts.append(Part("dut", name, text.strip("\n") + "\n", source=str(path)))
             elif isinstance(item, (T.Program, T.FunctionBlock, T.Function, T.Method,
-                                   T.Property)):
+                                   T.Property, T.Action)):
                 kind = {T.Program: "program", T.FunctionBlock: "function_block",
                         T.Function: "function", T.Method: "method",
-                        T.Property: "property"}[type(item)]
-                blocks = [b for b in item.declarations]
+                        T.Property: "property", T.Action: "action"}[type(item)]
+                blocks = list(getattr(item, "declarations", ()))
                 if blocks:
                     decl_end = max(b.meta.end_pos for b in blocks) - offset
                 else:  # no VAR block: the header line
@@ -104,7 +104,7 @@ def _parts_of(path: Path) -> list[Part]:
                         decl_end = src.find("\n", start) + 1 - offset
                 decl, impl = _split_pou(text, decl_end)
                 part = Part(kind, str(item.name), decl, impl, source=str(path))
-                if kind in ("method", "property"):
+                if kind in ("method", "property", "action"):
                     owner = next((p for p in reversed(parts) if p.kind == "function_block"),
                                  None)
                     if owner is None:
@@ -127,17 +127,49 @@ def _pou_xml(part: Part) -> str:
             "    <Implementation>",
             f"      <ST>{_cdata(part.implementation or '')}</ST>",
             "    </Implementation>"]
+    props: dict[str, list[Part]] = {}
     for child in part.children:
-        tag = "Method" if child.kind == "method" else "Property"
-        rows += [f'    <{tag} Name={quoteattr(child.name)} '
-                 f'Id="{_guid(tag, part.name, child.name)}">',
+        if child.kind == "property":  # Value.GET, Value.SET: one <Property> with Get/Set
+            props.setdefault(child.name.split(".")[0], []).append(child)
+            continue
+        if child.kind == "action":  # an implementation only
+            rows += [f'    <Action Name={quoteattr(child.name)} '
+                     f'Id="{_guid("Action", part.name, child.name)}">',
+                     "      <Implementation>",
+                     f"        <ST>{_cdata(child.implementation or '')}</ST>",
+                     "      </Implementation>",
+                     "    </Action>"]
+            continue
+        rows += [f'    <Method Name={quoteattr(child.name)} '
+                 f'Id="{_guid("Method", part.name, child.name)}">',
                  f"      <Declaration>{_cdata(child.declaration)}</Declaration>",
                  "      <Implementation>",
                  f"        <ST>{_cdata(child.implementation or '')}</ST>",
                  "      </Implementation>",
-                 f"    </{tag}>"]
+                 "    </Method>"]
+    for name, accessors in props.items():
+        rows += _property_xml(part.name, name, accessors)
     rows += ["  </POU>", "</TcPlcObject>", ""]
     return "\n".join(rows)
+
+
+def _property_xml(fb: str, name: str, accessors: list[Part]) -> list[str]:
+    """A PROPERTY as TwinCAT stores it: its header `PROPERTY Name : type` as the Declaration,
+    then a <Get> and/or <Set> with their own variable blocks and implementation."""
+    first, _, _ = accessors[0].declaration.partition("\n")
+    header = re.sub(r"(?i)(PROPERTY\s+(?:\w+\s+)?\w+)\.(GET|SET)\b", r"\1", first.strip())
+    rows = [f'    <Property Name={quoteattr(name)} Id="{_guid("Property", fb, name)}">',
+            f"      <Declaration>{_cdata(header + chr(10))}</Declaration>"]
+    for acc in accessors:
+        tag = acc.name.split(".")[-1].capitalize()
+        rest = acc.declaration.partition("\n")[2]
+        rows += [f'      <{tag} Name="{tag}" Id="{_guid(tag, fb, name)}">',
+                 f"        <Declaration>{_cdata(rest)}</Declaration>",
+                 "        <Implementation>",
+                 f"          <ST>{_cdata(acc.implementation or '')}</ST>",
+                 "        </Implementation>",
+                 f"      </{tag}>"]
+    return rows + ["    </Property>"]
 
 
 def _decl_xml(tag: str, part: Part) -> str:
