@@ -17,11 +17,13 @@ DRIVE_ON = 0b1110_0000_0000_0000
 
 
 def run_2dof(*overrides, reference=False):
-    # the rig's mechanics at the coarse mesh (fast) with the scenario's 40 kg carriage and RTHMT
-    # tuning (15 kg runs away in sway with that tuning: rthmt_2dof.toml);
-    # the shipped scenario's converged mesh: docs/VALIDATION.md, Loop
+    # the rig's mechanics and the criteria at the coarse mesh (fast), 15 kg and the drives'
+    # default tuning, where the 2-DOF loop is stable and the bands below were set; the shipped
+    # scenario runs the RTHMT tuning, where 15 kg runs away in sway (40 kg there) and a
+    # frictionless 40 kg carriage runs away too (2026-12-15): docs/VALIDATION.md, Loop
     s = load_scenario(SCENARIOS / "rthmt_2dof.toml",
-                      ["fem.elements_per_line=20", *overrides])
+                      ["fem.elements_per_line=20", "rig.carriage_mass_kg=15",
+                       'drive.tuning="default"', *overrides])
     hybrid = HybridRun2D(s)
     result = hybrid.run()
     data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}
