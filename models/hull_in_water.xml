@@ -15,7 +15,7 @@
 
   <worldbody>
     <light name="key_light" pos="0 -3 4" dir="0 0.5 -1"/>
-    <!-- basin: still water surface and floor (5 m deep = 300 m / 60 [RIG_FACTS assumption]) -->
+    <!-- basin: still water surface and floor (5 m deep = 300 m / 60 [assumption, docs/rig-facts.md]) -->
     <geom name="water_surface" type="box" size="3 1.5 0.0005" pos="0 0 0" rgba="0.2 0.45 0.8 0.25"
           contype="0" conaffinity="0" group="3"/>
     <geom name="basin_floor" type="box" size="3 1.5 0.01" pos="0 0 -5.01" rgba="0.6 0.55 0.45 1"

@@ -1,6 +1,6 @@
 <mujoco>
   <!-- Default classes by role for the RTHMT dry rig. Numbers cite
-       ../shared/reference/hybrid-testing-thesis.txt (section in brackets). -->
+       the thesis (Moen, NTNU 2014; docs/rig-facts.md), section in brackets. -->
   <default>
     <default class="wagon">
       <!-- All wagons run on the same linear rail [5, fig 5.8]; armature 0 because the ironless
