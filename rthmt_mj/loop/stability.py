@@ -47,6 +47,14 @@ PLC_SPRINGSTIFF_N_PER_M = 95.8  # SurgeForce.springstiff [C.6]
 DEFAULT_FREQS_HZ = tuple(np.round(np.geomspace(0.5, 20.0, 100), 5))
 
 
+def _first_harmonic(t: np.ndarray, y: np.ndarray, w: float) -> complex:
+    """a + i b for y ~ a sin(wt) + b cos(wt) + c (least squares): for an input sin(wt) =
+    Im e^{iwt}, the response's complex gain, a sin + b cos = Im[(a + i b) e^{iwt}]."""
+    basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones(len(t))])
+    a, b, _ = np.linalg.lstsq(basis, y, rcond=None)[0]
+    return complex(a, b)
+
+
 def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12,
                   seed: int = 0) -> np.ndarray:
     """H(i w): the force the PLC holds at each scan over the carriage position at that scan,
@@ -75,10 +83,7 @@ def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12
                 for j in range(cfg.substeps):
                     link.publish(xs + v * (j + 1) * h, t[k] + (j + 1) * h)
         keep = t > 0.25 * t[-1]
-        basis = np.column_stack([np.sin(w * t[keep]), np.cos(w * t[keep]), np.ones(keep.sum())])
-        a, b, _ = np.linalg.lstsq(basis, held[keep], rcond=None)[0]
-        out.append(complex(a, b))  # sin -> a sin + b cos = Re[(a + i b) e^{iwt}] / i ...
-    # x = sin(wt) = Im e^{iwt}; a sin + b cos = Im[(a + i b) e^{iwt}]
+        out.append(_first_harmonic(t[keep], held[keep], w))
     return np.array(out)
 
 
@@ -257,7 +262,5 @@ def loop_fem_response(s, freqs_hz, latency_s: float | None = None,
                     t_fem += h_full
                     link.publish(sc.force_to_model(float(force[:, 0].sum())), t[k] + (j + 1) * h)
         keep = t > 3.0 / f
-        basis = np.column_stack([np.sin(w * t[keep]), np.cos(w * t[keep]), np.ones(keep.sum())])
-        a, b, _ = np.linalg.lstsq(basis, held[keep], rcond=None)[0]
-        out.append(-complex(a, b) / amp)
+        out.append(-_first_harmonic(t[keep], held[keep], w) / amp)
     return np.array(out)
