@@ -134,15 +134,18 @@ def comparison_plot(out: Path, rows: list[dict]) -> Path:
         vals = [r.get(key) if isinstance(r.get(key), (int, float)) else np.nan for r in rows]
         ax.bar(x + (j - 0.5) * 0.38, vals, 0.38, label=key, color=colour)
     ax.set_xticks(x, [r["label"] for r in rows], fontsize=8)
-    ax.set_ylabel("error / reference")
-    ax.set_title("Response against the numerical reference: J4 (RMS), J5 (peak)")
+    ax.set_ylabel("error, % of the reference")
+    ax.set_title("Response against the numerical reference: J4 (std), J5 (peak)")
     ax.legend()
     for i, r in enumerate(rows):
         a = fig.add_subplot(grid[1 + i])
         folder = out / r["folder"]
         table = read_timeseries(folder)
-        t, surge = table.column("t_s").to_numpy(), table.column("surge_m").to_numpy()
-        a.plot(t, surge, lw=0.8, label="twin: surge (encoder)")
+        # the floater's true surge (what J4/J5 compare), else the sensor's (older runs)
+        col = "surge_true_m" if "surge_true_m" in table.column_names else "surge_m"
+        t, surge = table.column("t_s").to_numpy(), table.column(col).to_numpy()
+        a.plot(t, surge, lw=0.8, label="twin: true surge" if col == "surge_true_m"
+               else "twin: surge (sensor)")
         ref_path = folder / "reference.parquet"
         if ref_path.exists():
             ref = pq.read_table(ref_path)
