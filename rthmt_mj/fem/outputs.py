@@ -69,14 +69,7 @@ def channels(ms: MooringSystem) -> list[tuple[str, str, object]]:
             nodes = np.flatnonzero(ms.mesh.point_of_node == pid)
             if not len(nodes):
                 raise DeckError(deck.path, lineno, f"OUTPUTS {name}: no point {pid} with lines")
-            node = int(nodes[0])
-            if q == "p":
-                fn = lambda s, n=node, k=axis: float(s.X[n, k])
-            elif q == "v":
-                fn = lambda s, n=node, k=axis: float(s.V[n, k])
-            else:
-                fn = lambda s, ns=nodes, k=axis: float(s.F[ns, k].sum())
-            out.append((name, UNITS[q], fn))
+            out.append((name, UNITS[q], _point_channel(q, int(nodes[0]), nodes, axis)))
             continue
         raise DeckError(deck.path, lineno, f"OUTPUTS channel '{name}' is not supported "
                         "(FairTenN, AnchTenN, PointN[pvf][xyz])")
@@ -112,3 +105,12 @@ class Recorder:
         pq.write_table(table, tmp)
         os.replace(tmp, path)
         return path
+
+
+def _point_channel(q: str, node: int, nodes, axis: int):
+    """A point's position or velocity (its first node), or the force on all its nodes."""
+    if q == "p":
+        return lambda state: float(state.X[node, axis])
+    if q == "v":
+        return lambda state: float(state.V[node, axis])
+    return lambda state: float(state.F[nodes, axis].sum())

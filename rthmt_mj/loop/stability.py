@@ -55,6 +55,29 @@ def _first_harmonic(t: np.ndarray, y: np.ndarray, w: float) -> complex:
     return complex(a, b)
 
 
+def _held_through_link(cfg, dt: float, t: np.ndarray, x: np.ndarray, seed: int,
+                       force0: float, forces) -> np.ndarray:
+    """The force the PLC holds at each scan when HybridRun's exchange drives the surge ``x``
+    (one value per scan) through the link model: every link step MAIN sends the surge of a
+    cycle ago and its backward-difference velocity, ``forces(xs, v)`` gives the sub-steps'
+    forces, each published at its sub-step's end and delivered with the link's delays."""
+    link_cycles = int(round(cfg.step_s / dt))
+    h = cfg.step_s / cfg.substeps
+    link = Link(cfg, dt, np.random.default_rng(seed))
+    link.reset(force0)
+    held = np.empty(len(t))
+    prev = 0.0
+    for k in range(len(t)):
+        held[k] = link.deliver(k)[0]
+        if k % link_cycles == 0:
+            xs = x[k - 1] if k else 0.0  # the surge MAIN sends is a cycle old
+            v = (xs - prev) / cfg.step_s
+            prev = xs
+            for j, force in enumerate(forces(xs, v)):
+                link.publish(force, t[k] + (j + 1) * h)
+    return held
+
+
 def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12,
                   seed: int = 0) -> np.ndarray:
     """H(i w): the force the PLC holds at each scan over the carriage position at that scan,
@@ -62,26 +85,17 @@ def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12
     the run's link model (latency, jitter, step, sub-steps) and the exchange of HybridRun."""
     cfg = s.link if latency_s is None else dataclasses.replace(s.link, latency_s=latency_s)
     dt = s.cycle_s
-    link_cycles = int(round(cfg.step_s / dt))
     h = cfg.step_s / cfg.substeps
+
+    def positions(xs, v):  # K = 1: each sub-step's force is its extrapolated position
+        return [xs + v * (j + 1) * h for j in range(cfg.substeps)]
+
     out = []
     for f in freqs_hz:
         n = max(int(periods / f / dt), 4000)
-        link = Link(cfg, dt, np.random.default_rng(seed))
-        link.reset(0.0)
         w = 2 * math.pi * f
         t = np.arange(n) * dt
-        x = np.sin(w * t)
-        held = np.empty(n)
-        prev = 0.0
-        for k in range(n):
-            held[k] = link.deliver(k)[0]
-            if k % link_cycles == 0:
-                xs = x[k - 1] if k else 0.0  # the surge MAIN sends is a cycle old
-                v = (xs - prev) / cfg.step_s
-                prev = xs
-                for j in range(cfg.substeps):
-                    link.publish(xs + v * (j + 1) * h, t[k] + (j + 1) * h)
+        held = _held_through_link(cfg, dt, t, np.sin(w * t), seed, 0.0, positions)
         keep = t > 0.25 * t[-1]
         out.append(_first_harmonic(t[keep], held[keep], w))
     return np.array(out)
@@ -231,36 +245,29 @@ def loop_fem_response(s, freqs_hz, latency_s: float | None = None,
     cfg = s.link if latency_s is None else dataclasses.replace(s.link, latency_s=latency_s)
     sc = for_scenario(s)
     dt = s.cycle_s
-    link_cycles = int(round(cfg.step_s / dt))
-    h = cfg.step_s / cfg.substeps
-    h_full = sc.time_to_full(h)
+    h_full = sc.time_to_full(cfg.step_s / cfg.substeps)
     fem = fem_system(s)
     x0 = fem.coupled_x0.reshape(-1, 3).copy()
     amp = sc.length_to_model(amplitude_full_m)
+    clock = {"t_fem": 0.0}
+
+    def fem_forces(xs, v):  # the sub-steps of one exchange, full scale in, model scale out
+        xf, vf = sc.length_to_full(xs), sc.velocity_to_full(v)
+        for j in range(cfg.substeps):
+            c, vel = translate(x0, xf + vf * j * h_full, vf)
+            force = fem.step(c.ravel(), vel.ravel(), clock["t_fem"], h_full).reshape(-1, 3)
+            clock["t_fem"] += h_full
+            yield sc.force_to_model(float(force[:, 0].sum()))
+
     out = []
     for f in freqs_hz:
         n = int(max(periods / f, 1.0) / dt)
-        link = Link(cfg, dt, np.random.default_rng(seed))
         f0 = sc.force_to_model(float(fem.initialize(x0.ravel()).reshape(-1, 3)[:, 0].sum()))
-        link.reset(f0)
+        clock["t_fem"] = 0.0
         w = 2 * math.pi * f
         t = np.arange(n) * dt
         ramp = np.clip(t * f / 2.0, 0.0, 1.0)  # two periods of ramp
-        x = amp * ramp * np.sin(w * t)
-        held = np.empty(n)
-        prev, t_fem = 0.0, 0.0
-        for k in range(n):
-            held[k] = link.deliver(k)[0]
-            if k % link_cycles == 0:
-                xs = x[k - 1] if k else 0.0  # the surge MAIN sends is a cycle old
-                v = (xs - prev) / cfg.step_s
-                prev = xs
-                xf, vf = sc.length_to_full(xs), sc.velocity_to_full(v)
-                for j in range(cfg.substeps):
-                    c, vel = translate(x0, xf + vf * j * h_full, vf)
-                    force = fem.step(c.ravel(), vel.ravel(), t_fem, h_full).reshape(-1, 3)
-                    t_fem += h_full
-                    link.publish(sc.force_to_model(float(force[:, 0].sum())), t[k] + (j + 1) * h)
+        held = _held_through_link(cfg, dt, t, amp * ramp * np.sin(w * t), seed, f0, fem_forces)
         keep = t > 3.0 / f
         out.append(-_first_harmonic(t[keep], held[keep], w) / amp)
     return np.array(out)

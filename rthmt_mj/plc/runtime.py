@@ -20,6 +20,8 @@ from time import perf_counter
 from . import stdlib
 from .compiler import ArrayT, CompiledProject, FBT, compile_files
 from .errors import PLCCompileError, PLCRuntimeError, PlcFault
+from .iomap import IOMap
+from .types import ELEMENTARY, Elementary, coerce, default_value
 
 # Cycle watchdog: a scan may run WATCHDOG_CYCLES task cycles of wall time (at least
 # MIN_WATCHDOG_S, so that a loaded machine's scheduler pauses do not stop a PLC whose loops
@@ -28,8 +30,6 @@ from .errors import PLCCompileError, PLCRuntimeError, PlcFault
 # asks, because a scan that runs away here blocks the whole simulation.
 WATCHDOG_CYCLES = 10
 MIN_WATCHDOG_S = 0.01
-from .iomap import IOMap
-from .types import ELEMENTARY, Elementary, coerce, default_value
 
 
 @dataclass

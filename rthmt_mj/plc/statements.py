@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import blark.transform as T
 
-from . import oop, stdlib
 import re
 
+from . import oop, stdlib
 from .model import BOOL, FBT, ArrayT, RefT, _Lines, _lower
+from .types import ANY_INT, ELEMENTARY
 
 _PLAIN = re.compile(r"-?\d+")
-from .types import ANY_INT, ELEMENTARY
 
 
 def icode_shown(node) -> str:
