@@ -33,6 +33,9 @@ class TimeSeriesWriter:
         self._last_flush = time.monotonic()
         self.part = 0
         self.rows_written = 0
+        # pyarrow imports pandas (when installed) the first time it converts a column, to
+        # check for pandas objects: 0.3-0.5 s that must not fall inside the 1 ms loop
+        pa.table({"warm_up": np.zeros(1)})
 
     def append(self, row: tuple) -> None:
         rows = self._rows
