@@ -71,3 +71,28 @@ def test_a_damaged_entry_is_rebuilt_and_off_writes_nothing(tmp_path, monkeypatch
     path.write_text(SRC.format(step=6))
     PLC.from_files([path], ["T"])
     assert len(list((tmp_path / "c").glob("*.pkl"))) == 1
+
+
+def test_a_copy_of_the_sources_elsewhere_is_a_hit_naming_the_copy(tmp_path, monkeypatch):
+    """`rthmt rig new` / rig check copy a package's PLC: the same content in another folder
+    loads from the cache, and its origins and symbol tables name the copy, not the first."""
+    bad = SRC.format(step=2).replace("n := n + 2;", "n := n + 2;\nn := n / 0;")
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "t.st").write_text(bad)
+    monkeypatch.setenv("RTHMT_PLC_CACHE", str(tmp_path / "c"))
+    compiler._CACHE.clear()
+    first = PLC.from_files([tmp_path / "a" / "t.st"], ["T"])
+    assert first.project.compiler.pous["t"].file == str(tmp_path / "a" / "t.st")
+
+    def no_compile(paths):
+        raise AssertionError("compiled again")
+
+    monkeypatch.setattr(compiler, "_compile", no_compile)
+    copy = PLC.from_files([tmp_path / "b" / "t.st"], ["T"])
+    assert len(list((tmp_path / "c").glob("*.pkl"))) == 1
+    files = {f for f, _ in copy.project.origin if f}
+    assert files == {str(tmp_path / "b" / "t.st")}
+    assert copy.project.compiler.pous["t"].file == str(tmp_path / "b" / "t.st")
+    copy.scan()  # the division by zero stops the PLC, naming the copy's file and line
+    assert copy.stopped and str(copy.fault).startswith(f"{tmp_path / 'b' / 't.st'}:6:")

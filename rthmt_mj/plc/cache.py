@@ -2,9 +2,12 @@
 the same sources again (blark's Earley parser takes seconds for the rig's programs).
 
 Key: SHA-256 of the compiler's version (the bytes of this package's modules, blark's and
-Python's versions) and of every source's path and content. An entry holds the generated Python
-source, its line origins, the marshalled code object and the project's symbol tables (POUs,
-variables, globals), without blark's syntax tree, so a cache hit does not import blark.
+Python's versions) and of every source's file name and content, not its folder: a copy of the
+sources elsewhere (``rthmt rig new``, a package copied to check it) is a hit. An entry holds the
+generated Python source, its line origins, the marshalled code object and the project's symbol
+tables (POUs, variables, globals), without blark's syntax tree, so a cache hit does not import
+blark. The sources' paths in the origins and symbol tables are stored as their index in the
+source list and read back as the paths of the sources being loaded (errors name those files).
 
 Where: $RTHMT_PLC_CACHE if set ('off' disables it), else $XDG_CACHE_HOME/rthmt_mj/plc, else
 ~/.cache/rthmt_mj/plc. A damaged or unreadable entry is ignored and rebuilt; writes are atomic
@@ -23,7 +26,7 @@ from functools import lru_cache
 from pathlib import Path
 
 MAX_ENTRIES = 64
-FORMAT = 1
+FORMAT = 2  # 2: source paths by index, the key without folders
 
 
 def cache_dir() -> Path | None:
@@ -51,9 +54,37 @@ def compiler_version() -> str:
 def source_key(paths) -> str:
     h = hashlib.sha256(compiler_version().encode())
     for p in paths:
-        h.update(b"\0" + str(Path(p).resolve()).encode() + b"\0")
+        h.update(b"\0" + Path(p).name.encode() + b"\0")
         h.update(Path(p).read_bytes())
     return h.hexdigest()
+
+
+def _path_forms(paths) -> list[str]:
+    """The strings a compile may hold for the sources: each as given and resolved."""
+    return [form for p in paths for form in (str(p), str(Path(p).resolve()))]
+
+
+class _Pickler(pickle.Pickler):
+    def __init__(self, fh, paths):
+        super().__init__(fh, protocol=pickle.HIGHEST_PROTOCOL)
+        self.index = {}
+        for i, form in enumerate(_path_forms(paths)):
+            self.index.setdefault(form, i)
+
+    def persistent_id(self, obj):
+        return ("source", self.index[obj]) if type(obj) is str and obj in self.index else None
+
+
+class _Unpickler(pickle.Unpickler):
+    def __init__(self, fh, paths):
+        super().__init__(fh)
+        self.forms = _path_forms(paths)
+
+    def persistent_load(self, pid):
+        kind, i = pid
+        if kind != "source" or not 0 <= i < len(self.forms):
+            raise pickle.UnpicklingError(f"unknown persistent id {pid!r}")
+        return self.forms[i]
 
 
 def strip(compiler):
@@ -78,14 +109,16 @@ def strip(compiler):
     return lite
 
 
-def load(key: str):
+def load(key: str, paths=()):
+    """The entry stored under ``key``, its source paths read back as ``paths`` (the sources
+    being compiled, in the order source_key was given them), or None."""
     folder = cache_dir()
     if folder is None:
         return None
     path = folder / f"{key}.pkl"
     try:
         with open(path, "rb") as fh:
-            entry = pickle.load(fh)
+            entry = _Unpickler(fh, paths).load()
         if entry.get("key") != key:
             return None
         entry["code"] = marshal.loads(entry["code"])
@@ -95,17 +128,18 @@ def load(key: str):
         return None
 
 
-def store(key: str, source: str, origin, code, compiler) -> None:
+def store(key: str, source: str, origin, code, compiler, paths=()) -> None:
+    """``paths``: the sources, in source_key's order; stored by index (see load)."""
     folder = cache_dir()
-    if folder is None:
-        return
+    if folder is None or any(form in source for form in _path_forms(paths)):
+        return  # a path inside the generated code itself could not be read back as another
     try:
         folder.mkdir(parents=True, exist_ok=True)
         entry = {"key": key, "source": source, "origin": origin, "code": marshal.dumps(code),
                  "compiler": strip(compiler)}
         fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
         with os.fdopen(fd, "wb") as fh:
-            pickle.dump(entry, fh, protocol=pickle.HIGHEST_PROTOCOL)
+            _Pickler(fh, paths).dump(entry)
         os.replace(tmp, folder / f"{key}.pkl")
         entries = sorted(folder.glob("*.pkl"), key=lambda p: p.stat().st_mtime, reverse=True)
         for old in entries[MAX_ENTRIES:]:

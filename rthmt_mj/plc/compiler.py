@@ -63,12 +63,12 @@ def compile_files(paths) -> CompiledProject:
     cached = _CACHE.get(key)
     if cached is None:
         disk_key = cache.source_key(paths)
-        entry = cache.load(disk_key)
+        entry = cache.load(disk_key, paths)
         if entry is not None:
             cached = (entry["compiler"], entry["source"], entry["origin"], entry["code"])
         else:
             compiler, source, origin, code = _compile(paths)
-            cache.store(disk_key, source, origin, code, compiler)
+            cache.store(disk_key, source, origin, code, compiler, paths)
             cached = (compiler, source, origin, code)
         _CACHE[key] = cached
     compiler, source, origin, code = cached
