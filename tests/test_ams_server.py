@@ -13,16 +13,21 @@ from rthmt_mj.bridge.server import SharedImage
 
 NAMES = ["MAIN.PlcTime", "MAIN.LRealFromPLC", "MAIN.DoubleFromJava", "MAIN.HlATime",
          "MAIN.bLinkFault", "MAIN.bRunEnded"]
-PORT = 48911  # not the twin's 48898, so a twin test running beside does not collide
+
+
+def _ready_port(proc) -> int:
+    """The port the server process bound (it was given 0: the OS's free pick)."""
+    line = proc.stdout.readline()
+    assert line.startswith("ready "), line
+    return int(line.split()[1])
 
 
 @pytest.fixture
 def served():
     image = SharedImage()
     proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.bridge.ads_process", image.name,
-                             "127.0.0.1", str(PORT), *NAMES], stdout=subprocess.PIPE, text=True)
-    assert "ready" in proc.stdout.readline()
-    yield image
+                             "127.0.0.1", "0", *NAMES], stdout=subprocess.PIPE, text=True)
+    yield image, _ready_port(proc)
     proc.terminate()
     proc.wait(timeout=5)
     image.close()
@@ -51,9 +56,10 @@ def _read_write(sock, group, offset, read_len, data):
 
 
 def test_raw_protocol_handles_sums_and_errors(served):
-    served.publish(12.5, -3.25)
-    served.set("force", 7.0)
-    with socket.create_connection(("127.0.0.1", PORT)) as s:
+    image, port = served
+    image.publish(12.5, -3.25)
+    image.set("force", 7.0)
+    with socket.create_connection(("127.0.0.1", port)) as s:
         # a handle by name (case-insensitive, as TwinCAT), then the value by handle
         r = _read_write(s, 0xF003, 0, 4, b"main.lrealfromplc\x00")
         result, length, handle = struct.unpack("<III", r)
@@ -73,7 +79,7 @@ def test_raw_protocol_handles_sums_and_errors(served):
         subs = struct.pack("<IIIIII", 0xF005, h_force, 8, 0xF005, h_time, 8) + struct.pack("<dd", 1.5, 2.5)
         r = _read_write(s, 0xF081, 2, 8, subs)
         assert struct.unpack("<IIII", r) == (0, 8, 0, 0)
-        assert (served.get("force"), served.get("time")) == (1.5, 2.5)
+        assert (image.get("force"), image.get("time")) == (1.5, 2.5)
         # errors: an unknown symbol, an unknown index group, an unsupported command
         assert struct.unpack_from("<I", _read_write(s, 0xF003, 0, 4, b"MAIN.nope"))[0] == 0x710
         assert struct.unpack_from("<I", _request(s, 2, struct.pack("<III", 0x1234, 0, 8)))[0] == 0x702
@@ -84,25 +90,21 @@ def test_raw_protocol_handles_sums_and_errors(served):
 
 def test_pyads_client_reaches_the_symbols():
     """The calls the bridge makes (rthmt_mj/bridge/client.py), through pyads itself; its
-    adslib always dials the AMS router port, 48898, and connects when the route is added."""
-    probe = socket.socket()
-    probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the server binds it
-    try:
-        probe.bind(("127.0.0.1", 48898))
-    except OSError:
-        pytest.skip("port 48898 is taken (a twin is running)")
-    finally:
-        probe.close()
+    adslib always dials the AMS router port, 48898, and connects when the route is added: the
+    server listens on a loopback address of its own (127.a.b.c) where 48898 is free."""
+    from tcp_ports import free_loopback
+
+    ip = free_loopback(48898)
     image = SharedImage()
     image.publish(4.0, 0.125)
     proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.bridge.ads_process", image.name,
-                             "127.0.0.1", "48898", *NAMES], stdout=subprocess.PIPE, text=True)
+                             ip, "48898", *NAMES], stdout=subprocess.PIPE, text=True)
     try:
-        assert "ready" in proc.stdout.readline()
+        assert _ready_port(proc) == 48898
         pyads.open_port()
         pyads.set_local_address("127.0.0.1.1.2")
-        pyads.add_route("127.0.0.1.1.1", "127.0.0.1")
-        conn = pyads.Connection("127.0.0.1.1.1", 851, "127.0.0.1")
+        pyads.add_route("127.0.0.1.1.1", ip)
+        conn = pyads.Connection("127.0.0.1.1.1", 851, ip)
         conn.open()
         handles = {n: conn.get_handle(n) for n in NAMES}
         values = conn.read_list_by_name(["MAIN.PlcTime", "MAIN.LRealFromPLC"])
@@ -128,13 +130,13 @@ def test_pyads_client_reaches_the_symbols():
 
 
 # ------------------------------------------------------------------ malformed traffic (issue 20)
-def _served_process(port, *options):
+def _served_process(*options):
+    """A server process on a free port: (image, process, port)."""
     image = SharedImage()
     proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.bridge.ads_process", *options,
-                             image.name, "127.0.0.1", str(port), *NAMES],
+                             image.name, "127.0.0.1", "0", *NAMES],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert "ready" in proc.stdout.readline()
-    return image, proc
+    return image, proc, _ready_port(proc)
 
 
 def test_malformed_packets_never_kill_the_server():
@@ -144,17 +146,17 @@ def test_malformed_packets_never_kill_the_server():
     are refused, not allocated)."""
     from ads_fuzz import alive, packets, send
 
-    image, proc = _served_process(PORT + 1, "--net-id", "127.0.0.1.1.1")
+    image, proc, port = _served_process("--net-id", "127.0.0.1.1.1")
     try:
         corpus = packets(seed=20, n=300)
         seen = {"answered": 0, "closed": 0, "silent": 0}
         t0 = time.monotonic()
         for i, (label, data) in enumerate(corpus):
-            seen[send(PORT + 1, data, timeout_s=0.2)] += 1
+            seen[send(port, data, timeout_s=0.2)] += 1
             if i % 10 == 0 or i < 30:
                 assert proc.poll() is None, f"the server died on {label}"
-                assert alive(PORT + 1), f"no answer after {label}"
-        assert proc.poll() is None and alive(PORT + 1)
+                assert alive(port), f"no answer after {label}"
+        assert proc.poll() is None and alive(port)
         assert time.monotonic() - t0 < 60
         # "silent" is a request shorter than its own length claim (< 64 kB): the server waits
         # for the rest, as a TCP server must; it never answers garbage
@@ -171,13 +173,13 @@ def test_malformed_packets_never_kill_the_server():
 def test_requests_for_another_net_id_or_port_are_refused():
     from ads_fuzz import ams
 
-    image, proc = _served_process(PORT + 2, "--net-id", "127.0.0.1.1.1")
+    image, proc, port = _served_process("--net-id", "127.0.0.1.1.1")
     try:
-        with socket.create_connection(("127.0.0.1", PORT + 2)) as s:
-            for target, port, error in ((bytes([10, 1, 2, 3, 1, 1]), 851, 0x7),
-                                        (bytes([127, 0, 0, 1, 1, 1]), 10000, 0x6),
-                                        (bytes([127, 0, 0, 1, 1, 1]), 851, 0)):
-                s.sendall(ams(4, b"", target=target, port=port))
+        with socket.create_connection(("127.0.0.1", port)) as s:
+            for target, ams_port, error in ((bytes([10, 1, 2, 3, 1, 1]), 851, 0x7),
+                                            (bytes([127, 0, 0, 1, 1, 1]), 10000, 0x6),
+                                            (bytes([127, 0, 0, 1, 1, 1]), 851, 0)):
+                s.sendall(ams(4, b"", target=target, port=ams_port))
                 got = s.recv(100)
                 assert struct.unpack_from("<I", got, 6 + 24)[0] == error  # AMS header error
     finally:
@@ -193,12 +195,12 @@ def test_a_connection_flood_is_refused_cleanly():
 
     from rthmt_mj.bridge.ams_server import MAX_CONNECTIONS
 
-    image, proc = _served_process(PORT + 3)
+    image, proc, port = _served_process()
     try:
-        held, refused = flood(PORT + 3, 1100)
+        held, refused = flood(port, 1100)
         assert held <= MAX_CONNECTIONS and held + refused == 1100
         assert proc.poll() is None
-        assert alive(PORT + 3)
+        assert alive(port)
     finally:
         proc.terminate()
         proc.wait(timeout=5)
@@ -209,7 +211,7 @@ def test_binding_beyond_loopback_needs_an_allow_list():
     image = SharedImage()
     try:
         proc = subprocess.run([sys.executable, "-m", "rthmt_mj.bridge.ads_process", image.name,
-                               "0.0.0.0", str(PORT + 4), *NAMES], capture_output=True,
+                               "0.0.0.0", "0", *NAMES], capture_output=True,
                               text=True, timeout=30)
         assert proc.returncode == 2 and "allow-list" in proc.stderr
         assert "Traceback" not in proc.stderr

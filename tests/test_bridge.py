@@ -19,8 +19,16 @@ REGULAR = ROOT / "scenarios" / "rthmt_regular.toml"
 CLI = [sys.executable, "-m", "rthmt_mj.cli"]
 
 
-def _twin(out: Path, *sets):
-    args = [*CLI, "twin", str(REGULAR), "--out", str(out), "--no-report"]
+def _address() -> str:
+    """The twin's own loopback address: the bridge's pyads always dials AMS/TCP 48898, so two
+    suites (or a twin running beside) on one machine part by address, not by port."""
+    from tcp_ports import free_loopback
+
+    return free_loopback(48898)
+
+
+def _twin(out: Path, ip: str, *sets):
+    args = [*CLI, "twin", str(REGULAR), "--out", str(out), "--no-report", "--ip", ip]
     # two processes in real time on a shared machine: 200 ms of watchdog, not the rig's 50
     for item in ("duration_s=6", "reference.enabled=false", "rthmt.watchdog_cycles=200", *sets):
         args += ["--set", item]
@@ -28,8 +36,8 @@ def _twin(out: Path, *sets):
                             text=True)
 
 
-def _bridge(*extra, json_out=None):
-    args = [*CLI, "bridge", "--ams-net-id", "127.0.0.1.1.1", "--ip", "127.0.0.1", "--deck",
+def _bridge(ip: str, *extra, json_out=None):
+    args = [*CLI, "bridge", "--ams-net-id", "127.0.0.1.1.1", "--ip", ip, "--deck",
             str(DECK), *extra]
     if json_out:
         args += ["--json-out", str(json_out)]
@@ -44,8 +52,9 @@ def _summary(out: Path) -> dict:
 def test_bridge_and_twin_complete_rthmt_regular_over_tcp(tmp_path):
     # 10 s: the twin starts RTHMT when the bridge's first force arrives (seconds, on a
     # loaded machine); the comparison uses the last 3 s
-    twin = _twin(tmp_path / "twin", "duration_s=10")
-    bridge = _bridge(json_out=tmp_path / "bridge.json")
+    ip = _address()
+    twin = _twin(tmp_path / "twin", ip, "duration_s=10")
+    bridge = _bridge(ip, json_out=tmp_path / "bridge.json")
     assert bridge.wait(timeout=120) == 0, bridge.stderr.read()[-2000:]
     code = twin.wait(timeout=60)
     assert code == 0, (twin.stderr.read()[-2000:], {k: v for k, v in _summary(
@@ -91,8 +100,9 @@ def _wait_for_forces(folder: Path, seconds_after_start: float, timeout_s: float 
 
 
 def test_lost_connection_trips_the_watchdog_and_keeps_the_recording(tmp_path):
-    twin = _twin(tmp_path / "twin", "duration_s=12")
-    bridge = _bridge()
+    ip = _address()
+    twin = _twin(tmp_path / "twin", ip, "duration_s=12")
+    bridge = _bridge(ip)
     # wait until the bridge's forces arrive and RTHMT runs, then kill the numerical side
     assert _wait_for_forces(tmp_path / "twin" / "timeseries", seconds_after_start=1.0)
     bridge.send_signal(signal.SIGKILL)
@@ -112,8 +122,9 @@ def test_lost_connection_trips_the_watchdog_and_keeps_the_recording(tmp_path):
 @pytest.mark.parametrize("flag, code, cause", [("--inject-nan-at", 4, "link fault"),
                                                ("--inject-late-at", 5, "link fault")])
 def test_fem_faults_write_the_safe_value_and_the_fault_symbol(tmp_path, flag, code, cause):
-    twin = _twin(tmp_path / "twin", "duration_s=10")
-    bridge = _bridge(flag, "200", json_out=tmp_path / "bridge.json")
+    ip = _address()
+    twin = _twin(tmp_path / "twin", ip, "duration_s=10")
+    bridge = _bridge(ip, flag, "200", json_out=tmp_path / "bridge.json")
     assert bridge.wait(timeout=120) == code
     twin.wait(timeout=60)
     summary = _summary(tmp_path / "twin")

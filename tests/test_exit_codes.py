@@ -197,10 +197,12 @@ def test_sigint_stops_a_sweep_and_it_resumes(tmp_path):
 def test_twin_with_no_bridge_is_failed_not_completed(tmp_path):
     """`rthmt twin` that no `rthmt bridge` ever reached: RTHMT never started, so the run is
     failed (exit 7) and says why."""
+    from tcp_ports import free_port
+
     out = tmp_path / "t"
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "twin",
                            str(SCEN / "rthmt_regular.toml"), "--out", str(out), "--no-report",
-                           "--ads-port", "48961", "--set", "duration_s=1.5",
+                           "--ads-port", str(free_port()), "--set", "duration_s=1.5",
                            "--set", "reference.enabled=false"],
                           capture_output=True, text=True, env=ENV, timeout=180)
     assert proc.returncode == EXIT_FAILED, proc.stderr
@@ -241,15 +243,17 @@ def test_twin_says_why_when_its_ads_server_dies(tmp_path):
     """The ADS server process killed under the running twin: the twin notices within 50
     cycles, and the run ends failed with the server's end as its cause (with a bridge
     attached, the PLC's link fault trips the rig: drives off)."""
-    out = tmp_path / "t"
+    from tcp_ports import free_port
+
+    out, port = tmp_path / "t", free_port()
     proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.cli", "twin",
                              str(SCEN / "rthmt_regular.toml"), "--out", str(out), "--no-report",
-                             "--ads-port", "48962", "--set", "duration_s=3",
+                             "--ads-port", str(port), "--set", "duration_s=3",
                              "--set", "reference.enabled=false"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
     from ads_fuzz import alive
 
-    assert _wait_for(lambda: alive(48962), 120)
+    assert _wait_for(lambda: alive(port), 120)
     servers = _children(proc.pid)
     assert servers
     for pid in servers:

@@ -241,7 +241,9 @@ def test_the_twin_streams_qtm_with_qtm_port(tmp_path):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    ads_port, qtm_port = 49710, 49711
+    from tcp_ports import free_port
+
+    ads_port, qtm_port = free_port(), free_port()
     out = tmp_path / "twin"
     args = [sys.executable, "-m", "rthmt_mj.cli", "twin",
             str(root / "scenarios" / "rthmt_in_water.toml"), "--out", str(out), "--no-report",

@@ -7,6 +7,7 @@ rthmt_mj.bridge.ams_server answers the requests (``--pyads-testserver`` serves t
 pyads' test server instead, for comparison: ``rthmt bench ads``). ``--net-id``: the AMS net
 id served (requests for another are refused); ``--allow``/``--allow-net-ids``: the clients
 let in (required for a binding other than loopback). Options come before the positionals.
+Prints ``ready PORT`` once the socket listens (PORT 0 binds a free port, the one printed).
 """
 from __future__ import annotations
 
@@ -96,7 +97,7 @@ def main(argv: list[str]) -> int:
         except ValueError as exc:
             print(f"error: {exc}", file=sys.stderr, flush=True)
             return 2
-        print("ready", flush=True)
+        print(f"ready {server.sock.getsockname()[1]}", flush=True)  # the port (PORT 0: the OS's)
         server.serve(lambda: bool(stop))
     image.buf = None
     image.shm.close()
