@@ -335,7 +335,7 @@ def run_stability_map(s: Scenario, run_dir) -> dict:
     """The stability boundary: at each latency the twin's critical carriage mass by bisection
     (short RTHMT runs, stable or tripped) beside the linear model's (rthmt_mj.loop.stability:
     drive loops, friction's equivalent damping, the link chain, K(i w) of the FEM)."""
-    from .stability import critical_mass, fem_stiffness, friction_damping
+    from .stability import critical_mass, fem_stiffness, friction_damping, link_response
 
     mp = s.map
     model = fem_stiffness(s, amplitude_full_m=mp.stiffness_amplitude_full_m)
@@ -344,7 +344,8 @@ def run_stability_map(s: Scenario, run_dir) -> dict:
         twin, cells = bisect_critical_mass(
             lambda mass, latency=latency: probe_stable(s, mass, latency, mp.duration_s),
             mp.mass_min_kg, mp.mass_max_kg, mp.mass_tolerance_kg)
-        predicted = critical_mass(s, model, latency)
+        link = link_response(s, model["freqs_hz"], latency)  # once for both models
+        predicted = critical_mass(s, model, latency, link=link)
         for c in cells:
             c["predicted_stable"] = c["mass_kg"] > predicted
         probes += cells
@@ -352,7 +353,8 @@ def run_stability_map(s: Scenario, run_dir) -> dict:
         rows.append({"latency_s": latency, "twin_critical_mass_kg": m_twin,
                      "twin_bracket_kg": twin["bracket_kg"], "note": twin.get("note"),
                      "model_critical_mass_kg": predicted,
-                     "model_no_friction_kg": critical_mass(s, model, latency, friction=False),
+                     "model_no_friction_kg": critical_mass(s, model, latency, friction=False,
+                                                           link=link),
                      "error_pct": 100.0 * (predicted - m_twin) / m_twin if m_twin else None})
     agree = sum(c["stable"] == c["predicted_stable"] for c in probes)
     lat_max = max(mp.latencies_s)

@@ -84,24 +84,57 @@ def _held_through_link(cfg, dt: float, t: np.ndarray, x: np.ndarray, seed: int,
     return held
 
 
+def _delivery_schedule(cfg, dt: float, n: int, seed: int) -> np.ndarray:
+    """Which publication the PLC holds at each of ``n`` scans when every link step publishes
+    ``cfg.substeps`` values (numbered 0, 1, ... in order; -1: none arrived yet; NaN: the link's
+    "nan" fault). The link's delays (latency, jitter, drops, late values, faults) depend on
+    the send times and the random draws, never on the values: one schedule serves every
+    surge path on the same scan grid, and the first m scans of it any shorter run."""
+    link_cycles = int(round(cfg.step_s / dt))
+    h = cfg.step_s / cfg.substeps
+    link = Link(cfg, dt, np.random.default_rng(seed))
+    link.reset(-1.0)
+    held = np.empty(n)
+    number = 0
+    for k in range(n):
+        held[k] = link.deliver(k)[0]
+        if k % link_cycles == 0:
+            t_k = k * dt
+            for j in range(cfg.substeps):
+                link.publish(float(number), t_k + (j + 1) * h)
+                number += 1
+    return held
+
+
 def link_response(s, freqs_hz, latency_s: float | None = None, periods: int = 12,
                   seed: int = 0) -> np.ndarray:
     """H(i w): the force the PLC holds at each scan over the carriage position at that scan,
     for a FEM that returns its coupled point's position (K = 1), first harmonic, through
-    the run's link model (latency, jitter, step, sub-steps) and the exchange of HybridRun."""
+    the run's link model (latency, jitter, step, sub-steps) and the exchange of HybridRun
+    (_held_through_link's, value for value: the link's delivery schedule is computed once,
+    _delivery_schedule, and each frequency's sub-step positions looked up in it)."""
     cfg = s.link if latency_s is None else dataclasses.replace(s.link, latency_s=latency_s)
     dt = s.cycle_s
     h = cfg.step_s / cfg.substeps
-
-    def positions(xs, v):  # K = 1: each sub-step's force is its extrapolated position
-        return [xs + v * (j + 1) * h for j in range(cfg.substeps)]
-
+    link_cycles = int(round(cfg.step_s / dt))
+    lengths = [max(int(periods / f / dt), 4000) for f in freqs_hz]
+    schedule = _delivery_schedule(cfg, dt, max(lengths, default=0), seed)
     out = []
-    for f in freqs_hz:
-        n = max(int(periods / f / dt), 4000)
+    for f, n in zip(freqs_hz, lengths):
         w = 2 * math.pi * f
         t = np.arange(n) * dt
-        held = _held_through_link(cfg, dt, t, np.sin(w * t), seed, 0.0, positions)
+        x = np.sin(w * t)
+        ks = np.arange(0, n, link_cycles)
+        xs = np.where(ks > 0, x[ks - 1], 0.0)  # the surge MAIN sends is a cycle old
+        v = (xs - np.concatenate(([0.0], xs[:-1]))) / cfg.step_s
+        # K = 1: each sub-step's force is its extrapolated position, as the exchange's
+        values = np.column_stack([xs + v * (j + 1) * h for j in range(cfg.substeps)]).ravel()
+        index = schedule[:n]
+        held = np.full(n, np.nan)
+        ok = ~np.isnan(index)
+        held[ok & (index < 0)] = 0.0  # the link's reset value: no force yet
+        got = ok & (index >= 0)
+        held[got] = values[index[got].astype(np.int64)]
         keep = t > 0.25 * t[-1]
         out.append(_first_harmonic(t[keep], held[keep], w))
     return np.array(out)
