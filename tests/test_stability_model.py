@@ -85,3 +85,31 @@ def test_loop_band_rms_sees_the_runaway_not_the_waves():
     assert loop_band_rms(rows(), [2.0, 8.0], 5.0) == pytest.approx(3.0 / np.sqrt(2), rel=0.02)
     # a trip at 5 s: the window ends there, before the oscillation began
     assert loop_band_rms(rows(trip_at=5.0), [2.0, 8.0], 5.0) < 0.1
+
+
+@pytest.mark.parametrize("link", [{}, {"latency_s": 0.016, "substeps": 3},
+                                  {"drop_probability": 0.05, "late_probability": 0.1},
+                                  {"fault": "nan", "fault_time_s": 2.0}])
+def test_link_response_is_the_exchange_scan_by_scan(link):
+    """link_response looks the sub-step positions up in one delivery schedule of the link:
+    the same H, bit for bit, as driving each frequency's surge through the link model and
+    HybridRun's exchange scan by scan (_held_through_link, as loop_fem_response does)."""
+    import math
+
+    from rthmt_mj.loop.stability import _first_harmonic, _held_through_link
+
+    s = build(Scenario, {"kind": "rthmt", "rthmt": {"waves": "none"}, "link": link})
+    cfg, dt = s.link, s.cycle_s
+    h = cfg.step_s / cfg.substeps
+    freqs = [0.5, RUNAWAY_HZ, 11.0]
+    expected = []
+    for f in freqs:
+        n = max(int(12 / f / dt), 4000)
+        t, w = np.arange(n) * dt, 2 * math.pi * f
+        held = _held_through_link(cfg, dt, t, np.sin(w * t), 0, 0.0,
+                                  lambda xs, v: [xs + v * (j + 1) * h for j in range(cfg.substeps)])
+        keep = t > 0.25 * t[-1]
+        expected.append(_first_harmonic(t[keep], held[keep], w))
+    got = link_response(s, freqs)
+    assert np.array_equal(got, np.array(expected), equal_nan=True)
+    assert np.isfinite(got).all() == (cfg.fault != "nan")
