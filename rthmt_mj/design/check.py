@@ -121,25 +121,67 @@ def friction_line(s, response, k_static: float, axis: str) -> Line:
                 "design.friction_ratio_warn")
 
 
-def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axis: str
-                    ) -> list[Line]:
+def stability_model(s, fem: FemMooring) -> dict:
+    """The stability model's K as `rthmt run scenarios/stability_map.toml` builds it
+    (stability.fem_stiffness): K(i w) on stability.DEFAULT_FREQS_HZ (or ``design.band_points``
+    as many) at ``map.stiffness_amplitude_full_m`` and, with the sine waves, K at the wave
+    period over stability.WAVE_AMPLITUDES_FULL_M, so that the friction's damping comes from
+    the carriage's own wave velocity at its own amplitude (stability.wave_velocity_m_per_s),
+    solved with the mass as the map's model does. Through ``fem``'s cache, along its axis."""
     d = s.design
-    freqs = np.geomspace(0.5, 20.0, d.band_points)
+    freqs = (np.asarray(stability.DEFAULT_FREQS_HZ) if d.band_points == len(stability.DEFAULT_FREQS_HZ)
+             else np.geomspace(0.5, 20.0, d.band_points))
     K = fem.dynamic(freqs, s.map.stiffness_amplitude_full_m)
-    model = {"freqs_hz": list(freqs), "k_real_n_per_m": list(K.real),
+    model = {"freqs_hz": [float(f) for f in freqs], "k_real_n_per_m": list(K.real),
              "k_imag_n_per_m": list(K.imag)}
+    if s.rthmt.waves == "sine":
+        amps = stability.WAVE_AMPLITUDES_FULL_M
+        kw = [complex(fem.dynamic([1.0 / s.rthmt.wave_period_s], a)[0]) for a in amps]
+        model["k_wave_table"] = {"amplitude_full_m": list(amps),
+                                 "k_real_n_per_m": [k.real for k in kw],
+                                 "k_imag_n_per_m": [k.imag for k in kw]}
+    return model
+
+
+def axis_scenario(s, fl: Floater, axis: str):
+    """``s`` as the stability model sees one coupled DOF: the mass that moves along it (the
+    floater and its yoke) and, on the 2-DOF rig, the sine's share on that axis."""
+    import dataclasses
+
+    rthmt = s.rthmt
+    if s.kind == "rthmt_2dof" and rthmt.waves == "sine":
+        h = math.radians(rthmt.wave_heading_deg)
+        share = abs(math.cos(h) if axis == "x" else math.sin(h))
+        rthmt = dataclasses.replace(rthmt, wave_amplitude_counts=rthmt.wave_amplitude_counts * share)
+    return dataclasses.replace(s, rthmt=rthmt,
+                               rig=dataclasses.replace(s.rig, carriage_mass_kg=fl.moving_mass_kg))
+
+
+def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axis: str,
+                    axis_name: str = "x") -> list[Line]:
+    """The critical mass and the delay margin of rthmt_mj.loop.stability, with the model
+    the stability map uses (stability_model). ``velocity``: the predicted floater's velocity
+    amplitude, the friction's damping where the model has no wave velocity of its own (no
+    sine: the map's model would take 0.05 m/s [assumption])."""
+    d = s.design
+    model = stability_model(s, fem)
+    sa = axis_scenario(s, fl, axis_name)
+    freqs = np.asarray(model["freqs_hz"])
     latency = s.link.latency_s + sensor_delay_s(s)
     H = stability.link_response(s, freqs, latency)
     w = 2 * math.pi * freqs
+    own = stability.wave_velocity_m_per_s(sa, model) is not None  # the map's V0
 
     def mass(extra_s: float) -> float:
-        return stability.critical_mass(s, model, link=H * np.exp(-1j * w * extra_s),
-                                       friction_velocity_m_per_s=velocity or None)
+        return stability.critical_mass(sa, model, link=H * np.exp(-1j * w * extra_s),
+                                       friction_velocity_m_per_s=None if own else (velocity or None))
 
     m_crit = mass(0.0)
     margin = fl.mass_kg / m_crit if m_crit > 0 else math.inf
     status = FAIL if margin < 1 else WARN if margin < d.mass_margin_warn else PASS
-    added = f" ({s.rig.carriage_mass_kg:g} + {fl.added_mass_kg:.3g} added)" if fl.added_mass_kg else ""
+    added = (f" ({s.rig.carriage_mass_kg:g} + {fl.added_mass_kg:.3g} added)" if fl.added_mass_kg
+             else f" ({s.rig.carriage_mass_kg:g} + {fl.yoke_mass_kg:.3g} yoke)" if fl.yoke_mass_kg
+             else "")
     lines = [Line(f"floater mass / critical mass{axis}", margin, "",
                   f">= {d.mass_margin_warn:g} pass, >= 1 warn (design.mass_margin_warn)", status,
                   f"critical {m_crit:.3g} kg, floater {fl.mass_kg:.4g} kg{added}: lighter "
@@ -170,14 +212,14 @@ def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axi
 def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
     """The lines of an RTHMT scenario; ``mooring_factory(s, axis)`` gives K (tests pass a
     design.mooring.LinearMooring)."""
-    fl = floater(s)
     axes = ("x", "y") if s.kind == "rthmt_2dof" else ("x",)
     lines = []
     for axis in axes:
         tag = {"x": " (surge)", "y": " (sway)"}[axis] if len(axes) > 1 else ""
+        fl_axis = floater(s, axis)
         fem = mooring_factory(s, axis)
-        fo = forcing(s, fl, axis)
-        rsp = respond(s, fl, fo, fem, s.design.forcing_points)
+        fo = forcing(s, fl_axis, axis)
+        rsp = respond(s, fl_axis, fo, fem, s.design.forcing_points)
         k_static = fem.static(rsp.amplitude_full_m)
         forced = fo.kind != "none" or fo.floater_m is not None
         k_wave = complex(rsp.k_n_per_m[0]) if fo.kind == "sine" else None
@@ -191,9 +233,9 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
             lines.append(friction_line(s, rsp, k_static, tag))
         # the carriage's velocity amplitude under the waves: friction's equivalent damping
         v = rsp.derivative(rsp.floater_m, 1)[rsp.t_s >= max(s.rthmt.waves_s, s.rthmt.run_s)]
-        velocity = (math.sqrt(2) * float(np.std(v)) if forced and fl.friction_kinetic_n
+        velocity = (math.sqrt(2) * float(np.std(v)) if forced and fl_axis.friction_kinetic_n
                     and len(v) else None)
-        lines += stability_lines(s, fl, fem, velocity, tag)
+        lines += stability_lines(s, fl_axis, fem, velocity, tag, axis)
     return lines
 
 

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..loop.stability import LoopParameters, drive_ratio, effective_delay_s
 from ..scaling import for_scenario
+from . import sensing
 
 RESPONSE_STEP_S = 0.005  # model time; the fastest forcing (3 x the JONSWAP peak) has 100+
 FIXED_POINT_ITERATIONS = 3  # K at the response's amplitude: each is a forced FEM run
@@ -38,16 +39,39 @@ ENV_SINE_TWO_PI = 6.28  # EnvironmentalForcing.st's SIN(6.28 * t / fPeriod) [C.7
 
 @dataclass(frozen=True)
 class Floater:
-    mass_kg: float  # with the surge added mass
+    mass_kg: float  # what moves along the axis, with the surge added mass
     added_mass_kg: float
     half_rho_cd_area_kg_per_m: float  # the hull's drag, 0 on the rail
     friction_kinetic_n: float
     hydro: object = None  # rthmt_mj.water.hydro.Hydrodynamics of a hull, else None
+    yoke_mass_kg: float = 0.0  # a yoke that moves with the floater on this axis (2-DOF rig)
+
+    @property
+    def moving_mass_kg(self) -> float:
+        """The rig's mass on the axis (the floater and its yoke, no added mass)."""
+        return self.mass_kg - self.added_mass_kg
 
 
-def floater(s) -> Floater:
+def yoke_mass_kg(s, axis: str) -> float:
+    """The mass of the MJCF body the package names as the axis' yoke (rig.toml [[coupled]]
+    yoke): it moves with the floater along that axis, as rthmt_mj.rig.Rig counts it."""
+    from ..rig.package import package_of
+
+    pkg = package_of(s.rig)
+    yokes = [c.yoke for c in pkg.coupled if c.axis == "xyz".index(axis) and c.yoke]
+    if not yokes:
+        return 0.0
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_path(str(pkg.model))
+    return float(m.body_mass[m.body(yokes[0]).id])
+
+
+def floater(s, axis: str = "x") -> Floater:
     if s.rig.model != "hull_in_water.xml":
-        return Floater(s.rig.carriage_mass_kg, 0.0, 0.0, s.rig.friction_kinetic_n)
+        yoke = yoke_mass_kg(s, axis)
+        return Floater(s.rig.carriage_mass_kg + yoke, 0.0, 0.0, s.rig.friction_kinetic_n,
+                       yoke_mass_kg=yoke)
     from ..rig.model import RigModel
 
     hydro = RigModel(s.rig, water=s.water, scales=for_scenario(s), seed=s.seed).hydro
@@ -178,6 +202,20 @@ def _on_grid(w: np.ndarray, grid_hz: np.ndarray, K: np.ndarray, k_static: float)
     return out
 
 
+def _dynamic(mooring, grid: np.ndarray, amp: float, vamp: float | None, sc) -> np.ndarray:
+    """K(i w) on ``grid``, each frequency at the motion's amplitude there: the displacement
+    amplitude ``amp`` (full scale) or, for a random motion whose velocity amplitude ``vamp``
+    (model m/s) is known, vamp / w where that is smaller. The lines' drag and damping follow
+    the fairlead's velocity, which the wave-frequency motion sets; taken at the slow drift's
+    metres at the wave frequencies they damp as the twin's lines do not (rthmt_in_water:
+    K at 1 Hz on the rig 3.5 + 151i N/m at 3.5 m full scale; the twin's wave-band motion is
+    0.6 m)."""
+    if vamp is None:
+        return mooring.dynamic(grid, amp)
+    amps = [min(amp, max(sc.length_to_full(vamp / (2 * math.pi * f)), 0.01)) for f in grid]
+    return np.array([complex(mooring.dynamic([f], a)[0]) for f, a in zip(grid, amps)])
+
+
 def _equivalent_damping(fl: Floater, kind: str, sigma_v: float) -> float:
     """c of the carriage's Coulomb friction and the hull's drag for a motion of velocity
     standard deviation ``sigma_v``: a sine's or a Gaussian's describing function."""
@@ -216,11 +254,12 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
     if not after.any():  # the drive never follows (a pull-out): the whole run
         after = np.ones(n, bool)
     c = 0.0
+    vamp = None  # the floater's velocity amplitude (model m/s), once the response gives it
     for _ in range(FIXED_POINT_ITERATIONS if amplitude_full_m is None else 1):
         used = amp
         k_static = mooring.static(amp)
         grid = _band(fo, fl, k_static, points, sc)
-        Kg = mooring.dynamic(grid, amp)
+        Kg = _dynamic(mooring, grid, amp, vamp, sc)
         K = _on_grid(w, grid, Kg, k_static)
         r = drive_ratio(w, p, K, H)
         if prescribed:
@@ -238,10 +277,38 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
             xc = np.fft.irfft(Xc, N)[:n]
             new_amp = min(max(sc.length_to_full(math.sqrt(2) * float(np.std(xc[after]))), 0.01),
                           cap)
+            new_vamp = math.sqrt(2) * float(np.std(v)) if len(v) else None
+            settled = vamp is not None and new_vamp is not None and (
+                abs(new_vamp - vamp) < 0.05 * vamp)
+            vamp = new_vamp if fo.kind == "random" else None
+            if not settled and fo.kind == "random":
+                amp = new_amp
+                continue
         if abs(new_amp - amp) < 0.05 * amp:
             amp = new_amp
             break
         amp = new_amp
     xd = np.fft.irfft(Xc * r, N)[:n]
-    force = np.fft.irfft(-Xc * K, N)[:n]
+    force = mooring_force(s, fo.t_s, xc, w, grid, Kg, k_static, mooring, sc)
     return Response(fo.t_s, xc, xd, fo.env_m, fo.env_set_m, force, grid, Kg, used, c)
+
+
+def mooring_force(s, t_s, xc, w, grid, Kg, k_static, mooring, sc) -> np.ndarray:
+    """The FEM's force at rig scale: -K x_c for the floater's own motion (K on the forcing
+    band) and, for a tracked floater, -K r for the tracker's ripple and noise r in the surge
+    the PLC sends (design.sensing), K also at the frame rate's harmonics, taken at the
+    ripple's own amplitude."""
+    N = 2 * (len(w) - 1)
+    n = len(t_s)
+    force = np.fft.irfft(-np.fft.rfft(xc, N) * _on_grid(w, grid, Kg, k_static), N)[:n]
+    if not sensing.tracked(s):
+        return force
+    hf = sensing.ripple_freqs_hz(s, 1.0 / sc.time_to_model(0.06))
+    hf = hf[hf > grid[-1] * 1.5]
+    r = sensing.ripple_m(s, t_s, xc)
+    if not len(hf) or not np.any(r):
+        return force
+    amp = max(sc.length_to_full(math.sqrt(2) * float(np.std(r))), 1e-3)
+    K = _on_grid(w, np.concatenate([grid, hf]), np.concatenate([Kg, mooring.dynamic(hf, amp)]),
+                 k_static)
+    return force + np.fft.irfft(-np.fft.rfft(r, N) * K, N)[:n]
