@@ -21,13 +21,12 @@ from tests.fem_helpers import ROOT
 REFERENCE = ROOT / "tests" / "reference" / "design_twin_regular.json"
 # The environmental drive of rthmt_regular: it follows the C.7 sine, outside the loop whose
 # link-rate chatter drives the mooring drive (docs/design-check.md), so the quick model's
-# force (spring tension with its pre-elongation, wagon inertia, friction) should hold there.
-# Its RMS adds the wagon's kinetic friction (5 N) at every instant, a bound (the twin's
-# friction acts while the wagon moves): +11 % over the twin's 25.4 N when written; the I2t
-# goes with the RMS squared (+26 %). The prediction must not be below the twin, nor above it
-# by more than these.
-RMS_OVER_MAX = 1.15
-I2T_OVER_MAX = 1.35
+# force (the spring's tension with its pre-elongation, the wagon's inertia, its friction
+# against its motion) should hold there: its RMS is the preload's 20.3 N and the tension's
+# k (x_e - x_c), x_e exact, x_c within the floater stroke's +11 % (a peak; 3 % of the RMS).
+# When written: RMS -1 %, I2t -0 %. Bounds: 5 % on the RMS, 10 % on the I2t (its square).
+RMS_REL = 0.05
+I2T_REL = 0.10
 
 
 def test_environmental_drive_budget_against_the_twin(tmp_path, monkeypatch):
@@ -42,8 +41,8 @@ def test_environmental_drive_budget_against_the_twin(tmp_path, monkeypatch):
     twin = ref["twin"]
     i2t = lines["environmental drive I2t"]
     rms = float(i2t.note.split("RMS ")[1].split(" N")[0])
-    assert 1.0 <= rms / twin["environmental drive RMS force"] <= RMS_OVER_MAX
-    assert 1.0 <= i2t.value / twin["environmental drive I2t"] <= I2T_OVER_MAX
+    assert rms == pytest.approx(twin["environmental drive RMS force"], rel=RMS_REL)
+    assert i2t.value == pytest.approx(twin["environmental drive I2t"], rel=I2T_REL)
     # what the budget is made of: the strokes the twin had
     assert lines["environmental drive stroke"].value == pytest.approx(
         twin["environmental drive stroke"], rel=0.01)

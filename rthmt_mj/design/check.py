@@ -11,6 +11,7 @@ The dry rig's own tests (decay, friction, drive): their prescribed strokes and f
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -84,9 +85,12 @@ def spring_line(s, name: str, length: np.ndarray) -> Line:
 
 def drive_lines(s, name: str, force: np.ndarray, speed: np.ndarray, axis: str) -> list[Line]:
     d, dr = s.design, s.drive
-    fric = s.rig.drive_wagon_friction_n
-    peak = float(np.max(np.abs(force))) + fric
-    rms = math.sqrt(float(np.mean(force ** 2))) + fric
+    # the wagon's kinetic friction against its motion (none while it holds: the spring's
+    # tension is then the whole force)
+    moving = np.abs(speed) > s.rig.stick_velocity_m_per_s
+    force = force + np.where(moving, s.rig.drive_wagon_friction_n * np.sign(speed), 0.0)
+    peak = float(np.max(np.abs(force)))
+    rms = math.sqrt(float(np.mean(force ** 2)))
     tau = dr.thermal_time_constant_s
     theta = (rms / dr.continuous_force_n) ** 2 * (1 - math.exp(-s.duration_s / tau))
     _, vlim = dr.resolved()
@@ -146,8 +150,6 @@ def stability_model(s, fem: FemMooring) -> dict:
 def axis_scenario(s, fl: Floater, axis: str):
     """``s`` as the stability model sees one coupled DOF: the mass that moves along it (the
     floater and its yoke) and, on the 2-DOF rig, the sine's share on that axis."""
-    import dataclasses
-
     rthmt = s.rthmt
     if s.kind == "rthmt_2dof" and rthmt.waves == "sine":
         h = math.radians(rthmt.wave_heading_deg)
@@ -255,7 +257,12 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
     ]
     f_left = md * rsp.derivative(xd, 2) - k * (pre + xc - xd)
     f_right = md * rsp.derivative(xe, 2) + k * (pre + xe - xc)
-    lines += drive_lines(s, "mooring drive", f_left, rsp.derivative(xd, 1), tag)
+    mooring = drive_lines(s, "mooring drive", f_left, rsp.derivative(xd, 1), tag)
+    # the twin's mooring drive also chatters at the link rate, which no linear model here has
+    # (docs/design-check.md: its I2t reaches 1 in rthmt_regular and rthmt_in_water)
+    mooring[1] = dataclasses.replace(mooring[1], note=mooring[1].note + "; not in it: the "
+                                     "loop's chatter at the link rate (docs/design-check.md)")
+    lines += mooring
     lines += drive_lines(s, "environmental drive", f_right, rsp.derivative(xe, 1), tag)
     return lines
 
