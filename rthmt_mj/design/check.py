@@ -98,7 +98,7 @@ def drive_lines(s, name: str, force: np.ndarray, speed: np.ndarray, axis: str) -
     return [
         Line(f"{name} peak force{axis}", peak, "N", f"{dr.peak_force_n:g} N (drive.peak_force_n)",
              upper(peak, dr.peak_force_n, d.limit_warn_fraction),
-             "spring tension with its pre-elongation, wagon inertia and friction",
+             "spring tension with its pre-elongation, wagon inertia, its friction against its motion",
              "drive.peak_force_n"),
         Line(f"{name} I2t{axis}", theta, "", "1 (drive.continuous_force_n)",
              upper(theta, 1.0, d.limit_warn_fraction),
