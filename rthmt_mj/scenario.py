@@ -351,6 +351,10 @@ def with_package(s: Scenario, source: str | None = None) -> Scenario:
             name = LEGACY_MODELS.get(r.model, "dry")
         package = load_package(shipped(name))
     key = "rig.package" if r.package else "rig.model"
+    if r.actuation:
+        from .rig.concept_package import with_actuation
+
+        with_actuation(package, r.actuation, source=source)
     if s.kind == "rthmt_2dof" and package.dof != 2:
         raise ConfigError(f"kind rthmt_2dof needs a 2-DOF rig package; {package.name} couples "
                           f"{package.dof} (kind = \"rthmt\" runs any package)", source, key)

@@ -46,11 +46,25 @@ def tracking(desired: np.ndarray, achieved: np.ndarray, dt_s: float) -> dict:
 
 def lag_parts(desired, command, spring, ring, dt_s: float) -> dict:
     """J1 split along the chain: desired -> command (the link and the FEM's view of the
-    surge), command -> springs' force (the mooring drive), springs -> rings (the ring's
-    filter and sampling)."""
-    return {"desired_to_command": _lag(desired, command, dt_s),
-            "command_to_spring": _lag(command, spring, dt_s),
-            "spring_to_ring": _lag(spring, ring, dt_s)}
+    surge), command -> springs' force (the mooring actuation), springs -> rings (the rings'
+    filter and sampling). Each part is the growth of the lag behind the desired force from one
+    signal of the chain to the next (lag(desired, command), lag(desired, spring) -
+    lag(desired, command), J1 - lag(desired, spring)), so the parts add up to J1. A part is
+    negative where a stage advances the force (the cable and force concepts: their set point
+    subtracts the environmental spring's force as its MX840 ring reads it, 21 ms late, and
+    that error is in phase with the floater's velocity, ahead of the desired force).
+
+    Lags between neighbours (lag(command, spring)) do not add up: the cross-correlation's peak
+    is a delay only where one signal is a delayed copy of the other, and a stage that adds a
+    term of its own (that velocity term) is not a delay."""
+    to_command = _lag(desired, command, dt_s)
+    to_spring = _lag(desired, spring, dt_s)
+    to_ring = _lag(desired, ring, dt_s)
+    if None in (to_command, to_spring, to_ring):
+        return {"desired_to_command": to_command, "command_to_spring": None,
+                "spring_to_ring": None}
+    return {"desired_to_command": to_command, "command_to_spring": to_spring - to_command,
+            "spring_to_ring": to_ring - to_spring}
 
 
 def command_spring_diagnostics(command: np.ndarray, spring: np.ndarray, dt_s: float) -> dict:

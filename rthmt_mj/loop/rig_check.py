@@ -74,7 +74,12 @@ class Checker:
 
         p = self.p
         try:
-            m = mujoco.MjModel.from_xml_path(str(p.model))
+            if p.cable_edit:  # the cable concept's winch pair in place of the drive
+                from ..rig.cable_model import cable_model
+
+                m = cable_model(p.model, *p.cable_edit)
+            else:
+                m = mujoco.MjModel.from_xml_path(str(p.model))
         except Exception as exc:  # MuJoCo's XML errors: one line
             self.problem("model", f"MuJoCo cannot load {p.model}: {' '.join(str(exc).split())}")
             return None

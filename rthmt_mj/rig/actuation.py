@@ -7,7 +7,7 @@
   on that load cell (rthmt_mj/plc/st_actuation/FB_ForceLoop.st). This is the thesis' first wish
   for further work (ch. 10: force control instead of position control through a spring).
 * ``cable``: an opposing pair of winches (motor + drum, drum radius, torque limit, each with its
-  own velocity servo loop) paying out cables to the floater (models/rig_cable.xml), a load cell
+  own velocity servo loop) paying out cables to the floater (rthmt_mj/rig/cable_model.py), a load cell
   in each cable, a pretension so that both stay taut, the ST's force loop commanding each
   winch's pay-out rate (admittance control), as SINTEF Ocean's ReaTHM cable-driven actuators
   (Sauder et al., OMAE 2016; Ueland, NTNU PhD 2021; "Performance of a Cable-Driven Robot Used

@@ -79,7 +79,7 @@ class ForceRig(Rig):
 
 
 class CableRig(Rig):
-    """An opposing pair of winches and lines (models/rig_cable.xml; the package's drives of
+    """An opposing pair of winches and lines (rthmt_mj/rig/cable_model.py; the package's drives of
     model "winch", left then right) moors the carriage; the environmental drive and spring
     are the thesis'. ``spring_tensions_n`` gives the pair's net pull towards -x on the first
     winch and 0 on the second (their sum on the floater is what ``force_on_carriage_n``

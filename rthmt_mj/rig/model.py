@@ -62,7 +62,13 @@ class RigModel:
         self.config = config
         self.package = pkg = package if package is not None else package_of(config)
         xml_path = pkg.model if xml_path is None else xml_path
-        self.model = mujoco.MjModel.from_xml_path(str(xml_path))
+        if pkg.cable_edit and xml_path == pkg.model:
+            # the cable concept put onto the package: its winch pair in place of the drive
+            from .cable_model import cable_model
+
+            self.model = cable_model(xml_path, *pkg.cable_edit)
+        else:
+            self.model = mujoco.MjModel.from_xml_path(str(xml_path))
         self.data = mujoco.MjData(self.model)
         m = self.model
 

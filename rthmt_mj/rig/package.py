@@ -32,7 +32,7 @@ key's value is true.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
@@ -124,6 +124,10 @@ class RigPackage:
     actuation: str = "springs"
     extra_sources: tuple = ()
     extra_io_maps: tuple = ()
+    # the cable concept put onto the package (rthmt_mj/rig/concept_package.py): (floater
+    # joint, mooring drive's joint, actuator, spring) that rthmt_mj/rig/cable_model.py
+    # replaces by the winch pair in the package's MJCF; () the MJCF as it is
+    cable_edit: tuple = ()
 
     @property
     def source(self) -> str:
@@ -271,7 +275,9 @@ def _constant(t: dict, i: int, src: str) -> ConstantSpec:
 
 TOP_KEYS = ("name", "description", "model", "floater", "plc", "scales", "link", "drives",
             "coupled", "trip_causes", "start_up", "constants", "software_limits", "defaults",
-            "actuation")
+            "actuation", "base")
+# a package made of another and a concept (rigs/force: base = "../dry", actuation = "force")
+BASE_KEYS = ("name", "description", "base", "actuation")
 ACTUATIONS = ("springs", "force", "cable")
 
 
@@ -294,6 +300,8 @@ def load_package(folder: str | Path) -> RigPackage:
     t = read_toml(path, what="rig package file")
     src = str(path)
     _unknown(t, TOP_KEYS, src)
+    if "base" in t:
+        return _based(folder, t, src)
     plc = _table(t, "plc", src)
     _unknown(plc, ("sources", "tasks", "io_map"), src, "plc.")
     tasks = plc.get("tasks", ["MAIN"])
@@ -346,6 +354,21 @@ def load_package(folder: str | Path) -> RigPackage:
         _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io)
 
 
+def _based(folder: Path, t: dict, src: str) -> RigPackage:
+    """A package that is another (``base``, a folder against this one) with an actuation
+    concept put on (rthmt_mj/rig/concept_package.py), under its own name."""
+    from .concept_package import with_actuation
+
+    _unknown(t, BASE_KEYS, src)
+    base = _path(folder, t, "base", src, kind="any")
+    if base == folder:
+        raise InputError("a package cannot be its own base", src, "base")
+    pkg = load_package(base)
+    pkg = with_actuation(pkg, _str(t, "actuation", src, ""), key="actuation")
+    return replace(pkg, folder=folder, name=_str(t, "name", src, ""),
+                   description=_str(t, "description", src, "", default=pkg.description))
+
+
 def shipped(name: str) -> Path:
     return RIGS_DIR / name
 
@@ -372,6 +395,10 @@ def find_package(value: str, folder: Path, source: str, key: str = "rig.package"
 def package_of(rig_config) -> RigPackage:
     """The package a RigConfig names (``rig.package``), or the shipped one of its old
     ``rig.model`` value (the dry rig by default)."""
+    from .concept_package import with_actuation
+
     if rig_config.package:
-        return load_package(rig_config.package)
-    return load_package(shipped(LEGACY_MODELS.get(rig_config.model, "dry")))
+        pkg = load_package(rig_config.package)
+    else:
+        pkg = load_package(shipped(LEGACY_MODELS.get(rig_config.model, "dry")))
+    return with_actuation(pkg, getattr(rig_config, "actuation", ""))

@@ -22,6 +22,12 @@ class RigConfig:
     # name (set when the scenario is loaded; given, it must agree). The in-water scenarios
     # set the hull's mass, carriage_mass_kg, and zero friction.
     model: str = field("", doc="old: rig.xml or hull_in_water.xml (use rig.package)")
+    # The mooring actuation put onto the package (issue 18, rthmt_mj/rig/concept_package.py):
+    # "force" (the mooring drive in torque mode on a load link) or "cable" (an opposing winch
+    # pair), on any 1-DOF package with the thesis' PLC (rigs/dry, rigs/hull); '' the
+    # package's own (rigs/force and rigs/cable are rigs/dry with it put on)
+    actuation: str = field("", check=one_of("", "springs", "force", "cable"),
+                           doc="'' the package's own mooring actuation, or force, cable")
     carriage_mass_kg: float = field(15.0, check=positive, doc="[8.1.2] the most it could carry; "
                                     "the floater's mass (the hull's: 406 kg, table 5.1)")
     spring_stiffness_n_per_m: float = field(60.9, check=positive, doc="both springs [6]")
