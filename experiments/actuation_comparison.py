@@ -2,13 +2,16 @@
 
     python experiments/actuation_comparison.py [--out DIR] [--jobs N]
 
-For each mooring actuation (rigs/dry: the thesis' position-through-springs; rigs/force;
-rigs/cable): the load tracking test (scenarios/load_tracking.toml: -3 dB and 10 deg
-bandwidths of the mooring force on the floater), the disturbance rejection test
-(scenarios/disturbance_rejection.toml: force error RMS and peak), an RTHMT run of
-scenarios/rthmt_regular.toml (J1, J2, J4), and the critical carriage mass by bisection at zero
-link latency (the stability map's probes, scenarios/stability_map.toml). Writes
-comparison.json and comparison.md in DIR and docs/actuation_comparison.png.
+For each mooring actuation (rig.actuation: springs, the thesis' position through springs;
+force; cable, rthmt_mj/rig/concept_package.py) on each floater (the dry rig's carriage,
+rigs/dry; the hull in water, rigs/hull): the load tracking test (scenarios/load_tracking.toml:
+-3 dB and 10 deg bandwidths of the mooring force on the held floater, interpolated between
+the measured frequencies), the disturbance rejection test (scenarios/disturbance_rejection.toml:
+force error RMS and peak), an RTHMT run (the dry rig: scenarios/rthmt_regular.toml; the hull:
+the first minute of scenarios/rthmt_in_water.toml; J1, J2, J4 and J1's parts), and on the dry
+rig the critical carriage mass by bisection at zero link latency (the stability map's probes,
+scenarios/stability_map.toml). Writes comparison.json and comparison.md in DIR and
+docs/actuation_comparison.png.
 """
 from __future__ import annotations
 
@@ -20,59 +23,76 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-PACKAGES = ("dry", "force", "cable")
-LABELS = {"dry": "position through springs (thesis)", "force": "force-controlled drive",
+CONCEPTS = ("springs", "force", "cable")
+LABELS = {"springs": "position through springs (thesis)", "force": "force-controlled drive",
           "cable": "cable-driven winch pair"}
+# the hull in water (scenarios/rthmt_in_water.toml's rig, scale) for the qualification tests,
+# held by a grip as stiff per kg as the dry test's (2e5 N/m, 2e3 N s/m on 15 kg)
+HULL = ['rig.package="rigs/hull"', "rig.carriage_mass_kg=406.0", "rig.friction_static_n=0.0",
+        "rig.friction_kinetic_n=0.0", "rig.start_position_scatter_m=0.0", "scale.length=60.0",
+        "scale.force=60.4959", "qualification.hold_stiffness_n_per_m=5.413e6",
+        "qualification.hold_damping_n_s_per_m=5.413e4"]
+HULL_RTHMT_S = 60.0  # rthmt_in_water.toml's first minute (its sea ramps in over 10 s)
 
 
-def one(pkg: str, out: Path, tolerance_kg: float) -> dict:
+def one(job) -> dict:
+    concept, floater, out, tolerance_kg = job
     from rthmt_mj.loop.qualification import run_disturbance_rejection, run_load_tracking
     from rthmt_mj.loop.runs import bisect_critical_mass, probe_stable
     from rthmt_mj.run import run_file
     from rthmt_mj.scenario import load_scenario
 
     sc = ROOT / "scenarios"
-    package = [f'rig.package="rigs/{pkg}"']
-    row = {"package": pkg}
-    s = load_scenario(sc / "load_tracking.toml", package)
-    m, _ = run_load_tracking(s)
-    row["load_tracking"] = m
+    # the concept put onto the rig package (rthmt_mj/rig/concept_package.py)
+    act = [f'rig.actuation="{concept}"']
+    rig = act + (HULL if floater == "hull" else [])
+    row = {"concept": concept, "floater": floater}
+    s = load_scenario(sc / "load_tracking.toml", rig)
+    row["load_tracking"], _ = run_load_tracking(s)
     # the thesis' 3 ms: the 2 s sine of 8.0.1 was measured with the default tuning
-    s = load_scenario(sc / "load_tracking.toml", package + ['drive.tuning="default"',
-                                                             "qualification.frequencies_hz=[0.5]"])
+    s = load_scenario(sc / "load_tracking.toml", rig + ['drive.tuning="default"',
+                                                        "qualification.frequencies_hz=[0.5]"])
     row["load_tracking_default_tuning_0p5hz"], _ = run_load_tracking(s)
-    s = load_scenario(sc / "disturbance_rejection.toml", package)
-    m, _ = run_disturbance_rejection(s)
-    row["disturbance_rejection"] = m
-    _, summary = run_file(sc / "rthmt_regular.toml", package, out_dir=out / f"rthmt_regular_{pkg}",
+    s = load_scenario(sc / "disturbance_rejection.toml", rig)
+    row["disturbance_rejection"], _ = run_disturbance_rejection(s)
+    keys = ("outcome", "trip_cause", "J1_ms", "J2_pct", "J4_pct", "lag_parts_ms")
+    if floater == "dry":
+        name, sets = "rthmt_regular", act
+    else:
+        name, sets = "rthmt_in_water", act + [f"duration_s={HULL_RTHMT_S}"]
+    _, summary = run_file(sc / f"{name}.toml", sets, out_dir=out / f"{name}_{concept}",
                           report=False)
-    met = summary["metrics"]
-    row["rthmt_regular"] = {k: met.get(k) for k in ("outcome", "trip_cause", "J1_ms", "J2_pct",
-                                                    "J4_pct", "J4")}
-    s = load_scenario(sc / "stability_map.toml", package)
-    crit, probes = bisect_critical_mass(lambda mass: probe_stable(s, mass, 0.0, s.map.duration_s),
-                                        s.map.mass_min_kg, s.map.mass_max_kg, tolerance_kg)
-    row["critical_mass"] = crit
-    row["critical_mass_probes"] = probes
+    row["rthmt"] = {"scenario": name, **{k: summary["metrics"].get(k) for k in keys}}
+    row["critical_mass"] = None
+    if floater == "dry":
+        s = load_scenario(sc / "stability_map.toml", act)
+        crit, probes = bisect_critical_mass(
+            lambda mass: probe_stable(s, mass, 0.0, s.map.duration_s),
+            s.map.mass_min_kg, s.map.mass_max_kg, tolerance_kg)
+        row["critical_mass"] = crit
+        row["critical_mass_probes"] = probes
     return row
 
 
 def table(rows) -> str:
     def f(v, fmt="{:.2f}"):
-        return "> 5 Hz (range)" if v is None else fmt.format(v)
+        return "> 5 (range)" if v is None else "< 0.05 (range)" if v == 0.0 else fmt.format(v)
 
-    out = ["| actuation | -3 dB [Hz] | 10 deg [Hz] | lag at 0.5 Hz [ms] | disturbance error RMS / peak [N] | J1 [ms] | J2 [%] | J4 [%] | critical mass at 0 ms [kg] |",
-           "|---|---|---|---|---|---|---|---|---|"]
+    out = ["| floater | actuation | -3 dB [Hz] | 10 deg [Hz] | lag at 0.5 Hz [ms] | disturbance error RMS / peak [N] | RTHMT run | J1 [ms] | J2 [%] | J4 [%] | critical mass at 0 ms [kg] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lt, dr, rr = r["load_tracking"], r["disturbance_rejection"], r["rthmt_regular"]
+        lt, dr, rr = r["load_tracking"], r["disturbance_rejection"], r["rthmt"]
         lag = next(b["true_lag_ms"] for b in lt["bode"] if b["frequency_hz"] == 0.5)
         cm = r["critical_mass"]
-        crit = (f"{cm['critical_mass_kg']:.2f}" if cm.get("critical_mass_kg") is not None
-                else cm.get("note", "-"))
-        out.append(f"| {LABELS[r['package']]} | {f(lt['true_bandwidth_3db_hz'])} | "
+        crit = "not run" if cm is None else (
+            f"{cm['critical_mass_kg']:.2f}" if cm.get("critical_mass_kg") is not None
+            else cm.get("note", "-"))
+        out.append(f"| {r['floater']} | {LABELS[r['concept']]} | "
+                   f"{f(lt['true_bandwidth_3db_hz'])} | "
                    f"{f(lt['true_bandwidth_10deg_hz'])} | {lag:.1f} | "
                    f"{dr['true_error_rms_n']:.3f} / {dr['true_error_peak_n']:.3f} | "
-                   f"{_n(rr.get('J1_ms'))} | {_n(rr.get('J2_pct'))} | {_n(rr.get('J4_pct'))} | {crit} |")
+                   f"{rr['scenario']} | {_n(rr.get('J1_ms'))} | {_n(rr.get('J2_pct'))} | "
+                   f"{_n(rr.get('J4_pct'))} | {crit} |")
     return "\n".join(out)
 
 
@@ -91,8 +111,10 @@ def plot(rows, path: Path) -> None:
     for r in rows:
         b = r["load_tracking"]["bode"]
         f = [x["frequency_hz"] for x in b]
-        a0.semilogx(f, [20 * math.log10(x["true_gain"]) for x in b], "o-", label=LABELS[r["package"]])
-        a1.semilogx(f, [x["true_phase_deg"] for x in b], "o-")
+        ls = "o-" if r["floater"] == "dry" else "s--"
+        a0.semilogx(f, [20 * math.log10(x["true_gain"]) for x in b], ls,
+                    label=f"{LABELS[r['concept']]}, {r['floater']}")
+        a1.semilogx(f, [x["true_phase_deg"] for x in b], ls)
     for ax, lim, unit in ((a0, 3, "gain [dB]"), (a1, 10, "phase [deg]")):
         ax.axhline(lim, color="k", ls=":", lw=0.7)
         ax.axhline(-lim, color="k", ls=":", lw=0.7)
@@ -100,7 +122,7 @@ def plot(rows, path: Path) -> None:
         ax.grid(alpha=0.3, which="both")
     a1.set_xlabel("frequency, model scale [Hz]")
     a0.set_title("Load tracking: mooring force on the held floater / force commanded")
-    a0.legend()
+    a0.legend(fontsize=7)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -110,11 +132,13 @@ def main() -> None:
     ap.add_argument("--out", default="/tmp/actuation_comparison")
     ap.add_argument("--jobs", type=int, default=3)
     ap.add_argument("--tolerance-kg", type=float, default=0.5)
+    ap.add_argument("--floaters", nargs="+", default=["dry", "hull"], choices=["dry", "hull"])
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
+    jobs = [(c, floater, out, a.tolerance_kg) for floater in a.floaters for c in CONCEPTS]
     with ProcessPoolExecutor(a.jobs) as pool:
-        rows = list(pool.map(one, PACKAGES, [out] * 3, [a.tolerance_kg] * 3))
+        rows = list(pool.map(one, jobs))
     (out / "comparison.json").write_text(json.dumps(rows, indent=1, default=str))
     md = table(rows)
     (out / "comparison.md").write_text(md + "\n")

@@ -138,11 +138,13 @@ def first_harmonic(t, y, f_hz) -> complex:
 
 def bandwidth_hz(freqs, values, limit) -> float | None:
     """The first frequency where ``values`` (|gain dB| or |phase deg|) passes ``limit``,
-    interpolated in log frequency; None if it never does in the range."""
+    interpolated in log frequency between the two measured frequencies around it; None if it
+    never does in the range, 0.0 if it does already at the lowest (below the range: nothing
+    measured to interpolate from)."""
     for i, v in enumerate(values):
         if v > limit:
             if i == 0:
-                return float(freqs[0])
+                return 0.0
             f0, f1, v0, v1 = freqs[i - 1], freqs[i], values[i - 1], v
             u = (limit - v0) / (v1 - v0)
             return float(math.exp(math.log(f0) + u * (math.log(f1) - math.log(f0))))
