@@ -14,7 +14,7 @@ import json
 import time
 from pathlib import Path
 
-from rthmt_mj.loop.hybrid2d import HybridRun2D
+from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.loop.runs import bisect_critical_mass
 from rthmt_mj.scenario import load_scenario
 
@@ -36,7 +36,7 @@ def main() -> None:
                                      f"rig.carriage_mass_kg={mass}", f"duration_s={a.duration}",
                                      "reference.enabled=false", *a.set])
         wall = time.perf_counter()
-        r = HybridRun2D(s).run()
+        r = HybridRun(s).run()
         out = {"mass_kg": mass, "stable": r.outcome == "completed", "trip_time_s": r.trip_time_s,
                "trip_cause": r.trip_cause, "wall_s": time.perf_counter() - wall}
         print(json.dumps(out), flush=True)

@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from rthmt_mj.loop.hybrid2d import HybridRun2D
+from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.scenario import load_scenario
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_2dof.toml"
@@ -17,7 +17,7 @@ if __name__ == "__main__":
     s = load_scenario(SCENARIO, [f"fem.elements_per_line={n}", f"rig.carriage_mass_kg={mass}",
                                  "duration_s=12", "reference.enabled=false"])
     wall = time.perf_counter()
-    r = HybridRun2D(s).run()
+    r = HybridRun(s).run()
     print(json.dumps({"elements_per_line": n, "mass_kg": mass, "outcome": r.outcome,
                       "trip_time_s": r.trip_time_s, "trip_cause": r.trip_cause,
                       "wall_s": time.perf_counter() - wall}))

@@ -141,12 +141,12 @@ def _table(runs: dict, includes: dict) -> str:
 
 
 def _hybrid(scenario, writer):
-    """The scenario's hybrid loop, built (PLC compiled or loaded, FEM built and warmed up)."""
-    if scenario.kind == "rthmt_2dof":
-        from .loop.hybrid2d import CHANNELS_2DOF as channels, HybridRun2D as cls
-    else:
-        from .loop.hybrid import CHANNELS as channels, HybridRun as cls
-    return cls(scenario, writer), channels
+    """The scenario's hybrid loop, built (PLC compiled or loaded, FEM built and warmed up),
+    and the channels it records (its rig package's coupled DOFs)."""
+    from .loop.hybrid import HybridRun
+
+    run = HybridRun(scenario, writer)
+    return run, run.channels
 
 
 def bench_loop(args) -> dict:

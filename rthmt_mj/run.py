@@ -184,10 +184,11 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
 
         if scenario.kind in DRY_KINDS:
             from .experiments.harness import CHANNELS as channels
-        elif scenario.kind == "rthmt_2dof":
-            from .loop.hybrid2d import CHANNELS_2DOF as channels
-        else:
-            from .loop.hybrid import CHANNELS as channels
+        else:  # the loop's layout for the package's coupled DOFs (rthmt_mj/loop/rows.py)
+            from .loop.rows import channels_of
+            from .rig.package import package_of
+
+            channels = channels_of(package_of(scenario.rig))
         logger = RerunLogger(list(channels), scenario.name,
                              save_path=path / "recording.rrd" if viewer.save else None,
                              spawn=viewer.spawn, connect=viewer.connect, cycle_s=scenario.cycle_s)
@@ -215,20 +216,18 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
     else:
         from .loop import runs
 
-        from .loop.hybrid2d import run_rthmt_2dof
-
         from .loop.qualification import run_qualification
 
         runner = {"rthmt": runs.run_rthmt, "pullout": runs.run_pullout,
                   "stability_map": runs.run_stability_map,
-                  "rthmt_2dof": run_rthmt_2dof, "load_tracking": run_qualification,
+                  "rthmt_2dof": runs.run_rthmt, "load_tracking": run_qualification,
                   "disturbance_rejection": run_qualification}[scenario.kind]
         try:
             if scenario.kind == "rthmt":
                 metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads,
                                  watch=watch, qtm=qtm)
-            elif scenario.kind == "rthmt_2dof":
-                metrics = runner(scenario, run, observer=logger)
+            elif scenario.kind == "rthmt_2dof":  # the same loop, N = 2 (no ADS, no tracker)
+                metrics = runner(scenario, run, observer=logger, progress=progress, watch=watch)
             else:
                 metrics = runner(scenario, run)
             summary["metrics"] = metrics

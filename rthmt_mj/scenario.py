@@ -351,11 +351,14 @@ def with_package(s: Scenario, source: str | None = None) -> Scenario:
             name = LEGACY_MODELS.get(r.model, "dry")
         package = load_package(shipped(name))
     key = "rig.package" if r.package else "rig.model"
-    if s.kind == "rthmt_2dof" and package.dof != 2:
-        raise ConfigError(f"kind rthmt_2dof needs a 2-DOF rig package; {package.name} couples "
-                          f"{package.dof} (kind = \"rthmt\" runs any package)", source, key)
-    if package.dof == 2 and s.kind == "rthmt":
-        s = dataclasses.replace(s, kind="rthmt_2dof")  # the loop of the 2-DOF rig
+    if s.kind == "rthmt_2dof" and package.dof < 2:
+        raise ConfigError(f"kind rthmt_2dof needs a rig package with 2 or more coupled DOFs; "
+                          f"{package.name} couples {package.dof} (kind = \"rthmt\" runs any "
+                          "package)", source, key)
+    if package.dof >= 2 and s.kind == "rthmt":
+        # the one loop (rthmt_mj/loop/hybrid.py) runs any N; the kind says the run's
+        # criteria and report are per DOF (named for the first such rig, rigs/2dof)
+        s = dataclasses.replace(s, kind="rthmt_2dof")
     elif package.dof != 1 and s.kind != "rthmt_2dof":
         raise ConfigError(f"kind {s.kind} runs on a 1-DOF rig package; {package.name} couples "
                           f"{package.dof}", source, key)

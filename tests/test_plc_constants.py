@@ -3,11 +3,11 @@ item 3): the twin and its PLC cannot disagree without a word."""
 import pytest
 
 from rthmt_mj.errors import ConfigError
-from rthmt_mj.loop.hybrid2d import plc_2dof
 from rthmt_mj.loop.plc_constants import (check_rig_constants, check_rig_constants_in_plc,
                                          rig_constants_1dof, rig_constants_2dof,
                                          write_rig_constants)
-from rthmt_mj.loop.plc_setup import rig_plc
+from rthmt_mj.loop.plc_setup import package_plc, rig_plc
+from rthmt_mj.rig.package import load_package, shipped
 from rthmt_mj.scenario import load_scenario
 
 from conftest import SCENARIOS
@@ -36,7 +36,7 @@ def test_a_plc_holding_other_constants_is_refused_naming_the_key():
 
 def test_the_2dof_plc_gets_the_same_constants():
     s = load_scenario(SCENARIOS / "rthmt_2dof.toml", ["rig.spring_stiffness_n_per_m=80"])
-    plc = plc_2dof(0.001)
+    plc = package_plc(load_package(shipped("2dof")), 0.001)  # the 2-DOF rig's PLC
     write_rig_constants(plc, rig_constants_2dof(s))
     assert plc.read("MAIN.fbSway.k2") == 80.0 and plc.read("MAIN.fbSurge.k1") == 80.0
 

@@ -1,4 +1,5 @@
-"""The 2-DOF rig (models/rig_2dof.xml, rthmt_mj/plc/st_2dof, rthmt_mj/loop/hybrid2d.py)."""
+"""The 2-DOF rig (rigs/2dof: models/rig_2dof.xml, rthmt_mj/plc/st_2dof) in the one loop
+(rthmt_mj/loop/hybrid.py, N = 2) and its criteria per DOF (rthmt_mj/loop/dof_metrics.py)."""
 import math
 
 import numpy as np
@@ -6,7 +7,8 @@ import pytest
 
 from rthmt_mj.fem.analysis import horizontal_equilibrium
 from rthmt_mj.fem.system import MooringSystem
-from rthmt_mj.loop.hybrid2d import CHANNELS_2DOF, HybridRun2D, metrics_2dof, reference_2dof
+from rthmt_mj.loop.dof_metrics import dof_metrics, dof_reference
+from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.rig.params import DriveConfig, RigConfig
 from rthmt_mj.rig.package import shipped
 from rthmt_mj.rig.rig import Rig
@@ -25,12 +27,12 @@ def run_2dof(*overrides, reference=False):
     s = load_scenario(SCENARIOS / "rthmt_2dof.toml",
                       ["fem.elements_per_line=20", "rig.carriage_mass_kg=15",
                        'drive.tuning="default"', *overrides])
-    hybrid = HybridRun2D(s)
+    hybrid = HybridRun(s)
     result = hybrid.run()
-    data = {k: np.asarray(v) for k, v in zip(CHANNELS_2DOF, zip(*result.rows))}
-    m = metrics_2dof(s, result, data, hybrid)
+    data = {k: np.asarray(v) for k, v in zip(hybrid.channels, zip(*result.rows))}
+    m = dof_metrics(s, result, data, hybrid)
     if reference:
-        m.update(reference_2dof(s, hybrid, result, data)["metrics"])
+        m.update(dof_reference(s, hybrid, result, data)["metrics"])
     return result, data, m
 
 

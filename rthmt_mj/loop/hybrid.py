@@ -1,9 +1,18 @@
-"""The RTHMT co-simulation: MuJoCo rig (physics step), PLC (1 ms), link and FEM (link step).
+"""The RTHMT co-simulation: MuJoCo rig (physics step), PLC (1 ms), link and FEM (link step),
+for any rig package (rigs/NAME) with N coupled degrees of freedom (rig.toml [[coupled]]: the
+dry rig's and the hull's surge, the 2-DOF rig's surge and sway, 1 to 6).
 
-One PLC cycle: the rig's sensors fill the %I* image, the link hands the PLC the force that
-has arrived by now (zero-order hold), the PLC scans, every link step the surge goes to the FEM,
-and the %Q* image (control words, set points) drives the rig through one cycle of physics.
-The FEM runs at full scale; rthmt_mj.scaling converts its clock. Model scale elsewhere.
+One PLC cycle: the rig's sensors fill the %I* image, the link hands the PLC the force (one per
+coupled DOF, its [[coupled]] from_fem) that has arrived by now (zero-order hold), the PLC
+scans, every link step each DOF's displacement (to_fem) goes to the FEM, and the %Q* image
+(control words, set points) drives the rig through one cycle of physics. The FEM runs at
+full scale; rthmt_mj.scaling converts its clock. Model scale elsewhere.
+
+What a run records: rthmt_mj.loop.rows (``CHANNELS`` for one coupled DOF, the names tests,
+recorders and reports use; per DOF ``surge_m``, ``sway_m``, ``force_command_x_n``, ... for N).
+Where the FEM's coupled points start: the deck's fairleads, or the lines' horizontal
+equilibrium when the package says ``fem_start = "equilibrium"`` (the 2-DOF rig's as-built
+16 lines do not balance at their nominal fairleads).
 """
 from __future__ import annotations
 
@@ -14,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
-from ..fem.system import MooringSystem
+from ..fem.system import MooringSystem, translate
 from ..pacing import Pacer
 from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.optical import uses_tracking
@@ -27,22 +36,12 @@ from .environment import irregular_force_series
 from .link import Link
 from .plc_constants import package_constants, write_rig_constants
 from .plc_setup import package_plc, start_up
+from .rows import CHANNELS, channels_of, dof_row, one_dof_row, one_dof_scene
 from .tracking import TrackingInLoop
 
-SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
+__all__ = ["CHANNELS", "HybridResult", "HybridRun", "deck_path", "fem_system", "mooring_state"]
 
-CHANNELS = {
-    "t_s": "f8", "surge_m": "f8", "carriage_position_m": "f8", "carriage_velocity_m_per_s": "f8",
-    "drive_left_m": "f8", "drive_right_m": "f8", "target_left_m": "f8", "target_right_m": "f8",
-    "force_command_n": "f8", "force_achieved_n": "f8", "spring_left_n": "f8",
-    "spring_right_n": "f8", "ring_left_n": "f8", "ring_right_n": "f8",
-    "ring_mooring_n": "f8", "fem_force_full_n": "f8", "surge_sent_full_m": "f8",
-    "link_new": "u1", "link_delay_ms": "f8", "trip": "u1", "status_left": "u2",
-    "status_right": "u2", "friction_bound_n": "f8",
-    "heave_m": "f8", "pitch_rad": "f8", "water_surge_n": "f8",  # the hull's (0 for the carriage)
-    "tracker_x_m": "f8",  # the newest optical frame's surge at the PLC (NaN: none, dropout)
-    "surge_true_m": "f8",  # the floater's true surge from its rest (no sensor)
-}
+SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def deck_path(scenario: Scenario) -> Path:
@@ -128,9 +127,10 @@ def note_trip(result: HybridResult, plc, cause_code: int, causes: dict, t_s: flo
 
 
 class HybridRun:
-    """``external``: an object with sync_in() -> bool and sync_out(), the numerical side over
-    ADS (rthmt_mj.bridge.server) instead of the in-process link and FEM; ``realtime`` paces
-    the loop to the wall clock, one PLC cycle per cycle_s."""
+    """The loop of a scenario's rig package, N coupled DOFs (``n_dof``). ``external``: an
+    object with sync_in() -> bool and sync_out(), the numerical side over ADS
+    (rthmt_mj.bridge.server) instead of the in-process link and FEM; ``realtime`` paces the
+    loop to the wall clock, one PLC cycle per cycle_s. ``channels``: what it records."""
 
     def __init__(self, scenario: Scenario, writer=None, external=None, realtime: bool = False):
         s = scenario
@@ -140,6 +140,8 @@ class HybridRun:
         # the rig package: its model, PLC, I/O map, link symbols, start-up and trip causes; its
         # actuation (issue 18: springs, force, cable) picks the rig class
         self.package = pkg = package_of(s.rig)
+        self.n_dof = len(pkg.coupled)
+        self.channels = channels_of(pkg)
         self.rig = make_rig(s, pkg, s.cycle_s, rng=self.rng, water=s.water,
                             scales=self.scales, seed=s.seed)
         self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources)
@@ -156,28 +158,41 @@ class HybridRun:
         self.fem = fem_system(s)
         self.fem.warm_up()  # the kernel's first call must not land inside the 1 ms loop
         self.x0_coupled = self.fem.coupled_x0.reshape(-1, 3).copy()
+        if pkg.fem_start == "equilibrium":
+            # the floater at rest on its springs is the platform at rest on its mooring: the
+            # coupled points start from the lines' horizontal equilibrium (our statics)
+            if s.fem.backend != "rthmt":
+                raise ConfigError(f"the rig package {pkg.source} starts the FEM at the lines' "
+                                  "horizontal equilibrium: our FEM only", None, "fem.backend")
+            from ..fem.analysis import horizontal_equilibrium
+
+            self.x0_coupled, _ = translate(self.fem.coupled_x0, horizontal_equilibrium(self.fem))
         self.link = Link(s.link, s.cycle_s, self.rng)
         self.writer = writer
         self.sequence = start_up(pkg, s)
-        p, link_sym, dof = self.plc, pkg.link, pkg.coupled[0].link
-        self.sym_force = p.symbol(dof["from_fem"])
+        p, link_sym = self.plc, pkg.link
+        # the link symbols per coupled DOF ([[coupled]]); the first DOF's by their 1-DOF names
+        self.sym_to_fem = [p.symbol(c.link["to_fem"]) for c in pkg.coupled]
+        self.sym_from_fem = [p.symbol(c.link["from_fem"]) for c in pkg.coupled]
+        self.sym_position = [p.symbol(c.link["position"]) for c in pkg.coupled]
+        self.sym_command = [p.symbol(c.link["command"]) for c in pkg.coupled]
+        self.sym_force, self.sym_surge_full = self.sym_from_fem[0], self.sym_to_fem[0]
+        self.sym_surge, self.sym_cmd = self.sym_position[0], self.sym_command[0]
         self.sym_time = p.symbol(link_sym["fem_time"])
-        self.sym_surge_full = p.symbol(dof["to_fem"])
-        self.sym_surge = p.symbol(dof["position"])
-        self.sym_cmd = p.symbol(dof["command"])
         self.sym_trip = p.symbol(link_sym["trip"])
         self.sym_cause = p.symbol(link_sym["trip_cause"])
         self.sym_fault = p.symbol(link_sym["fault"])
         self.sym_series = p.symbol(link_sym["wave_series"]) if "wave_series" in link_sym else None
-        self.sym_env0 = p.symbol(link_sym["env_drive_zero"])
+        self.sym_env0 = (p.symbol(link_sym["env_drive_zero"]) if "env_drive_zero" in link_sym
+                         else None)
+        self.env_zero_m = None  # the drives' positions at startRTHMT
         self.link_cycles = int(round(s.link.step_s / s.cycle_s))
         if self.link_cycles < 1 or abs(self.link_cycles * s.cycle_s - s.link.step_s) > 1e-12:
             raise ValueError("link.step_s must be a whole number of PLC cycles")
-        # the FEM's side of the link for the coupled DOF (rthmt_mj/loop/coupling.py)
+        # the FEM's side of the link for the coupled DOFs (rthmt_mj/loop/coupling.py)
         self.coupling = FemCoupling(self.fem, self.x0_coupled, [c.axis for c in pkg.coupled],
                                     self.link, self.scales, s.link.step_s, s.link.substeps,
-                                    [p.symbol(c.link["to_fem"]) for c in pkg.coupled],
-                                    [p.symbol(c.link["from_fem"]) for c in pkg.coupled],
+                                    self.sym_to_fem, self.sym_from_fem,
                                     self.sym_time, self.sym_fault,
                                     substep_prediction=s.link.substep_prediction)
         self.series = None
@@ -191,14 +206,13 @@ class HybridRun:
                                               scales=self.scales)
             # the environmental drive's position (counts) that puts that force on its spring
             self.series = force / s.rig.spring_stiffness_n_per_m / s.drive.position_bit_m
-        self.env0_m = 0.0
         self.external = external
         self.realtime = realtime
         self.external_ready = False
         self.cycle_hook = None  # f(k, t) before each scan, for scripted modes (pull-out)
         self.observer = None  # e.g. a RerunLogger: .cycle(k, row, ...), .event(t, text)
         self.progress = None  # f(simulated_s, total_s), called once a simulated second
-        self.watched = []  # getters of PLC symbols recorded after CHANNELS (rthmt run --watch)
+        self.watched = []  # getters of PLC symbols recorded after the channels (--watch)
 
     # ------------------------------------------------------------------ FEM and link
     @property
@@ -219,38 +233,27 @@ class HybridRun:
         coupling, link_cycles = self.coupling, self.link_cycles
         result = HybridResult()
         n = int(round(s.duration_s / s.cycle_s))
-        bit = s.drive.position_bit_m
-        k_spring = s.rig.spring_stiffness_n_per_m
         mdl = rig.model
         d = mdl.data
-        q_c, q_l, q_r = mdl.q_carriage, mdl.q_left, mdl.q_right
-        # the mooring (left) and environmental (right) drive of the surge, by the package's
-        # signal names; a rig without one records zeros for it
-        has_l, has_r = q_l is not None, q_r is not None
-        i_l, i_r = mdl.i_left, mdl.i_right
-        sig_l = self.package.drives[i_l].signals if has_l else {}
-        sig_r = self.package.drives[i_r].signals if has_r else {}
-        tgt_l, tgt_r = sig_l.get("target"), sig_r.get("target")
-        st_l, st_r = sig_l.get("status_word"), sig_r.get("status_word")
-        ring_l, ring_r = sig_l.get("ring"), sig_r.get("ring")
+        q_c = mdl.q_carriage
         status_keys = rig.status_keys
-        dof_c = mdl.dof_carriage
-        # the carriage's end stoppers' pistons start here (models/rig.xml); the hull has none
+        # the floater's end stoppers' pistons (its first coupled joint's range); the hull has none
         stop_lo, stop_hi = mdl.floater_stops_m or (-math.inf, math.inf)
-        q_h, q_p = mdl.q_heave, mdl.q_pitch
-        hydro = mdl.hydro
         trip_seen = False
         delay_ms = 0.0
         hand = None
         # a run paused by the machine carries on at real time rather than racing
         pacer = Pacer(s.cycle_s, slack_s=2 * s.cycle_s) if self.realtime else None
-        bodies = mdl.drawn_bodies()
-        generic_scene = self.observer is not None and mdl.hydro is not None
-        if generic_scene:  # the hull: its own model drawn, not rig.xml's wagons
-            self.observer.attach(mdl.model, d)
-        home = [float(mdl.model.body_pos[b, 0]) for b in bodies]
+        one_dof = self.n_dof == 1
+        record = one_dof_row(self) if one_dof else dof_row(self)
+        from_fem = self.sym_from_fem
+        observer = self.observer
+        # the hull and the N-DOF rigs: their own model drawn, not rig.xml's three wagons
+        generic_scene = observer is not None and (mdl.hydro is not None or not one_dof)
+        if generic_scene:
+            observer.attach(mdl.model, d)
+        scene = one_dof_scene(rig) if observer is not None and not generic_scene else None
         watched = self.watched
-        zero_m = rig.carriage_zero_m
         for k in range(n):
             t = k * s.cycle_s
             steps = ()
@@ -266,6 +269,7 @@ class HybridRun:
                     if self.external is None:
                         coupling.start(t)
                     result.start_time_s = t
+                    self.env_zero_m = rig.drive_positions_m()
                 elif step.action == "release":
                     result.run_time_s = t
                     if s.rthmt.decay_release_m:
@@ -282,7 +286,12 @@ class HybridRun:
             elif coupling.active or link._queue:
                 value, new = link.deliver(k)
                 if new:
-                    self.sym_force.set(value)
+                    if one_dof:
+                        from_fem[0].set(value)
+                    else:
+                        for sym, f in zip(from_fem, value if isinstance(value, tuple)
+                                          else (value,) * len(from_fem)):
+                            sym.set(f)
                     self.sym_time.set(self.scales.time_to_full(link.last_sent_s))
                     delay_ms = link.delays_s[-1] * 1e3
             if self.cycle_hook is not None:
@@ -297,44 +306,25 @@ class HybridRun:
             if coupling.active and k % link_cycles == 0:
                 coupling.exchange(t, result)
             inp = rig.cycle(out)
-            # record (model scale)
-            qp = d.qpos.tolist()
-            tension = rig.spring_tensions_n
-            tl = tension[i_l] if has_l else 0.0
-            tr = tension[i_r] if has_r else 0.0
-            x_l = qp[q_l] if has_l else 0.0
-            x_r = qp[q_r] if has_r else 0.0
-            rl = inp[ring_l] if ring_l else 0.0
-            rr = inp[ring_r] if ring_r else 0.0
-            env = x_r - self.sym_env0.get()
-            achieved = (tr - k_spring * env) - tl
-            ring_moor = (rr - k_spring * env) - rl
             tripped = bool(self.sym_trip.get()) or plc.stopped
-            row = (d.time, self.sym_surge.get(), qp[q_c], float(d.qvel[dof_c]), x_l, x_r,
-                   out[tgt_l] * bit if has_l else 0.0, out[tgt_r] * bit if has_r else 0.0,
-                   self.sym_cmd.get(), achieved, tl, tr, rl,
-                   rr, ring_moor, coupling.last[0], self.sym_surge_full.get(),
-                   new, delay_ms, tripped, inp[st_l] if has_l else 0, inp[st_r] if has_r else 0,
-                   rig.stiction.bound_n, qp[q_h] if q_h is not None else 0.0,
-                   qp[q_p] if q_p is not None else 0.0,
-                   hydro.last_loads[0] if hydro is not None else 0.0, tracker_x,
-                   qp[q_c] - zero_m)
+            row = record(out, inp, new, delay_ms, tracker_x, tripped)
             if watched:
                 row += tuple(get() for get in watched)
             if self.writer is not None:
                 self.writer.append(row)
             else:
                 result.rows.append(row)
-            if self.observer is not None:
-                self.observer.cycle(k, row, None if generic_scene else (
-                    home[0] + x_l, home[1] + qp[q_c], home[2] + x_r),
-                    (tl, tr), self._mooring_state if coupling.active else None)
-            if result.end_stop_time_s is None and not stop_lo < qp[q_c] < stop_hi:
+            if observer is not None:
+                positions, tensions = scene() if scene is not None else (None, None)
+                observer.cycle(k, row, positions, tensions,
+                               self._mooring_state if coupling.active else None)
+            x_c = d.qpos[q_c]
+            if result.end_stop_time_s is None and not stop_lo < x_c < stop_hi:
                 result.end_stop_time_s = d.time
             if tripped and not trip_seen:
                 trip_seen = True
                 note_trip(result, plc, int(self.sym_cause.get()), self.package.trip_causes, d.time,
-                          self.observer)
+                          observer)
             if trip_seen and result.drives_off_time_s is None and not any(
                     inp[key] & STATUS_TORQUE for key in status_keys):
                 result.drives_off_time_s = d.time

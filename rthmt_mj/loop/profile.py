@@ -1,7 +1,7 @@
 """Per-cycle cost of a hybrid loop, by part: numbers measured, not estimated (issue 22 item 3).
 
-``instrument(run)`` wraps the parts of a built run (rthmt_mj.loop.hybrid.HybridRun or
-hybrid2d's) in ``time.perf_counter_ns`` accumulators, on the instance only: nothing in the
+``instrument(run)`` wraps the parts of a built run (rthmt_mj.loop.hybrid.HybridRun, any
+rig package) in ``time.perf_counter_ns`` accumulators, on the instance only: nothing in the
 loop's code changes, and a run that is not instrumented pays nothing. Parts nest (the FEM's
 step inside the link exchange, the physics inside the rig's cycle); each row of the table is
 its part's own (exclusive) time, so the rows add up to the loop's wall:

@@ -3,7 +3,8 @@ force is exactly the FEM force plus the environmental force), no friction, no li
 floater and the FEM in one loop, model scale, stepped at the PLC cycle with the FEM every
 ``fem_step_s`` (its force interpolated linearly over the step, MoorDyn's coupling).
 
-The floater is the carriage as a point mass, or the hull of models/hull_in_water.xml in its
+One floater per coupled degree of freedom (rthmt_mj.loop.hybrid runs N): the carriage as
+a point mass along each (with the mass that moves along it), or the hull of models/hull_in_water.xml in its
 basin (MuJoCo, the same water and waves) with the springs taken off and the force put where
 the springs put it: at the deck hooks.
 """
@@ -61,65 +62,55 @@ class FloatingHull:
         return m.carriage_position_m(), m.carriage_velocity_m_per_s()
 
 
-def simulate(fem: MooringSystem, floater, surge0_m: float, env_force_n: np.ndarray,
-             dt_s: float, fem_step_s: float, scales: Scales = RIG) -> np.ndarray:
-    """Surge (model scale, m) at each cycle, from ``surge0_m`` at rest, under the environmental
-    force series ``env_force_n`` (N, one value per cycle); ``floater`` a PointMass or a
-    FloatingHull."""
-    n = len(env_force_n)
+def simulate(fem: MooringSystem, floaters, start_m, env_force_n: np.ndarray, dt_s: float,
+             fem_step_s: float, scales: Scales = RIG, x0_coupled: np.ndarray | None = None,
+             axes=(0,)) -> np.ndarray:
+    """Position (model scale, m) of each coupled DOF at each cycle, from ``start_m`` at rest,
+    under the environmental forces ``env_force_n`` (N, per cycle: (n,) for one DOF, (n, N)):
+    ``floaters`` one per DOF along ``axes`` (FEM axes), a PointMass each or the FloatingHull
+    (one DOF); the FEM's coupled points start from ``x0_coupled`` (default its deck's) moved
+    by ``start_m``. One DOF: ``floaters``, ``start_m`` may be the floater and its surge, and
+    the result is (n,); N DOF: (n, N)."""
+    one = not isinstance(floaters, (list, tuple))
+    floaters = [floaters] if one else list(floaters)
+    start = [float(start_m)] if np.ndim(start_m) == 0 else [float(x) for x in start_m]
+    axes = tuple(axes)
+    env = np.asarray(env_force_n, float).reshape(len(env_force_n), -1)
+    n, dofs = len(env), range(len(floaters))
     ratio = max(1, int(round(fem_step_s / dt_s)))
     h_full = scales.time_to_full(ratio * dt_s)
-    x0 = fem.coupled_x0.reshape(-1, 3).copy()
-    coupled, _ = translate(x0, scales.length_to_full(surge0_m))
-    f_prev = scales.force_to_model(float(fem.initialize(coupled.ravel()).reshape(-1, 3)[:, 0].sum()))
-    f_next = f_prev
-    x, v = surge0_m, 0.0
-    out = np.empty(n)
+    x0 = (fem.coupled_x0 if x0_coupled is None else x0_coupled).reshape(-1, 3).copy()
+
+    def coupled(pos, vel):
+        if len(axes) == 1:
+            return translate(x0, scales.length_to_full(pos[0]),
+                             scales.velocity_to_full(vel[0]), axes[0])
+        c, v = x0.copy(), np.zeros_like(x0)
+        for a, x, u in zip(axes, pos, vel):
+            c[:, a] += scales.length_to_full(x)
+            v[:, a] = scales.velocity_to_full(u)
+        return c, v
+
+    def forces(f):
+        f = f.reshape(-1, 3)
+        return [scales.force_to_model(float(f[:, a].sum())) for a in axes]
+
+    pos, vel = list(start), [0.0] * len(start)
+    f_prev = f_next = forces(fem.initialize(coupled(pos, vel)[0].ravel()))
+    out = np.empty((n, len(floaters)))
     t_full = 0.0
     for k in range(n):
         j = k % ratio
         if j == 0:
-            coupled, vel = translate(x0, scales.length_to_full(x), scales.velocity_to_full(v), 0)
+            c, v = coupled(pos, vel)
             f_prev = f_next
-            force = fem.step(coupled.ravel(), vel.ravel(), t_full, h_full).reshape(-1, 3)
+            f_next = forces(fem.step(c.ravel(), v.ravel(), t_full, h_full))
             t_full += h_full
-            f_next = scales.force_to_model(float(force[:, 0].sum()))
-        f = f_prev + (f_next - f_prev) * (j + 0.5) / ratio
-        x, v = floater.step(f + env_force_n[k], dt_s)
-        out[k] = x
-    return out
-
-
-def simulate_2d(fem: MooringSystem, x0: np.ndarray, masses_kg: tuple[float, float],
-                start_m: tuple[float, float], env_x_n: np.ndarray, env_y_n: np.ndarray,
-                dt_s: float, fem_step_s: float, scales: Scales = RIG) -> np.ndarray:
-    """The 2-DOF rig's reference: the carriage as a point mass in surge and sway (each axis
-    with its yoke's mass), the FEM's coupled points ``x0`` (n, 3) moved in x and y, the
-    environmental forces per cycle. Returns (n, 2) surge and sway, model scale."""
-    n = len(env_x_n)
-    ratio = max(1, int(round(fem_step_s / dt_s)))
-    h_full = scales.time_to_full(ratio * dt_s)
-    floaters = [PointMass(masses_kg[0], start_m[0]), PointMass(masses_kg[1], start_m[1])]
-    coupled, _ = translate(x0, [scales.length_to_full(x) for x in start_m])
-    f = fem.initialize(coupled.ravel()).reshape(-1, 3)
-    f_prev = f_next = scales.force_to_model(1.0) * np.array([f[:, 0].sum(), f[:, 1].sum()])
-    out = np.empty((n, 2))
-    t_full = 0.0
-    pos, vel = list(start_m), [0.0, 0.0]
-    for k in range(n):
-        j = k % ratio
-        if j == 0:
-            coupled, v = translate(x0, [scales.length_to_full(x) for x in pos],
-                                   [scales.velocity_to_full(u) for u in vel])
-            f_prev = f_next
-            f = fem.step(coupled.ravel(), v.ravel(), t_full, h_full).reshape(-1, 3)
-            t_full += h_full
-            f_next = scales.force_to_model(1.0) * np.array([f[:, 0].sum(), f[:, 1].sum()])
-        force = f_prev + (f_next - f_prev) * (j + 0.5) / ratio
-        for axis, env in ((0, env_x_n[k]), (1, env_y_n[k])):
-            pos[axis], vel[axis] = floaters[axis].step(float(force[axis]) + env, dt_s)
+        for i in dofs:
+            f = f_prev[i] + (f_next[i] - f_prev[i]) * (j + 0.5) / ratio
+            pos[i], vel[i] = floaters[i].step(f + env[k, i], dt_s)
         out[k] = pos
-    return out
+    return out[:, 0] if one else out
 
 
 def desired_force(fem, t_s: np.ndarray, x_m: np.ndarray, start_s: float, step_s: float,

@@ -22,7 +22,8 @@ def _columns(table) -> dict:
     return {k: table.column(k).to_numpy() for k in table.column_names}
 
 
-def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int) -> np.ndarray:
+def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int,
+                   x0_coupled=None) -> np.ndarray:
     """The benchmark's desired force for the first ``stop_i`` samples (NaN before the FEM
     started): a fresh FEM of the run's deck and mesh along the carriage's true position,
     put in the encoder's frame (the FEM's surge is the encoder's, zeroed at start-up)."""
@@ -32,10 +33,12 @@ def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int) -> np.n
     offset = float(np.median(x[i0:] - data["surge_m"][i0:stop_i]))
     fem = fem_system(s)
     return desired_force(fem, t, x - offset, start_s, s.link.step_s / s.link.substeps,
-                         for_scenario(s))
+                         for_scenario(s), x0_coupled=x0_coupled)
 
 
-def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
+def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dict, dict]:
+    """The criteria of a 1-DOF run (N DOF: rthmt_mj.loop.dof_metrics) and its numerical
+    reference series; ``x0_coupled``: where the run's FEM started (default: the deck's)."""
     t = data["t_s"]
     dt = s.cycle_s
     m = {"outcome": result.outcome, "trip_cause": result.trip_cause,
@@ -51,7 +54,7 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
         m.update(criteria.command_spring_diagnostics(data["force_command_n"][window],
                                                      data["force_achieved_n"][window], dt))
         stop_i = int(np.searchsorted(t, end, side="right"))
-        desired = desired_series(s, data, result.start_time_s + dt, stop_i)
+        desired = desired_series(s, data, result.start_time_s + dt, stop_i, x0_coupled)
         data["force_desired_n"] = np.concatenate([desired, np.full(len(t) - stop_i, np.nan)])
         # the window where the desired force exists (the fresh FEM ends on its last whole step)
         w = window[:stop_i] & np.isfinite(desired)
@@ -88,7 +91,8 @@ def rthmt_metrics(s: Scenario, result, data: dict) -> tuple[dict, dict]:
                                    float(data["pitch_rad"][i0]), float(t[i0]))
         else:
             floater = PointMass(s.rig.carriage_mass_kg, surge0)
-        ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales)
+        ref = simulate(fem, floater, surge0, env[i0:], dt, s.reference.fem_step_s, scales,
+                       x0_coupled=x0_coupled)
         reference = {"t_s": t[i0:], "surge_m": ref}
         stop = int(np.searchsorted(t, end)) - i0
         # J4/J5 over the same window as J1-J3 (after the start ramp, up to a trip), on the
@@ -126,7 +130,7 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
     tracker's frames as each reaches the PLC (rthmt_mj/bridge/qtm_server.py)."""
     hybrid = HybridRun(s)
     channels, hybrid.watched = watch_channels(hybrid.plc, list(watch))
-    writer = TimeSeriesWriter(run_dir.timeseries, {**CHANNELS, **channels})
+    writer = TimeSeriesWriter(run_dir.timeseries, {**hybrid.channels, **channels})
     hybrid.writer = writer
     hybrid.observer = observer
     hybrid.progress = progress
@@ -161,7 +165,15 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
         if qtm_server is not None:
             qtm_server.stop_thread()
     data = _columns(read_timeseries(run_dir.path))
-    metrics, reference = rthmt_metrics(s, result, data)
+    if hybrid.n_dof == 1:
+        metrics, reference = rthmt_metrics(s, result, data, hybrid.x0_coupled)
+    else:  # the criteria per coupled DOF
+        from .dof_metrics import dof_metrics, dof_reference
+
+        metrics = dof_metrics(s, result, data, hybrid)
+        ref = dof_reference(s, hybrid, result, data)
+        metrics.update(ref.get("metrics", {}))
+        reference = ref.get("series", {})
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
     metrics["loop_start_s"] = loop_start_s
     metrics["loop_wall_s"] = loop_wall

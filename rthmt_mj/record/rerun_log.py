@@ -23,7 +23,7 @@ SERIES = {  # channel -> (entity, label)
     "spring_left_n": ("series/force/spring_left", "left spring [N]"),
     "spring_right_n": ("series/force/spring_right", "right spring [N]"),
     "external_force_n": ("series/force/hand", "hand / tow force [N]"),
-    # the 2-DOF rig (rthmt_mj.loop.hybrid2d)
+    # the 2-DOF rig (rthmt_mj.loop.rows: the N-DOF layout with N = 2)
     "sway_m": ("series/surge/sway", "sway [m]"),
     "force_command_x_n": ("series/force/fem_command_x", "FEM force x, model scale [N]"),
     "force_command_y_n": ("series/force/fem_command_y", "FEM force y, model scale [N]"),

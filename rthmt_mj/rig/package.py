@@ -20,6 +20,8 @@ this module reads and checks the file (every problem one line naming the file an
     [[start_up]]   appendix E as data: at (s or a scenario key), name, writes, wait_for,
                  action, when
     [[constants]]  PLC symbols that follow scenario keys: symbol, key, per, factor
+    fem_start    where the FEM's coupled points start: "deck" (its fairleads, the default)
+                 or "equilibrium" (the lines' horizontal equilibrium, our FEM only)
     [defaults]   scenario keys of this rig ([defaults.rig] carriage_mass_kg = 10.0), under
                  the scenario's own values
 
@@ -124,6 +126,7 @@ class RigPackage:
     actuation: str = "springs"
     extra_sources: tuple = ()
     extra_io_maps: tuple = ()
+    fem_start: str = "deck"  # FEM_STARTS
 
     @property
     def source(self) -> str:
@@ -271,8 +274,11 @@ def _constant(t: dict, i: int, src: str) -> ConstantSpec:
 
 TOP_KEYS = ("name", "description", "model", "floater", "plc", "scales", "link", "drives",
             "coupled", "trip_causes", "start_up", "constants", "software_limits", "defaults",
-            "actuation")
+            "actuation", "fem_start")
 ACTUATIONS = ("springs", "force", "cable")
+# where the FEM's coupled points start (rthmt_mj/loop/hybrid.py): the deck's fairleads, or
+# the lines' horizontal equilibrium (a mooring that does not balance at its fairleads)
+FEM_STARTS = ("deck", "equilibrium")
 
 
 def _paths(folder, plc, key, src, kind):
@@ -335,6 +341,10 @@ def load_package(folder: str | Path) -> RigPackage:
     if actuation not in ACTUATIONS:
         raise InputError(f"expected one of {', '.join(ACTUATIONS)}, got {actuation!r}", src,
                          "actuation")
+    fem_start = t.get("fem_start", "deck")
+    if fem_start not in FEM_STARTS:
+        raise InputError(f"expected one of {', '.join(FEM_STARTS)}, got {fem_start!r}", src,
+                         "fem_start")
     sources, extra_sources = _paths(folder, plc, "sources", src, "any")
     io_map, extra_io = _paths(folder, plc, "io_map", src, "file")
     return RigPackage(
@@ -343,7 +353,8 @@ def load_package(folder: str | Path) -> RigPackage:
         sources, list(tasks), io_map,
         {k: _str(scales, k, src, "scales.") for k in ("length", "force")}, link_syms,
         drives, coupled, causes, start_up, constants, limits,
-        _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io)
+        _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io,
+        fem_start)
 
 
 def shipped(name: str) -> Path:

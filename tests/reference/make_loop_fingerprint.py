@@ -31,11 +31,11 @@ def fingerprint(name: str) -> dict:
 
     file, overrides = CASES[name]
     s = load_scenario(ROOT / "scenarios" / file, overrides)
-    if s.kind == "rthmt_2dof":
-        from rthmt_mj.loop.hybrid2d import CHANNELS_2DOF as channels, HybridRun2D as cls
-    else:
-        from rthmt_mj.loop.hybrid import CHANNELS as channels, HybridRun as cls
-    result = cls(s).run()
+    from rthmt_mj.loop.hybrid import HybridRun
+
+    run = HybridRun(s)  # one loop for every package, N coupled DOFs (issue 16)
+    channels = run.channels
+    result = run.run()
     columns = list(zip(*result.rows))
     out = {"outcome": result.outcome, "fem_steps": result.fem_steps, "rows": len(result.rows),
            "channels": {}}
