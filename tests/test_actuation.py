@@ -9,7 +9,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from rthmt_mj.loop.hybrid import CHANNELS, HybridRun
 from rthmt_mj.loop.qualification import run_disturbance_rejection, run_load_tracking
 from rthmt_mj.plc.runtime import PLC
 from rthmt_mj.rig.concepts import CableRig, ForceRig, make_rig
@@ -94,20 +93,7 @@ def test_packages_name_their_concept_and_plc():
     assert isinstance(make_rig(s, package_of(s.rig), s.cycle_s), ForceRig)
 
 
-@pytest.mark.parametrize("package", ["force", "cable"])
-def test_rthmt_run_tracks_the_fem_force(package):
-    """Each package runs the shipped RTHMT scenario (short): completed, and the mooring force
-    on the floater follows the PLC's force command once the FEM runs."""
-    s = scenario("rthmt_regular.toml", package, "duration_s=4.0", "reference.enabled=false",
-                 "rthmt.rampstep_cycles=200")
-    result = HybridRun(s).run()
-    assert result.outcome == "completed", result.trip_cause
-    rows = np.array(result.rows, dtype=float)
-    i = {k: j for j, k in enumerate(CHANNELS)}
-    w = rows[:, i["t_s"]] > 1.5
-    cmd, got = rows[w, i["force_command_n"]], rows[w, i["force_achieved_n"]]
-    assert np.ptp(cmd) > 5.0  # the waves have moved it
-    assert np.sqrt(np.mean((got - cmd) ** 2)) < 0.25 * np.sqrt(np.mean(cmd ** 2))
+# the RTHMT scenarios with each concept: tests/test_actuation_scenarios.py
 
 
 # --- the qualification tests ---------------------------------------------------------------

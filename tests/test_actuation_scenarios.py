@@ -88,3 +88,88 @@ def test_concept_stability_map_probe(concept):
     for mass in (15.0, 2.0):
         p = probe_stable(s, mass, 0.008, 3.0)
         assert p["completed"] and p["stable"], p
+
+
+# --- the measurements the comparison reads ----------------------------------------------------
+def test_lag_parts_add_up_to_j1_through_a_stage_that_is_not_a_delay():
+    """J1's parts (criteria.lag_parts) are the growth of the lag behind the desired force, so
+    they add up to J1 even where a stage adds a term of its own: here a velocity term (the
+    cable concept's environmental-ring error) advances the force; neighbour-to-neighbour lags
+    (the old parts) would give 8 + 0 + 2 ms for a J1 of about 4 ms."""
+    from rthmt_mj.loop import criteria
+
+    dt = 0.001
+    t = np.arange(0, 20, dt)
+    desired = np.sin(2 * np.pi * 0.2 * t) + 0.3 * np.sin(2 * np.pi * 0.55 * t + 1)
+
+    def delayed(x, ms):
+        return np.interp(t - ms * 1e-3, t, x)
+
+    command = delayed(desired, 8.0)
+    spring = command + 0.006 * np.gradient(command, dt)  # a 6 ms lead, not a delay
+    ring = delayed(spring, 2.0)
+    parts = criteria.lag_parts(desired, command, spring, ring, dt)
+    j1 = criteria.tracking(desired, ring, dt)["J1_ms"]
+    assert parts["desired_to_command"] == pytest.approx(8.0, abs=0.2)
+    assert parts["command_to_spring"] == pytest.approx(-6.0, abs=0.5)  # the lead, negative
+    assert parts["spring_to_ring"] == pytest.approx(2.0, abs=0.2)
+    assert sum(parts.values()) == pytest.approx(j1, abs=1e-9)
+
+
+def test_bandwidths_are_interpolated_between_the_measured_points():
+    """A first-order lag of 1.2 Hz corner measured on the load-tracking grid: the -3 dB and
+    10-degree bandwidths come from the points around the crossing (not a grid point), near
+    the analytic 1.2 Hz and 1.2 tan(10 deg) = 0.212 Hz."""
+    import math
+
+    from rthmt_mj.loop.qualification import bandwidth_hz
+
+    fc = 1.2
+    grid = [0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0]
+    h = [1 / complex(1, f / fc) for f in grid]
+    db = [abs(20 * math.log10(abs(x))) for x in h]
+    ph = [abs(math.degrees(math.atan2(x.imag, x.real))) for x in h]
+    b3, b10 = bandwidth_hz(grid, db, 3.0), bandwidth_hz(grid, ph, 10.0)
+    assert b3 not in grid and b10 not in grid
+    assert b3 == pytest.approx(fc, rel=0.03)
+    assert b10 == pytest.approx(fc * math.tan(math.radians(10)), rel=0.03)
+    assert bandwidth_hz(grid, [0.1] * len(grid), 3.0) is None  # never in the range
+    assert bandwidth_hz(grid, [4.0] * len(grid), 3.0) == 0.0  # already at the lowest
+
+
+def test_actuation_key_bad_input_names_the_key(tmp_path):
+    """rig.actuation on a package it cannot go onto: one line naming the scenario and key."""
+    from rthmt_mj.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"key 'rig.actuation': .*built for 1-DOF packages"):
+        load_scenario(SC / "rthmt_2dof.toml", ['rig.actuation="force"'])
+    with pytest.raises(ConfigError, match="rig.actuation"):
+        load_scenario(SC / "rthmt_regular.toml", ['rig.actuation="hydraulic"'])
+    with pytest.raises(ConfigError, match=r"key 'rig.actuation': .*already 'force'"):
+        load_scenario(SC / "rthmt_regular.toml", ['rig.package="rigs/force"',
+                                                  'rig.actuation="cable"'])
+
+
+def test_concept_on_the_hull_replaces_its_mooring_drive():
+    """The cable concept put onto the hull: the winch pair in place of the mooring drive in
+    the hull's own MJCF, its lines hooked where the spring was (the deck, 0.30 m over the
+    pitch axis: a pitch moment), the environmental drive kept."""
+    import mujoco
+
+    from rthmt_mj.rig.concepts import make_rig
+    from rthmt_mj.rig.package import package_of
+    from rthmt_mj.scaling import for_scenario
+
+    s = load_scenario(SC / "rthmt_in_water.toml", ['rig.actuation="cable"'])
+    pkg = package_of(s.rig)
+    assert [d.name for d in pkg.drives] == ["winch_left", "winch_right", "right"]
+    rig = make_rig(s, pkg, s.cycle_s, water=s.water, scales=for_scenario(s))
+    m = rig.model.model
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "drive_left") == -1
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "hull") >= 0
+    ten = m.tendon("cable_left").id
+    wraps = {m.joint(int(m.wrap_objid[w])).name: float(m.wrap_prm[w])
+             for w in range(m.tendon_adr[ten], m.tendon_adr[ten] + m.tendon_num[ten])}
+    assert wraps["hull_surge"] == 1.0 and wraps["hull_pitch"] == pytest.approx(0.30)
+    t_l, t_r = rig.line_tensions_n()
+    assert t_l > 0 and t_r > 0  # pretensioned

@@ -54,9 +54,10 @@ def with_actuation(pkg: RigPackage, concept: str, key: str = "rig.actuation",
     if pkg.dof != 1:
         raise InputError(f"the {concept} concept is built for 1-DOF packages; {pkg.name} "
                          f"couples {pkg.dof}", src, key)
-    if pkg.io_map.resolve() != THESIS_IO or pkg.extra_io_maps:
+    if pkg.extra_io_maps or (pkg.io_map.resolve() != THESIS_IO and read_toml(pkg.io_map)
+                             != read_toml(THESIS_IO)):
         raise InputError(f"the {concept} concept's I/O map replaces appendix C's "
-                         f"({THESIS_IO}); {pkg.name} has its own ({pkg.io_map})", src, key)
+                         f"({THESIS_IO}); {pkg.name} has another ({pkg.io_map})", src, key)
     path = concept_file(concept)
     t = read_toml(path, what="actuation concept file")
     csrc = str(path)

@@ -13,7 +13,7 @@ import re
 import shutil
 from pathlib import Path
 
-from ..inputs import InputError
+from ..inputs import InputError, read_toml
 from .package import find_package, load_package
 
 FILE_ATTR = re.compile(r'\bfile\s*=\s*"([^"]+)"')
@@ -45,7 +45,10 @@ def new_package(name: str, source: str, cwd: Path | None = None) -> Path:
     folder = Path(name) if Path(name).is_absolute() else cwd / name
     if folder.exists():
         raise InputError("already exists: choose a new folder for the package", str(folder))
-    pkg = load_package(find_package(source, cwd, "--from", key="--from"))
+    found = find_package(source, cwd, "--from", key="--from")
+    pkg = load_package(found)
+    if "base" in read_toml(found / "rig.toml", what="rig package file"):
+        return _new_based(folder, found, pkg, source)
     files: set = set()
     _mjcf_files(pkg.model, pkg.model.parent, files)
     model_root = pkg.model.parent
@@ -91,6 +94,32 @@ def new_package(name: str, source: str, cwd: Path | None = None) -> Path:
                   "change it freely,\n# then `rthmt rig check` it (docs/your-own-rig.md).\n")
         (tmp / "rig.toml").write_text(header + text, encoding="utf-8")
         load_package(tmp)  # the copy must load as its source did
+        tmp.rename(folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return folder
+
+
+def _new_based(folder: Path, found: Path, pkg, source: str) -> Path:
+    """A package made of a base and a concept (rigs/force, rigs/cable): its own copy of the
+    base in NAME/base (made as above), and NAME/rig.toml putting the same concept on it (the
+    concept's ST and data stay rthmt_mj/plc/st_actuation's: rthmt_mj/rig/concept_package.py)."""
+    t = read_toml(found / "rig.toml", what="rig package file")
+    tmp = folder.with_name(folder.name + ".partial")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    try:
+        tmp.mkdir(parents=True)
+        base = (found / t["base"]).resolve()
+        new_package(str(tmp / "base"), str(base))
+        (tmp / "rig.toml").write_text(
+            f"# Made by `rthmt rig new {folder.name} --from {source}` from {pkg.folder}: its base\n"
+            "# copied to base/ (change it freely), the concept put on as in the source;\n"
+            "# then `rthmt rig check` it (docs/your-own-rig.md).\n"
+            f'name = "{folder.name}"\ndescription = "{pkg.description}"\nbase = "base"\n'
+            f'actuation = "{pkg.actuation}"\n', encoding="utf-8")
+        load_package(tmp)
         tmp.rename(folder)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -24,6 +24,10 @@ this module reads and checks the file (every problem one line naming the file an
                  or "equilibrium" (the lines' horizontal equilibrium, our FEM only)
     [defaults]   scenario keys of this rig ([defaults.rig] carriage_mass_kg = 10.0), under
                  the scenario's own values
+    actuation    the mooring actuation: springs (the default), force, cable
+    base         instead of all the above: another package (a folder against this one) with
+                 the concept ``actuation`` put on (rthmt_mj/rig/concept_package.py), e.g.
+                 rigs/force: base = "../dry", actuation = "force"; only name, description
 
 A value in ``start_up.writes`` is a literal, or a table {key, per, factor, equals}: the scenario
 key's value (``derived.*`` names what the loop computes: delay_compensation_s,

@@ -5,7 +5,9 @@ Recorded on main before the rig packages (issue 16) changed the loop: the refact
 the same numbers. Re-recorded since, one entry each, where a change of physics or criterion was
 meant to move the numbers: stability_map on 2026-12-17 (the linear model's friction damping at
 the carriage's own wave velocity and the map's oscillation criterion, issue 14 item 8; every
-other scenario unchanged). Run from the repository root:
+other scenario unchanged); instability and rthmt_decay_in_water on 2026-12-17 (J1's parts,
+lag_parts_ms, measured as the growth of the lag behind the desired force so that they add up
+to J1, issue 18; every other number unchanged). Run from the repository root:
 
     python tests/reference/make_shipped_baseline.py [NAME ...]
 """
