@@ -78,8 +78,8 @@ def table(rows) -> str:
     def f(v, fmt="{:.2f}"):
         return "> 5 (range)" if v is None else "< 0.05 (range)" if v == 0.0 else fmt.format(v)
 
-    out = ["| floater | actuation | -3 dB [Hz] | 10 deg [Hz] | lag at 0.5 Hz [ms] | disturbance error RMS / peak [N] | RTHMT run | J1 [ms] | J2 [%] | J4 [%] | critical mass at 0 ms [kg] |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| floater | actuation | -3 dB [Hz] | 10 deg [Hz] | force lag at 0.5 Hz [ms] | drive lag at 0.5 Hz [ms] (thesis 3) | disturbance error RMS / peak [N] | RTHMT run | J1 [ms] | J2 [%] | J4 [%] | critical mass at 0 ms [kg] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lt, dr, rr = r["load_tracking"], r["disturbance_rejection"], r["rthmt"]
         lag = next(b["true_lag_ms"] for b in lt["bode"] if b["frequency_hz"] == 0.5)
@@ -87,9 +87,11 @@ def table(rows) -> str:
         crit = "not run" if cm is None else (
             f"{cm['critical_mass_kg']:.2f}" if cm.get("critical_mass_kg") is not None
             else cm.get("note", "-"))
+        drive = r["load_tracking_default_tuning_0p5hz"].get("drive_position_lag_ms")
         out.append(f"| {r['floater']} | {LABELS[r['concept']]} | "
                    f"{f(lt['true_bandwidth_3db_hz'])} | "
                    f"{f(lt['true_bandwidth_10deg_hz'])} | {lag:.1f} | "
+                   f"{'-' if drive is None else f'{drive:.1f}'} | "
                    f"{dr['true_error_rms_n']:.3f} / {dr['true_error_peak_n']:.3f} | "
                    f"{rr['scenario']} | {_n(rr.get('J1_ms'))} | {_n(rr.get('J2_pct'))} | "
                    f"{_n(rr.get('J4_pct'))} | {crit} |")
@@ -133,9 +135,18 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=3)
     ap.add_argument("--tolerance-kg", type=float, default=0.5)
     ap.add_argument("--floaters", nargs="+", default=["dry", "hull"], choices=["dry", "hull"])
+    ap.add_argument("--table-only", action="store_true",
+                    help="the table and plot again from DIR/comparison.json")
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
+    if a.table_only:
+        rows = json.loads((out / "comparison.json").read_text())
+        md = table(rows)
+        (out / "comparison.md").write_text(md + "\n")
+        plot(rows, ROOT / "docs" / "actuation_comparison.png")
+        print(md)
+        return
     jobs = [(c, floater, out, a.tolerance_kg) for floater in a.floaters for c in CONCEPTS]
     with ProcessPoolExecutor(a.jobs) as pool:
         rows = list(pool.map(one, jobs))
