@@ -20,8 +20,14 @@ this module reads and checks the file (every problem one line naming the file an
     [[start_up]]   appendix E as data: at (s or a scenario key), name, writes, wait_for,
                  action, when
     [[constants]]  PLC symbols that follow scenario keys: symbol, key, per, factor
+    fem_start    where the FEM's coupled points start: "deck" (its fairleads, the default)
+                 or "equilibrium" (the lines' horizontal equilibrium, our FEM only)
     [defaults]   scenario keys of this rig ([defaults.rig] carriage_mass_kg = 10.0), under
                  the scenario's own values
+    actuation    the mooring actuation: springs (the default), force, cable
+    base         instead of all the above: another package (a folder against this one) with
+                 the concept ``actuation`` put on (rthmt_mj/rig/concept_package.py), e.g.
+                 rigs/force: base = "../dry", actuation = "force"; only name, description
 
 A value in ``start_up.writes`` is a literal, or a table {key, per, factor, equals}: the scenario
 key's value (``derived.*`` names what the loop computes: delay_compensation_s,
@@ -32,7 +38,7 @@ key's value is true.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
@@ -124,6 +130,11 @@ class RigPackage:
     actuation: str = "springs"
     extra_sources: tuple = ()
     extra_io_maps: tuple = ()
+    fem_start: str = "deck"  # FEM_STARTS
+    # the cable concept put onto the package (rthmt_mj/rig/concept_package.py): (floater
+    # joint, mooring drive's joint, actuator, spring) that rthmt_mj/rig/cable_model.py
+    # replaces by the winch pair in the package's MJCF; () the MJCF as it is
+    cable_edit: tuple = ()
 
     @property
     def source(self) -> str:
@@ -271,8 +282,13 @@ def _constant(t: dict, i: int, src: str) -> ConstantSpec:
 
 TOP_KEYS = ("name", "description", "model", "floater", "plc", "scales", "link", "drives",
             "coupled", "trip_causes", "start_up", "constants", "software_limits", "defaults",
-            "actuation")
+            "actuation", "fem_start", "base")
+# a package made of another and a concept (rigs/force: base = "../dry", actuation = "force")
+BASE_KEYS = ("name", "description", "base", "actuation")
 ACTUATIONS = ("springs", "force", "cable")
+# where the FEM's coupled points start (rthmt_mj/loop/hybrid.py): the deck's fairleads, or
+# the lines' horizontal equilibrium (a mooring that does not balance at its fairleads)
+FEM_STARTS = ("deck", "equilibrium")
 
 
 def _paths(folder, plc, key, src, kind):
@@ -294,6 +310,8 @@ def load_package(folder: str | Path) -> RigPackage:
     t = read_toml(path, what="rig package file")
     src = str(path)
     _unknown(t, TOP_KEYS, src)
+    if "base" in t:
+        return _based(folder, t, src)
     plc = _table(t, "plc", src)
     _unknown(plc, ("sources", "tasks", "io_map"), src, "plc.")
     tasks = plc.get("tasks", ["MAIN"])
@@ -335,6 +353,10 @@ def load_package(folder: str | Path) -> RigPackage:
     if actuation not in ACTUATIONS:
         raise InputError(f"expected one of {', '.join(ACTUATIONS)}, got {actuation!r}", src,
                          "actuation")
+    fem_start = t.get("fem_start", "deck")
+    if fem_start not in FEM_STARTS:
+        raise InputError(f"expected one of {', '.join(FEM_STARTS)}, got {fem_start!r}", src,
+                         "fem_start")
     sources, extra_sources = _paths(folder, plc, "sources", src, "any")
     io_map, extra_io = _paths(folder, plc, "io_map", src, "file")
     return RigPackage(
@@ -343,7 +365,23 @@ def load_package(folder: str | Path) -> RigPackage:
         sources, list(tasks), io_map,
         {k: _str(scales, k, src, "scales.") for k in ("length", "force")}, link_syms,
         drives, coupled, causes, start_up, constants, limits,
-        _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io)
+        _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io,
+        fem_start)
+
+
+def _based(folder: Path, t: dict, src: str) -> RigPackage:
+    """A package that is another (``base``, a folder against this one) with an actuation
+    concept put on (rthmt_mj/rig/concept_package.py), under its own name."""
+    from .concept_package import with_actuation
+
+    _unknown(t, BASE_KEYS, src)
+    base = _path(folder, t, "base", src, kind="any")
+    if base == folder:
+        raise InputError("a package cannot be its own base", src, "base")
+    pkg = load_package(base)
+    pkg = with_actuation(pkg, _str(t, "actuation", src, ""), key="actuation")
+    return replace(pkg, folder=folder, name=_str(t, "name", src, ""),
+                   description=_str(t, "description", src, "", default=pkg.description))
 
 
 def shipped(name: str) -> Path:
@@ -372,6 +410,10 @@ def find_package(value: str, folder: Path, source: str, key: str = "rig.package"
 def package_of(rig_config) -> RigPackage:
     """The package a RigConfig names (``rig.package``), or the shipped one of its old
     ``rig.model`` value (the dry rig by default)."""
+    from .concept_package import with_actuation
+
     if rig_config.package:
-        return load_package(rig_config.package)
-    return load_package(shipped(LEGACY_MODELS.get(rig_config.model, "dry")))
+        pkg = load_package(rig_config.package)
+    else:
+        pkg = load_package(shipped(LEGACY_MODELS.get(rig_config.model, "dry")))
+    return with_actuation(pkg, getattr(rig_config, "actuation", ""))
