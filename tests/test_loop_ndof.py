@@ -112,9 +112,12 @@ def test_a_3dof_package_runs_in_the_one_loop_with_its_dofs_channels(tmp_path):
     m3, m2 = dof_metrics(s3, r3, d3, h3), dof_metrics(s2, r2, d2, h2)
     for a in "xyz":
         assert math.isfinite(m3[f"J2_{a}_pct"]) and f"command_spring_rms_error_ratio_{a}" in m3
+        assert set(m3[f"lag_parts_{a}_ms"]) == {"desired_to_command", "command_to_spring",
+                                               "spring_to_ring"}
     assert "heave_rms_m" in m3 and "J2_z_pct" not in m2
     for key in ("J1_x_ms", "J2_x_pct", "J3_x_pct", "J1_y_ms", "J2_y_pct", "J3_y_pct"):
         assert m3[key] == pytest.approx(m2[key], rel=1e-6), key
+    assert m3["lag_parts_x_ms"] == pytest.approx(m2["lag_parts_x_ms"], rel=1e-6)
 
 
 def test_the_reference_per_dof_is_the_1dof_reference_along_a_dof_held_still():

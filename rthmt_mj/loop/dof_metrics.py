@@ -1,7 +1,8 @@
 """The criteria of a run with N coupled degrees of freedom (N >= 2; one DOF:
 rthmt_mj.loop.runs.rthmt_metrics, whose keys J1_ms, J2_pct, ... stay as they were), per DOF,
 each key named by the DOF's axis letter as the 2-DOF rig's were: J1_x_ms, J2_y_pct, J4_x_pct,
-J5_y_pct, command_spring_rms_error_ratio_x, surge_rms_m, sway_rms_m, fem_force_x_rms_full_n.
+J5_y_pct, command_spring_rms_error_ratio_x, lag_parts_x_ms, surge_rms_m, sway_rms_m,
+fem_force_x_rms_full_n.
 
 J1-J3 as rthmt_mj.loop.criteria defines them (desired: a fresh FEM along the floater's
 recorded positions; achieved: the rings as the PLC combines them, ring_mooring_<a>_n), J4/J5
@@ -99,5 +100,8 @@ def dof_metrics(s: Scenario, result: HybridResult, data: dict, hybrid=None) -> d
                 ring = data[f"ring_mooring_{a}_n"][:stop_i][ww]
                 for key, value in criteria.tracking(desired[ww, j], ring, s.cycle_s).items():
                     m[key.replace("_ms", f"_{a}_ms").replace("_pct", f"_{a}_pct")] = value
+                # J1's parts along the chain (diagnostics, as the 1-DOF lag_parts_ms)
+                m[f"lag_parts_{a}_ms"] = criteria.lag_parts(desired[ww, j], cmd, ach, ring,
+                                                            s.cycle_s)
     m["simulated_time_s"] = float(t[-1])
     return m
