@@ -4,8 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
+
+# No command renders with MuJoCo's OpenGL: without this its import loads GLFW (about 0.2 s of
+# every start-up, issue 22). A MUJOCO_GL the user set is kept.
+os.environ.setdefault("MUJOCO_GL", "disable")
 
 from . import proctime  # noqa: F401 - anchors process_age_s's fallback clock early
 from .errors import (EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, ConfigError, RthmtError,

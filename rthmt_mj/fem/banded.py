@@ -3,8 +3,8 @@ factorization that can be reused over Newton iterations (dgbtrf / dgbtrs)."""
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import lapack
 
+from .kernels import band_factor, band_solve
 from .model import FREE, Mesh
 
 BW = 5  # 3 DOFs per node, coupling to the next node only
@@ -15,8 +15,14 @@ class SolverError(Exception):
     pass
 
 
+# The compiled dgbtf2/dgbtrs of the Newmark step (kernels.band_factor, band_solve: scipy's
+# dgbtrf/dgbtrs results bit for bit, tests/test_fem_kernel.py), not scipy.linalg.lapack: its
+# import was about 0.4 s of every run's start-up (issue 22).
 def factor(ab: np.ndarray):
-    lu, piv, info = lapack.dgbtrf(ab, BW, BW, overwrite_ab=1)
+    """LU of ``ab`` (Fortran order, 3 BW + 1 rows), in place."""
+    lu = ab if ab.flags.f_contiguous else np.asfortranarray(ab)
+    piv = np.zeros(lu.shape[1], dtype=np.int64)
+    info = band_factor(lu, BW, BW, piv)
     if info != 0:
         raise SolverError(f"singular banded matrix (dgbtrf info {info})")
     return lu, piv
@@ -24,9 +30,8 @@ def factor(ab: np.ndarray):
 
 def solve(lu_piv, rhs: np.ndarray) -> np.ndarray:
     lu, piv = lu_piv
-    x, info = lapack.dgbtrs(lu, BW, BW, rhs, piv)
-    if info != 0:
-        raise SolverError(f"banded solve failed (dgbtrs info {info})")
+    x = np.array(rhs, dtype=float)
+    band_solve(lu, BW, BW, piv, x)
     return x
 
 

@@ -10,7 +10,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+
+from ..diskcache import cache_folder, cached
 
 
 @dataclass(frozen=True)
@@ -85,19 +86,35 @@ def solve_catenary(X: float, Z: float, length_m: float, weight_n_per_m: float, e
     v0 = w / 2 * (Z / math.tanh(lam) + L)
     v0 = min(max(v0, 1e-3 * w * L), 2 * w * L)
 
+    # the solver's result, keyed on its inputs (floats by repr) and scipy's version: a start
+    # reads it back bit for bit instead of importing scipy.optimize (issue 22)
+    import scipy
+
+    key = (f"catenary-X{X!r}-Z{Z!r}-L{L!r}-w{w!r}-EA{EA!r}-h{h0!r}-v{v0!r}"
+           f"-scipy{scipy.__version__}")
+    p = cached(cache_folder("RTHMT_CATENARY_CACHE", "catenary"), key,
+               lambda: _root(X, Z, L, w, EA, h0, v0))
+    if p is not None and not (isinstance(p, list) and len(p) == 2
+                              and all(isinstance(v, float) for v in p)):
+        p = _root(X, Z, L, w, EA, h0, v0)  # a damaged entry of the right key
+    if p is None:
+        raise ValueError("catenary did not converge")
+    H, V = math.exp(p[0]), p[1]
+    LB = max(L - V / w, 0.0)
+    return CatenarySolution(H, V, LB, L, w, EA)
+
+
+def _root(X, Z, L, w, EA, h0, v0) -> list[float] | None:
+    """MINPACK's hybrid root (log H, V) from the start (h0, v0) and four scaled ones, or None."""
+    from scipy import optimize
+
     def residual(p):
         H, V = math.exp(p[0]), p[1]
         fx, fz = _equations(H, V, X, Z, L, w, EA)
         return [fx / L, fz / L]
 
-    best = None
     for scale in (1.0, 0.3, 3.0, 0.1, 10.0):
         sol = optimize.root(residual, [math.log(h0 * scale), v0], method="hybr", tol=1e-13)
         if sol.success and max(abs(r) for r in residual(sol.x)) < 1e-10:
-            best = sol
-            break
-    if best is None:
-        raise ValueError("catenary did not converge")
-    H, V = math.exp(best.x[0]), float(best.x[1])
-    LB = max(L - V / w, 0.0)
-    return CatenarySolution(H, V, LB, L, w, EA)
+            return [float(sol.x[0]), float(sol.x[1])]
+    return None

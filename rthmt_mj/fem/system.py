@@ -136,8 +136,15 @@ class MooringSystem(BodyCoupling):
         leaves the system at the deck's equilibrium."""
         x0 = self.coupled_x0
         self.initialize(x0)
+        # the equilibrium kept and put back after the step: what a second initialize(x0)
+        # computes again from the same start (issue 22: 0.1-0.3 s of start-up)
+        kept = (self.X.copy(), self.T, self.F, self.statics_residual_n, self.iterations_last)
         self.step(x0, np.zeros_like(x0), 0.0, 0.01)
-        self.initialize(x0)
+        X, self.T, self.F, self.statics_residual_n, self.iterations_last = kept
+        self.X[:] = X
+        self.V[:] = 0.0
+        self.A[:] = 0.0
+        self.time_s = 0.0
 
     def _current(self, X: np.ndarray) -> np.ndarray:
         from .forces import current_at

@@ -33,9 +33,7 @@ class TimeSeriesWriter:
         self._last_flush = time.monotonic()
         self.part = 0
         self.rows_written = 0
-        # pyarrow imports pandas (when installed) the first time it converts a column, to
-        # check for pandas objects: 0.3-0.5 s that must not fall inside the 1 ms loop
-        pa.table({"warm_up": np.zeros(1)})
+        self._types = [pa.from_numpy_dtype(d) for d in self.dtypes]
 
     def append(self, row: tuple) -> None:
         rows = self._rows
@@ -49,8 +47,13 @@ class TimeSeriesWriter:
         if not self._rows:
             return
         columns = list(zip(*self._rows))
-        table = pa.table({name: np.asarray(col, dtype=dtype)
-                          for name, dtype, col in zip(self.names, self.dtypes, columns)})
+        n = len(self._rows)
+        # each column from its numpy buffer (every channel is a fixed-width number): the same
+        # values as pa.table({name: array}), without pyarrow's check for pandas objects, which
+        # imports pandas (0.3-0.9 s of start-up or of the loop's first flush, issue 22)
+        table = pa.Table.from_arrays([_column(np.asarray(col, dtype=dtype), typ, n) for
+                                      typ, dtype, col in zip(self._types, self.dtypes, columns)],
+                                     names=self.names)
         final = self.folder / f"part-{self.part:06d}.parquet"
         tmp = final.with_suffix(".parquet.tmp")
         pq.write_table(table, tmp)
@@ -62,6 +65,12 @@ class TimeSeriesWriter:
 
     def close(self) -> None:
         self.flush()
+
+
+def _column(values: np.ndarray, typ, n: int):
+    if values.dtype.kind in "iuf":  # numbers: arrow's layout is numpy's buffer
+        return pa.Array.from_buffers(typ, n, [None, pa.py_buffer(values)])
+    return pa.array(values, typ)  # e.g. bool, bit-packed in arrow
 
 
 def read_timeseries(folder: str | Path):

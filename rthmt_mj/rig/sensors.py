@@ -1,11 +1,11 @@
 """What the PLC reads: the carriage encoder (UDINT), drive counts (DINT), force rings (REAL)."""
 from __future__ import annotations
 
-import json
 import math
-import os
 import warnings
 from pathlib import Path
+
+from ..diskcache import cache_folder, cached
 
 UDINT_MOD = 1 << 32
 CARRIAGE_BIT_M = 1e-6  # 1 um per bit [C.5]
@@ -28,11 +28,7 @@ def _filter_cache_dir() -> Path | None:
     """Designed filters on disk: importing scipy.signal costs about 1 s of a run's start-up
     (issue 22), the design itself microseconds. $RTHMT_FILTER_CACHE if set ('off' disables
     it), else $XDG_CACHE_HOME/rthmt_mj/filters, else ~/.cache/rthmt_mj/filters."""
-    env = os.environ.get("RTHMT_FILTER_CACHE")
-    if env is not None:
-        return None if env.strip().lower() in ("", "off", "0", "no") else Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "rthmt_mj" / "filters"
+    return cache_folder("RTHMT_FILTER_CACHE", "filters")
 
 
 def _design(order: int, cutoff_hz: float, cycle_s: float) -> list[tuple[float, ...]]:
@@ -55,27 +51,14 @@ def _design(order: int, cutoff_hz: float, cycle_s: float) -> list[tuple[float, .
 def design_sos(order: int, cutoff_hz: float, cycle_s: float) -> list[tuple[float, ...]]:
     """_design's result, read from the filter cache when a previous process designed the same
     filter with the same scipy (floats stored by repr: read back bit for bit)."""
-    folder = _filter_cache_dir()
-    if folder is None:
-        return _design(order, cutoff_hz, cycle_s)
     import scipy  # the package alone: scipy.signal is imported only to design
 
     key = f"bessel-mag-zoh-o{order}-fc{cutoff_hz!r}-dt{cycle_s!r}-scipy{scipy.__version__}"
-    path = folder / f"{key}.json"
     try:
-        rows = json.loads(path.read_text())
+        rows = cached(_filter_cache_dir(), key, lambda: _design(order, cutoff_hz, cycle_s))
         return [tuple(float(v) for v in row) for row in rows]
-    except (OSError, ValueError, TypeError):
-        pass  # absent or damaged: designed again and rewritten
-    sos = _design(order, cutoff_hz, cycle_s)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(sos))
-        os.replace(tmp, path)  # atomic: a reader sees no half-written file
-    except OSError:
-        pass  # a read-only cache costs only the start-up time
-    return sos
+    except (TypeError, ValueError):  # a damaged entry of the right key
+        return _design(order, cutoff_hz, cycle_s)
 
 
 def _sections(sos, state):
