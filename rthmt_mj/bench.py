@@ -67,6 +67,9 @@ RTHMT_INCLUDES = {
                       "around the subprocess",
     "loop_start_s": "process start (kernel start time, rthmt_mj/proctime.py) to the first "
                     "1 ms cycle: start-up alone (summary.json timing.loop_start_s)",
+    "loop_start_cpu_s": "the same start-up on the process's CPU time (user + system, all "
+                        "threads; summary.json timing.loop_start_cpu_s): what a shared "
+                        "machine's load does not inflate",
     "loop_wall_s": "the 1 ms loop alone, with its time-series recording "
                    "(summary.json timing.loop_wall_s)",
     "real_time_factor_loop": "simulated s / loop_wall_s (summary.json timing.real_time_factor_loop)",
@@ -77,9 +80,12 @@ RTHMT_INCLUDES = {
 }
 
 
+LOOP_START_TARGET_S = 1.5  # issue 22: a cold `rthmt run` enters its loop within 1.5 s
+
+
 def bench_rthmt(args) -> dict:
     """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
-    fresh process: cold (empty PLC, numba and force-ring filter cache folders) and then
+    fresh process: cold (empty PLC, numba, force-ring filter and catenary cache folders) and then
     warm (the same folders again). One run each, not a best of several."""
     import json
     import os
@@ -92,7 +98,7 @@ def bench_rthmt(args) -> dict:
     out = {"simulated_s": args.seconds, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba",
-                   RTHMT_FILTER_CACHE=f"{tmp}/filters")
+                   RTHMT_FILTER_CACHE=f"{tmp}/filters", RTHMT_CATENARY_CACHE=f"{tmp}/catenary")
         os.makedirs(env["RTHMT_PLC_CACHE"])
         os.makedirs(env["NUMBA_CACHE_DIR"])
         for label in ("cold", "warm"):
@@ -116,12 +122,26 @@ def bench_rthmt(args) -> dict:
                 "plc_cache_files": len(plc_files),
                 "process_wall_s": round(wall, 3),
                 "loop_start_s": timing.get("loop_start_s"),
+                "loop_start_cpu_s": timing.get("loop_start_cpu_s"),
                 "loop_wall_s": timing.get("loop_wall_s"),
                 "real_time_factor_loop": timing.get("real_time_factor_loop"),
                 "real_time_factor_process": round(sim / wall, 2),
                 "exit_code": done.returncode}
+    # Python's own bytecode cache is the environment's, in both runs (not emptied for cold)
+    out["python_bytecode"] = ("not written (PYTHONDONTWRITEBYTECODE set): every module "
+                              "compiled from source in each run"
+                              if os.environ.get("PYTHONDONTWRITEBYTECODE") else
+                              "the environment's __pycache__ (not emptied for cold)")
+    out["target_loop_start_s"] = LOOP_START_TARGET_S
+    out["target_met"] = {label: (run.get("loop_start_s") is not None
+                                 and run["loop_start_s"] <= LOOP_START_TARGET_S)
+                         for label, run in out["runs"].items()}
     out["includes"] = RTHMT_INCLUDES
-    out["table"] = _table(out["runs"], RTHMT_INCLUDES)
+    out["table"] = _table(out["runs"], RTHMT_INCLUDES) + (
+        f"\ncold = empty PLC, numba, filter and catenary caches (temporary folders); warm = the "
+        f"same folders after the cold run. Python bytecode: {out['python_bytecode']}.\n"
+        f"target loop_start_s <= {LOOP_START_TARGET_S} s: " + ", ".join(
+            f"{label} {'met' if ok else 'NOT met'}" for label, ok in out["target_met"].items()))
     return out
 
 

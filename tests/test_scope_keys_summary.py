@@ -146,7 +146,7 @@ def test_summary_has_the_sections_of_its_kind_metrics_once_and_rounded(watched_r
         assert key in s["metrics"] and key not in s
     assert set(s["timing"]) == {"simulated_time_s", "wall_time_s",
                                 "real_time_factor_whole_run", "real_time_factor_loop",
-                                "loop_start_s", "loop_wall_s"}
+                                "loop_start_s", "loop_start_cpu_s", "loop_wall_s"}
     assert s["timing"]["loop_start_s"] > 0 and s["timing"]["loop_wall_s"] > 0
     for value in _floats(s["metrics"]):
         assert value == round_sig(value, 4), value

@@ -10,11 +10,25 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from .deck import Deck, DeckError
 
 FIXED, FREE, COUPLED = 0, 1, 2
+
+
+class EndScatter:
+    """The (nn, ne) 0/1 matrix that scatters element-end values to their nodes, as ``S @
+    values``: a node's sum over the elements ending at it, as the sparse matrix it replaces
+    summed them (0 + each value), without importing scipy.sparse (issue 22: 0.3-0.8 s of
+    start-up)."""
+
+    def __init__(self, nodes: np.ndarray, n_nodes: int):
+        self.nodes = np.asarray(nodes, dtype=np.int64)
+        self.n_nodes = n_nodes
+
+    def __matmul__(self, values: np.ndarray) -> np.ndarray:
+        return np.bincount(self.nodes, weights=np.asarray(values, dtype=float),
+                           minlength=self.n_nodes)
 
 
 @dataclass
@@ -53,8 +67,8 @@ class Mesh:
     node_volume: np.ndarray
     node_cda: np.ndarray
     node_ca: np.ndarray
-    Sa: sp.csr_matrix  # (nn, ne) scatter of element end a
-    Sb: sp.csr_matrix
+    Sa: EndScatter  # (nn, ne) scatter of element end a
+    Sb: EndScatter
 
 
 def _chains(deck: Deck) -> list[tuple[list[int], list[bool]]]:
@@ -189,11 +203,10 @@ def build_mesh(deck: Deck, segments_scale: float = 1.0, elements_per_line: int |
         if pid not in node_of_point:
             raise DeckError(deck.path, deck.points[pid].source_line,
                             f"coupled point {pid} has no line attached")
-    nn, ne = len(X), len(el["a"])
+    nn = len(X)
     a = np.array(el["a"])
     b = np.array(el["b"])
-    Sa = sp.csr_matrix((np.ones(ne), (a, np.arange(ne))), shape=(nn, ne))
-    Sb = sp.csr_matrix((np.ones(ne), (b, np.arange(ne))), shape=(nn, ne))
+    Sa, Sb = EndScatter(a, nn), EndScatter(b, nn)
     f = lambda k: np.array(el[k], dtype=float)  # noqa: E731
     return Mesh(np.array(X), np.array(kind), np.array(pnode), a, b, f("L0"), f("EA"), f("BA"),
                 f("d"), f("m"), f("w"), f("cdn"), f("cdt"), f("can"), f("cat"),

@@ -147,6 +147,7 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
     from ..proctime import process_age_s
 
     loop_start_s = process_age_s()  # start-up cost: process start to the 1 ms loop
+    loop_start_cpu_s = time.process_time()  # the same on the process's CPU time (load-proof)
     wall = time.perf_counter()
     try:
         result = hybrid.run()
@@ -164,6 +165,7 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, ads=None,
     metrics, reference = rthmt_metrics(s, result, data)
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
     metrics["loop_start_s"] = loop_start_s
+    metrics["loop_start_cpu_s"] = loop_start_cpu_s
     metrics["loop_wall_s"] = loop_wall
     metrics["software_limits_m"] = software_limits_m(hybrid.plc, hybrid.package, s)
     if reference:

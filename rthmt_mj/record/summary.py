@@ -71,7 +71,8 @@ def build_summary(scenario: dict, source: str, outcome: str, metrics: dict, *,
     loop_rtf = metrics.pop("loop_real_time_factor", loop_rtf)
     # start-up: seconds from the process start to the 1 ms loop (rthmt_mj/proctime.py), and
     # the loop's own wall time (kind rthmt)
-    loop_timing = {k: metrics.pop(k) for k in ("loop_start_s", "loop_wall_s") if k in metrics}
+    loop_timing = {k: metrics.pop(k) for k in ("loop_start_s", "loop_start_cpu_s", "loop_wall_s")
+                   if k in metrics}
     summary["metrics"] = _round(metrics)
     timing = {"simulated_time_s": simulated_time_s, "wall_time_s": wall_time_s,
               "real_time_factor_whole_run": (simulated_time_s / wall_time_s
