@@ -162,6 +162,7 @@ def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: f
     n = int(round(duration_s / dt_s))
     lat = np.empty(n)
     wall0 = time.perf_counter()
+    cpu0 = time.thread_time()
     for i in range(n):
         t = i * dt_s
         s, ds = prescribed_motion(t, amplitude_m, period_s, period_s)
@@ -170,8 +171,11 @@ def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: f
         ms.step(x.ravel(), v.ravel(), t, dt_s)
         lat[i] = time.perf_counter() - t0
     wall = time.perf_counter() - wall0
+    cpu = time.thread_time() - cpu0
     return {"elements": int(len(ms.mesh.L0)), "lines": ms.n_lines, "dt_s": dt_s,
             "simulated_s": duration_s, "real_time_factor": duration_s / wall,
+            # on this thread's CPU time: the same on a loaded machine (the wall holds waits)
+            "real_time_factor_cpu": duration_s / cpu,
             "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
             "step_p99_ms": float(np.percentile(lat, 99) * 1e3),
             "fairlead_tension_N": ms.fairlead_tensions().tolist()}

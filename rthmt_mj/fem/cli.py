@@ -166,6 +166,10 @@ def _bench(args) -> int:
             # speed: MoorDyn at its largest stable dtM (its fastest), same deck, mesh, motion
             result["moordyn"]["largest_stable_dtM_s"] = best["dtM_s"]
             result["ratio_vs_moordyn_largest_stable_dtM"] = ours["real_time_factor"] / best["real_time_factor"]
+            # the same on each side's CPU time (the wall ratio also measures the load, the two
+            # sides running minutes apart on a shared machine)
+            result["ratio_vs_moordyn_largest_stable_dtM_cpu"] = (
+                ours["real_time_factor_cpu"] / best["real_time_factor_cpu"])
             result["max_fairlead_tension_deviation"] = best["max_fairlead_tension_deviation"]
         if finest:
             # accuracy: against MoorDyn at its finest dtM given (the converged reference)
@@ -232,6 +236,7 @@ def _moordyn_bench(args, ours: dict, bar=None) -> dict:
                 mine["fairlead_tension_max_N"], ref["fairlead_tension_max_N"])) if stable else None
             runs.append({"dtM_s": dtm, "stable": bool(stable),
                          "real_time_factor": ref["real_time_factor"],
+                         "real_time_factor_cpu": ref.get("real_time_factor_cpu"),
                          "step_p50_ms": ref["step_p50_ms"], "step_p99_ms": ref["step_p99_ms"],
                          "max_fairlead_tension_deviation": dev,
                          "peak_fairlead_tension_deviation": peak})

@@ -291,10 +291,14 @@ def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance
                    max_iterations, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n, madd_t,
                    node_weight, contact_area, mass_iso, node_cda, dof_node, broken, depth, rho,
                    kbot, cbot, mu, vfric, ray_m, slack_strain, seabed_blend, F, T, R, ab, piv,
-                   rhs, Xn, Vn, An, Xf):
+                   rhs, Xn, Vn, An, Xf, reuse):
     """Newton iterations of one Newmark (beta, gamma) step of ``dt`` from the state in X, V,
     A (the coupled nodes already moved), predictor constant acceleration; modified Newton
-    (the Jacobian factored on the first iteration and every fourth). Leaves the accepted
+    (the Jacobian factored on the first iteration and every fourth; with ``reuse``, ab and
+    piv already hold a previous step's factorization of the same step size, used until the
+    fourth iteration or until it converges slowly: issue 22, the factorization and the
+    Jacobian were 60 % of a step).
+    Leaves the accepted
     iterate in X, V, A and its forces in F, T. Returns (status, iterations, last
     correction): status 1 converged, 0 not (or non-finite), -j a zero pivot at j."""
     c0 = 1.0 / (beta * dt * dt)
@@ -311,8 +315,10 @@ def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance
             Vn[i, j] = V[n, j]
             An[i, j] = A[n, j]
             Xf[i, j] = (Xn[i, j] + dt * Vn[i, j]) + h * An[i, j]
-    factored = False
+    factored = reuse
+    stale = reuse  # the factorization is a previous step's
     step_size = np.inf
+    previous = np.inf
     for k in range(max_iterations):
         for i in range(nf):
             n = free[i]
@@ -322,7 +328,9 @@ def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance
                 V[n, j] = Vn[i, j] + dt * (g1 * An[i, j] + gamma * af)
                 A[n, j] = af
                 R[i, j] = 0.0
-        refresh = (not factored) or k % 4 == 3
+        # a previous step's factorization is refreshed as soon as it converges slowly (the
+        # correction shrinking less than 4x an iteration)
+        refresh = (not factored) or k % 4 == 3 or (stale and step_size > 0.25 * previous)
         residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n, madd_t,
                           node_weight, contact_area, mass_iso, node_cda, dof_node, broken,
                           depth, rho, kbot, cbot, mu, vfric, ray_m, slack_strain,
@@ -332,12 +340,14 @@ def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance
             if info != 0:
                 return -info, k + 1, step_size
             factored = True
+            stale = False
         m = 0
         for i in range(nf):
             for j in range(3):
                 rhs[m] = -R[i, j]
                 m += 1
         band_solve(ab, 5, 5, piv, rhs)
+        previous = step_size
         step_size = 0.0
         for m in range(rhs.shape[0]):
             v = abs(rhs[m])

@@ -63,6 +63,7 @@ def _child(task: dict) -> dict:
     fmax, fmin = -math.inf, math.inf
     lat = []
     wall0 = time.perf_counter()
+    cpu0 = time.thread_time()  # this thread's CPU time: what a loaded machine does not inflate
     t = 0.0
     for i in range(n):
         t = i * dt
@@ -79,11 +80,13 @@ def _child(task: dict) -> dict:
                 tmax[j] = max(tmax[j], ten)
                 tmin[j] = min(tmin[j], ten)
     wall = time.perf_counter() - wall0
+    cpu = time.thread_time() - cpu0
     lat = np.array(lat)
     moordyn.Close(s)
     return {"fairlead_tension_max_N": tmax, "fairlead_tension_min_N": tmin,
             "force_x_max_N": fmax, "force_x_min_N": fmin,
             "real_time_factor": task["duration_s"] / wall,
+            "real_time_factor_cpu": task["duration_s"] / cpu,
             "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
             "step_p99_ms": float(np.percentile(lat, 99) * 1e3)}
 

@@ -67,6 +67,11 @@ class Integration:
     # error is below 1e-3 m/s and the extra iterations would slow the 1 ms loop]
     velocity_tolerance_m_per_s: float = math.inf
     max_iterations: int = 20
+    # a step starts from the previous step's factored Jacobian (same dt; refreshed at its
+    # fourth iteration) instead of factoring a new one [choice, issue 22: the Jacobian and its
+    # factorization were 60 % of a step's CPU time; the iterations run to the same correction
+    # tolerance; False factors on each step's first iteration, as before]
+    reuse_factorization: bool = False
 
 
 class MooringSystem(BodyCoupling):
@@ -129,6 +134,9 @@ class MooringSystem(BodyCoupling):
                          *(np.zeros((nfree, 3)) for _ in range(4)))
         self._no_current = np.zeros((nn, 3))
         self._lag = (np.zeros((ne, 3)), np.zeros(nn))
+        # what the factorization in self._work's ab was made for: (dt, kernel arguments);
+        # None when it is stale (a new equilibrium, a broken line, a failed step)
+        self._lu_for = None
         self._seabed_blend = SEABED_BLEND_M
 
     def warm_up(self) -> None:
@@ -142,6 +150,7 @@ class MooringSystem(BodyCoupling):
         self.step(x0, np.zeros_like(x0), 0.0, 0.01)
         X, self.T, self.F, self.statics_residual_n, self.iterations_last = kept
         self.X[:] = X
+        self._lu_for = None
         self.V[:] = 0.0
         self.A[:] = 0.0
         self.time_s = 0.0
@@ -342,6 +351,7 @@ class MooringSystem(BodyCoupling):
         Newton from a catenary start; where Newton fails, dynamic relaxation from that start
         and Newton again from where the relaxation ends."""
         self._set_coupled(self.coupled_x0 if x_coupled is None else x_coupled)
+        self._lu_for = None  # a run's steps do not depend on the steps before its start
         self._catenary_start()
         start = self.X.copy()
         try:
@@ -361,6 +371,7 @@ class MooringSystem(BodyCoupling):
     def resolve_statics(self, x_coupled) -> np.ndarray:
         """Static equilibrium at new coupled positions, starting from the present state."""
         self._set_coupled(x_coupled)
+        self._lu_for = None
         self.solve_statics()
         return self.coupled_forces()
 
@@ -385,6 +396,7 @@ class MooringSystem(BodyCoupling):
     def _step(self, x, v, t: float, dt: float) -> np.ndarray:
         for line, when in self._breaks:
             if t + dt >= when:
+                self._lu_for = None
                 self.evaluator.broken[self.mesh.chains[line].elements[
                     [0, -1][int(self._fairlead_is_last(line))]]] = True
         self._set_coupled(x + v * dt, v)
@@ -396,12 +408,18 @@ class MooringSystem(BodyCoupling):
                      hydro_t, engage)
         U = self._current(X)
         F, T, R, ab = self._work
+        lu_for = self._lu_for
+        reuse = (it.reuse_factorization and lu_for is not None and lu_for[0] == dt
+                 and lu_for[1] is self._kernel_args)
+        self._lu_for = None
         # the Newton iterations, compiled (rthmt_mj/fem/kernels.py newmark_newton)
         status, iterations, step_size = newmark_newton(
             X, self.V, self.A, self.free, dt, it.beta, it.gamma, it.tolerance_m,
             it.velocity_tolerance_m_per_s, it.max_iterations, hydro_t, engage, U,
-            *self._kernel_args, F, T, R, ab, *self._newmark)
+            *self._kernel_args, F, T, R, ab, *self._newmark, reuse)
         self.iterations_last = iterations
+        if status == 1:
+            self._lu_for = (dt, self._kernel_args)
         if status < 0:
             raise FEMDivergence(f"singular banded matrix (dgbtrf info {-status}) at "
                                 f"t={t + dt:.3f} s")
