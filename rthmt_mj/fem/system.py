@@ -71,7 +71,7 @@ class Integration:
     # fourth iteration) instead of factoring a new one [choice, issue 22: the Jacobian and its
     # factorization were 60 % of a step's CPU time; the iterations run to the same correction
     # tolerance; False factors on each step's first iteration, as before]
-    reuse_factorization: bool = False
+    reuse_factorization: bool = True
 
 
 class MooringSystem(BodyCoupling):
