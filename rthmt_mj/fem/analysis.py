@@ -161,15 +161,17 @@ def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: f
     x0 = ms.coupled_x0.reshape(-1, 3)
     n = int(round(duration_s / dt_s))
     lat = np.empty(n)
+    lat_cpu = np.empty(n)
     wall0 = time.perf_counter()
     cpu0 = time.thread_time()
     for i in range(n):
         t = i * dt_s
         s, ds = prescribed_motion(t, amplitude_m, period_s, period_s)
         x, v = translate(x0, s, ds, 0)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         ms.step(x.ravel(), v.ravel(), t, dt_s)
         lat[i] = time.perf_counter() - t0
+        lat_cpu[i] = time.thread_time() - c0
     wall = time.perf_counter() - wall0
     cpu = time.thread_time() - cpu0
     return {"elements": int(len(ms.mesh.L0)), "lines": ms.n_lines, "dt_s": dt_s,
@@ -178,4 +180,7 @@ def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: f
             "real_time_factor_cpu": duration_s / cpu,
             "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
             "step_p99_ms": float(np.percentile(lat, 99) * 1e3),
+            # each step's CPU time: its latency without the waits for a core (a shared machine)
+            "step_cpu_p50_ms": float(np.percentile(lat_cpu, 50) * 1e3),
+            "step_cpu_p99_ms": float(np.percentile(lat_cpu, 99) * 1e3),
             "fairlead_tension_N": ms.fairlead_tensions().tolist()}
