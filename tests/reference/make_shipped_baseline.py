@@ -7,7 +7,13 @@ meant to move the numbers: stability_map on 2026-12-17 (the linear model's frict
 the carriage's own wave velocity and the map's oscillation criterion, issue 14 item 8; every
 other scenario unchanged); instability and rthmt_decay_in_water on 2026-12-17 (J1's parts,
 lag_parts_ms, measured as the growth of the lag behind the desired force so that they add up
-to J1, issue 18; every other number unchanged). Run from the repository root:
+to J1, issue 18; every other number unchanged); instability, pullout, rthmt_2dof,
+rthmt_decay_in_water, rthmt_in_water, rthmt_irregular, rthmt_regular and stability_map on
+2026-12-17 after the one loop for N DOF had passed against the file unchanged, for the FEM's
+reuse of the previous step's factorization (issue 22, the same 1e-5 m correction tolerance):
+summary metrics move by at most 0.6 %, the unstable instability case's J4/J5 by 4 %/3 %, the
+linear model's K by at most 0.5 % (2 % at one frequency's small imaginary part). Run from the
+repository root:
 
     python tests/reference/make_shipped_baseline.py [NAME ...]
 """
