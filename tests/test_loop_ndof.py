@@ -7,6 +7,7 @@ z axis, and the PLC four LREALs for it (what it sends, receives, measures, comma
 PLC leaves the heave it sends at 0: a passive third DOF. So surge and sway must come out as
 the 2-DOF rig's, and the FEM's vertical force must arrive in the PLC's variable.
 """
+import dataclasses
 import math
 import re
 
@@ -70,6 +71,11 @@ def three_dof_rig(tmp_path):
 
 def _run(scenario, watch=()):
     hybrid = HybridRun(scenario)
+    # Newton factoring on every step's first iteration: the step that reuses the previous
+    # factorization (the default) decides when to refactor on the correction's ratio, a
+    # threshold round-off can flip, and the 3-DOF rig's extra joint gives MuJoCo other
+    # round-off; what this file compares is the loop's DOF wiring, to round-off
+    hybrid.fem.integration = dataclasses.replace(hybrid.fem.integration, reuse_factorization=False)
     hybrid.watched = [hybrid.plc.symbol(name).get for name in watch]  # after the channels
     result = hybrid.run()
     data = {k: np.asarray(v) for k, v in zip([*hybrid.channels, *watch], zip(*result.rows))}
