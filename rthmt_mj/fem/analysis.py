@@ -155,9 +155,10 @@ def dynamic(deck: str, axis: str, amplitude_m: float, period_s: float, ramp_s: f
 def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: float = 5.0,
           period_s: float = 20.0, **mesh) -> dict:
     """Real-time factor (simulated s per wall s) and step latency of our FEM under a ramped
-    surge sine."""
+    surge sine. The kernels are loaded (or compiled, the first time) before the timed steps, as
+    the loop does: a first run after the kernels changed no longer times numba's compile."""
     ms = _system(deck, **mesh)
-    ms.initialize()
+    ms.warm_up()
     x0 = ms.coupled_x0.reshape(-1, 3)
     n = int(round(duration_s / dt_s))
     lat = np.empty(n)
