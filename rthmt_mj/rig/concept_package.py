@@ -1,10 +1,13 @@
 """An actuation concept put onto a rig package (issue 18): ``rig.actuation = "force"`` or
 ``"cable"`` on any 1-DOF package with the thesis' PLC and I/O map (rigs/dry, rigs/hull, a
-lab's copy), so that every scenario runs with every concept without a second copy of the
+lab's copy), or on a package with the 2-DOF rig's PLC and I/O map (rigs/2dof, rthmt_mj/plc/
+st_2dof), so that every scenario runs with every concept without a second copy of the
 package. What a concept adds is data beside its ST (rthmt_mj/plc/st_actuation/force.toml,
-cable.toml): its programs and tasks, its I/O map, the mooring drive's new keys (force) or
-the drives that replace it (cable: the winch pair, whose MJCF rthmt_mj/rig/cable_model.py
-puts in place of the drive's), and its PLC constants.
+cable.toml for the thesis' PLC; force_2dof.toml, cable_2dof.toml for st_2dof's): its programs
+and tasks, its I/O map, each mooring drive's new keys (force) or the drives that replace it
+(cable: a winch pair per axis, whose MJCF rthmt_mj/rig/cable_model.py puts in place of the
+drive's; a drive entry's ``axis`` says which axis' mooring drive it replaces), and its PLC
+constants.
 
 rigs/force and rigs/cable are rigs/dry with the concept put on (rig.toml ``base``).
 """
@@ -18,20 +21,66 @@ from .package import ROOT, RigPackage, _constant, _drive
 
 CONCEPT_DIR = ROOT / "rthmt_mj" / "plc" / "st_actuation"
 THESIS_IO = (ROOT / "rthmt_mj" / "plc" / "st" / "rig_io.toml").resolve()
+PLC_2DOF = (ROOT / "rthmt_mj" / "plc" / "st_2dof").resolve()
+IO_2DOF = PLC_2DOF / "rig_io.toml"
 CONCEPTS = ("force", "cable")
 
 
-def concept_file(concept: str) -> Path:
-    return CONCEPT_DIR / f"{concept}.toml"
+def concept_file(concept: str, dof: int = 1) -> Path:
+    """The concept's data file for the thesis' PLC (1-DOF) or the 2-DOF rig's (st_2dof)."""
+    return CONCEPT_DIR / (f"{concept}.toml" if dof == 1 else f"{concept}_{dof}dof.toml")
 
 
-def _mooring_drive(pkg: RigPackage, source: str, key: str) -> int:
-    axis = pkg.coupled[0].axis
+def _mooring_drive(pkg: RigPackage, axis: int, source: str, key: str) -> int:
     found = [i for i, d in enumerate(pkg.drives) if d.role == "mooring" and d.axis == axis]
     if len(found) != 1 or pkg.drives[found[0]].model != "position":
-        raise InputError(f"a concept replaces one position-controlled mooring drive; "
-                         f"{pkg.name} has {len(found)} on its coupled axis", source, key)
+        raise InputError(f"a concept replaces one position-controlled mooring drive per "
+                         f"coupled axis; {pkg.name} has {len(found)} on its {'xyz'[axis]} axis",
+                         source, key)
     return found[0]
+
+
+def _same_io(pkg: RigPackage, io: Path) -> bool:
+    return not pkg.extra_io_maps and (pkg.io_map.resolve() == io
+                                      or read_toml(pkg.io_map) == read_toml(io))
+
+
+def _check_plc(pkg: RigPackage, concept: str, src: str, key: str) -> None:
+    """The concept's programs go onto the thesis' PLC (1-DOF) or st_2dof (2-DOF) only."""
+    if pkg.dof == 1:
+        if not _same_io(pkg, THESIS_IO):
+            raise InputError(f"the {concept} concept's I/O map replaces appendix C's "
+                             f"({THESIS_IO}); {pkg.name} has another ({pkg.io_map})", src, key)
+        return
+    if pkg.dof != 2 or pkg.plc_sources.resolve() != PLC_2DOF or pkg.extra_sources:
+        raise InputError(f"the {concept} concept is built for 1-DOF packages with the thesis' "
+                         f"PLC and 2-DOF packages with {PLC_2DOF}; {pkg.name} couples "
+                         f"{pkg.dof} with {pkg.plc_sources}", src, key)
+    if not _same_io(pkg, IO_2DOF):
+        raise InputError(f"the {concept} concept's I/O map replaces the 2-DOF rig's "
+                         f"({IO_2DOF}); {pkg.name} has another ({pkg.io_map})", src, key)
+
+
+def _replaced_drives(pkg: RigPackage, entries: list, src: str, key: str, csrc: str):
+    """(drives, cable edits): each coupled axis' mooring drive replaced by the concept's
+    entries for that axis (an entry's ``axis``; without one, the 1-DOF files' entries are
+    the one coupled axis')."""
+    drives = list(pkg.drives)
+    edits = []
+    for c in pkg.coupled:
+        i = _mooring_drive(pkg, c.axis, src, key)
+        mooring = pkg.drives[i]
+        base = {"name": mooring.name, "model": mooring.model, "joint": mooring.joint,
+                "actuator": mooring.actuator, "spring": mooring.spring,
+                "axis": "xyz"[mooring.axis], "side": int(mooring.side), "role": mooring.role,
+                **mooring.signals}
+        mine = [d for d in entries if d.get("axis", "xyz"[c.axis]) == "xyz"[c.axis]]
+        j = drives.index(mooring)
+        new = [_drive({**base, **d}, j + n, csrc) for n, d in enumerate(mine)]
+        drives[j:j + 1] = new
+        edits.append((c.joint, mooring.joint, mooring.actuator, mooring.spring,
+                      tuple(d.name for d in new)))
+    return drives, tuple(edits)
 
 
 def with_actuation(pkg: RigPackage, concept: str, key: str = "rig.actuation",
@@ -51,28 +100,14 @@ def with_actuation(pkg: RigPackage, concept: str, key: str = "rig.actuation",
     if pkg.actuation != "springs":
         raise InputError(f"the package's mooring is already {pkg.actuation!r}: a concept goes "
                          "onto a package with the thesis' springs", src, key)
-    if pkg.dof != 1:
-        raise InputError(f"the {concept} concept is built for 1-DOF packages; {pkg.name} "
-                         f"couples {pkg.dof}", src, key)
-    if pkg.extra_io_maps or (pkg.io_map.resolve() != THESIS_IO and read_toml(pkg.io_map)
-                             != read_toml(THESIS_IO)):
-        raise InputError(f"the {concept} concept's I/O map replaces appendix C's "
-                         f"({THESIS_IO}); {pkg.name} has another ({pkg.io_map})", src, key)
-    path = concept_file(concept)
+    _check_plc(pkg, concept, src, key)
+    path = concept_file(concept, pkg.dof)
     t = read_toml(path, what="actuation concept file")
     csrc = str(path)
-    i = _mooring_drive(pkg, src, key)
-    mooring = pkg.drives[i]
-    base = {"name": mooring.name, "model": mooring.model, "joint": mooring.joint,
-            "actuator": mooring.actuator, "spring": mooring.spring, "axis": "xyz"[mooring.axis],
-            "side": int(mooring.side), "role": mooring.role, **mooring.signals}
-    new = [_drive({**base, **d}, i + j, csrc) for j, d in enumerate(t.get("drives", []))]
-    drives = pkg.drives[:i] + new + pkg.drives[i + 1:]
+    drives, edits = _replaced_drives(pkg, t.get("drives", []), src, key, csrc)
     constants = [_constant(c, j, csrc) for j, c in enumerate(t.get("constants", []))]
     sources = tuple((CONCEPT_DIR / f).resolve() for f in t["sources"])
-    cable_edit = ()
-    if concept == "cable":
-        cable_edit = (pkg.coupled[0].joint, mooring.joint, mooring.actuator, mooring.spring)
+    cable_edit = edits if concept == "cable" else ()
     return dataclasses.replace(
         pkg, actuation=concept, drives=drives, constants=list(pkg.constants) + constants,
         plc_tasks=list(pkg.plc_tasks) + list(t["tasks"]),

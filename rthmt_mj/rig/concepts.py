@@ -23,33 +23,41 @@ def _loadcell(act: ActuationConfig, cycle_s: float) -> ForceRing:
 
 
 class ForceRig(Rig):
-    """The mooring drive (the package's drive of model "force") in torque mode, joined to
-    the carriage by a stiff load link: its tendon (``spring_left`` of models/rig.xml) given the
-    link's stiffness and damping, its ring a fast load cell."""
+    """The mooring drives (the package's drives of model "force", one per coupled axis) in
+    torque mode, each joined to the carriage by a stiff load link: its tendon (``spring_left``
+    of models/rig.xml) given the link's stiffness and damping, its ring a fast load cell."""
 
     def __init__(self, rig, drive, act: ActuationConfig, cycle_s: float = 0.001, **kw):
         super().__init__(rig, drive, cycle_s, **kw)
         self.act_cfg = act
         mdl = self.model
         m, d = mdl.model, mdl.data
-        self.i_force = i = next(j for j, dr in enumerate(self.package.drives) if dr.model == "force")
-        ten = mdl.ten_drive[i]
-        # the link holds the environmental spring's pull with the carriage where it stands,
-        # so that switching on asks for no jump
+        self.i_forces = [j for j, dr in enumerate(self.package.drives) if dr.model == "force"]
+        self.i_force = self.i_forces[0]
+        # each link holds its axis' environmental spring's pull with the carriage where it
+        # stands, so that switching on asks for no jump
         pull = rig.spring_stiffness_n_per_m * rig.spring_preelongation_m
-        m.tendon_stiffness[ten] = act.link_stiffness_n_per_m
-        m.tendon_damping[ten] = act.link_damping_n_s_per_m
-        m.tendon_lengthspring[ten] = float(d.ten_length[ten]) - pull / act.link_stiffness_n_per_m
-        mujoco.mj_forward(m, d)  # (no mj_setConst: it would reset the state to qpos0)
         k = list(self._spring_k)
-        k[i] = (act.link_stiffness_n_per_m, float(m.tendon_lengthspring[ten, 0]))
+        for i in self.i_forces:
+            ten = mdl.ten_drive[i]
+            m.tendon_stiffness[ten] = act.link_stiffness_n_per_m
+            m.tendon_damping[ten] = act.link_damping_n_s_per_m
+            m.tendon_lengthspring[ten] = (float(d.ten_length[ten])
+                                          - pull / act.link_stiffness_n_per_m)
+        mujoco.mj_forward(m, d)  # (no mj_setConst: it would reset the state to qpos0)
+        for i in self.i_forces:
+            ten = mdl.ten_drive[i]
+            k[i] = (act.link_stiffness_n_per_m, float(m.tendon_lengthspring[ten, 0]))
         self._spring_k = tuple(k)
-        self.force_drive = ForceDrive(drive, act, cycle_s)
-        self.rings[i] = _loadcell(act, cycle_s)
-        sig = self.package.drives[i].signals
-        self._force_keys = (sig["ctrl_word"], sig["target"], sig["status_word"])
-        self._force_act = mdl.act_drive[i]
-        self._others = tuple(c for j, c in enumerate(self._drive_cmd) if j != i)
+        self.force_drives = [ForceDrive(drive, act, cycle_s) for _ in self.i_forces]
+        self.force_drive = self.force_drives[0]
+        self._force = []
+        for i, fd in zip(self.i_forces, self.force_drives):
+            self.rings[i] = _loadcell(act, cycle_s)
+            sig = self.package.drives[i].signals
+            self._force.append((fd, sig["ctrl_word"], sig["target"], sig["status_word"],
+                                mdl.act_drive[i]))
+        self._others = tuple(c for j, c in enumerate(self._drive_cmd) if j not in self.i_forces)
         self._update_inputs()
 
     def cycle(self, cmd) -> ProcessImage:
@@ -61,21 +69,20 @@ class ForceRig(Rig):
         force = self._act_force.tolist()
         act, ctrl, gain = self._act, self._ctrl, self._gain
         bias, limit = self._bias, self._forcerange
-        k_ctrl, k_target, _ = self._force_keys
-        f = self.force_drive.cycle(cmd[k_ctrl], cmd[k_target], dt)
-        a = self._force_act
-        # the actuator as a pure force: gain and position/velocity bias zero
-        gain[a, 0] = 0.0
-        bias[a, 0], bias[a, 1], bias[a, 2] = f, 0.0, 0.0
-        act[a] = ctrl[a] = 0.0
-        limit[a, 0], limit[a, 1] = -self.force_drive.force_limit_n, self.force_drive.force_limit_n
+        for fd, k_ctrl, k_target, _, a in self._force:
+            f = fd.cycle(cmd[k_ctrl], cmd[k_target], dt)
+            # the actuator as a pure force: gain and position/velocity bias zero
+            gain[a, 0] = 0.0
+            bias[a, 0], bias[a, 1], bias[a, 2] = f, 0.0, 0.0
+            act[a] = ctrl[a] = 0.0
+            limit[a, 0], limit[a, 1] = -fd.force_limit_n, fd.force_limit_n
         self._drive_positions(self._others, cmd, qp, qv, force)
         return self._step_physics(qp, qv)
 
     def _update_inputs(self) -> None:
         super()._update_inputs()
-        if hasattr(self, "force_drive"):
-            self.inputs[self._force_keys[2]] = self.force_drive.status_word
+        for fd, _, _, k_status, _ in getattr(self, "_force", ()):
+            self.inputs[k_status] = fd.status_word
 
 
 class CableRig(Rig):

@@ -66,7 +66,7 @@ class RigModel:
             # the cable concept put onto the package: its winch pair in place of the drive
             from .cable_model import cable_model
 
-            self.model = cable_model(xml_path, *pkg.cable_edit)
+            self.model = cable_model(xml_path, pkg.cable_edit)
         else:
             self.model = mujoco.MjModel.from_xml_path(str(xml_path))
         self.data = mujoco.MjData(self.model)

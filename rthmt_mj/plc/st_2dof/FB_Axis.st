@@ -22,6 +22,10 @@ VAR_OUTPUT
     TargetMooring : DINT;
     TargetEnv : DINT;
     SumMooring : LREAL; // the springs' mooring force now (N)
+    // the pull towards -axis the mooring side must give (N): the environmental spring's base
+    // force less the ramped FEM force; what a force-controlled mooring (the actuation
+    // concepts, ../st_actuation/*2D.st) asks of its actuator
+    MooringPull : LREAL;
 END_VAR
 VAR
     springstiff : LREAL := 95.8; // the correction gain of SurgeForce (C.6)
@@ -65,6 +69,11 @@ Fx2Base := Fx2 - k2 * (PosEnv_m - EnvPos0);
 SumMooring := Fx2Base - Fx1;
 dx := Ramp * (ForceTarget - SumMooring) / springstiff;
 motorpos := (PosMooring_m + dx) * EXPT(10, 7);
+MooringPull := Fx2Base - Ramp * ForceTarget;
+IF GVL.bMooringForceMode THEN
+    // no position set point: the set-point check (CauseBase + 1) watches the drive's position
+    motorpos := PosMooring_m * EXPT(10, 7);
+END_IF
 
 IF StatusMooring.3 THEN
     IF GVL.runRTHMT THEN

@@ -33,6 +33,9 @@ VAR_GLOBAL
     runRTHMT : BOOL := FALSE;
     bDrivesOn : BOOL := FALSE;
     bTrip : BOOL := FALSE;
+    // the mooring drives are force-controlled (an actuation concept's program, called after
+    // MAIN, sets it every scan): FB_Axis then asks no position of them
+    bMooringForceMode : BOOL := FALSE;
     // TripCause: 1/2 surge mooring/environmental set point beyond its limit, 11/12 the same
     // for sway, 5 surge or 15 sway beyond +-AxisLimit, 6 link fault, 7 link watchdog,
     // 8 surge or 18 sway: a NaN force or position (the set points hold)
