@@ -62,8 +62,9 @@ def channels_of(package) -> dict:
 
 def axis_drives(package, axis: int) -> tuple:
     """Indices (in [[drives]]) of the mooring and the environmental drive along ``axis``
-    (None where the rig has none)."""
-    role = {d.role: i for i, d in enumerate(package.drives) if d.axis == axis}
+    (None where the rig has none; the first of a role: a cable pair's -axis winch, which
+    carries the pair's net pull)."""
+    role = {d.role: i for i, d in reversed(list(enumerate(package.drives))) if d.axis == axis}
     return role.get("mooring"), role.get("environmental")
 
 

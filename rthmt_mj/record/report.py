@@ -139,6 +139,8 @@ def _panel_report(run_dir: Path, summary: dict, table, plt):
         ref = pq.read_table(ref_path)
     for i, (ax, (title, columns, unit)) in enumerate(zip(axes, panels)):
         for column, label in columns:
+            if column not in table.column_names:  # a drive an actuation concept replaced
+                continue
             ax.plot(t, table.column(column).to_numpy(), label=label, lw=1)
         if ref is not None and i == 0:  # the carriage against its numerical reference
             for column in ("surge_m", "sway_m"):

@@ -1,7 +1,8 @@
-"""The cable concept (issue 18) put into any 1-DOF rig's MJCF: the mooring drive, its wagon and
-its spring taken out, an opposing pair of winches and lines put in (MuJoCo's MjSpec), so that
-``rig.actuation = "cable"`` works on the dry rig and on the hull in water alike, from the
-package's own model file (no second copy of the carriage or the hull).
+"""The cable concept (issue 18) put into a rig's MJCF: each coupled axis' mooring drive, its wagon
+and its spring taken out, an opposing pair of winches and lines along the axis put in (MuJoCo's
+MjSpec), so that ``rig.actuation = "cable"`` works on the dry rig, on the hull in water and on
+the 2-DOF rig alike, from the package's own model file (no second copy of the carriage or the
+hull).
 
 The lines are straight and along the floater's coupled axis, hooked where the drive's spring
 was hooked: each line's length is a fixed combination of the floater's surge, its drum's
@@ -54,49 +55,66 @@ def _hook_terms(m: mujoco.MjModel, floater_joint: str, drive_joint: str,
     return out
 
 
-def cable_model(xml_path: Path, floater_joint: str, drive_joint: str, drive_actuator: str,
-                drive_spring: str) -> mujoco.MjModel:
-    """``xml_path``'s model with the drive of ``drive_joint`` (its body, actuator, spring and
-    their sensors) replaced by the winch pair: joints winch_{left,right}_drum, actuators
-    winch_{left,right}_motor and cable_{left,right}_line, tendons cable_{left,right}."""
+def _axis_of(m: mujoco.MjModel, joint: str) -> np.ndarray:
+    axis = np.zeros(3)
+    axis[int(np.argmax(np.abs(m.jnt_axis[m.joint(joint).id])))] = 1.0
+    return axis
+
+
+def cable_model(xml_path: Path, edits: tuple) -> mujoco.MjModel:
+    """``xml_path``'s model with, per edit (floater joint, drive joint, drive actuator, drive
+    spring, (left winch, right winch)), the drive of ``drive joint`` (its body, actuator,
+    spring and their sensors) replaced by the winch pair along the floater joint's axis: per
+    winch NAME (the 1-DOF rig's winch_left, winch_right) the joint NAME_drum, the actuators
+    NAME_motor and cable_SIDE_line and the tendon cable_SIDE (NAME = winch_SIDE), the left
+    winch on the axis' negative side."""
     spec = mujoco.MjSpec.from_file(str(xml_path))
     base = spec.compile()
-    pitch = _hook_terms(base, floater_joint, drive_joint, drive_spring)
     keys = {}
     for k in range(base.nkey):
         keys[base.key(k).name] = {base.joint(j).name: base.key_qpos[k, base.jnt_qposadr[j]]
                                   for j in range(base.njnt)
                                   if base.jnt_type[j] in (mujoco.mjtJoint.mjJNT_SLIDE,
                                                           mujoco.mjtJoint.mjJNT_HINGE)}
-    for sensor in list(spec.sensors):
-        if sensor.objname in (drive_joint, drive_spring):
-            spec.delete(sensor)
-    spec.delete(spec.actuator(drive_actuator))
-    spec.delete(spec.tendon(drive_spring))
-    spec.delete(_owner(spec, drive_joint))
-    z = 0.1
-    for side, sign in (("left", -1.0), ("right", 1.0)):
-        body = spec.worldbody.add_body(name=f"winch_{side}", pos=[sign * WINCH_X_M, 0.0, z],
-                                       mass=1.0, ipos=[0.0, 0.0, 0.0],
-                                       inertia=[1e-6, 1e-6, 1e-6],
-                                       explicitinertial=True)
-        body.add_joint(name=f"winch_{side}_drum", type=mujoco.mjtJoint.mjJNT_HINGE,
-                       axis=[0, 1, 0], armature=2.3e-4, damping=0.0)
-        body.add_geom(name=f"winch_{side}_drum", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                      size=[PLACEHOLDER_RADIUS_M, 0.02, 0], euler=[1.5708, 0, 0],
-                      rgba=[0.2, 0.2, 0.7, 1], contype=0, conaffinity=0, group=1)
-        ten = spec.add_tendon(name=f"cable_{side}")
-        ten.wrap_joint(floater_joint, -sign)  # the left line lengthens as the floater moves +x
-        ten.wrap_joint(f"winch_{side}_drum", -PLACEHOLDER_RADIUS_M)
-        for joint, coef in pitch:  # the hook's own motion with the floater's rotation
-            ten.wrap_joint(joint, -sign * coef)
-    for side in ("left", "right"):
+    sides = []
+    for floater_joint, drive_joint, drive_actuator, drive_spring, winches in edits:
+        pitch = _hook_terms(base, floater_joint, drive_joint, drive_spring)
+        along = _axis_of(base, floater_joint)
+        across = np.cross([0.0, 0.0, 1.0], along)  # the drum's axle, horizontal
+        for sensor in list(spec.sensors):
+            if sensor.objname in (drive_joint, drive_spring):
+                spec.delete(sensor)
+        spec.delete(spec.actuator(drive_actuator))
+        spec.delete(spec.tendon(drive_spring))
+        spec.delete(_owner(spec, drive_joint))
+        z = 0.1
+        for winch, sign in zip(winches, (-1.0, 1.0)):
+            side = winch.removeprefix("winch_")
+            sides.append(side)
+            body = spec.worldbody.add_body(name=winch,
+                                           pos=list(sign * WINCH_X_M * along + [0.0, 0.0, z]),
+                                           mass=1.0, ipos=[0.0, 0.0, 0.0],
+                                           inertia=[1e-6, 1e-6, 1e-6],
+                                           explicitinertial=True)
+            body.add_joint(name=f"{winch}_drum", type=mujoco.mjtJoint.mjJNT_HINGE,
+                           axis=list(across),
+                           armature=2.3e-4, damping=0.0)
+            body.add_geom(name=f"{winch}_drum", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                          size=[PLACEHOLDER_RADIUS_M, 0.02, 0],
+                          euler=[1.5708, 0, 0] if along[0] else [0, 1.5708, 0],
+                          rgba=[0.2, 0.2, 0.7, 1], contype=0, conaffinity=0, group=1)
+            ten = spec.add_tendon(name=f"cable_{side}")
+            ten.wrap_joint(floater_joint, -sign)  # the left line lengthens as the floater moves +
+            ten.wrap_joint(f"{winch}_drum", -PLACEHOLDER_RADIUS_M)
+            for joint, coef in pitch:  # the hook's own motion with the floater's rotation
+                ten.wrap_joint(joint, -sign * coef)
+    for side in sides:
         # the line's elastic force, k (L0 - L) - c dL/dt, only pulling: MuJoCo's forcerange
         spec.add_actuator(name=f"cable_{side}_line", target=f"cable_{side}",
                           trntype=mujoco.mjtTrn.mjTRN_TENDON, gaintype=mujoco.mjtGain.mjGAIN_FIXED,
                           biastype=mujoco.mjtBias.mjBIAS_AFFINE, gainprm=[0] * 10,
                           biasprm=[0] * 10, forcelimited=True, forcerange=[-1000.0, 0.0])
-    for side in ("left", "right"):
+    for side in sides:
         # the winch's servo motor: torque = kv (rate set point - drum rate), WinchDrive's
         spec.add_actuator(name=f"winch_{side}_motor", target=f"winch_{side}_drum",
                           trntype=mujoco.mjtTrn.mjTRN_JOINT, gaintype=mujoco.mjtGain.mjGAIN_FIXED,

@@ -86,11 +86,11 @@ class ForceRig(Rig):
 
 
 class CableRig(Rig):
-    """An opposing pair of winches and lines (rthmt_mj/rig/cable_model.py; the package's drives of
-    model "winch", left then right) moors the carriage; the environmental drive and spring
-    are the thesis'. ``spring_tensions_n`` gives the pair's net pull towards -x on the first
-    winch and 0 on the second (their sum on the floater is what ``force_on_carriage_n``
-    adds); ``line_tensions_n`` the two lines' own."""
+    """An opposing pair of winches and lines per coupled axis (rthmt_mj/rig/cable_model.py; the
+    package's drives of model "winch", per axis its -axis then its +axis one) moors the
+    carriage; the environmental drives and springs are the thesis'. ``spring_tensions_n`` gives
+    each pair's net pull towards -axis on its first winch and 0 on its second (their sum on
+    the floater is what ``force_on_carriage_n`` adds); ``line_tensions_n`` a pair's own."""
 
     def __init__(self, rig, drive, act: ActuationConfig, cycle_s: float = 0.001, **kw):
         super().__init__(rig, drive, cycle_s, **kw)
@@ -98,11 +98,16 @@ class CableRig(Rig):
         mdl = self.model
         m, d = mdl.model, mdl.data
         A = mujoco.mjtObj.mjOBJ_ACTUATOR
-        self.i_winch = [j for j, dr in enumerate(self.package.drives) if dr.model == "winch"]
-        if len(self.i_winch) != 2:
+        drives = self.package.drives
+        self.i_winch = [j for j, dr in enumerate(drives) if dr.model == "winch"]
+        pairs = [[j for j in self.i_winch if drives[j].axis == c.axis]
+                 for c in self.package.coupled]
+        if any(len(p) != 2 or drives[p[0]].side > drives[p[1]].side for p in pairs):
             raise ValueError(f"{self.package.source}: a cable rig needs two drives of model "
-                             f"\"winch\" (left, right), got {len(self.i_winch)}")
-        self._lines = [mujoco.mj_name2id(m, A, f"cable_{side}_line") for side in ("left", "right")]
+                             f"\"winch\" per coupled axis (-axis side first), got "
+                             f"{[len(p) for p in pairs]}")
+        self._pairs = pairs
+        self._lines = [mujoco.mj_name2id(m, A, f"{drives[j].spring}_line") for j in self.i_winch]
         self._motors = [mdl.act_drive[j] for j in self.i_winch]
         self._drum_dof = [mdl.dof_drive[j] for j in self.i_winch]
         tendons = [mdl.ten_drive[j] for j in self.i_winch]
@@ -123,27 +128,33 @@ class CableRig(Rig):
         net = rig.spring_stiffness_n_per_m * rig.spring_preelongation_m  # the env spring's pull
         k, c = act.cable_stiffness_n_per_m, act.cable_damping_n_s_per_m
         for a, ten, tension in zip(self._lines, tendons,
-                                   (act.pretension_n + 0.5 * net, act.pretension_n - 0.5 * net)):
+                                   (act.pretension_n + 0.5 * net,
+                                    act.pretension_n - 0.5 * net) * len(pairs)):
             rest = float(d.ten_length[ten]) - tension / k
             self._bias[a, 0], self._bias[a, 1], self._bias[a, 2] = k * rest, -k, -c
         mujoco.mj_forward(m, d)
-        self.winches = [WinchDrive(act), WinchDrive(act)]
-        self.cells = [_loadcell(act, cycle_s), _loadcell(act, cycle_s)]
-        sig = [self.package.drives[j].signals for j in self.i_winch]
+        self.winches = [WinchDrive(act) for _ in self.i_winch]
+        self.cells = [_loadcell(act, cycle_s) for _ in self.i_winch]
+        sig = [drives[j].signals for j in self.i_winch]
         self._winch_keys = tuple((x["ctrl_word"], x["target"]) for x in sig)
-        self._status_key = sig[0]["status_word"]
-        self._ring_key = sig[0]["ring"]
+        self._cell_keys = tuple(f"{drives[j].spring}_n" for j in self.i_winch)
+        # per pair: (its first winch's place in i_winch, status word, ring, its index in drives)
+        at = {j: n for n, j in enumerate(self.i_winch)}
+        self._pair_keys = tuple((at[p[0]], drives[p[0]].signals["status_word"],
+                                 drives[p[0]].signals["ring"], p[0]) for p in pairs)
         self._env = tuple(c for j, c in enumerate(self._drive_cmd) if j not in self.i_winch)
         self._env_sense = tuple(c for j, c in enumerate(self._drive_sense)
                                 if j not in self.i_winch)
         self._env_rings = tuple((self._ring_keys[j], self.rings[j], self._ten[j], self._spring_k[j])
-                                for j in range(len(self.package.drives)) if j not in self.i_winch)
+                                for j in range(len(drives)) if j not in self.i_winch)
         self._update_inputs()
 
-    def line_tensions_n(self) -> tuple[float, float]:
-        """The lines' true tensions (N, >= 0: MuJoCo's force range lets a line only pull)."""
+    def line_tensions_n(self, pair: int = 0) -> tuple[float, float]:
+        """The lines' true tensions of a pair (N, >= 0: MuJoCo's force range lets a line only
+        pull), its -axis line first."""
         f = self._act_force
-        return -float(f[self._lines[0]]), -float(f[self._lines[1]])
+        n = self._pair_keys[pair][0]
+        return -float(f[self._lines[n]]), -float(f[self._lines[n + 1]])
 
     def cycle(self, cmd) -> ProcessImage:
         if not isinstance(cmd, dict):
@@ -168,9 +179,10 @@ class CableRig(Rig):
         qp = self._qpos.tolist()
         qv = self._qvel.tolist()
         inp = self.inputs
-        w0, w1 = self.winches
-        # the pair reports to the PLC as the left drive did: following when both follow
-        inp[self._status_key] = w0.status_word & w1.status_word
+        w = self.winches
+        # each pair reports to the PLC as its mooring drive did: following when both follow
+        for n, k_status, _, _ in self._pair_keys:
+            inp[k_status] = w[n].status_word & w[n + 1].status_word
         for drive, k_status, k_pos, k_vel, q, dof in self._env_sense:
             inp[k_status] = drive.status_word
             inp[k_pos] = wrap_dint(floor(qp[q] / self._bit + 0.5))
@@ -178,11 +190,14 @@ class CableRig(Rig):
                 inp[k_vel] = wrap_dint(floor(qv[dof] / self._vbit + 0.5))
         for key, q, zero in self._encoders:
             inp[key] = carriage_encoder_counts(qp[q] - zero)
-        t_l, t_r = self.line_tensions_n()
-        inp["cable_left_n"] = self.cells[0].update(t_l)
-        inp["cable_right_n"] = self.cells[1].update(t_r)
+        f = self._act_force.tolist()
+        cells = self.cells
         tensions = [0.0] * len(self.package.drives)
-        tensions[self.i_winch[0]] = t_l - t_r
+        for n, _, _, i in self._pair_keys:
+            t_l, t_r = -f[self._lines[n]], -f[self._lines[n + 1]]
+            inp[self._cell_keys[n]] = cells[n].update(t_l)
+            inp[self._cell_keys[n + 1]] = cells[n + 1].update(t_r)
+            tensions[i] = t_l - t_r
         length = self._ten_length.tolist()
         for key, ring, ten, (k, rest) in self._env_rings:
             j = self._ten.index(ten)
@@ -190,9 +205,10 @@ class CableRig(Rig):
             if key:
                 inp[key] = ring.update(tensions[j])
         self.spring_tensions_n = tuple(tensions)
-        # the ring SurgeForce reads on the mooring side: the pair's measured net pull
-        if self._ring_key:
-            inp[self._ring_key] = inp["cable_left_n"] - inp["cable_right_n"]
+        # the ring the PLC reads on each mooring side: its pair's measured net pull
+        for n, _, k_ring, _ in self._pair_keys:
+            if k_ring:
+                inp[k_ring] = inp[self._cell_keys[n]] - inp[self._cell_keys[n + 1]]
 
 
 def make_rig(s, package, cycle_s: float, **kw) -> Rig:
