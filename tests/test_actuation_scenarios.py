@@ -141,8 +141,6 @@ def test_actuation_key_bad_input_names_the_key(tmp_path):
     """rig.actuation on a package it cannot go onto: one line naming the scenario and key."""
     from rthmt_mj.errors import ConfigError
 
-    with pytest.raises(ConfigError, match=r"key 'rig.actuation': .*built for 1-DOF packages"):
-        load_scenario(SC / "rthmt_2dof.toml", ['rig.actuation="force"'])
     with pytest.raises(ConfigError, match="rig.actuation"):
         load_scenario(SC / "rthmt_regular.toml", ['rig.actuation="hydraulic"'])
     with pytest.raises(ConfigError, match=r"key 'rig.actuation': .*already 'force'"):

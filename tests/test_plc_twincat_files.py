@@ -15,6 +15,10 @@ PLC_DIR = Path(__file__).resolve().parents[1] / "rthmt_mj" / "plc"
 RIGS = {"1dof": PLC_DIR / "st", "2dof": PLC_DIR / "st_2dof"}
 SWITCHES = {"1dof": ("GVL.startRHTMT", "GVL.runRHTMT", "EnvironmentalForcing.TurnOnWaves"),
             "2dof": ("GVL.bDrivesOn", "GVL.startRTHMT", "GVL.runRTHMT")}
+# the actuation concepts' programs on each rig's PLC (rthmt_mj/plc/st_actuation/*.toml):
+# (rig, concept data file); fewer scans than the rigs' own (the suite's time)
+CONCEPTS = {"1dof_force": ("1dof", "force"), "1dof_cable": ("1dof", "cable"),
+            "2dof_force": ("2dof", "force_2dof"), "2dof_cable": ("2dof", "cable_2dof")}
 
 
 def _bits(v):
@@ -51,10 +55,26 @@ def _state(plc: PLC) -> dict:
     return out
 
 
-@pytest.mark.parametrize("rig", sorted(RIGS))
+def _concept(name):
+    """(rig, its sources with the concept's, the concept's I/O map, the tasks)."""
+    import tomllib
+
+    rig, data = CONCEPTS[name]
+    folder = PLC_DIR / "st_actuation"
+    t = tomllib.loads((folder / f"{data}.toml").read_text())
+    files = sorted(RIGS[rig].glob("*.st")) + [folder / f for f in t["sources"]]
+    return rig, files, folder / t["io_map"], ["MAIN", *t["tasks"]]
+
+
+@pytest.mark.parametrize("rig", sorted(RIGS) + sorted(CONCEPTS))
 def test_rig_programs_export_and_load_back_identically(tmp_path, rig):
-    src = RIGS[rig]
-    files = sorted(src.glob("*.st"))
+    cycles, tasks = 3000, ["MAIN"]
+    if rig in CONCEPTS:
+        rig, files, io_map, tasks = _concept(rig)
+        cycles = 300
+    else:
+        files = sorted(RIGS[rig].glob("*.st"))
+        io_map = RIGS[rig] / "rig_io.toml"
     written = export_project(files, tmp_path / "proj", name="RigPLC")
     names = {p.name for p in written}
     assert "RigPLC.plcproj" in names and "PlcTask.TcTTO" in names
@@ -63,14 +83,14 @@ def test_rig_programs_export_and_load_back_identically(tmp_path, rig):
         root = ET.parse(path).getroot()
         assert root.tag in ("TcPlcObject", "{http://schemas.microsoft.com/developer/msbuild/"
                             "2003}Project")
-    iomap = load_iomap(src / "rig_io.toml")
+    iomap = load_iomap(io_map)
     runs = {}
     for label, sources in (("st", files), ("plcproj", [tmp_path / "proj" / "RigPLC.plcproj"]),
                            ("folder", [tmp_path / "proj"])):
-        plc = PLC.from_files(sources, ["MAIN"], iomap=iomap)
+        plc = PLC.from_files(sources, tasks, iomap=iomap)
         for name in SWITCHES[rig]:
             plc.write(name, True)
-        runs[label] = (_drive(plc, 3000), _state(plc), plc.project.source)
+        runs[label] = (_drive(plc, cycles), _state(plc), plc.project.source)
     assert runs["st"][2] == runs["plcproj"][2] == runs["folder"][2]  # the same program
     assert runs["st"][0] == runs["plcproj"][0] == runs["folder"][0]  # every scan's outputs
     assert runs["st"][1] == runs["plcproj"][1] == runs["folder"][1]  # all state at the end
