@@ -62,7 +62,8 @@ def _concept(name):
     rig, data = CONCEPTS[name]
     folder = PLC_DIR / "st_actuation"
     t = tomllib.loads((folder / f"{data}.toml").read_text())
-    files = sorted(RIGS[rig].glob("*.st")) + [folder / f for f in t["sources"]]
+    files = sorted([*RIGS[rig].glob("*.st"), *(folder / f for f in t["sources"])],
+                   key=lambda p: p.name)  # one folder's order, as the exported project's
     return rig, files, folder / t["io_map"], ["MAIN", *t["tasks"]]
 
 
