@@ -56,7 +56,7 @@ def twin_signals(package) -> tuple[dict, dict]:
     for c in package.coupled:
         produced[c.encoder] = "int"
     if package.actuation == "cable":  # the lines' own load cells (rthmt_mj/rig/concepts.py)
-        produced.update({"cable_left_n": "real", "cable_right_n": "real"})
+        produced.update({f"{d.spring}_n": "real" for d in package.drives if d.model == "winch"})
     return produced, consumed
 
 
@@ -77,7 +77,7 @@ class Checker:
             if p.cable_edit:  # the cable concept's winch pair in place of the drive
                 from ..rig.cable_model import cable_model
 
-                m = cable_model(p.model, *p.cable_edit)
+                m = cable_model(p.model, p.cable_edit)
             else:
                 m = mujoco.MjModel.from_xml_path(str(p.model))
         except Exception as exc:  # MuJoCo's XML errors: one line

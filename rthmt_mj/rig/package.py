@@ -131,9 +131,10 @@ class RigPackage:
     extra_sources: tuple = ()
     extra_io_maps: tuple = ()
     fem_start: str = "deck"  # FEM_STARTS
-    # the cable concept put onto the package (rthmt_mj/rig/concept_package.py): (floater
-    # joint, mooring drive's joint, actuator, spring) that rthmt_mj/rig/cable_model.py
-    # replaces by the winch pair in the package's MJCF; () the MJCF as it is
+    # the cable concept put onto the package (rthmt_mj/rig/concept_package.py): per coupled
+    # axis (floater joint, mooring drive's joint, actuator, spring, (its two winches' names))
+    # that rthmt_mj/rig/cable_model.py replaces by the winch pair in the package's MJCF; ()
+    # the MJCF as it is
     cable_edit: tuple = ()
 
     @property
