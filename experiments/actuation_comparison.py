@@ -84,7 +84,9 @@ def table(rows) -> str:
         lt, dr, rr = r["load_tracking"], r["disturbance_rejection"], r["rthmt"]
         lag = next(b["true_lag_ms"] for b in lt["bode"] if b["frequency_hz"] == 0.5)
         cm = r["critical_mass"]
-        crit = "not run" if cm is None else (
+        # the probe varies the floater's mass; a hull's is its displacement (docs/actuation.md)
+        absent = "n/a: its mass is its displacement" if r["floater"] == "hull" else "not run"
+        crit = absent if cm is None else (
             f"{cm['critical_mass_kg']:.2f}" if cm.get("critical_mass_kg") is not None
             else cm.get("note", "-"))
         drive = r["load_tracking_default_tuning_0p5hz"].get("drive_position_lag_ms")

@@ -24,8 +24,13 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "experiments"))
 
 OUT = ROOT / "tests" / "reference" / "force_loop_twin.json"
-KI = {"dry": [20.0, 40.0, 50.0, 60.0, 80.0], "hull": [5.0, 10.0, 12.0, 14.0, 16.0, 20.0]}
-GROWTH = 3.0  # the band grew threefold over the motion's full-amplitude periods
+KI = {"dry": [20.0, 40.0, 45.0, 50.0, 55.0, 60.0, 80.0],
+      "hull": [5.0, 10.0, 12.0, 13.0, 14.0, 15.0, 16.0, 20.0]}
+# the band grew by half over the motion's full-amplitude periods [choice: the runs that do not
+# ring keep it within 0.9-1.1 of its first full-amplitude second, every run that rings (a
+# growth the forcer's friction limits to a limit cycle near the boundary) grows 1.9-fold or
+# more; a first pass at 3 called hull Ki 15 and dry Ki 55, growing 1.9- and 2.0-fold, quiet]
+GROWTH = 1.5
 RINGING_N = 50.0  # or stands above 50 N RMS in the band (the no-ringing runs: 0.5-6 N)
 
 
