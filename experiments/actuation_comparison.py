@@ -11,7 +11,10 @@ force error RMS and peak), an RTHMT run (the dry rig: scenarios/rthmt_regular.to
 the first minute of scenarios/rthmt_in_water.toml; J1, J2, J4 and J1's parts), and on the dry
 rig the critical carriage mass by bisection at zero link latency (the stability map's probes,
 scenarios/stability_map.toml). Writes comparison.json and comparison.md in DIR and
-docs/actuation_comparison.png.
+docs/actuation_comparison.png. The force concept's loop gains are each package's: the dry
+rig's calibrated Ki 20 1/s, the hull's Ki 6.9 1/s (rigs/hull/rig.toml [defaults.actuation], a
+design choice, docs/actuation.md). The critical mass is not measured on the hull: the probe
+varies the floater's mass, and a hull's is its displacement.
 """
 from __future__ import annotations
 
