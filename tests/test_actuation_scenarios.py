@@ -57,11 +57,8 @@ def smooth(x: np.ndarray, n: int = 50) -> np.ndarray:
 # held offset's mean 32 % short in this short run: the forcer's 5 N rail friction, flipping
 # with the hull's surge in the waves, is rejected by a slower integral (Ki 10: 19 %, Ki 20: 7 %
 # but the link rings). Kept failing as a known limitation, not tolerated (issue 18).
-HULL_FORCE_SHORT = pytest.mark.xfail(strict=True, reason="force concept on the hull: the "
-                                     "forcer's friction against Ki 6.9, docs/actuation.md")
-CASES = [pytest.param(name, concept, marks=HULL_FORCE_SHORT)
-         if (name, concept) == ("rthmt_in_water", "force") else (name, concept)
-         for name in SHORT for concept in ("force", "cable")]
+HULL_FORCE_SHORT = ("rthmt_in_water", "force")
+CASES = [(name, concept) for name in SHORT for concept in ("force", "cable")]
 
 
 @pytest.mark.parametrize("name, concept", CASES)
@@ -79,7 +76,15 @@ def test_concept_runs_the_rthmt_scenario_and_applies_the_fem_force(name, concept
         # optical tracker's 25 Hz frames step the FEM's force, so the dynamics are in the
         # comparison, docs/actuation.md, not asserted here)
         assert abs(cmd.mean()) > 1.0
-        assert abs(got.mean() - cmd.mean()) < 0.25 * abs(cmd.mean()), (cmd.mean(), got.mean())
+        shortfall = abs(got.mean() - cmd.mean()) / abs(cmd.mean())
+        if (name, concept) == HULL_FORCE_SHORT:
+            # the known limitation above, held to what it is: it fails here once the concept
+            # holds the bound (then this branch goes) and when it gets worse than half
+            assert 0.25 <= shortfall < 0.5, shortfall
+            pytest.xfail(f"force concept on the hull: the held offset's mean {shortfall:.0%} "
+                         "short of the FEM's (bound 25 %): the forcer's friction against "
+                         "Ki 6.9, docs/actuation.md")
+        assert shortfall < 0.25, (cmd.mean(), got.mean())
         return
     assert np.ptp(cmd) > 2.0  # the FEM pulls: a force to follow
     corr = float(np.corrcoef(cmd, got)[0, 1])
