@@ -24,8 +24,10 @@ class FemCoupling:
                  to_fem, from_fem, fem_time, fault, substep_prediction: str = "linear"):
         self.fem, self.x0, self.axes = fem, x0, tuple(axes)
         # link.substep_prediction (loop/link.py): "linear" moves sub-step j on by v j h,
-        # "hold" keeps the link step's surge for all of its sub-steps
+        # "hold" keeps the link step's surge for all of its sub-steps, "smooth" a continuous
+        # path to linear's end point (exchange)
         self.lead = 0.0 if substep_prediction == "hold" else 1.0
+        self.smooth = substep_prediction == "smooth"
         self.link, self.scales = link, scales
         self.substeps = substeps
         self.step_full = scales.time_to_full(link_step_s)
@@ -76,6 +78,8 @@ class FemCoupling:
             sym.set(f)
         self.sym_time.set(self.scales.time_to_full(t_s))
         self.prev = x
+        self.path = x  # "smooth": where the coupled points are, and their velocity
+        self.path_v = (0.0,) * len(x)
         self.time_full = 0.0
         self.active = True
 
@@ -86,9 +90,13 @@ class FemCoupling:
         v = tuple((xi - pi) / self.step_full for xi, pi in zip(x, self.prev))
         self.prev = x
         h = self.h_full
+        path = self._smooth_path(x, v) if self.smooth else None
         for j in range(self.substeps):
-            coupled, vel = self._move(tuple(xi + vi * j * h * self.lead
-                                            for xi, vi in zip(x, v)), v)
+            if path is not None:
+                coupled, vel = self._move(*path[j])
+            else:
+                coupled, vel = self._move(tuple(xi + vi * j * h * self.lead
+                                                for xi, vi in zip(x, v)), v)
             try:
                 force = self.fem.step(coupled.ravel(), vel.ravel(), self.time_full, h)
             except FEMDivergence as exc:
@@ -102,6 +110,25 @@ class FemCoupling:
                 return
             self.last = forces
             self.link.publish(self.value(), t_s + (j + 1) * self.h_model)
+
+    def _smooth_path(self, x, v) -> list:
+        """(start, velocity) of each sub-step for "smooth": from where the coupled points are
+        to linear's end point x + v n h, C0, the velocity changing by the same increment d at
+        every sub-step: u_j = u_0 + j d (j = 1..n, u_0 the last sub-step's), their sum times h
+        the distance to go."""
+        n, h = self.substeps, self.h_full
+        steps = [[] for _ in range(n)]
+        ends, last = [], []
+        for p, u0, xi, vi in zip(self.path, self.path_v, x, v):
+            d = ((xi + vi * n * h - p) / h - n * u0) / (n * (n + 1) / 2)
+            for j in range(n):
+                u = u0 + (j + 1) * d
+                steps[j].append((p, u))
+                p += u * h
+            ends.append(p)
+            last.append(u)
+        self.path, self.path_v = tuple(ends), tuple(last)
+        return [(tuple(s for s, _ in row), tuple(u for _, u in row)) for row in steps]
 
     def _fault(self, result, text: str) -> None:
         self.active = False
