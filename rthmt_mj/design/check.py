@@ -258,10 +258,12 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
     f_left = md * rsp.derivative(xd, 2) - k * (pre + xc - xd)
     f_right = md * rsp.derivative(xe, 2) + k * (pre + xe - xc)
     mooring = drive_lines(s, "mooring drive", f_left, rsp.derivative(xd, 1), tag)
-    # the twin's mooring drive also chatters at the link rate, which no linear model here has
-    # (docs/design-check.md: its I2t reaches 1 in rthmt_regular and rthmt_in_water)
+    # the twin's mooring drive also answers every step of the held FEM force (a new value
+    # each 3-5 ms, thesis 8.2.3), which no smooth model here has (docs/design-check.md: 94 N
+    # RMS and I2t 0.06 after 60 s of rthmt_regular in the twin, 0.003 here)
     mooring[1] = dataclasses.replace(mooring[1], note=mooring[1].note + "; not in it: the "
-                                     "loop's chatter at the link rate (docs/design-check.md)")
+                                     "drive's answer to the held force's 3-5 ms steps "
+                                     "(docs/design-check.md)")
     lines += mooring
     lines += drive_lines(s, "environmental drive", f_right, rsp.derivative(xe, 1), tag)
     return lines

@@ -112,23 +112,24 @@ class FemCoupling:
             self.link.publish(self.value(), t_s + (j + 1) * self.h_model)
 
     def _smooth_path(self, x, v) -> list:
-        """(start, velocity) of each sub-step for "smooth": from where the coupled points are
-        to linear's end point x + v n h, C0, the velocity changing by the same increment d at
-        every sub-step: u_j = u_0 + j d (j = 1..n, u_0 the last sub-step's), their sum times h
-        the distance to go."""
+        """(start, velocity) of each sub-step for "smooth": the cubic (Hermite) from where the
+        coupled points are, at the velocity they had, to linear's end point x + v n h at the
+        velocity v, sampled at the sub-steps: C1 through the link steps, each sub-step moving
+        at its chord's velocity."""
         n, h = self.substeps, self.h_full
+        span = n * h
         steps = [[] for _ in range(n)]
-        ends, last = [], []
-        for p, u0, xi, vi in zip(self.path, self.path_v, x, v):
-            d = ((xi + vi * n * h - p) / h - n * u0) / (n * (n + 1) / 2)
+        for p0, u0, xi, vi in zip(self.path, self.path_v, x, v):
+            end = xi + vi * span
+            prev = p0
             for j in range(n):
-                u = u0 + (j + 1) * d
-                steps[j].append((p, u))
-                p += u * h
-            ends.append(p)
-            last.append(u)
-        self.path, self.path_v = tuple(ends), tuple(last)
-        return [(tuple(s for s, _ in row), tuple(u for _, u in row)) for row in steps]
+                s = (j + 1) / n
+                p = ((2 * s - 3) * s * s + 1) * p0 + ((s - 2) * s + 1) * s * span * u0 \
+                    + (3 - 2 * s) * s * s * end + (s - 1) * s * s * span * vi
+                steps[j].append((prev, (p - prev) / h))
+                prev = p
+        self.path, self.path_v = tuple(xi + vi * span for xi, vi in zip(x, v)), tuple(v)
+        return [(tuple(a for a, _ in row), tuple(u for _, u in row)) for row in steps]
 
     def _fault(self, result, text: str) -> None:
         self.active = False

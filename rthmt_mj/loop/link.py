@@ -30,15 +30,15 @@ class LinkConfig:
     # points of sub-step j to x + v j h, v the backward difference over the link step (the
     # twin's choice from the first landing to the chatter fix); "hold" gives every sub-step
     # the surge as sent; "smooth" (the default) reaches the same point at the link step's end
-    # as "linear" but starts where the last sub-step left the coupled points, and changes
-    # their velocity by equal increments over the sub-steps. The Java side sends RIFLEX the
+    # as "linear", at the velocity v, on the cubic from where and how fast the last sub-step
+    # left the coupled points (C1 through the link steps). The Java side sends RIFLEX the
     # position only (appendix D.2: myBodyVel and myBodyAcc are 0), so the sub-steps are the
     # twin's own construction [6.2.6 gives one RIFLEX step per 8 ms, table 6.1]; with
-    # "linear" the path jumped by 4 a h^2 at each link step and its velocity by 2 a h, which
-    # the top chain element's EA / L (8.6e7 N/m) turned into a force alternating from sub-step
+    # "linear" the path jumps by 4 a h^2 at each link step and its velocity by 2 a h, which
+    # the top chain element's EA / L (8.6e7 N/m) turns into a force alternating from sub-step
     # to sub-step (+-0.3 N model scale in rthmt_regular) and the mooring drive into +-900 N at
     # 125 Hz, where the full-scale RIFLEX output had no noise issues [5.2.11] and the restoring
-    # force used in RTHMT was smooth [6.2.6]
+    # force used in RTHMT was smooth [6.2.6] (docs/compensation.md)
     substep_prediction: str = field("smooth", check=one_of("smooth", "linear", "hold"),
                                     doc="smooth | linear | hold: the FEM's surge inside a "
                                         "link step")

@@ -92,8 +92,9 @@ def stamp_lead_s(cfg) -> float:
     """How much later the numerical side's time stamp (HybridRun: the end of the FEM sub-step
     whose force it is) is than the surge measurement that force answers, for the PLC's
     measured loop delay (FB_SurgePredictor): it depends on the link's predictor inside the
-    link step (link.substep_prediction). "linear": sub-step j starts at the surge moved by
-    j h, so each force answers the surge h before its stamp; "hold": sub-step j's force
+    link step (link.substep_prediction). "linear" and "smooth": sub-step j starts at the surge
+    moved by j h (on smooth's cubic, as on linear's line), so each force answers the surge h
+    before its stamp; "hold": sub-step j's force
     answers the surge (j + 1) h before its stamp, (n + 1) h / 2 on average. The surge is a
     cycle old when MAIN sends it, and PlcTime counts the present scan: the two cancel."""
     h = cfg.link.step_s / cfg.link.substeps

@@ -2,7 +2,8 @@
 
 Speed work must not change the physics (issue 22): tests/test_loop_fingerprint.py runs the
 same short runs and compares with the numbers this script wrote from main's code before the
-speed work (2026-12-17, main at c81da55):
+speed work (2026-12-17, main at c81da55); re-written on 2026-12-17 for the link's sub-step path
+(link.substep_prediction = "smooth", a physics change: tests/test_link_substeps.py):
 
     PYTHONPATH=/work/main python tests/reference/make_loop_fingerprint.py
 

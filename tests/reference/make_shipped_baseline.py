@@ -12,8 +12,15 @@ rthmt_decay_in_water, rthmt_in_water, rthmt_irregular, rthmt_regular and stabili
 2026-12-17 after the one loop for N DOF had passed against the file unchanged, for the FEM's
 reuse of the previous step's factorization (issue 22, the same 1e-5 m correction tolerance):
 summary metrics move by at most 0.6 %, the unstable instability case's J4/J5 by 4 %/3 %, the
-linear model's K by at most 0.5 % (2 % at one frequency's small imaginary part). Run from the
-repository root:
+linear model's K by at most 0.5 % (2 % at one frequency's small imaginary part); instability,
+pullout, rthmt_2dof, rthmt_decay_in_water, rthmt_in_water, rthmt_irregular, rthmt_regular and
+stability_map on 2026-12-17 for the link's sub-step path (link.substep_prediction = "smooth",
+rthmt_mj/loop/coupling.py: "linear"'s path jumped at every link step and the published force
+alternated from sub-step to sub-step): the 2 kg instability case's lags fall (drive lag 68 ->
+13 ms, J1 102 -> 47 ms; it still trips in the full run), stability_map's oscillation RMS by
+65-67 %, rthmt_decay_in_water's 4 s J2/J3 rise (147 -> 256 %, 20 -> 45 %) and rthmt_in_water's
+J4/J5 by 41 %/35 % (both on the tracker's 25 Hz frames, docs/compensation.md), pullout's forces
+by at most 0.3 %, the others' J4/J5 by at most 0.9 %. Run from the repository root:
 
     python tests/reference/make_shipped_baseline.py [NAME ...]
 """
