@@ -22,10 +22,11 @@ LIMITS_M = {0.4, 0.35}  # DriveCommandsLeft/Right Max/MinlimitDrive x 1e-7 m per
 
 @pytest.fixture(scope="module")
 def tripped_run(tmp_path_factory):
-    """2 kg with the short start ramp: runs away and trips on the mooring drive's limit."""
+    """2 kg with the short start ramp: runs away and trips on the mooring drive's limit (at
+    5.3 s since the link's sub-step path is smooth; 3.3 s with "linear")."""
     out = tmp_path_factory.mktemp("report") / "run"
     run_file(ROOT / "scenarios" / "instability.toml",
-             ["duration_s=5", "rthmt.rampstep_cycles=1000", "reference.enabled=false"],
+             ["duration_s=8", "rthmt.rampstep_cycles=1000", "reference.enabled=false"],
              out_dir=out)
     return out
 
