@@ -45,10 +45,12 @@ def test_regular_run_completes_with_a_tracked_force():
         "options", "drives on, enable, reset/halt", "calibrate spring offsets", "startRTHMT",
         "runRTHMT", "TurnOnWaves"]
     # the benchmark's criteria (Silva et al. 2020): desired = a fresh FEM along the recorded
-    # motion, achieved = the force rings. Measured 2026-12-15: J1 23.9 ms, J2 4.8 %, J3 10.3 %.
-    # J1 is the chain: link + FEM view 6.0 ms, mooring drive 5.6 ms, ring filter and 100 Hz
-    # sampling (mixed with the unfiltered environmental term) 10.2 ms
-    assert 18.0 < m["J1_ms"] < 30.0
+    # motion, achieved = the force rings. Measured 2026-12-15: J1 23.9 ms, J2 4.8 %, J3 10.3 %;
+    # 2026-12-17 with the link's smooth sub-step path: J1 17.2 ms, J2 3.6 %, J3 9.5 %. J1 is
+    # the chain: link + FEM view 6.0 ms, mooring drive 3.0 ms (the default tuning's 3 ms sine
+    # lag, 8.0.1; 8.3 ms while it chattered at the link rate), ring filter and 100 Hz
+    # sampling (mixed with the unfiltered environmental term) 8.2 ms
+    assert 14.0 < m["J1_ms"] < 24.0
     assert m["J2_pct"] < 8.0 and m["J3_pct"] < 15.0
     # the link part, by hand from the link's configuration (not from its code): the surge
     # MAIN sends is a cycle old (1 ms), the 2 ms latency, rounded up to the next cycle
