@@ -45,10 +45,12 @@ def test_regular_run_completes_with_a_tracked_force():
         "options", "drives on, enable, reset/halt", "calibrate spring offsets", "startRTHMT",
         "runRTHMT", "TurnOnWaves"]
     # the benchmark's criteria (Silva et al. 2020): desired = a fresh FEM along the recorded
-    # motion, achieved = the force rings. Measured 2026-12-15: J1 23.9 ms, J2 4.8 %, J3 10.3 %.
-    # J1 is the chain: link + FEM view 6.0 ms, mooring drive 5.6 ms, ring filter and 100 Hz
-    # sampling (mixed with the unfiltered environmental term) 10.2 ms
-    assert 18.0 < m["J1_ms"] < 30.0
+    # motion, achieved = the force rings. Measured 2026-12-15: J1 23.9 ms, J2 4.8 %, J3 10.3 %;
+    # 2026-12-17 with the link's smooth sub-step path: J1 17.2 ms, J2 3.6 %, J3 9.5 %. J1 is
+    # the chain: link + FEM view 6.0 ms, mooring drive 3.0 ms (the default tuning's 3 ms sine
+    # lag, 8.0.1; 8.3 ms while it chattered at the link rate), ring filter and 100 Hz
+    # sampling (mixed with the unfiltered environmental term) 8.2 ms
+    assert 14.0 < m["J1_ms"] < 24.0
     assert m["J2_pct"] < 8.0 and m["J3_pct"] < 15.0
     # the link part, by hand from the link's configuration (not from its code): the surge
     # MAIN sends is a cycle old (1 ms), the 2 ms latency, rounded up to the next cycle
@@ -67,7 +69,10 @@ def test_light_carriage_runs_away_and_trips_15_kg_does_not():
     light, ldata, lm = hybrid({"duration_s": 15.0, "rig": {"carriage_mass_kg": 2.0},
                                "rthmt": RAMP})
     assert light.outcome == "tripped"
-    assert light.trip_time_s < 10.0  # within seconds of the waves (2 s)
+    # it trips inside the run: at 14.6 s with the default tuning since the link's sub-step
+    # path is smooth (the 125 Hz chatter seeded the runaway before, under 10 s); the shipped
+    # instability scenario (the RTHMT tuning) trips 3.1 s after its waves
+    assert light.trip_time_s < 15.0
     assert "software limit" in light.trip_cause
     # both drives are off, and before any end stop was reached
     assert light.drives_off_time_s is not None

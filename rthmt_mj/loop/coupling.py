@@ -24,8 +24,10 @@ class FemCoupling:
                  to_fem, from_fem, fem_time, fault, substep_prediction: str = "linear"):
         self.fem, self.x0, self.axes = fem, x0, tuple(axes)
         # link.substep_prediction (loop/link.py): "linear" moves sub-step j on by v j h,
-        # "hold" keeps the link step's surge for all of its sub-steps
+        # "hold" keeps the link step's surge for all of its sub-steps, "smooth" a continuous
+        # path to linear's end point (exchange)
         self.lead = 0.0 if substep_prediction == "hold" else 1.0
+        self.smooth = substep_prediction == "smooth"
         self.link, self.scales = link, scales
         self.substeps = substeps
         self.step_full = scales.time_to_full(link_step_s)
@@ -76,6 +78,8 @@ class FemCoupling:
             sym.set(f)
         self.sym_time.set(self.scales.time_to_full(t_s))
         self.prev = x
+        self.path = x  # "smooth": where the coupled points are, and their velocity
+        self.path_v = (0.0,) * len(x)
         self.time_full = 0.0
         self.active = True
 
@@ -86,9 +90,13 @@ class FemCoupling:
         v = tuple((xi - pi) / self.step_full for xi, pi in zip(x, self.prev))
         self.prev = x
         h = self.h_full
+        path = self._smooth_path(x, v) if self.smooth else None
         for j in range(self.substeps):
-            coupled, vel = self._move(tuple(xi + vi * j * h * self.lead
-                                            for xi, vi in zip(x, v)), v)
+            if path is not None:
+                coupled, vel = self._move(*path[j])
+            else:
+                coupled, vel = self._move(tuple(xi + vi * j * h * self.lead
+                                                for xi, vi in zip(x, v)), v)
             try:
                 force = self.fem.step(coupled.ravel(), vel.ravel(), self.time_full, h)
             except FEMDivergence as exc:
@@ -102,6 +110,26 @@ class FemCoupling:
                 return
             self.last = forces
             self.link.publish(self.value(), t_s + (j + 1) * self.h_model)
+
+    def _smooth_path(self, x, v) -> list:
+        """(start, velocity) of each sub-step for "smooth": the cubic (Hermite) from where the
+        coupled points are, at the velocity they had, to linear's end point x + v n h at the
+        velocity v, sampled at the sub-steps: C1 through the link steps, each sub-step moving
+        at its chord's velocity."""
+        n, h = self.substeps, self.h_full
+        span = n * h
+        steps = [[] for _ in range(n)]
+        for p0, u0, xi, vi in zip(self.path, self.path_v, x, v):
+            end = xi + vi * span
+            prev = p0
+            for j in range(n):
+                s = (j + 1) / n
+                p = ((2 * s - 3) * s * s + 1) * p0 + ((s - 2) * s + 1) * s * span * u0 \
+                    + (3 - 2 * s) * s * s * end + (s - 1) * s * s * span * vi
+                steps[j].append((prev, (p - prev) / h))
+                prev = p
+        self.path, self.path_v = tuple(xi + vi * span for xi, vi in zip(x, v)), tuple(v)
+        return [(tuple(a for a, _ in row), tuple(u for _, u in row)) for row in steps]
 
     def _fault(self, result, text: str) -> None:
         self.active = False
