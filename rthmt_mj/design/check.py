@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..loop import stability
+from ..loop import stability, stability_coupled
 from ..loop.tracking import sensor_delay_s
 from ..scaling import for_scenario
 from .mooring import FemMooring
@@ -188,26 +188,77 @@ def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axi
                   f">= {d.mass_margin_warn:g} pass, >= 1 warn (design.mass_margin_warn)", status,
                   f"critical {m_crit:.3g} kg, floater {fl.mass_kg:.4g} kg{added}: lighter "
                   "runs away (thesis 8.1.2)", "design.mass_margin_warn")]
+    lines.append(delay_line(s, mass, m_crit, fl.mass_kg, axis))
+    return lines
+
+
+def delay_line(s, mass, m_crit: float, floater_kg: float, axis: str) -> Line:
+    """The extra loop delay before ``mass(extra_s)``, the model's critical mass, reaches the
+    floater's ``floater_kg`` (bisection to 0.1 ms)."""
+    d = s.design
     delay = stability.effective_delay_s(s)
-    if m_crit >= fl.mass_kg:
+    if m_crit >= floater_kg:
         extra = 0.0
-    elif mass(MAX_EXTRA_DELAY_S) < fl.mass_kg:
+    elif mass(MAX_EXTRA_DELAY_S) < floater_kg:
         extra = MAX_EXTRA_DELAY_S
     else:
         lo, hi = 0.0, MAX_EXTRA_DELAY_S
         while hi - lo > 1e-4:
             mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if mass(mid) < fl.mass_kg else (lo, mid)
+            lo, hi = (mid, hi) if mass(mid) < floater_kg else (lo, mid)
         extra = lo
     status = FAIL if extra <= 0 else WARN if extra < d.delay_margin_warn_s else PASS
     sensor = sensor_delay_s(s)
     parts = f"link {s.link.latency_s * 1e3:g} ms latency" + (
         f", optical sensor {sensor * 1e3:.3g} ms" if sensor else "")
     bound = " (at least: the search's bound)" if extra >= MAX_EXTRA_DELAY_S else ""
-    lines.append(Line(f"delay margin{axis}", extra * 1e3, "ms",
-                      f">= {d.delay_margin_warn_s * 1e3:g} ms (design.delay_margin_warn_s)",
-                      status, f"extra delay{bound} before the model runs away, on a loop delay of "
-                      f"{delay * 1e3:.3g} ms ({parts})", "design.delay_margin_warn_s"))
+    return Line(f"delay margin{axis}", extra * 1e3, "ms",
+                f">= {d.delay_margin_warn_s * 1e3:g} ms (design.delay_margin_warn_s)",
+                status, f"extra delay{bound} before the model runs away, on a loop delay of "
+                f"{delay * 1e3:.3g} ms ({parts})", "design.delay_margin_warn_s")
+
+
+def coupled_lines(s, axes: list, mooring_factory=FemMooring) -> list[Line]:
+    """The 2-DOF rig's critical mass and delay margin of the coupled loop
+    (rthmt_mj.loop.stability_coupled): both axes' loops and the mooring's 2 x 2 K(i w) where
+    the FEM starts, the cross terms included. ``axes``: (axis, Floater) per coupled DOF."""
+    d = s.design
+    fems = [mooring_factory(s, a) for a, _ in axes]
+    models = [stability_model(s, fem) for fem in fems]
+    freqs = np.asarray(models[0]["freqs_hz"])
+    amp = s.map.stiffness_amplitude_full_m
+    K = np.empty((len(freqs), 2, 2), complex)
+    for j, fem in enumerate(fems):
+        for i, (a, _) in enumerate(axes):
+            K[:, i, j] = (fem.cross_dynamic(freqs, amp, a) if hasattr(fem, "cross_dynamic")
+                          else (fem.dynamic(freqs, amp) if i == j else 0.0))
+    sas = [axis_scenario(s, fl, a) for a, fl in axes]
+    yokes = [fl.yoke_mass_kg for _, fl in axes]
+    latency = s.link.latency_s + sensor_delay_s(s)
+    H = stability.link_response(s, freqs, latency)
+    w = 2 * math.pi * freqs
+
+    def solve(extra_s: float) -> dict:
+        return stability_coupled.critical_mass(sas, models, freqs, K, H * np.exp(-1j * w * extra_s),
+                                               yokes)
+
+    r = solve(0.0)
+    m_crit = r["critical_mass_kg"]
+    carriage = s.rig.carriage_mass_kg
+    margin = carriage / m_crit if m_crit > 0 else math.inf
+    status = FAIL if margin < 1 else WARN if margin < d.mass_margin_warn else PASS
+    apart = stability_coupled.critical_mass(sas, models, freqs, K, H, yokes, cross=False)
+    k_ratio = float(np.max(np.abs(K[:, 0, 1] * K[:, 1, 0]) / np.abs(K[:, 0, 0] * K[:, 1, 1])))
+    lines = [Line("carriage mass / critical mass (coupled)", margin, "",
+                  f">= {d.mass_margin_warn:g} pass, >= 1 warn (design.mass_margin_warn)", status,
+                  f"critical carriage {m_crit:.3g} kg (without the cross terms "
+                  f"{apart['critical_mass_kg']:.3g} kg; |K_xy K_yx / K_xx K_yy| up to "
+                  f"{k_ratio:.2g}), root at {r['frequency_hz']:.3g} Hz, carriage "
+                  f"{carriage:.4g} kg (+ {yokes[0]:.3g} / {yokes[1]:.3g} kg yokes): lighter "
+                  "runs away", "design.mass_margin_warn")]
+    # the delay margin of the coupled loop, on the carriage's mass
+    lines.append(delay_line(s, lambda e: solve(e)["critical_mass_kg"], m_crit, carriage,
+                            " (coupled)"))
     return lines
 
 
@@ -238,6 +289,8 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
         velocity = (math.sqrt(2) * float(np.std(v)) if forced and fl_axis.friction_kinetic_n
                     and len(v) else None)
         lines += stability_lines(s, fl_axis, fem, velocity, tag, axis)
+    if s.kind == "rthmt_2dof":
+        lines += coupled_lines(s, [(a, floater(s, a)) for a in axes], mooring_factory)
     return lines
 
 

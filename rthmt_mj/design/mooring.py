@@ -3,10 +3,14 @@ model-scale frequencies, converted by rthmt_mj.scaling.
 
 K(i w) comes from rthmt_mj.fem.stiffness.dynamic_stiffness (forced harmonic motion of the
 coupled points, full scale) and the static stiffness from rthmt_mj.fem.analysis.restoring
-(the secant of the restoring curve over +-amplitude). Each forced run costs seconds to
-minutes, so results are kept on disk: $RTHMT_DESIGN_CACHE ('off' disables it), else
-$XDG_CACHE_HOME/rthmt_mj/design, else ~/.cache/rthmt_mj/design; the key is the deck's bytes,
-the mesh, the seabed friction, the axis, the period and the amplitude.
+(the secant of the restoring curve over +-amplitude). Both are taken where the run's FEM
+starts: the deck's fairleads, or the lines' horizontal equilibrium for a rig package with
+``fem_start = "equilibrium"`` (the 2-DOF rig: 3.4 m off the as-built fairleads, where the
+16-line mooring's sway K at 2.5 Hz on the rig is 8530 + 18550i N/m against 5710 + 20120i at
+the fairleads). Each forced run costs seconds to minutes, so results are kept on disk:
+$RTHMT_DESIGN_CACHE ('off' disables it), else $XDG_CACHE_HOME/rthmt_mj/design, else
+~/.cache/rthmt_mj/design; the key is the deck's bytes, the mesh, the seabed friction, the
+start, the axis, the period and the amplitude.
 """
 from __future__ import annotations
 
@@ -36,8 +40,44 @@ def _round(amplitude_m: float) -> float:
     return float(f"{amplitude_m:.{AMPLITUDE_DIGITS}g}")
 
 
+def _digest(*parts) -> str:
+    h = hashlib.sha256(parts[0])
+    h.update("|".join(str(p) for p in parts[1:]).encode())
+    return h.hexdigest()[:32]
+
+
+def fem_start_offset_m(s) -> tuple[float, float] | None:
+    """Where the run's FEM starts, off the deck's fairleads (full scale, m): the lines'
+    horizontal equilibrium when the rig package says ``fem_start = "equilibrium"``
+    (rthmt_mj.loop.hybrid.HybridRun does the same), else None. Cached on disk as K is."""
+    from ..loop.hybrid import deck_path, fem_system
+    from ..rig.package import package_of
+
+    if package_of(s.rig).fem_start != "equilibrium":
+        return None
+    deck = deck_path(s)
+    f = cache_dir()
+    f = None if f is None else f / f"{_digest(deck.read_bytes(), s.fem.elements_per_line, s.fem.seabed_friction, 'start')}.json"
+    if f is not None and f.exists():
+        try:
+            return tuple(json.loads(f.read_text())["offset_m"])
+        except (OSError, ValueError, KeyError):
+            pass
+    from ..fem.analysis import horizontal_equilibrium
+
+    offset = horizontal_equilibrium(fem_system(s))
+    if f is not None:
+        try:
+            f.parent.mkdir(parents=True, exist_ok=True)
+            f.write_text(json.dumps({"offset_m": list(offset)}))
+        except OSError:
+            pass
+    return offset
+
+
 class FemMooring:
-    """K of the scenario's deck along ``axis`` ("x" surge, "y" sway), model scale (N/m)."""
+    """K of the scenario's deck along ``axis`` ("x" surge, "y" sway), model scale (N/m), where
+    the run's FEM starts (fem_start_offset_m)."""
 
     def __init__(self, s, axis: str = "x"):
         from ..loop.hybrid import deck_path
@@ -47,9 +87,9 @@ class FemMooring:
         self.deck = deck_path(s)
         self.mesh = s.fem.elements_per_line or None
         self.friction = s.fem.seabed_friction
-        h = hashlib.sha256(self.deck.read_bytes())
-        h.update(f"|{self.mesh}|{self.friction}|{axis}".encode())
-        self._key = h.hexdigest()[:32]
+        self.offset = fem_start_offset_m(s)
+        start = "" if self.offset is None else f"|start {self.offset[0]:.6g} {self.offset[1]:.6g}"
+        self._key = _digest(self.deck.read_bytes(), self.mesh, self.friction, f"{axis}{start}")
         self._memory: dict[str, list[float]] = {}
 
     # ------------------------------------------------------------------ cache
@@ -84,19 +124,31 @@ class FemMooring:
     def dynamic(self, freqs_hz, amplitude_full_m: float) -> np.ndarray:
         """K(i w) (complex, model scale N/m) at model-scale frequencies, the coupled points
         moved with ``amplitude_full_m`` (full scale)."""
+        return self.cross_dynamic(freqs_hz, amplitude_full_m, self.axis)
+
+    def cross_dynamic(self, freqs_hz, amplitude_full_m: float, force_axis: str) -> np.ndarray:
+        """K_ij(i w) (model scale N/m): the force along ``force_axis`` (i) for this mooring's
+        motion along its axis (j), K_ij = -dF_i / dx_j, the stiffness matrix's column; the
+        same forced runs give all of it."""
         from ..fem.stiffness import dynamic_stiffness
 
         sc = self.scales
         amp = _round(amplitude_full_m)
         periods = [round(sc.time_to_full(1.0 / float(f)), 6) for f in freqs_hz]
-        keys = [f"k|{p}|{amp}" for p in periods]
+        tag = "" if force_axis == self.axis else force_axis
+        keys = [f"k{tag}|{p}|{amp}" for p in periods]
         known = {**self._load(), **self._memory}
         missing = sorted({p for p, k in zip(periods, keys) if k not in known})
         if missing:
             r = dynamic_stiffness(self.deck, missing, amp, axis=self.axis,
-                                  elements_per_line=self.mesh, friction=self.friction)
-            new = {f"k|{p}|{amp}": [a, b] for p, a, b in
-                   zip(missing, r["k_real_N_per_m"], r["k_imag_N_per_m"])}
+                                  elements_per_line=self.mesh, friction=self.friction,
+                                  offset_m=self.offset)
+            new = {}
+            for other in "xyz":
+                c = r["cross"][other]
+                t = "" if other == self.axis else other
+                new.update({f"k{t}|{p}|{amp}": [a, b] for p, a, b in
+                            zip(missing, c["k_real_N_per_m"], c["k_imag_N_per_m"])})
             self._memory.update(new)
             self._store(new)
             known.update(new)
@@ -112,7 +164,8 @@ class FemMooring:
         known = {**self._load(), **self._memory}
         if key not in known:
             mesh = {"elements_per_line": self.mesh} if self.mesh else {}
-            r = restoring(str(self.deck), self.axis, [-amp, 0.0, amp], profiles=False, **mesh)
+            r = restoring(str(self.deck), self.axis, [-amp, 0.0, amp], profiles=False,
+                          start_m=self.offset, **mesh)
             i = "xyz".index(self.axis)
             f = [row[i] for row in r["force_N"]]
             known[key] = self._memory[key] = (f[0] - f[2]) / (2 * amp)
@@ -130,6 +183,35 @@ class LinearMooring:
     def dynamic(self, freqs_hz, amplitude_full_m: float) -> np.ndarray:
         w = 2 * np.pi * np.asarray(freqs_hz, float)
         return self.k + 1j * w * self.c
+
+    def cross_dynamic(self, freqs_hz, amplitude_full_m: float, force_axis: str) -> np.ndarray:
+        """K_ij(i w) (model scale N/m): the force along ``force_axis`` for this mooring's
+        motion along its axis (the stiffness matrix's column, K_ij = -dF_i / dx_j)."""
+        if force_axis == self.axis:
+            return self.dynamic(freqs_hz, amplitude_full_m)
+        sc = self.scales
+        amp = _round(amplitude_full_m)
+        periods = [round(sc.time_to_full(1.0 / float(f)), 6) for f in freqs_hz]
+        keys = [f"k{force_axis}|{p}|{amp}" for p in periods]
+        known = {**self._load(), **self._memory}
+        if any(k not in known for k in keys):  # an entry of before the cross terms: again
+            gone = {f"k|{p}|{amp}" for p, k in zip(periods, keys) if k not in known}
+            self._memory = {k: v for k, v in self._memory.items() if k not in gone}
+            self._store_without(gone)
+            self.dynamic(freqs_hz, amplitude_full_m)
+            known = {**self._load(), **self._memory}
+        return np.array([complex(sc.stiffness_to_model(known[k][0]),
+                                 sc.stiffness_to_model(known[k][1])) for k in keys])
+
+    def _store_without(self, keys) -> None:
+        f = self._file()
+        if f is None or not f.exists():
+            return
+        entries = {k: v for k, v in self._load().items() if k not in keys}
+        try:
+            f.write_text(json.dumps(entries))
+        except OSError:
+            pass
 
     def static(self, amplitude_full_m: float) -> float:
         return self.k

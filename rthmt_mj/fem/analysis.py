@@ -26,19 +26,22 @@ def statics(deck: str, **mesh) -> dict:
 
 
 def restoring(deck: str, axis: str, offsets_m: list[float], profiles: bool = True,
-              **mesh) -> dict:
+              start_m=None, **mesh) -> dict:
     """Static force on all coupled points together, moved rigidly by each offset, its slope
     (the restoring stiffness), and per line the fairlead and anchor tensions, the grounded and
     suspended lengths and the touchdown point (rthmt_mj.fem.profiles). Each offset starts from
     the equilibrium of the previous one (continuation outwards from the offset nearest 0).
 
     ``force_N``: (3 per offset) the lines' force on the coupled points; ``stiffness_N_per_m``:
-    -dF_axis/d offset by central differences of the curve (one-sided at its ends)."""
+    -dF_axis/d offset by central differences of the curve (one-sided at its ends).
+    ``start_m``: (dx, dy) the offsets are counted from (default: the deck's fairleads)."""
     from .profiles import line_profile
 
     ms = _system(deck, **mesh)
-    ms.initialize()
-    x0 = ms.coupled_x0.reshape(-1, 3)
+    x0 = ms.coupled_x0.reshape(-1, 3).copy()
+    if start_m is not None:
+        x0[:, :len(start_m)] += np.asarray(start_m, float)
+    ms.initialize(x0.ravel())
     k = AXES[axis]
     order = np.argsort(offsets_m)
     # start the sweep at the offset nearest zero and go outwards both ways

@@ -94,12 +94,17 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
                       ramp_periods: int = 3, settle_periods: int = 1, measure_periods: int = 3,
                       dt_s: float | None = None, friction: bool = True,
                       system: MooringSystem | None = None,
-                      velocity_tolerance_m_per_s: float = VELOCITY_TOLERANCE_M_PER_S) -> dict:
+                      velocity_tolerance_m_per_s: float = VELOCITY_TOLERANCE_M_PER_S,
+                      offset_m=None) -> dict:
     """K(iw) = k_real + i k_imag of the deck's coupled points moved together along ``axis``
     (full scale, N/m), one entry per period in ``periods_s``. Each period starts from the
     static equilibrium. ``dt_s`` None: T/200, at most 0.5 s. Newton is converged on the
     velocity too (``velocity_tolerance_m_per_s``, see VELOCITY_TOLERANCE_M_PER_S); a given
-    ``system`` keeps its own integration settings."""
+    ``system`` keeps its own integration settings. ``offset_m``: (dx, dy[, dz]) the coupled
+    points stand at, off the deck's (e.g. the lines' horizontal equilibrium,
+    rthmt_mj.fem.analysis.horizontal_equilibrium, where the 2-DOF rig's FEM starts); default
+    none. ``cross``: the same harmonic analysis of the force along each axis (x, y, z) for the
+    motion along ``axis``: the column of the stiffness matrix, K_ij = -dF_i / dx_j."""
     periods = [float(p) for p in periods_s]
     _check(periods, float(amplitude_m), axis)
     k = AXES[axis]
@@ -114,10 +119,13 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
             integration=Integration(velocity_tolerance_m_per_s=velocity_tolerance_m_per_s,
                                     max_iterations=60))
     ms = system
-    ms.initialize()
     x0 = ms.coupled_x0.reshape(-1, 3).copy()
+    if offset_m is not None:
+        x0[:, :len(offset_m)] += np.asarray(offset_m, float)
+    ms.initialize(x0.ravel())
     equilibrium = (ms.X.copy(), ms.T.copy(), ms.F.copy())
     k_real, k_imag, dts = [], [], []
+    cross = {a: ([], []) for a in AXES}
     for period in periods:
         omega = 2 * math.pi / period
         dt, n_before, n_measure = schedule(period, dt_s, ramp_periods, settle_periods,
@@ -127,7 +135,7 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
         ms.V[:] = 0.0
         ms.A[:] = 0.0
         t_keep = np.empty(n_measure)
-        f_keep = np.empty(n_measure)
+        f_keep = np.empty((n_measure, 3))
         for i in range(n_before + n_measure):
             t = i * dt
             s, v = path_step(t + dt, dt, amplitude_m, omega, ramp_s)
@@ -139,16 +147,21 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
             j = i - n_before
             if j >= 0:
                 t_keep[j] = t + dt
-                f_keep[j] = f[:, k].sum()
-        kr, ki = first_harmonic(t_keep, f_keep, omega, amplitude_m)
-        k_real.append(kr)
-        k_imag.append(ki)
+                f_keep[j] = f.sum(axis=0)
+        for a, i in AXES.items():
+            kr, ki = first_harmonic(t_keep, f_keep[:, i], omega, amplitude_m)
+            cross[a][0].append(kr)
+            cross[a][1].append(ki)
+        k_real.append(cross[axis][0][-1])
+        k_imag.append(cross[axis][1][-1])
         dts.append(dt)
     ms.X, ms.T, ms.F = (a.copy() for a in equilibrium)
     ms.V[:] = 0.0
     ms.A[:] = 0.0
     return {"period_s": periods, "amplitude_m": float(amplitude_m), "axis": axis,
             "k_real_N_per_m": k_real, "k_imag_N_per_m": k_imag,
+            "cross": {a: {"k_real_N_per_m": kr, "k_imag_N_per_m": ki}
+                      for a, (kr, ki) in cross.items()},
             "dt_s": dts, "elements": int(len(ms.mesh.L0)),
             "ramp_periods": ramp_periods, "settle_periods": settle_periods,
             "measure_periods": measure_periods}
