@@ -22,7 +22,10 @@ OUT = Path(__file__).with_name("loop_fingerprint.json")
 CASES = {
     "rthmt_regular": ("rthmt_regular.toml", ["duration_s=4.0"]),
     "rthmt_in_water": ("rthmt_in_water.toml", ["duration_s=3.0"]),
-    "rthmt_2dof": ("rthmt_2dof.toml", ["duration_s=3.0", "fem.elements_per_line=20"]),
+    # the carriage main's scenario had when the numbers were written (the shipped one is
+    # 120 kg since 2026-12-17: the loop's physics is what this compares, not the scenario)
+    "rthmt_2dof": ("rthmt_2dof.toml", ["duration_s=3.0", "fem.elements_per_line=20",
+                                       "rig.carriage_mass_kg=40"]),
 }
 
 

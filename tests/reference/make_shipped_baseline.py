@@ -12,8 +12,10 @@ rthmt_decay_in_water, rthmt_in_water, rthmt_irregular, rthmt_regular and stabili
 2026-12-17 after the one loop for N DOF had passed against the file unchanged, for the FEM's
 reuse of the previous step's factorization (issue 22, the same 1e-5 m correction tolerance):
 summary metrics move by at most 0.6 %, the unstable instability case's J4/J5 by 4 %/3 %, the
-linear model's K by at most 0.5 % (2 % at one frequency's small imaginary part). Run from the
-repository root:
+linear model's K by at most 0.5 % (2 % at one frequency's small imaginary part); rthmt_2dof on
+2026-12-17 for its carriage, 40 -> 120 kg (the shipped 40 kg ran away in sway at 10.0 s with
+the RTHMT tuning; 120 kg is 1.5 times the twin's sway boundary, scenarios/rthmt_2dof.toml;
+every other scenario unchanged). Run from the repository root:
 
     python tests/reference/make_shipped_baseline.py [NAME ...]
 """

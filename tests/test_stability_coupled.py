@@ -1,0 +1,147 @@
+"""The coupled 2 x 2 loop of the 2-DOF rig (rthmt_mj/loop/stability_coupled.py): its algebra on
+moorings built by hand, and its critical mass against the twin's (tests/reference/
+make_2dof_stability.py: the 2-DOF twin's oscillation growth per carriage mass, and the 16-line
+mooring's K matrix where the twin's FEM starts)."""
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rthmt_mj.design.check import axis_scenario
+from rthmt_mj.design.response import floater
+from rthmt_mj.loop import stability, stability_coupled
+from rthmt_mj.scenario import load_scenario
+
+from conftest import SCENARIOS
+
+REF = Path(__file__).resolve().parent / "reference"
+FREQS = np.asarray(stability.DEFAULT_FREQS_HZ)  # the model's own band: interpolation errors small
+
+
+def _scenario(*overrides):
+    return load_scenario(SCENARIOS / "rthmt_2dof.toml", ["design.band_points=24", *overrides])
+
+
+def _model(K_axis: np.ndarray, k_wave: complex) -> dict:
+    return {"freqs_hz": list(FREQS), "k_real_n_per_m": list(K_axis.real),
+            "k_imag_n_per_m": list(K_axis.imag),
+            "k_wave_table": {"amplitude_full_m": list(stability.WAVE_AMPLITUDES_FULL_M),
+                             "k_real_n_per_m": [k_wave.real] * 5,
+                             "k_imag_n_per_m": [k_wave.imag] * 5}}
+
+
+def _mooring(k: float, mass_kg: float, c: float) -> np.ndarray:
+    """K = k - mass w^2 + i w c: a spring, the lines' inertia and their damping (a pure spring
+    and dashpot behind the loop's delay hold any carriage; the lines' inertia runs it away)."""
+    w = 2 * math.pi * FREQS
+    return k - mass_kg * w ** 2 + 1j * w * c
+
+
+def test_without_cross_terms_the_coupled_loop_is_the_heavier_axis():
+    """K_xy = 0: the two branches are each axis' own stability.mass_at, so the coupled
+    critical mass is the larger per-axis one (friction off: its damping per axis is the
+    reference test's)."""
+    s = _scenario()
+    H = stability.link_response(s, FREQS, s.link.latency_s)
+    Kx, Ky = _mooring(300.0, 1.0, 5.0), _mooring(1000.0, 10.0, 20.0)
+    mx, my = _model(Kx, complex(300, 50)), _model(Ky, complex(700, 80))
+    K = np.zeros((len(FREQS), 2, 2), complex)
+    K[:, 0, 0], K[:, 1, 1] = Kx, Ky
+    for yokes in ((0.0, 0.0), (0.0, 1.0)):
+        got = stability_coupled.critical_mass([s, s], [mx, my], FREQS, K, H, yokes,
+                                              friction=False)
+        each = [stability.critical_mass(s, mx, link=H, friction=False) - yokes[0],
+                stability.critical_mass(s, my, link=H, friction=False) - yokes[1]]
+        assert each[1] > 2 * each[0] > 0  # the heavier-lined axis runs away heavier
+        assert got["critical_mass_kg"] == pytest.approx(max(each), rel=2e-3)
+
+
+def test_a_mooring_at_45_degrees_runs_away_along_its_stiff_principal_axis():
+    """K = R diag(k_stiff, k_soft) R^T with R 45 degrees: neither rig axis sees the stiff
+    direction alone. The coupled loop, with equal axes, is the loop along the principal axis
+    (its critical mass the 1-DOF one at k_stiff); the cross terms removed it is the 1-DOF one at
+    K_xx = (k_stiff + k_soft) / 2, far lighter. Friction off: a damping along x and y alike."""
+    s = _scenario()
+    H = stability.link_response(s, FREQS, s.link.latency_s)
+    stiff, soft = _mooring(1000.0, 10.0, 20.0), _mooring(300.0, 1.0, 5.0)
+    K = np.empty((len(FREQS), 2, 2), complex)
+    K[:, 0, 0] = K[:, 1, 1] = 0.5 * (stiff + soft)
+    K[:, 0, 1] = K[:, 1, 0] = 0.5 * (stiff - soft)
+    m = _model(K[:, 0, 0], complex(500, 50))
+    coupled = stability_coupled.critical_mass([s, s], [m, m], FREQS, K, H, friction=False)
+    apart = stability_coupled.critical_mass([s, s], [m, m], FREQS, K, H, cross=False,
+                                            friction=False)
+    principal = stability.critical_mass(s, _model(stiff, complex(500, 50)), link=H,
+                                        friction=False)
+    diagonal = stability.critical_mass(s, m, link=H, friction=False)
+    assert coupled["critical_mass_kg"] == pytest.approx(principal, rel=5e-3)
+    assert apart["critical_mass_kg"] == pytest.approx(diagonal, rel=5e-3)
+    assert coupled["critical_mass_kg"] > 1.3 * apart["critical_mass_kg"] > 0
+
+
+# ----------------------------------------------------------------------- against the twin
+def _recorded():
+    k = json.loads((REF / "k_2dof_matrix.json").read_text())
+    twin = json.loads((REF / "twin_2dof_growth.json").read_text())
+    return k, twin
+
+
+def _coupled_from_reference(cross=True):
+    k, _ = _recorded()
+    s = _scenario()
+    assert s.map.stiffness_amplitude_full_m == k["amplitude_full_m"]
+    f = np.asarray(k["freqs_hz"])
+    K = np.empty((len(f), 2, 2), complex)
+    for i, a in enumerate("xy"):
+        for j, b in enumerate("xy"):
+            K[:, i, j] = [complex(*z) for z in k["K_n_per_m"][a + b]]
+    sas, models, yokes = [], [], []
+    for i, a in enumerate("xy"):
+        fl = floater(s, a)
+        sas.append(axis_scenario(s, fl, a))
+        models.append({"freqs_hz": list(f), "k_real_n_per_m": list(K[:, i, i].real),
+                       "k_imag_n_per_m": list(K[:, i, i].imag),
+                       "k_wave_table": k["k_wave_table"][a]})
+        yokes.append(fl.yoke_mass_kg)
+    H = stability.link_response(s, f, s.link.latency_s)
+    return stability_coupled.critical_mass(sas, models, f, K, H, yokes, cross=cross), K
+
+
+def twin_bracket(axis: str, min_rate: float = 0.02) -> tuple[float, float]:
+    """The twin's boundary along ``axis``: the heaviest carriage whose small oscillation
+    grows faster than ``min_rate`` (1/s; e^0.32 over the 16 s of the fit) and the next
+    heavier one measured."""
+    _, twin = _recorded()
+    probes = sorted(twin["probes"], key=lambda p: p["mass_kg"])
+    growing = [p["mass_kg"] for p in probes if p[axis]["growth_per_s"] > min_rate]
+    lo = max(growing)
+    hi = min(p["mass_kg"] for p in probes if p["mass_kg"] > lo)
+    return lo, hi
+
+
+def test_the_coupled_model_finds_the_twins_sway_boundary():
+    """The sway loop runs away first (the twin's trips are of the sway mooring drive): the
+    model's critical carriage mass lies within the twin's measured bracket (10 % either way:
+    the bracket's own step and the growth rate's noise floor)."""
+    got, _ = _coupled_from_reference()
+    lo, hi = twin_bracket("y")
+    assert 0.9 * lo <= got["critical_mass_kg"] <= 1.1 * hi
+    # and the twin's shipped carriage is heavier than both
+    s = _scenario()
+    assert s.rig.carriage_mass_kg > 1.3 * max(hi, got["critical_mass_kg"])
+
+
+def test_the_mooring_couples_surge_and_sway_only_weakly():
+    """The 16-line mooring's cross terms are a few per cent of its diagonal where the loop runs
+    away, and the critical mass moves by less than 1 % without them: the per-axis model's gap
+    to the twin was not the coupling (it was K's amplitude, docs/design-check.md)."""
+    with_cross, K = _coupled_from_reference()
+    apart, _ = _coupled_from_reference(cross=False)
+    f = np.asarray(json.loads((REF / "k_2dof_matrix.json").read_text())["freqs_hz"])
+    band = (f > 1.5) & (f < 4.5)
+    ratio = np.abs(K[band, 0, 1] * K[band, 1, 0]) / np.abs(K[band, 0, 0] * K[band, 1, 1])
+    assert 0 < ratio.max() < 1e-3
+    assert with_cross["critical_mass_kg"] == pytest.approx(apart["critical_mass_kg"], rel=0.01)
