@@ -184,34 +184,5 @@ class LinearMooring:
         w = 2 * np.pi * np.asarray(freqs_hz, float)
         return self.k + 1j * w * self.c
 
-    def cross_dynamic(self, freqs_hz, amplitude_full_m: float, force_axis: str) -> np.ndarray:
-        """K_ij(i w) (model scale N/m): the force along ``force_axis`` for this mooring's
-        motion along its axis (the stiffness matrix's column, K_ij = -dF_i / dx_j)."""
-        if force_axis == self.axis:
-            return self.dynamic(freqs_hz, amplitude_full_m)
-        sc = self.scales
-        amp = _round(amplitude_full_m)
-        periods = [round(sc.time_to_full(1.0 / float(f)), 6) for f in freqs_hz]
-        keys = [f"k{force_axis}|{p}|{amp}" for p in periods]
-        known = {**self._load(), **self._memory}
-        if any(k not in known for k in keys):  # an entry of before the cross terms: again
-            gone = {f"k|{p}|{amp}" for p, k in zip(periods, keys) if k not in known}
-            self._memory = {k: v for k, v in self._memory.items() if k not in gone}
-            self._store_without(gone)
-            self.dynamic(freqs_hz, amplitude_full_m)
-            known = {**self._load(), **self._memory}
-        return np.array([complex(sc.stiffness_to_model(known[k][0]),
-                                 sc.stiffness_to_model(known[k][1])) for k in keys])
-
-    def _store_without(self, keys) -> None:
-        f = self._file()
-        if f is None or not f.exists():
-            return
-        entries = {k: v for k, v in self._load().items() if k not in keys}
-        try:
-            f.write_text(json.dumps(entries))
-        except OSError:
-            pass
-
     def static(self, amplitude_full_m: float) -> float:
         return self.k
