@@ -145,3 +145,37 @@ def test_the_mooring_couples_surge_and_sway_only_weakly():
     ratio = np.abs(K[band, 0, 1] * K[band, 1, 0]) / np.abs(K[band, 0, 0] * K[band, 1, 1])
     assert 0 < ratio.max() < 1e-3
     assert with_cross["critical_mass_kg"] == pytest.approx(apart["critical_mass_kg"], rel=0.01)
+
+
+# ----------------------------------------------------------------------- the shipped rig
+def test_the_shipped_2dof_scenario_was_recorded_holding_its_whole_run():
+    """The twin's record of scenarios/rthmt_2dof.toml as shipped (its carriage, its 40 s):
+    completed, no growing oscillation on either axis. A change of the shipped carriage or
+    duration must record it again (make_2dof_stability.py shipped)."""
+    _, twin = _recorded()
+    s = _scenario()
+    rec = twin["shipped"]
+    assert (rec["mass_kg"], rec["duration_s"]) == (s.rig.carriage_mass_kg, s.duration_s)
+    assert rec["outcome"] == "completed" and rec["map_stable"]
+    for axis in "xy":
+        assert rec[axis]["growth_per_s"] < 0.01
+        assert max(rec[axis]["window_rms_n"]) < s.map.oscillation_limit_n
+
+
+def test_the_shipped_2dof_scenario_outlasts_the_old_carriages_trip():
+    """A short run of the shipped scenario (140 elements a line, its carriage) past the 10.0 s
+    at which the 40 kg carriage tripped: it completes and its small oscillation does not grow."""
+    from rthmt_mj.loop.hybrid import HybridRun
+    from rthmt_mj.loop.runs import loop_band_growth
+
+    s = _scenario("duration_s=11", "reference.enabled=false")
+    run = HybridRun(s)
+    result = run.run()
+    assert result.outcome == "completed", result.trip_cause
+    rows = np.asarray(result.rows, float)
+    names = list(run.channels)
+    t = rows[:, names.index("t_s")]
+    for axis in "xy":
+        osc = loop_band_growth(t, rows[:, names.index(f"force_command_{axis}_n")], t[-1],
+                               s.map.oscillation_band_hz, s.rthmt.wave_period_s)
+        assert osc["growth_per_s"] < 0.02, (axis, osc)

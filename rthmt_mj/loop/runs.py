@@ -302,6 +302,37 @@ def loop_band_rms(rows, band_hz, window_s: float) -> float:
     return float(np.std(y[last]))
 
 
+GROWTH_FROM_S = 4.0  # after the 2 s command ramp (0.6-2.6 s) and its transient [choice]
+GROWTH_WINDOW_S = 1.0
+# the largest band RMS counted as small [choice: a third of the ~15 N limit cycle the 50-60 kg
+# 2-DOF carriages settle in, five times its ~1 N noise floor]
+GROWTH_LINEAR_LIMIT_N = 5.0
+
+
+def loop_band_growth(t: np.ndarray, force: np.ndarray, end_s: float, band_hz,
+                     period_s: float) -> dict:
+    """The loop-band oscillation of a run's command ``force`` (N) up to ``end_s``: its RMS
+    band-passed to ``band_hz`` over the last ``period_s`` (loop_band_rms's), over 1 s windows
+    from GROWTH_FROM_S, and its growth rate (1/s): a line through log(RMS) of the windows up
+    to the first above GROWTH_LINEAR_LIMIT_N (at least three). Positive: the small oscillation
+    grows (the linear loop is unstable); near zero at the noise floor."""
+    from scipy.signal import butter, sosfiltfilt
+
+    dt = t[1] - t[0]
+    keep = t <= end_s
+    y = sosfiltfilt(butter(4, band_hz, btype="band", fs=1.0 / dt, output="sos"), force[keep])
+    tk = t[keep]
+    last = float(np.std(y[tk > end_s - period_s]))
+    edges = np.arange(GROWTH_FROM_S, end_s - GROWTH_WINDOW_S + 1e-9, GROWTH_WINDOW_S)
+    rms = [float(np.std(y[(tk >= a) & (tk < a + GROWTH_WINDOW_S)])) for a in edges]
+    n = next((i + 1 for i, r in enumerate(rms) if r > GROWTH_LINEAR_LIMIT_N), len(rms))
+    n = max(n, min(3, len(rms)))
+    rate = (float(np.polyfit(edges[:n] + 0.5 * GROWTH_WINDOW_S, np.log(rms[:n]), 1)[0])
+            if n >= 3 else None)
+    return {"last_period_rms_n": last, "window_rms_n": rms, "growth_per_s": rate,
+            "growth_windows": n}
+
+
 def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: float) -> dict:
     """One short RTHMT run of ``s`` at that carriage mass and link latency: stable when it
     completes without a trip and, with map.oscillation_limit_n > 0, the command's oscillation

@@ -2,12 +2,14 @@
 tests/test_stability_coupled.py (the twin runs and the FEM's forced runs take minutes):
 
     python tests/reference/make_2dof_stability.py twin [MASS_KG ...]   # -> twin_2dof_growth.json
+    python tests/reference/make_2dof_stability.py shipped               # -> twin_2dof_growth.json
     python tests/reference/make_2dof_stability.py model                 # -> k_2dof_matrix.json
 
 twin: scenarios/rthmt_2dof.toml (140 elements a line, the RTHMT tuning, the sine 30 deg off
 surge), one 20 s run per carriage mass with the reference off
 (experiments/probe_2dof_growth.py): per axis the growth rate of the command's 2-8 Hz
 oscillation while it is small, its RMS over the last wave period, and the outcome.
+shipped: the same for the scenario as shipped, its own carriage and duration.
 
 model: the 16-line mooring's 2 x 2 dynamic stiffness matrix K(i w) where the twin's FEM starts
 (the lines' horizontal equilibrium), on the design check's band (``design.band_points``
@@ -29,16 +31,32 @@ MASSES_KG = (45.0, 50.0, 55.0, 60.0, 70.0, 80.0, 90.0)
 DURATION_S = 20.0
 
 
-def twin(masses) -> None:
+def _probes(masses, duration_s: float) -> list[dict]:
     out = subprocess.run([sys.executable, str(ROOT / "experiments" / "probe_2dof_growth.py"),
-                          *[str(m) for m in masses], "--duration", str(DURATION_S)],
+                          *[str(m) for m in masses], "--duration", str(duration_s)],
                          check=True, capture_output=True, text=True, cwd=ROOT).stdout
     probes = [json.loads(line) for line in out.splitlines() if line.startswith("{")]
     for p in probes:
         p.pop("wall_s", None)
-    (HERE / "twin_2dof_growth.json").write_text(json.dumps(
-        {"scenario": "scenarios/rthmt_2dof.toml", "duration_s": DURATION_S,
-         "probes": probes}, indent=1) + "\n")
+    return probes
+
+
+def _write(**entries) -> None:
+    f = HERE / "twin_2dof_growth.json"
+    data = json.loads(f.read_text()) if f.exists() else {}
+    data.update({"scenario": "scenarios/rthmt_2dof.toml", **entries})
+    f.write_text(json.dumps(data, indent=1) + "\n")
+
+
+def twin(masses) -> None:
+    _write(duration_s=DURATION_S, probes=_probes(masses, DURATION_S))
+
+
+def shipped() -> None:
+    from rthmt_mj.scenario import load_scenario
+
+    s = load_scenario(SCENARIO)
+    _write(shipped=_probes([s.rig.carriage_mass_kg], s.duration_s)[0])
 
 
 def model() -> None:
@@ -64,7 +82,9 @@ if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else ""
     if what == "twin":
         twin([float(m) for m in sys.argv[2:]] or MASSES_KG)
+    elif what == "shipped":
+        shipped()
     elif what == "model":
         model()
     else:
-        sys.exit("usage: make_2dof_stability.py twin [MASS_KG ...] | model")
+        sys.exit("usage: make_2dof_stability.py twin [MASS_KG ...] | shipped | model")
