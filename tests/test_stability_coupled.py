@@ -2,7 +2,6 @@
 moorings built by hand, and its critical mass against the twin's (tests/reference/
 make_2dof_stability.py: the 2-DOF twin's oscillation growth per carriage mass, and the 16-line
 mooring's K matrix where the twin's FEM starts)."""
-import dataclasses
 import json
 import math
 from pathlib import Path
