@@ -106,13 +106,15 @@ def _coupled_from_reference(cross=True):
                        "k_wave_table": k["k_wave_table"][a]})
         yokes.append(fl.yoke_mass_kg)
     H = stability.link_response(s, f, s.link.latency_s)
-    return stability_coupled.critical_mass(sas, models, f, K, H, yokes, cross=cross), K
+    surge = stability.critical_mass(sas[0], models[0], link=H) - yokes[0]
+    return stability_coupled.critical_mass(sas, models, f, K, H, yokes, cross=cross), K, surge
 
 
-def twin_bracket(axis: str, min_rate: float = 0.02) -> tuple[float, float]:
+def twin_bracket(axis: str, min_rate: float = 0.03) -> tuple[float, float]:
     """The twin's boundary along ``axis``: the heaviest carriage whose small oscillation
-    grows faster than ``min_rate`` (1/s; e^0.32 over the 16 s of the fit) and the next
-    heavier one measured."""
+    grows faster than ``min_rate`` (1/s: e^0.48 over the 16 s of the fit; the rate at the
+    ~1 N noise floor is 0.001 /s at 90 kg, 0.020 /s at 80 kg) and the next heavier one
+    measured."""
     _, twin = _recorded()
     probes = sorted(twin["probes"], key=lambda p: p["mass_kg"])
     growing = [p["mass_kg"] for p in probes if p[axis]["growth_per_s"] > min_rate]
@@ -125,9 +127,13 @@ def test_the_coupled_model_finds_the_twins_sway_boundary():
     """The sway loop runs away first (the twin's trips are of the sway mooring drive): the
     model's critical carriage mass lies within the twin's measured bracket (10 % either way:
     the bracket's own step and the growth rate's noise floor)."""
-    got, _ = _coupled_from_reference()
+    got, _, surge = _coupled_from_reference()
     lo, hi = twin_bracket("y")
     assert 0.9 * lo <= got["critical_mass_kg"] <= 1.1 * hi
+    # surge alone runs away lighter, in the twin and in the model
+    lo_x, hi_x = twin_bracket("x")
+    assert hi_x < lo and surge < got["critical_mass_kg"]
+    assert 0.9 * lo_x <= surge <= 1.1 * hi_x
     # and the twin's shipped carriage is heavier than both
     s = _scenario()
     assert s.rig.carriage_mass_kg > 1.3 * max(hi, got["critical_mass_kg"])
@@ -137,8 +143,8 @@ def test_the_mooring_couples_surge_and_sway_only_weakly():
     """The 16-line mooring's cross terms are a few per cent of its diagonal where the loop runs
     away, and the critical mass moves by less than 1 % without them: the per-axis model's gap
     to the twin was not the coupling (it was K's amplitude, docs/design-check.md)."""
-    with_cross, K = _coupled_from_reference()
-    apart, _ = _coupled_from_reference(cross=False)
+    with_cross, K, _ = _coupled_from_reference()
+    apart, _, _ = _coupled_from_reference(cross=False)
     f = np.asarray(json.loads((REF / "k_2dof_matrix.json").read_text())["freqs_hz"])
     band = (f > 1.5) & (f < 4.5)
     ratio = np.abs(K[band, 0, 1] * K[band, 1, 0]) / np.abs(K[band, 0, 0] * K[band, 1, 1])
