@@ -148,7 +148,7 @@ def test_the_mooring_couples_surge_and_sway_only_weakly():
     f = np.asarray(json.loads((REF / "k_2dof_matrix.json").read_text())["freqs_hz"])
     band = (f > 1.5) & (f < 4.5)
     ratio = np.abs(K[band, 0, 1] * K[band, 1, 0]) / np.abs(K[band, 0, 0] * K[band, 1, 1])
-    assert 0 < ratio.max() < 1e-3
+    assert 0 < ratio.max() < 1e-3  # 1.8e-4 recorded
     assert with_cross["critical_mass_kg"] == pytest.approx(apart["critical_mass_kg"], rel=0.01)
 
 
