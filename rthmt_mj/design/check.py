@@ -26,6 +26,8 @@ PASS, WARN, FAIL = "pass", "warn", "fail"
 ORDER = {PASS: 0, WARN: 1, FAIL: 2}
 LOOP_KINDS = ("rthmt", "rthmt_2dof", "stability_map", "pullout")
 MAX_EXTRA_DELAY_S = 0.5  # the delay margin's search bound
+# its scan's step [choice: 2 ms, a 25th of the loop's period at 20 Hz, the band's top]
+DELAY_SCAN_S = 0.002
 
 
 @dataclass(frozen=True)
@@ -192,21 +194,30 @@ def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axi
     return lines
 
 
+def first_delay_s(mass, floater_kg: float) -> float:
+    """The least extra delay at which ``mass(extra_s)`` reaches ``floater_kg``: scanned
+    upwards in steps of DELAY_SCAN_S, then bisected to 0.1 ms (the critical mass is not
+    monotonic in the delay: past a few wave cycles of the loop's frequency the delay's phase
+    wraps, and a bisection over the whole 0-0.5 s found a later crossing, 404 ms on the 2-DOF
+    rig where the first is 40 ms); MAX_EXTRA_DELAY_S if none within it."""
+    lo = 0.0
+    while lo < MAX_EXTRA_DELAY_S:
+        hi = min(lo + DELAY_SCAN_S, MAX_EXTRA_DELAY_S)
+        if mass(hi) >= floater_kg:
+            while hi - lo > 1e-4:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if mass(mid) < floater_kg else (lo, mid)
+            return lo
+        lo = hi
+    return MAX_EXTRA_DELAY_S
+
+
 def delay_line(s, mass, m_crit: float, floater_kg: float, axis: str) -> Line:
-    """The extra loop delay before ``mass(extra_s)``, the model's critical mass, reaches the
-    floater's ``floater_kg`` (bisection to 0.1 ms)."""
+    """The extra loop delay before ``mass(extra_s)``, the model's critical mass, first reaches
+    the floater's ``floater_kg`` (first_delay_s)."""
     d = s.design
     delay = stability.effective_delay_s(s)
-    if m_crit >= floater_kg:
-        extra = 0.0
-    elif mass(MAX_EXTRA_DELAY_S) < floater_kg:
-        extra = MAX_EXTRA_DELAY_S
-    else:
-        lo, hi = 0.0, MAX_EXTRA_DELAY_S
-        while hi - lo > 1e-4:
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if mass(mid) < floater_kg else (lo, mid)
-        extra = lo
+    extra = 0.0 if m_crit >= floater_kg else first_delay_s(mass, floater_kg)
     status = FAIL if extra <= 0 else WARN if extra < d.delay_margin_warn_s else PASS
     sensor = sensor_delay_s(s)
     parts = f"link {s.link.latency_s * 1e3:g} ms latency" + (
