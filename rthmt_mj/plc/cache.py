@@ -25,7 +25,11 @@ import tempfile
 from functools import lru_cache
 from pathlib import Path
 
-MAX_ENTRIES = 64
+# The newest uses kept. 1024, not 64 (2026-12-17): the test suite compiles more than 64 small
+# programs of its own, and at 64 they pushed the rigs' programs (15-20 s of CPU each to
+# compile) out of the cache in every run, so later runs compiled those again. Entries are
+# 2-170 kB: about 10 MB at the limit.
+MAX_ENTRIES = 1024
 FORMAT = 2  # 2: source paths by index, the key without folders
 
 
