@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SCENARIO = ROOT / "scenarios" / "rthmt_2dof.toml"
-MASSES_KG = (45.0, 50.0, 55.0, 60.0, 70.0, 80.0, 90.0)
+MASSES_KG = (40.0, 45.0, 50.0, 55.0, 60.0, 70.0, 80.0, 90.0)
 DURATION_S = 20.0
 
 
