@@ -1,7 +1,7 @@
 // One force-controlled mooring drive (issue 18): the drive in torque mode, joined to the
 // floater by a stiff load link with a load cell; FB_ForceLoop closes on the load cell and the
 // force goes to the drive as a DINT of fForceBit N per bit. The 2-DOF rig's MooringForce2D
-// runs one per axis (the 1-DOF rig's MooringForce the same logic on appendix C's programs).
+// runs one per axis, the 1-DOF rig's MooringForce one on appendix C's programs.
 FUNCTION_BLOCK FB_MooringForce
 VAR_INPUT
     bEnable : BOOL;

@@ -2,9 +2,9 @@
 // in torque mode, joined to the carriage by a stiff load link with a load cell. Called by the
 // task after MAIN. The mooring force SurgeForce asks (ForceTarget, the FEM's force, ramped by
 // GVL.rampfactor) and the environmental spring's base force (SurgeForce.Fx2Base) give the
-// link's tension set point; FB_ForceLoop closes on the load cell; the force goes to the drive
-// as a DINT of fForceBit N per bit. The drive's position set point is not used in torque mode:
-// GVL.motorpos1 is parked at the drive's actual position, so that DriveCommandsLeft's set-point
+// link's tension set point; FB_MooringForce closes FB_ForceLoop on the load cell and gives the
+// drive its force as a DINT of fForceBit N per bit. The drive's position set point is not used
+// in torque mode: GVL.motorpos1 is parked at the drive's actual position, so that DriveCommandsLeft's set-point
 // check (trip cause 1) watches the position.
 PROGRAM MooringForce
 VAR
@@ -16,18 +16,14 @@ VAR
     fKp : LREAL := 0.0;
     fKi : LREAL := 20.0; // 1/s
     fForceMax : LREAL := 287.0; // N, the AL3806's continuous force
-    fbLoop : FB_ForceLoop;
+    fbDrive : FB_MooringForce; // the force loop on the load cell (as the 2-DOF rig's per axis)
     fTensionSet : LREAL; // N
-    fMotorForce : LREAL; // N, along +x on the forcer
 END_VAR
 
 fTensionSet := SurgeForce.Fx2Base - GVL.rampfactor * SurgeForce.ForceTarget;
-fbLoop(bEnable := DriveCommandsLeft.wStatusWord1.3 AND NOT GVL.bTrip, bClosed := bForceLoop,
-       fSetpoint := fTensionSet, fActual := REAL_TO_LREAL(fLoadCell), fFeedForward := 0.0,
-       fKff := 1.0, fKp := fKp, fKi := fKi, fCycle_s := 0.001,
-       fOutMin := -fForceMax, fOutMax := fForceMax);
-// a higher tension needs the forcer to pull away from the carriage, towards -x
-fMotorForce := -fbLoop.fOut;
-diForceCmd := LREAL_TO_DINT(fMotorForce / fForceBit);
+fbDrive(bEnable := DriveCommandsLeft.wStatusWord1.3 AND NOT GVL.bTrip, bClosed := bForceLoop,
+        fTensionSet := fTensionSet, fLoadCell := REAL_TO_LREAL(fLoadCell), fKp := fKp,
+        fKi := fKi, fForceMax := fForceMax, fForceBit := fForceBit);
+diForceCmd := fbDrive.diForceCmd;
 GVL.motorpos1 := 0.5 * DINT_TO_LREAL(GVL.PosDrive1);
 END_PROGRAM
