@@ -45,7 +45,7 @@ def one(job) -> dict:
     from rthmt_mj.run import run_file
     from rthmt_mj.scenario import load_scenario
 
-    sc = ROOT / "scenarios"
+    sc = ROOT / "rthmt_mj" / "scenarios"
     # the concept put onto the rig package (rthmt_mj/rig/concept_package.py)
     act = [f'rig.actuation="{concept}"']
     rig = act + (HULL if floater == "hull" else [])

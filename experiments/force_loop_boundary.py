@@ -61,7 +61,7 @@ def one(job) -> dict:
     from rthmt_mj.loop.qualification import _after_start, run_disturbance_rejection
     from rthmt_mj.scenario import load_scenario
 
-    s = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml", sets(floater, ki))
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml", sets(floater, ki))
     m, data = run_disturbance_rejection(s)
     d = _after_start(data)
     band = band_per_second(d["t_s"], d["true_n"] - d["command_n"], s.cycle_s)
@@ -97,7 +97,7 @@ def main() -> None:
         mine = sorted((r for r in rows if r["floater"] == f), key=lambda r: r["ki_per_s"])
         below = max((r["ki_per_s"] for r in mine if not r["rings"]), default=None)
         above = min((r["ki_per_s"] for r in mine if r["rings"]), default=None)
-        s = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml", sets(f, 1.0))
+        s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml", sets(f, 1.0))
         result["boundary"][f] = {"twin_stable_ki_per_s": below, "twin_ringing_ki_per_s": above,
                                  "model_critical_ki_per_s": force_loop.critical_ki(
                                      force_loop.plant_of(s))}

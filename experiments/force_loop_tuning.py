@@ -39,7 +39,7 @@ def main(argv=None) -> None:
     from rthmt_mj.scenario import load_scenario
 
     sets = ['rig.actuation="force"'] + (HULL if a.hull else []) + a.sets
-    s = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml", sets)
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml", sets)
     held, free = fl.plant_of(s), fl.plant_of(s, held=False)
     print(f"plant (held): {held}")
     f_link = math.sqrt(held.link_stiffness_n_per_m / held.forcer_mass_kg) / (2 * math.pi)

@@ -20,7 +20,7 @@ import json
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios"
 # the runaways: instability.toml's 2 kg and lighter carriages and longer latencies
 # [choice: below the critical masses of README's table, RTHMT tuning]
 RUNAWAYS = [(2.0, 0.002), (1.0, 0.002), (0.5, 0.002), (4.0, 0.002), (6.0, 0.002),

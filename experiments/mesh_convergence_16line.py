@@ -18,7 +18,7 @@ import numpy as np
 
 from rthmt_mj.fem.stiffness import dynamic_stiffness
 
-DECK = Path(__file__).resolve().parents[1] / "scenarios" / "decks" / "asgard_b_16line.txt"
+DECK = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios" / "decks" / "asgard_b_16line.txt"
 PERIODS_S = [1.1, 1.6, 2.5, 5.5]  # full scale: 5, 3.4, 2.2, 1 Hz on the rig
 MESHES = [20, 40, 70, 100, 140]
 

@@ -10,7 +10,7 @@ from pathlib import Path
 from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.scenario import load_scenario
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_2dof.toml"
+SCENARIO = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios" / "rthmt_2dof.toml"
 
 if __name__ == "__main__":
     n, mass = int(sys.argv[1]), float(sys.argv[2])

@@ -28,7 +28,7 @@ from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.loop.runs import loop_band_growth
 from rthmt_mj.scenario import load_scenario
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_2dof.toml"
+SCENARIO = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios" / "rthmt_2dof.toml"
 
 
 def main() -> None:

@@ -18,7 +18,7 @@ if __name__ == "__main__":
     args = sys.argv[1:]
     sets = [args[i + 1] for i, a in enumerate(args) if a == "--set"]
     cells = [a for i, a in enumerate(args) if a != "--set" and (i == 0 or args[i - 1] != "--set")]
-    s = load_scenario(ROOT / "scenarios" / "stability_map.toml", sets)
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "stability_map.toml", sets)
     for cell in cells:
         mass, latency = map(float, cell.split(":"))
         print(json.dumps(probe_stable(s, mass, latency, s.map.duration_s)), flush=True)

@@ -8,6 +8,7 @@ from .config import build
 from .run import _one_blas_thread
 from .experiments.harness import Bench
 from .scenario import Scenario
+from .shipped import SCENARIOS_DIR
 
 
 def bench_rig(args) -> dict:
@@ -94,7 +95,7 @@ def bench_rthmt(args) -> dict:
     import tempfile
     from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    path = SCENARIOS_DIR / "rthmt_regular.toml"
     out = {"simulated_s": args.seconds, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba",
@@ -181,7 +182,7 @@ def bench_loop(args) -> dict:
     from .record.timeseries import TimeSeriesWriter
     from .scenario import load_scenario
 
-    path = args.scenario or Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    path = args.scenario or SCENARIOS_DIR / "rthmt_regular.toml"
     scenario = load_scenario(path, [*args.set, f"duration_s={args.seconds}"])
     out = {"scenario": str(path), "overrides": list(args.set), "simulated_s": args.seconds}
     modes = ("plain", "profiled") if args.profile else ("plain",)
@@ -232,10 +233,9 @@ def bench_sweep(args) -> dict:
     from .campaign.runner import run_campaign
     from .campaign.spec import load_campaign
 
-    root = Path(__file__).resolve().parents[1]
     with tempfile.TemporaryDirectory() as tmp:
         spec = Path(tmp) / "bench.toml"
-        spec.write_text(f'name = "bench"\nscenario = "{root / "scenarios" / "decay.toml"}"\n'
+        spec.write_text(f'name = "bench"\nscenario = "{SCENARIOS_DIR / "decay.toml"}"\n'
                         f'overrides = ["duration_s={args.seconds}"]\nseeds = 4\n'
                         'metrics = ["natural_period_s"]\n[grid]\n'
                         '"rig.carriage_mass_kg" = [10.0, 15.0, 20.0, 25.0]\n')
@@ -262,7 +262,7 @@ def bench_rerun(args) -> dict:
     from .record.rerun_log import RerunLogger
     from .scenario import load_scenario
 
-    path = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    path = SCENARIOS_DIR / "rthmt_regular.toml"
     scenario = load_scenario(path, [f"duration_s={args.seconds}"])
     walls = {"without": [], "with": []}
     with tempfile.TemporaryDirectory() as tmp, _one_blas_thread():  # as `rthmt run`
@@ -301,7 +301,7 @@ def bench_ads(args) -> dict:
     import tempfile
     from pathlib import Path
 
-    scenario = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+    scenario = SCENARIOS_DIR / "rthmt_regular.toml"
     exe = [sys.executable, "-m", "rthmt_mj.cli"]
     two = (os.cpu_count() or 1) >= 2
     configs = [("rthmt", True), ("pyads", True), ("rthmt", False)] if two else [("rthmt", False), ("pyads", False)]

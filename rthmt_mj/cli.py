@@ -13,7 +13,8 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "disable")
 
 from . import proctime  # noqa: F401 - anchors process_age_s's fallback clock early
-from .errors import (EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, ConfigError, RthmtError,
+from .shipped import deck_file, example_file
+from .errors import (EXIT_BAD_INPUT, EXIT_BROKEN_PIPE, EXIT_FAILED, EXIT_INTERRUPTED, ConfigError, RthmtError,
                      outcome_exit_code)
 
 
@@ -244,15 +245,36 @@ def _cmd_rig(args) -> int:
         print(f"rig package {folder} (from {args.from_rig}); next: rthmt rig check {folder}")
         return 0
     from .loop.rig_check import check_package
+    from .rig.package import shipped
 
-    problems = check_package(args.package)
+    package = args.package
+    if not (package / "rig.toml").exists() and len(package.parts) == 1 \
+            and (shipped(package.name) / "rig.toml").is_file():
+        package = shipped(package.name)  # a shipped package by name: rthmt rig check dry
+    problems = check_package(package)
     for line in problems:
         print(line)
     if problems:
         print(f"rthmt rig check: {len(problems)} problem(s)", file=sys.stderr)
         return EXIT_BAD_INPUT
-    print(f"rthmt rig check: {args.package} passes (model, PLC, I/O map, coupled DOFs, link "
+    print(f"rthmt rig check: {package} passes (model, PLC, I/O map, coupled DOFs, link "
           "symbols; 1 s with the drives off)")
+    return 0
+
+
+def _cmd_examples(args) -> int:
+    """`rthmt examples`: the shipped examples by name; `rthmt examples DIR`: copies of them."""
+    from .shipped import copy_examples, scenario_names
+
+    if args.dir is None:
+        for folder, what in (("", "scenarios (rthmt run NAME)"),
+                             ("campaigns", "campaigns (rthmt sweep NAME)"),
+                             ("comparisons", "comparisons (rthmt compare NAME)")):
+            print(f"{what}: {', '.join(scenario_names(folder))}")
+        return 0
+    written = copy_examples(args.dir)
+    print(f"copied {len(written)} files into {args.dir}; e.g. rthmt run "
+          f"{args.dir / 'rthmt_regular.toml'}")
     return 0
 
 
@@ -275,8 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
                                      "model testing rig for deep-water moored floaters.")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    run = sub.add_parser("run", help="run a scenario (scenarios/*.toml)")
-    run.add_argument("scenario", type=Path)
+    run = sub.add_parser("run", help="run a scenario: a file, or a shipped one by name "
+                         "(rthmt examples lists them)")
+    run.add_argument("scenario", type=example_file())
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="override a scenario key, e.g. rig.carriage_mass_kg=5 (repeatable); "
                           "every key, its unit and default: rthmt keys [SECTION]")
@@ -303,7 +326,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     twin = sub.add_parser("twin", help="run the twin (rig + PLC) in real time, serving its "
                           "PLC over ADS for `rthmt bridge`")
-    twin.add_argument("scenario", type=Path)
+    twin.add_argument("scenario", type=example_file())
     twin.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     twin.add_argument("--seed", type=int, default=None)
     twin.add_argument("--out", type=Path, default=None)
@@ -334,7 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
     bridge.add_argument("--ams-net-id", required=True)
     bridge.add_argument("--ip", default="127.0.0.1")
     bridge.add_argument("--port", type=int, default=851, help="AMS port of the PLC runtime")
-    bridge.add_argument("--deck", type=Path, default=None)
+    bridge.add_argument("--deck", type=deck_file, default=None,
+                        help="a MoorDyn deck file, or a shipped deck by name")
     bridge.add_argument("--backend", choices=("rthmt", "moordyn"), default="rthmt",
                         help="the numerical substructure: our FEM or MoorDyn (worker process)")
     bridge.add_argument("--symbols", type=Path, default=None)
@@ -370,17 +394,17 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("run_dir", type=Path)
     report.set_defaults(func=_cmd_report)
 
-    sweep = sub.add_parser("sweep", help="run a campaign (scenarios/campaigns/*.toml)")
-    sweep.add_argument("campaign", type=Path)
+    sweep = sub.add_parser("sweep", help="run a campaign: a file, or a shipped one by name")
+    sweep.add_argument("campaign", type=example_file("campaigns"))
     sweep.add_argument("--workers", type=int, default=1, help="local process pool size")
     sweep.add_argument("--scheduler", default=None, help="Dask scheduler, tcp://HOST:PORT")
     sweep.add_argument("--out", type=Path, default=None, help="campaign folder "
                        "(default runs/campaign-NAME; rerunning resumes it)")
     sweep.set_defaults(func=_cmd_sweep)
 
-    compare = sub.add_parser("compare", help="run the cases of a comparison "
-                             "(scenarios/comparisons/*.toml): one table, one plot")
-    compare.add_argument("comparison", type=Path)
+    compare = sub.add_parser("compare", help="run the cases of a comparison (a file, or a "
+                             "shipped one by name): one table, one plot")
+    compare.add_argument("comparison", type=example_file("comparisons"))
     compare.add_argument("--out", type=Path, default=None,
                          help="folder (default runs/compare-NAME); finished cases are reused")
     compare.add_argument("--workers", type=int, default=1,
@@ -390,7 +414,7 @@ def build_parser() -> argparse.ArgumentParser:
     design = sub.add_parser("design", help="the design check before the first run: strokes, "
                             "forces, stiffness, friction, stability margins against the rig's "
                             "limits (docs/design-check.md)")
-    design.add_argument("scenario", type=Path)
+    design.add_argument("scenario", type=example_file())
     design.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     design.add_argument("--json", action="store_true", help="the lines as JSON")
     design.set_defaults(func=_cmd_design)
@@ -400,19 +424,26 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--steps", type=int, default=10000, help="ads: round trips per configuration")
     bench.add_argument("--seconds", type=float, default=20.0, help="simulated seconds")
     bench.add_argument("--json", action="store_true")
-    bench.add_argument("--scenario", type=Path, default=None,
-                       help="loop: the scenario (default scenarios/rthmt_regular.toml)")
+    bench.add_argument("--scenario", type=example_file(), default=None,
+                       help="loop: the scenario, a file or a shipped name (default rthmt_regular)")
     bench.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                        help="loop: scenario overrides")
     bench.add_argument("--profile", action="store_true",
                        help="loop: also a run with the per-cycle cost table")
     bench.set_defaults(func=_cmd_bench)
 
+    examples = sub.add_parser("examples", help="list the shipped scenarios, campaigns and "
+                              "comparisons, or copy them (with their decks) into DIR to edit")
+    examples.add_argument("dir", type=Path, nargs="?", default=None,
+                          help="copy them here (an empty or new folder)")
+    examples.set_defaults(func=_cmd_examples)
+
     rig = sub.add_parser("rig", help="rig packages (rigs/NAME): check one, or start your own")
     rig_sub = rig.add_subparsers(dest="rig_command", required=True)
     check = rig_sub.add_parser("check", help="load the model, compile the PLC, check the I/O "
                                "map and the link symbols, run 1 s with the drives off")
-    check.add_argument("package", type=Path, help="the package's folder (holding rig.toml)")
+    check.add_argument("package", type=Path, help="the package's folder (holding rig.toml), "
+                       "or a shipped package's name")
     check.set_defaults(func=_cmd_rig)
     new = rig_sub.add_parser("new", help="copy a rig package (its model, PLC and I/O map too) "
                              "as the start of your own")
@@ -433,7 +464,16 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()  # here, so that a closed pipe is caught below, not at exit
+        return code
+    except BrokenPipeError:
+        # the reader went away (`rthmt ... | head`): end quietly, as a program killed by
+        # SIGPIPE does for the shell (128 + 13); stdout pointed at /dev/null so that the
+        # interpreter's own flush at exit does not raise again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except RthmtError as exc:
         print(f"rthmt: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return exc.exit_code  # 2 bad input, 7 a run failed (rthmt_mj.errors)

@@ -17,6 +17,7 @@ from .loop.link import LinkConfig
 from .rig.actuation import ActuationConfig
 from .rig.optical import TrackingConfig
 from .rig.params import DriveConfig, RigConfig
+from .shipped import SCENARIOS_DIR
 from .water.params import WaterConfig
 
 KINDS = ("decay", "friction_static", "friction_kinetic", "drive_sine", "drive_step", "rthmt",
@@ -372,12 +373,17 @@ def with_package(s: Scenario, source: str | None = None) -> Scenario:
 
 def _resolve_deck(table: dict, folder: Path) -> None:
     """A relative fem.deck made absolute against ``folder`` (the scenario file's folder, or
-    the working directory for --set)."""
+    the working directory for --set), or the shipped deck of that name (rthmt_mj.shipped)
+    where ``folder`` has none."""
     fem = table.get("fem")
     if isinstance(fem, dict) and isinstance(fem.get("deck"), str) and fem["deck"]:
         deck = Path(fem["deck"])
         if not deck.is_absolute():
-            fem["deck"] = str(folder / deck)
+            mine = folder / deck
+            # a scenario copied out of the package (`rthmt examples`) without its decks/
+            # still finds a shipped deck of the same relative name
+            shipped = SCENARIOS_DIR / deck
+            fem["deck"] = str(shipped if not mine.exists() and shipped.is_file() else mine)
 
 
 # Bounds on values that no field check covers: each keeps a run finite in time and memory or
@@ -559,8 +565,17 @@ def _check_values(s: Scenario, source: str) -> None:
         _range(m.duration_s, source, "map.duration_s", high=MAX_DURATION_S)
 
 
+# a decay holds the carriage this long before it pulls and releases it
+# (rthmt_mj/experiments/dry.py run_decay): a shorter run has no decay to measure
+DECAY_HOLD_S = 0.2
+
+
 def _check(s: Scenario, source: str) -> None:
     _check_values(s, source)
+    if s.kind == "decay" and s.duration_s < DECAY_HOLD_S + 10 * s.cycle_s:
+        raise ConfigError(f"a decay holds {DECAY_HOLD_S:g} s before its release: at least "
+                          f"{DECAY_HOLD_S + 10 * s.cycle_s:g} s, got {s.duration_s:g}",
+                          source, "duration_s")
     ratio = s.cycle_s / s.rig.physics_step_s
     if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
         raise ConfigError("the PLC cycle must be an integer multiple of rig.physics_step_s",

@@ -116,7 +116,7 @@ def run_twin(seconds: float, load: dict | None) -> dict:
             return late
 
     hybrid.Pacer = CountingPacer
-    scenario = load_scenario(ROOT / "scenarios" / "rthmt_regular.toml",
+    scenario = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml",
                              [f"duration_s={seconds}"])
     proc = None
     if load is not None:

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-DECKS = ROOT / "scenarios" / "decks"
+DECKS = ROOT / "rthmt_mj" / "scenarios" / "decks"
 TWO_LINE = DECKS / "asgard_b_2line.txt"
 SIXTEEN_LINE = DECKS / "asgard_b_16line.txt"
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = ROOT / "scenarios"
+SCENARIOS = ROOT / "rthmt_mj" / "scenarios"
 
 
 class Raw(str):
@@ -348,7 +348,7 @@ def harmless() -> list[tuple[str, str, bytes]]:
 
 # --- Structured Text (`rthmt plc run`) ---------------------------------------------------------
 
-ST = ROOT / "rthmt_mj" / "plc" / "st"
+ST = ROOT / "rthmt_mj" / "rigs" / "dry" / "plc"
 # the shipped program the mutants start from: a small self-contained one, so that a mutant
 # compiles in a fraction of a second (the whole rig's ten files take seconds)
 ST_BASES = {"TestRunSine.st": ("TestRunSine", {"BOOL": "bRun", "LREAL": "fSinePos",

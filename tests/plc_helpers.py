@@ -2,7 +2,7 @@ from pathlib import Path
 
 from rthmt_mj.plc.runtime import PLC
 
-ST_DIR = Path(__file__).resolve().parents[1] / "rthmt_mj" / "plc" / "st"
+ST_DIR = Path(__file__).resolve().parents[1] / "rthmt_mj" / "rigs" / "dry" / "plc"
 
 
 def plc_from(tmp_path: Path, body: str, decls: str = "", extra: str = "", name="t.st") -> PLC:

@@ -16,8 +16,8 @@ from rthmt_mj.rig.package import load_package, package_of, shipped
 from rthmt_mj.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
-SC = ROOT / "scenarios"
-FB = ROOT / "rthmt_mj" / "plc" / "st_actuation" / "FB_ForceLoop.st"
+SC = ROOT / "rthmt_mj" / "scenarios"
+FB = ROOT / "rthmt_mj" / "rigs" / "concepts" / "FB_ForceLoop.st"
 
 
 def scenario(name, package, *sets):

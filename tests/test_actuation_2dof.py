@@ -20,7 +20,7 @@ from rthmt_mj.rig.concepts import CableRig, ForceRig
 from rthmt_mj.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
-SC = ROOT / "scenarios"
+SC = ROOT / "rthmt_mj" / "scenarios"
 SHORT = ["reference.enabled=false", "rthmt.rampstep_cycles=200", "fem.elements_per_line=20",
          "duration_s=3.0", "rthmt.waves_s=0.6"]
 RIG = {"force": ForceRig, "cable": CableRig}
@@ -98,11 +98,13 @@ def test_a_concept_on_a_2dof_package_with_another_plc_names_the_key(tmp_path):
     (a lab's edit) is one ConfigError naming the scenario's key; so is an unknown concept."""
     from rthmt_mj.errors import ConfigError
 
-    src = (ROOT / "rigs" / "2dof" / "rig.toml").read_text()
-    io = (ROOT / "rthmt_mj" / "plc" / "st_2dof" / "rig_io.toml").read_text()
+    src = (ROOT / "rthmt_mj" / "rigs" / "2dof" / "rig.toml").read_text()
+    io = (ROOT / "rthmt_mj" / "rigs" / "2dof" / "plc" / "rig_io.toml").read_text()
     (tmp_path / "rig_io.toml").write_text(io.replace('"GVL.Ring4" = "ring_4"\n', ""))
-    text = src.replace('"../../', f'"{ROOT}/').replace(
-        f'io_map = "{ROOT}/rthmt_mj/plc/st_2dof/rig_io.toml"', 'io_map = "rig_io.toml"')
+    rig = ROOT / "rthmt_mj" / "rigs" / "2dof"
+    text = src.replace('model = "model/', f'model = "{rig}/model/').replace(
+        'sources = "plc"', f'sources = "{rig}/plc"').replace(
+        'io_map = "plc/rig_io.toml"', 'io_map = "rig_io.toml"')
     assert 'io_map = "rig_io.toml"' in text
     (tmp_path / "rig.toml").write_text(text)
     with pytest.raises(ConfigError, match=r"key 'rig.actuation': .*I/O map replaces the 2-DOF"):
@@ -121,5 +123,5 @@ def test_a_2dof_concept_package_passes_rig_check(tmp_path, concept):
 
     (tmp_path / "rig.toml").write_text(
         f'name = "2dof_{concept}"\ndescription = "the 2-DOF rig, {concept}"\n'
-        f'base = "{ROOT / "rigs" / "2dof"}"\nactuation = "{concept}"\n')
+        f'base = "{ROOT / "rthmt_mj" / "rigs" / "2dof"}"\nactuation = "{concept}"\n')
     assert check_package(tmp_path) == []

@@ -19,7 +19,7 @@ from rthmt_mj.loop.runs import probe_stable
 from rthmt_mj.rig.concepts import CableRig, ForceRig
 from rthmt_mj.scenario import load_scenario
 
-SC = Path(__file__).resolve().parents[1] / "scenarios"
+SC = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios"
 COMMON = ["reference.enabled=false", "rthmt.rampstep_cycles=200"]
 # per scenario: what makes it short and gives the FEM a force to follow early
 SHORT = {

@@ -14,8 +14,8 @@ import pytest
 from rthmt_mj.run import run_file
 
 ROOT = Path(__file__).resolve().parents[1]
-DECK = ROOT / "scenarios" / "decks" / "asgard_b_2line.txt"
-REGULAR = ROOT / "scenarios" / "rthmt_regular.toml"
+DECK = ROOT / "rthmt_mj" / "scenarios" / "decks" / "asgard_b_2line.txt"
+REGULAR = ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml"
 CLI = [sys.executable, "-m", "rthmt_mj.cli"]
 
 

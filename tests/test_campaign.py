@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [10.0, 15.0]', seeds=2, duration=3):
     path = tmp_path / "c.toml"
-    path.write_text(f'name = "t"\nscenario = "{ROOT / "scenarios" / "decay.toml"}"\n'
+    path.write_text(f'name = "t"\nscenario = "{ROOT / "rthmt_mj" / "scenarios" / "decay.toml"}"\n'
                     f'overrides = ["duration_s={duration}"]\nseeds = {seeds}\n'
                     'metrics = ["natural_period_s", "rest_position_m"]\n'
                     f'[grid]\n{grid}\n')
@@ -96,16 +96,16 @@ def test_bad_campaign_file_names_the_key(tmp_path):
 
 def test_shipped_campaigns_load():
     for name in ("stability_map", "irregular_seeds"):
-        campaign = load_campaign(ROOT / "scenarios" / "campaigns" / f"{name}.toml")
+        campaign = load_campaign(ROOT / "rthmt_mj" / "scenarios" / "campaigns" / f"{name}.toml")
         assert campaign.runs
-    assert len(load_campaign(ROOT / "scenarios" / "campaigns" / "stability_map.toml").runs) == 35
-    assert len(load_campaign(ROOT / "scenarios" / "campaigns" / "irregular_seeds.toml").runs) == 20
+    assert len(load_campaign(ROOT / "rthmt_mj" / "scenarios" / "campaigns" / "stability_map.toml").runs) == 35
+    assert len(load_campaign(ROOT / "rthmt_mj" / "scenarios" / "campaigns" / "irregular_seeds.toml").runs) == 20
 
 
 def test_random_without_count_is_an_error(tmp_path):
     """Issue 19 item 7: a [random] table without `count` ran nothing without a word."""
     path = tmp_path / "c.toml"
-    path.write_text(f'scenario = "{ROOT / "scenarios" / "decay.toml"}"\n[random]\n'
+    path.write_text(f'scenario = "{ROOT / "rthmt_mj" / "scenarios" / "decay.toml"}"\n[random]\n'
                     '"rig.friction_kinetic_n" = {uniform = [2.0, 4.0]}\n')
     with pytest.raises(ConfigError, match=r"key 'random.count': missing"):
         load_campaign(path)

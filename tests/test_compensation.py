@@ -1,5 +1,5 @@
 """Issue 17: the PLC's delay compensators, friction estimator and stability guard (ST
-function blocks in rthmt_mj/plc/st, docs/compensation.md), each tested against what it must
+function blocks in rthmt_mj/rigs/dry/plc, docs/compensation.md), each tested against what it must
 do and against the same loop without it."""
 import dataclasses
 import math
@@ -13,7 +13,7 @@ from rthmt_mj.rig.params import RigConfig
 from rthmt_mj.scenario import load_scenario
 from tests.plc_helpers import ST_DIR, plc_from
 
-SCENARIOS = ST_DIR.parents[2] / "scenarios"
+SCENARIOS = ST_DIR.parents[3] / "rthmt_mj" / "scenarios"
 DT = 0.001
 
 

@@ -133,7 +133,7 @@ def test_bad_input_is_one_line_naming_the_key(tmp_path, capsys, text, key):
 
 
 def test_a_missing_deck_is_one_line(capsys):
-    path = ROOT / "scenarios" / "rthmt_regular.toml"
+    path = ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml"
     assert main(["design", str(path), "--set", "fem.deck=no_such_deck.txt"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "fem.deck" in err and "not found" in err
@@ -141,7 +141,7 @@ def test_a_missing_deck_is_one_line(capsys):
 
 def test_cli_exit_code_8_on_a_failed_line_and_json(capsys):
     # a drive sine beyond the left drive's software limit (0.41 > 0.4 m, inside the switches)
-    path = ROOT / "scenarios" / "drive_sine.toml"
+    path = ROOT / "rthmt_mj" / "scenarios" / "drive_sine.toml"
     assert main(["design", str(path), "--set", "sine.amplitude_m=0.41", "--json"]) == 8
     import json
 

@@ -101,7 +101,7 @@ def test_critical_mass_is_the_stability_maps_model():
 
 def test_2dof_stability_lines_per_axis_with_its_yoke_and_its_share_of_the_sine():
     s = build(Scenario, {"kind": "rthmt_2dof", "duration_s": 20.0,
-                         "rig": {"package": str(ROOT / "rigs" / "2dof"), "friction_kinetic_n": 2.0},
+                         "rig": {"package": str(ROOT / "rthmt_mj" / "rigs" / "2dof"), "friction_kinetic_n": 2.0},
                          "rthmt": {"waves": "sine", "wave_heading_deg": 30.0},
                          "design": {"band_points": 8}})
     got = {ln["quantity"]: ln for ln in design_check(s, _mooring)["lines"]}
@@ -112,7 +112,7 @@ def test_2dof_stability_lines_per_axis_with_its_yoke_and_its_share_of_the_sine()
              "k_imag_n_per_m": list(K.imag),
              "k_wave_table": {"amplitude_full_m": list(stability.WAVE_AMPLITUDES_FULL_M),
                               "k_real_n_per_m": [kw.real] * 5, "k_imag_n_per_m": [kw.imag] * 5}}
-    yoke = 1.0  # models/rig_2dof.xml: each axis' yoke, 1 kg
+    yoke = 1.0  # rthmt_mj/rigs/2dof/model/rig_2dof.xml: each axis' yoke, 1 kg
     for axis, share in (("surge", math.cos(math.pi / 6)), ("sway", 0.5)):
         one = dataclasses.replace(
             s, rig=dataclasses.replace(s.rig, carriage_mass_kg=s.rig.carriage_mass_kg + yoke),

@@ -18,7 +18,7 @@ from rthmt_mj.errors import (EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT
                              outcome_exit_code)
 
 ROOT = Path(__file__).resolve().parents[1]
-SCEN = ROOT / "scenarios"
+SCEN = ROOT / "rthmt_mj" / "scenarios"
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
@@ -56,7 +56,7 @@ def test_failed_is_7_with_one_line_and_the_summary(tmp_path):
     out = tmp_path / "r"
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "run", str(SCEN / "decay.toml"),
                            "--out", str(out), "--no-report", "--set", "rig.physics_step_s=0.01",
-                           "--set", "cycle_s=0.01", "--set", "duration_s=0.2"],
+                           "--set", "cycle_s=0.01", "--set", "duration_s=0.5"],
                           capture_output=True, text=True, env=ENV, timeout=120)
     assert proc.returncode == EXIT_FAILED, proc.stderr
     lines = proc.stderr.strip().splitlines()
@@ -272,7 +272,7 @@ metrics = ["outcome"]
 [[case]]
 label = "fails"
 scenario = "{SCEN / 'decay.toml'}"
-overrides = ["rig.physics_step_s=0.01", "cycle_s=0.01", "duration_s=0.2"]
+overrides = ["rig.physics_step_s=0.01", "cycle_s=0.01", "duration_s=0.5"]
 [[case]]
 label = "completes"
 scenario = "{SCEN / 'drive_step.toml'}"

@@ -54,19 +54,11 @@ def test_kernel_matches_numpy_evaluator(current):
     assert np.abs(R_ref + F_ref[ms.free]).max() > 1e3
 
 
-def _blas_fuses_multiply_adds() -> bool:
-    """OpenBLAS on an FMA CPU (its kernels use fused multiply-adds, as band_factor does)."""
-    from threadpoolctl import threadpool_info
-
-    fma_archs = {"haswell", "skylakex", "zen", "cooperlake", "sapphirerapids"}
-    return any(i.get("internal_api") == "openblas" and
-               str(i.get("architecture", "")).lower() in fma_archs for i in threadpool_info())
-
-
-def test_band_lu_is_lapacks_bit_for_bit():
+def test_band_lu_is_lapacks_to_round_off():
     """The compiled banded LU and solve of the Newmark step (kernels.band_factor, band_solve)
-    give scipy's dgbtrf/dgbtrs results: bit for bit where OpenBLAS fuses multiply-adds (the
-    speed work of issue 22 must not change the FEM's numbers), to round-off elsewhere."""
+    give scipy's dgbtrf/dgbtrs results: the same pivots, the factors and the solution to
+    round-off. (Bit for bit held only for one OpenBLAS build's fused multiply-adds: not a
+    property of the FEM, and not one a suite on every release pyproject allows can test.)"""
     from scipy.linalg import lapack
 
     from rthmt_mj.fem.kernels import band_factor, band_solve
@@ -89,9 +81,9 @@ def test_band_lu_is_lapacks_bit_for_bit():
     x = rhs.copy()
     band_solve(lu, 5, 5, piv, x)
     assert np.array_equal(piv, piv_ref)
-    if _blas_fuses_multiply_adds():
-        assert np.array_equal(lu.view(np.int64), lu_ref.view(np.int64))
-        assert np.array_equal(x.view(np.int64), x_ref.view(np.int64))
+    # the factors: each entry to 1e-12 of the band's largest (a few ulp per elimination step
+    # over the band's 11 rows, far below the 1e-5 m Newton tolerance they serve)
+    np.testing.assert_allclose(lu, lu_ref, rtol=0.0, atol=1e-12 * np.abs(lu_ref).max())
     np.testing.assert_allclose(x, x_ref, rtol=1e-10, atol=1e-14 * np.abs(x_ref).max())
     assert np.abs(x).max() > 0  # a real solve, not zeros
     ab_singular = ab.copy(order="F")

@@ -34,7 +34,7 @@ def test_two_line_stiffness_matches_moordyn_at_every_period(amplitude):
     refs = _ref("asgard_b_2line")["moordyn"]
     if amplitude not in refs:
         pytest.skip(f"the reference has no A = {amplitude} m: run "
-                    "scenarios/decks/make_moordyn_references.py")
+                    "studies/decks/make_moordyn_references.py")
     ref = refs[amplitude]
     ours = dynamic_stiffness(TWO_LINE, ref["period_s"], float(amplitude))
     rel, dph = _compare(ours, ref["k_abs_N_per_m"], ref["phase_deg"])

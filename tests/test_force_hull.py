@@ -23,7 +23,7 @@ SHORT = ["qualification.motion_periods=1"]
 
 @functools.lru_cache(maxsize=None)
 def run(*extra: str):
-    s = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml",
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml",
                       ['rig.actuation="force"', *HULL, *SHORT, *extra])
     m, data = run_disturbance_rejection(s)
     d = _after_start(data)

@@ -26,7 +26,7 @@ TOL = 0.05
 
 def plant(floater: str, held: bool = True) -> fl.ForceLoopPlant:
     sets = ['rig.actuation="force"'] + (HULL if floater == "hull" else [])
-    return fl.plant_of(load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml", sets),
+    return fl.plant_of(load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml", sets),
                        held=held)
 
 
@@ -75,18 +75,18 @@ def test_a_wrong_model_misses_the_boundary(wrong, floaters):
 
 
 def test_the_hull_packages_gains_are_the_rules_and_the_dry_rig_keeps_its_calibration():
-    s = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml",
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml",
                       ['rig.actuation="force"'] + HULL)
     rule = fl.tuned_gains(fl.plant_of(s), 6.0, 0.0, 20.0)
     assert s.actuation.force_kp == 0.0
     assert s.actuation.force_ki_per_s == pytest.approx(rule, abs=0.05)  # written to 0.1
     assert fl.gain_margin_db(fl.plant_of(s), 0.0, s.actuation.force_ki_per_s) > 5.9
-    dry = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml",
+    dry = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml",
                         ['rig.actuation="force"'])
     assert dry.actuation.force_ki_per_s == 20.0
     assert fl.tuned_gains(fl.plant_of(dry), 6.0, 0.0, 20.0) == 20.0
     # a scenario's own key wins over the package's default
-    s20 = load_scenario(ROOT / "scenarios" / "disturbance_rejection.toml",
+    s20 = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml",
                         ['rig.actuation="force"'] + HULL + ["actuation.force_ki_per_s=20"])
     assert s20.actuation.force_ki_per_s == 20.0
 

@@ -16,7 +16,7 @@ from rthmt_mj.scaling import RIG
 from rthmt_mj.scenario import load_scenario
 from tests.fem_helpers import ROOT
 
-DECK = ROOT / "scenarios" / "decks" / "asgard_b_2line.txt"
+DECK = ROOT / "rthmt_mj" / "scenarios" / "decks" / "asgard_b_2line.txt"
 
 
 class _Symbol:
@@ -112,7 +112,7 @@ def test_mooring_drive_does_not_chatter_at_the_link_rate():
     # from the motor's rating: that band alone may take at most 1 % of its I2t in 60 s,
     # (F / 287 N)^2 (1 - exp(-60 s / 71 s)) <= 0.01, F <= 38 N. When written 15 N; with
     # "linear" 390 N.
-    s = load_scenario(ROOT / "scenarios" / "rthmt_regular.toml", ["duration_s=4"])
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml", ["duration_s=4"])
     run = HybridRun(s)
     d, a = run.rig.model.data, run.rig.model.act_left
     forces = []

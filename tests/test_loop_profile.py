@@ -7,7 +7,7 @@ from rthmt_mj.loop import profile
 from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.scenario import load_scenario
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "rthmt_regular.toml"
+SCENARIO = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios" / "rthmt_regular.toml"
 
 
 def test_profile_counts_each_part_and_keeps_the_run():

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-MODELS = sorted((Path(__file__).resolve().parents[1] / "models").glob("*.xml"))
+MODELS = sorted((Path(__file__).resolve().parents[1] / "rthmt_mj" / "rigs").glob("*/model/*.xml"))
 NAMED = [mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_GEOM,
          mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_TENDON, mujoco.mjtObj.mjOBJ_ACTUATOR,
          mujoco.mjtObj.mjOBJ_SENSOR, mujoco.mjtObj.mjOBJ_LIGHT, mujoco.mjtObj.mjOBJ_KEY]

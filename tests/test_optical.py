@@ -15,7 +15,7 @@ from rthmt_mj.rig.optical import OpticalTracker, TrackingConfig, euler_from_matr
     matrix_from_euler, uses_tracking
 from rthmt_mj.scenario import load_scenario
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[1] / "rthmt_mj" / "scenarios"
 CYCLE_S = 0.001
 EYE = np.eye(3)
 

@@ -246,7 +246,7 @@ def test_the_twin_streams_qtm_with_qtm_port(tmp_path):
     ads_port, qtm_port = free_port(), free_port()
     out = tmp_path / "twin"
     args = [sys.executable, "-m", "rthmt_mj.cli", "twin",
-            str(root / "scenarios" / "rthmt_in_water.toml"), "--out", str(out), "--no-report",
+            str(root / "rthmt_mj" / "scenarios" / "rthmt_in_water.toml"), "--out", str(out), "--no-report",
             "--ads-port", str(ads_port), "--qtm-port", str(qtm_port)]
     for item in ("duration_s=8", "reference.enabled=false", "rthmt.watchdog_cycles=200",
                  "tracking.frame_rate_hz=100.0"):

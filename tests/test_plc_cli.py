@@ -4,7 +4,7 @@ import sys
 
 from tests.plc_helpers import ST_DIR
 
-ROOT = ST_DIR.parents[2]
+ROOT = ST_DIR.parents[3]
 
 
 def _run(*args):

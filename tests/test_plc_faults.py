@@ -174,6 +174,6 @@ def test_a_fault_in_the_hybrid_loop_ends_the_run_as_a_failure_with_its_recording
     monkeypatch.setattr(stdlib, "expt", expt)
     result, data, _ = hybrid({"duration_s": 3.0})
     assert result.outcome == "failed"
-    assert re.search(r"^PLC stopped: .*/plc/st/\w+\.st:\d+: ", result.trip_cause)
+    assert re.search(r"^PLC stopped: .*/rigs/dry/plc/\w+\.st:\d+: ", result.trip_cause)
     assert "injected" in result.trip_cause
     assert len(result.rows) > 900 and data["trip"][-1]

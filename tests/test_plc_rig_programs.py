@@ -199,12 +199,12 @@ def _code(path):
     return re.sub(r"//[^\n]*", " ", text)
 
 
-@pytest.mark.parametrize("folder", ["st", "st_2dof"])
+@pytest.mark.parametrize("folder", ["dry", "2dof"])
 def test_rig_st_is_twincat_clean_no_foreign_local_writes_and_qualified_globals(folder):
     """TwinCAT refuses writes to another program's locals, and under
     {attribute 'qualified_only'} every global must be written GVL.x (issue 15 item 1)."""
     import re
-    st_dir = ST_DIR.parent / folder
+    st_dir = ST_DIR.parents[1] / folder / "plc"
     gvl = _code(st_dir / "GVL.st")
     assert "{attribute 'qualified_only'}" in (st_dir / "GVL.st").read_text()
     decl = gvl[gvl.index("VAR_GLOBAL") + len("VAR_GLOBAL"):gvl.index("END_VAR")]

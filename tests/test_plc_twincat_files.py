@@ -11,11 +11,11 @@ from rthmt_mj.plc.iomap import load_iomap
 from rthmt_mj.plc.runtime import PLC
 from rthmt_mj.plc.twincat_xml import export_project
 
-PLC_DIR = Path(__file__).resolve().parents[1] / "rthmt_mj" / "plc"
-RIGS = {"1dof": PLC_DIR / "st", "2dof": PLC_DIR / "st_2dof"}
+RIGS_DIR = Path(__file__).resolve().parents[1] / "rthmt_mj" / "rigs"
+RIGS = {"1dof": RIGS_DIR / "dry" / "plc", "2dof": RIGS_DIR / "2dof" / "plc"}
 SWITCHES = {"1dof": ("GVL.startRHTMT", "GVL.runRHTMT", "EnvironmentalForcing.TurnOnWaves"),
             "2dof": ("GVL.bDrivesOn", "GVL.startRTHMT", "GVL.runRTHMT")}
-# the actuation concepts' programs on each rig's PLC (rthmt_mj/plc/st_actuation/*.toml):
+# the actuation concepts' programs on each rig's PLC (rthmt_mj/rigs/concepts/*.toml):
 # (rig, concept data file); fewer scans than the rigs' own (the suite's time)
 CONCEPTS = {"1dof_force": ("1dof", "force"), "1dof_cable": ("1dof", "cable"),
             "2dof_force": ("2dof", "force_2dof"), "2dof_cable": ("2dof", "cable_2dof")}
@@ -60,7 +60,7 @@ def _concept(name):
     import tomllib
 
     rig, data = CONCEPTS[name]
-    folder = PLC_DIR / "st_actuation"
+    folder = RIGS_DIR / "concepts"
     t = tomllib.loads((folder / f"{data}.toml").read_text())
     files = sorted([*RIGS[rig].glob("*.st"), *(folder / f for f in t["sources"])],
                    key=lambda p: p.name)  # one folder's order, as the exported project's

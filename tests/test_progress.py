@@ -29,7 +29,7 @@ def test_progress_line_counts_and_estimates():
 
 def _campaign(tmp_path):
     spec = tmp_path / "c.toml"
-    spec.write_text(f'name = "t"\nscenario = "{ROOT / "scenarios" / "decay.toml"}"\n'
+    spec.write_text(f'name = "t"\nscenario = "{ROOT / "rthmt_mj" / "scenarios" / "decay.toml"}"\n'
                     'overrides = ["duration_s=0.5"]\nseeds = 1\nmetrics = ["outcome"]\n'
                     '[grid]\n"rig.carriage_mass_kg" = [10.0, 15.0]\n')
     return spec
@@ -63,7 +63,7 @@ def test_sweep_shows_progress_on_a_terminal_only(tmp_path):
 
 def test_fem_bench_is_quiet_off_a_terminal():
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "fem", "bench",
-                           str(ROOT / "scenarios" / "decks" / "asgard_b_2line.txt"),
+                           str(ROOT / "rthmt_mj" / "scenarios" / "decks" / "asgard_b_2line.txt"),
                            "--duration", "4", "--json"], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == "" and proc.stdout.lstrip().startswith("{")

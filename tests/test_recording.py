@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_sigkill_keeps_the_data_up_to_the_last_second(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.cli", "run",
-                             str(ROOT / "scenarios" / "decay.toml"), "--out", str(out),
+                             str(ROOT / "rthmt_mj" / "scenarios" / "decay.toml"), "--out", str(out),
                              "--set", "duration_s=600", "--no-report"], cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     parts = out / "timeseries"

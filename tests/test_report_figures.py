@@ -25,7 +25,7 @@ def tripped_run(tmp_path_factory):
     """2 kg with the short start ramp: runs away and trips on the mooring drive's limit (at
     5.3 s since the link's sub-step path is smooth; 3.3 s with "linear")."""
     out = tmp_path_factory.mktemp("report") / "run"
-    run_file(ROOT / "scenarios" / "instability.toml",
+    run_file(ROOT / "rthmt_mj" / "scenarios" / "instability.toml",
              ["duration_s=8", "rthmt.rampstep_cycles=1000", "reference.enabled=false"],
              out_dir=out)
     return out
@@ -149,7 +149,7 @@ def test_results_table_has_a_line_per_run():
 
 def test_sweep_prints_the_table_and_every_run_has_its_report(tmp_path):
     spec = tmp_path / "c.toml"
-    spec.write_text(f'name = "t"\nscenario = "{ROOT / "scenarios" / "decay.toml"}"\n'
+    spec.write_text(f'name = "t"\nscenario = "{ROOT / "rthmt_mj" / "scenarios" / "decay.toml"}"\n'
                     'overrides = ["duration_s=1"]\nseeds = 1\n'
                     'metrics = ["natural_period_s", "outcome"]\n'
                     '[grid]\n"rig.carriage_mass_kg" = [10.0, 15.0]\n')

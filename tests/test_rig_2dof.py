@@ -1,4 +1,4 @@
-"""The 2-DOF rig (rigs/2dof: models/rig_2dof.xml, rthmt_mj/plc/st_2dof) in the one loop
+"""The 2-DOF rig (rigs/2dof: rthmt_mj/rigs/2dof/model/rig_2dof.xml, rthmt_mj/rigs/2dof/plc) in the one loop
 (rthmt_mj/loop/hybrid.py, N = 2) and its criteria per DOF (rthmt_mj/loop/dof_metrics.py)."""
 import math
 

@@ -36,11 +36,11 @@ def test_the_shipped_packages_load_and_pass_rig_check():
 
 
 def test_scenarios_name_a_package_or_the_old_model(tmp_path):
-    s = load_scenario(ROOT / "scenarios" / "rthmt_in_water.toml")
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "rthmt_in_water.toml")
     assert Path(s.rig.package) == RIGS_DIR / "hull" and s.rig.model == "hull_in_water.xml"
-    s = load_scenario(ROOT / "scenarios" / "decay.toml")
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "decay.toml")
     assert Path(s.rig.package) == RIGS_DIR / "dry"
-    s = load_scenario(ROOT / "scenarios" / "rthmt_regular.toml", ['rig.package="2dof"'])
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml", ['rig.package="2dof"'])
     assert s.kind == "rthmt_2dof"  # the one kind rthmt, on the 2-DOF package
     # a path against the scenario file's folder
     new_package("mine", "dry", cwd=tmp_path)

@@ -169,7 +169,7 @@ def test_pullout_matches_the_static_restoring_curve(tmp_path):
     from rthmt_mj.scenario import load_scenario
     from tests.fem_helpers import ROOT
 
-    s = load_scenario(ROOT / "scenarios" / "pullout.toml",
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "pullout.toml",
                       ["pullout.max_offset_m=0.25", "duration_s=72"])
     m = run_pullout(s, RunDir(tmp_path / "run"))
     assert m["outcome"] == "completed"

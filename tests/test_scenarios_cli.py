@@ -16,12 +16,12 @@ DRY = ["decay", "friction_static", "friction_kinetic", "drive_sine", "drive_step
 
 @pytest.mark.parametrize("name", DRY)
 def test_scenario_files_load(name):
-    scenario = load_scenario(ROOT / "scenarios" / f"{name}.toml")
+    scenario = load_scenario(ROOT / "rthmt_mj" / "scenarios" / f"{name}.toml")
     assert scenario.kind == name
 
 
 def test_overrides_reach_the_parameters():
-    s = load_scenario(ROOT / "scenarios" / "decay.toml", [
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "decay.toml", [
         "rig.carriage_mass_kg=5", "rig.spring_stiffness_n_per_m=80", "rig.friction_static_n=2",
         "rig.friction_kinetic_n=2.5", "decay.release_offset_m=0.2", "duration_s=3",
         "drive.tuning=rthmt"])
@@ -32,7 +32,7 @@ def test_overrides_reach_the_parameters():
 
 def test_run_writes_summary_timeseries_and_report(tmp_path):
     out = tmp_path / "run"
-    code = main(["run", str(ROOT / "scenarios" / "drive_step.toml"), "--out", str(out),
+    code = main(["run", str(ROOT / "rthmt_mj" / "scenarios" / "drive_step.toml"), "--out", str(out),
                  "--set", "duration_s=0.8"])
     assert code == 0
     summary = json.loads((out / "summary.json").read_text())

@@ -16,7 +16,7 @@ from rthmt_mj.record.summary import round_sig
 from rthmt_mj.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parents[1]
-ST = sorted(str(p) for p in (ROOT / "rthmt_mj" / "plc" / "st").glob("*.st"))
+ST = sorted(str(p) for p in (ROOT / "rthmt_mj" / "rigs" / "dry" / "plc").glob("*.st"))
 BIT_M = 1e-7  # drive.position_bit_m [C.2-C.6]
 
 
@@ -28,7 +28,7 @@ def cli(*args):
 @pytest.fixture(scope="module")
 def watched_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("watch") / "run"
-    proc = cli("run", ROOT / "scenarios" / "rthmt_regular.toml", "--set", "duration_s=3",
+    proc = cli("run", ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml", "--set", "duration_s=3",
                "--set", "reference.enabled=false", "--no-report", "--out", out,
                "--watch", "GVL.motorpos2", "--watch", "GVL.bTrip", "--watch", "MAIN.PlcTime")
     assert proc.returncode == 0, proc.stderr
@@ -59,7 +59,7 @@ def test_the_report_has_a_panel_per_watched_symbol(watched_run):
 
 
 def test_an_unknown_watched_symbol_is_a_one_line_error_before_anything_is_written(tmp_path):
-    proc = cli("run", ROOT / "scenarios" / "rthmt_regular.toml", "--out", tmp_path / "r",
+    proc = cli("run", ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml", "--out", tmp_path / "r",
                "--watch", "GVL.nope")
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [
@@ -152,7 +152,7 @@ def test_summary_has_the_sections_of_its_kind_metrics_once_and_rounded(watched_r
         assert value == round_sig(value, 4), value
     assert s["software_limits_m"]["mooring_drive_left_m"] == [-0.4, 0.4]
     out = tmp_path / "decay"
-    assert cli("run", ROOT / "scenarios" / "decay.toml", "--set", "duration_s=1", "--no-report",
+    assert cli("run", ROOT / "rthmt_mj" / "scenarios" / "decay.toml", "--set", "duration_s=1", "--no-report",
                "--out", out).returncode == 0
     d = json.loads((out / "summary.json").read_text())
     assert {k for k, v in d["scenario"].items() if isinstance(v, dict)} == {"rig", "drive",

@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def rthmt_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("view") / "run"
-    run_file(ROOT / "scenarios" / "rthmt_regular.toml", ["duration_s=6"], out_dir=out,
+    run_file(ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml", ["duration_s=6"], out_dir=out,
              viewer=Viewer(save=True))
     return out
 
@@ -55,7 +55,7 @@ def test_recording_has_the_rig_the_lines_and_the_series(rthmt_run):
 
 def test_a_trip_is_an_event(tmp_path):
     out = tmp_path / "run"
-    run_file(ROOT / "scenarios" / "instability.toml", ["duration_s=8", "reference.enabled=false"],
+    run_file(ROOT / "rthmt_mj" / "scenarios" / "instability.toml", ["duration_s=8", "reference.enabled=false"],
              out_dir=out, viewer=Viewer(save=True), report=False)
     assert _counts(out / "recording.rrd")["/events/trip"] == 1
 
@@ -107,7 +107,7 @@ def test_view_without_a_recording_is_a_clear_error(tmp_path):
 
 def test_progress_stays_quiet_off_a_terminal(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "rthmt_mj.cli", "run",
-                           str(ROOT / "scenarios" / "rthmt_regular.toml"), "--set", "duration_s=2",
+                           str(ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml"), "--set", "duration_s=2",
                            "--set", "reference.enabled=false", "--no-report", "--out",
                            str(tmp_path / "r")], capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr

@@ -1,4 +1,4 @@
-"""The hull in water (models/hull_in_water.xml, rthmt_mj.water): hydrostatics, heave period,
+"""The hull in water (rthmt_mj/rigs/hull/model/hull_in_water.xml, rthmt_mj.water): hydrostatics, heave period,
 light damping in water against the dry rig, and an RTHMT run in waves."""
 import math
 
@@ -29,7 +29,7 @@ def hull_bench(*overrides):
 
 def xml_geometry():
     """Waterplane area and pontoon volume straight from the MJCF, not through rthmt_mj."""
-    m = mujoco.MjModel.from_xml_path(str(ROOT / "models" / "hull_in_water.xml"))
+    m = mujoco.MjModel.from_xml_path(str(ROOT / "rthmt_mj" / "rigs" / "hull" / "model" / "hull_in_water.xml"))
     awp = v_pontoon = keel = 0.0
     for g in range(m.ngeom):
         name = m.geom(g).name

@@ -30,7 +30,7 @@ def warm(item: str) -> None:
         from rthmt_mj.loop.hybrid import HybridRun
         from rthmt_mj.scenario import load_scenario
 
-        s = load_scenario(ROOT / "scenarios" / f"{name}.toml",
+        s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / f"{name}.toml",
                           ["duration_s=0.05", "reference.enabled=false"])
         HybridRun(s).run()
     else:  # the package's PLC, as the loop and rig check load it

@@ -19,8 +19,9 @@ from pathlib import Path
 from ..loop import stability
 from ..run import run_file
 from ..scenario import load_scenario
+from ..shipped import SCENARIOS_DIR
 
-SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+SCENARIOS = SCENARIOS_DIR
 CASES = {"in waves": "rthmt_in_water.toml", "RTHMT decay": "rthmt_decay_in_water.toml"}
 
 

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..loop import criteria
 from . import metrics
+from ..scenario import DECAY_HOLD_S
 from .harness import CHANNELS, Bench
 
 
@@ -27,13 +28,13 @@ def run_decay(bench: Bench, read) -> dict:
     s = bench.scenario
     rig = bench.rig
     bench.set_targets(0.0, 0.0)  # drives hold where they were zeroed
-    bench.run_for(0.2)
+    bench.run_for(DECAY_HOLD_S)
     offset = s.decay.release_offset_m + bench.rng.normal(0.0, s.decay.release_scatter_m)
     release_at = rig.model.carriage_position_m() + offset
     rig.place_carriage(release_at)
     rig.check_springs_at_start()
     t_release = rig.time_s
-    bench.run_for(s.duration_s - 0.2)
+    bench.run_for(s.duration_s - DECAY_HOLD_S)
     data = _series(bench, read)
     result = metrics.decay_metrics(data["t_s"], data["surge_m"], t_release,
                                    s.decay.rest_velocity_m_per_s, s.cycle_s)

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RthmtError
+from ..shipped import deck_file
 
 
 def parse_offsets(text: str) -> list[float]:
@@ -262,7 +263,8 @@ def register(sub) -> None:
     fsub = fem.add_subparsers(dest="fem_command", required=True)
 
     def common(p):
-        p.add_argument("deck", type=Path)
+        p.add_argument("deck", type=deck_file, help="a MoorDyn deck file, or a shipped deck by "
+                       "name (asgard_b_2line, asgard_b_16line)")
         p.add_argument("--json", action="store_true", help="print JSON")
         p.add_argument("--elements-per-line", type=int, default=None,
                        help="mesh: elements per mooring line, shared by length")

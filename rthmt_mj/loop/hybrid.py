@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..fem.system import MooringSystem, translate
 from ..pacing import Pacer
+from ..shipped import SCENARIOS_DIR
 from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.optical import uses_tracking
 from ..rig.concepts import make_rig
@@ -41,7 +42,6 @@ from .tracking import TrackingInLoop
 
 __all__ = ["CHANNELS", "HybridResult", "HybridRun", "deck_path", "fem_system", "mooring_state"]
 
-SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def deck_path(scenario: Scenario) -> Path:

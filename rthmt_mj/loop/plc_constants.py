@@ -26,7 +26,7 @@ class PlcConstant:
 
 
 def rig_constants_1dof(s) -> list[PlcConstant]:
-    """The dry rig's programs (rigs/dry [[constants]]: rthmt_mj/plc/st)."""
+    """The dry rig's programs (rigs/dry [[constants]]: rthmt_mj/rigs/dry/plc)."""
     return package_constants(load_package(shipped("dry")), s)
 
 

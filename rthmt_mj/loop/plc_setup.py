@@ -48,7 +48,7 @@ def package_iomap(package):
 
 
 def rig_plc(cycle_s: float = 0.001, sources: str = "") -> PLC:
-    """The thesis' dry rig's PLC (rigs/dry: rthmt_mj/plc/st and its rig_io.toml)."""
+    """The thesis' dry rig's PLC (rigs/dry: rthmt_mj/rigs/dry/plc and its rig_io.toml)."""
     return package_plc(load_package(shipped("dry")), cycle_s, sources)
 
 

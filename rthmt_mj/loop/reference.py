@@ -4,7 +4,7 @@ floater and the FEM in one loop, model scale, stepped at the PLC cycle with the 
 ``fem_step_s`` (its force interpolated linearly over the step, MoorDyn's coupling).
 
 One floater per coupled degree of freedom (rthmt_mj.loop.hybrid runs N): the carriage as
-a point mass along each (with the mass that moves along it), or the hull of models/hull_in_water.xml in its
+a point mass along each (with the mass that moves along it), or the hull of rthmt_mj/rigs/hull/model/hull_in_water.xml in its
 basin (MuJoCo, the same water and waves) with the springs taken off and the force put where
 the springs put it: at the deck hooks.
 """

@@ -124,7 +124,7 @@ def one_dof_row(run):
 
 def one_dof_scene(rig):
     """``scene()``: the three wagons' positions (mooring drive, carriage, environmental
-    drive; models/rig.xml's bodies from their home) and the two spring tensions, for the
+    drive; rthmt_mj/rigs/dry/model/rig.xml's bodies from their home) and the two spring tensions, for the
     observer's 3D scene of the 1-DOF rigs."""
     mdl = rig.model
     qpos = mdl.data.qpos

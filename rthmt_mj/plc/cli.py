@@ -138,7 +138,17 @@ def _run(args) -> int:
 def _export(args) -> int:
     from .twincat_xml import export_project
 
-    written = export_project(args.files, args.to, name=args.name)
+    files = list(args.files)
+    if args.rig is not None:  # a rig package's ST (and its concept's programs), by name or folder
+        from pathlib import Path
+
+        from ..rig.package import find_package, load_package
+
+        pkg = load_package(find_package(args.rig, Path.cwd(), "--rig", key="--rig"))
+        files += [pkg.plc_sources, *pkg.extra_sources]
+    if not files:
+        raise RthmtError("plc export: name the ST sources (files or folders) or --rig PACKAGE")
+    written = export_project(files, args.to, name=args.name)
     for path in written:
         print(path)
     return 0
@@ -164,7 +174,11 @@ def register(sub) -> None:
     p.set_defaults(func=_run)
     e = psub.add_parser("export", help="write ST sources as a TwinCAT 3 PLC project "
                         "(.TcPOU, .TcGVL, .TcDUT and a .plcproj)")
-    e.add_argument("files", nargs="+", type=Path)
+    e.add_argument("files", nargs="*", type=Path,
+                   help=".st files or folders (or --rig instead)")
+    e.add_argument("--rig", default=None, metavar="PACKAGE",
+                   help="export a rig package's PLC: a shipped name (dry, 2dof, force...) or "
+                        "a package folder")
     e.add_argument("--to", type=Path, required=True, help="folder to write the project into")
     e.add_argument("--name", default="RigPLC", help="the PLC project's name")
     e.set_defaults(func=_export)

@@ -4,7 +4,7 @@
   sends a force set point; the drive's current loop imposes it on the forcer, limited by the
   peak force and the I2t model as in position mode. The forcer is joined to the floater by a
   stiff load link with a load cell (instead of the 60.9 N/m spring); the ST closes a force loop
-  on that load cell (rthmt_mj/plc/st_actuation/FB_ForceLoop.st). This is the thesis' first wish
+  on that load cell (rthmt_mj/rigs/concepts/FB_ForceLoop.st). This is the thesis' first wish
   for further work (ch. 10: force control instead of position control through a spring).
 * ``cable``: an opposing pair of winches (motor + drum, drum radius, torque limit, each with its
   own velocity servo loop) paying out cables to the floater (rthmt_mj/rig/cable_model.py), a load cell

@@ -2,7 +2,7 @@
 ``"cable"`` on any 1-DOF package with the thesis' PLC and I/O map (rigs/dry, rigs/hull, a
 lab's copy), or on a package with the 2-DOF rig's PLC and I/O map (rigs/2dof, rthmt_mj/plc/
 st_2dof), so that every scenario runs with every concept without a second copy of the
-package. What a concept adds is data beside its ST (rthmt_mj/plc/st_actuation/force.toml,
+package. What a concept adds is data beside its ST (rthmt_mj/rigs/concepts/force.toml,
 cable.toml for the thesis' PLC; force_2dof.toml, cable_2dof.toml for st_2dof's): its programs
 and tasks, its I/O map, each mooring drive's new keys (force) or the drives that replace it
 (cable: a winch pair per axis, whose MJCF rthmt_mj/rig/cable_model.py puts in place of the
@@ -17,11 +17,12 @@ import dataclasses
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
-from .package import ROOT, RigPackage, _constant, _drive
+from ..shipped import CONCEPTS_DIR as CONCEPT_DIR
+from ..shipped import RIGS_DIR
+from .package import RigPackage, _constant, _drive
 
-CONCEPT_DIR = ROOT / "rthmt_mj" / "plc" / "st_actuation"
-THESIS_IO = (ROOT / "rthmt_mj" / "plc" / "st" / "rig_io.toml").resolve()
-PLC_2DOF = (ROOT / "rthmt_mj" / "plc" / "st_2dof").resolve()
+THESIS_IO = (RIGS_DIR / "dry" / "plc" / "rig_io.toml").resolve()
+PLC_2DOF = (RIGS_DIR / "2dof" / "plc").resolve()
 IO_2DOF = PLC_2DOF / "rig_io.toml"
 CONCEPTS = ("force", "cable")
 

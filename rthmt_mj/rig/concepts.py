@@ -25,7 +25,7 @@ def _loadcell(act: ActuationConfig, cycle_s: float) -> ForceRing:
 class ForceRig(Rig):
     """The mooring drives (the package's drives of model "force", one per coupled axis) in
     torque mode, each joined to the carriage by a stiff load link: its tendon (``spring_left``
-    of models/rig.xml) given the link's stiffness and damping, its ring a fast load cell."""
+    of rthmt_mj/rigs/dry/model/rig.xml) given the link's stiffness and damping, its ring a fast load cell."""
 
     def __init__(self, rig, drive, act: ActuationConfig, cycle_s: float = 0.001, **kw):
         super().__init__(rig, drive, cycle_s, **kw)

@@ -4,7 +4,7 @@ The cascade is position P (Kv) -> velocity PI (Kp, Ti) -> current loop. The curr
 the AX5000 closes at 16 kHz (bandwidth above 1 kHz), far above the 0.5 ms physics step; it is
 modelled by what it imposes on the rig: the force constant, the peak current (1400 N) and the
 motor's I2t thermal limit (287 N continuous). The velocity loop's proportional part and the
-position loop act inside MuJoCo (see models/rig.xml) so that they integrate implicitly.
+position loop act inside MuJoCo (see rthmt_mj/rigs/dry/model/rig.xml) so that they integrate implicitly.
 
 Control word bits [C.2-C.4]: 15 drive on, 14 enable, 13 reset/halt (1 = run, 0 = halt).
 Status word bits: 3 = drive follows the target position [C.3]; 1 = torque on, 12 = fault

@@ -1,4 +1,4 @@
-"""The MuJoCo model of the rig: load ``models/rig.xml``, apply a RigConfig, named accessors.
+"""The MuJoCo model of the rig: load ``rthmt_mj/rigs/dry/model/rig.xml``, apply a RigConfig, named accessors.
 
 Lookups go by MJCF name, never by raw index, in the manner of dm_control's Physics.
 """
@@ -9,11 +9,11 @@ from pathlib import Path
 import mujoco
 
 from ..errors import RthmtError
+from ..shipped import RIGS_DIR
 from .package import package_of
 from .params import RigConfig
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
-RIG_XML = MODELS_DIR / "rig.xml"
+RIG_XML = RIGS_DIR / "dry" / "model" / "rig.xml"
 
 
 class PhysicsWarning(RthmtError):

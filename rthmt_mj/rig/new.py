@@ -30,6 +30,21 @@ def _mjcf_files(xml: Path, root: Path, seen: set) -> None:
         _mjcf_files((xml.parent / name).resolve(), root, seen)
 
 
+def _repoint(copy: Path, src_dir: Path, dest_dir: Path, outside: dict, model_dir: Path) -> None:
+    """The ``file=`` references of the MJCF ``copy`` (copied from ``src_dir``) that name a
+    file moved into model/common (``outside``) made to name it there."""
+    import os
+
+    def new(m):
+        target = (src_dir / m.group(1)).resolve()
+        if target not in outside:
+            return m.group(0)
+        rel = os.path.relpath(model_dir / outside[target], dest_dir)
+        return m.group(0).replace(m.group(1), Path(rel).as_posix())
+
+    copy.write_text(FILE_ATTR.sub(new, copy.read_text(encoding="utf-8")), encoding="utf-8")
+
+
 def _set(text: str, key: str, value: str, src: str) -> str:
     """``key = "..."`` (or ``key = [...]``, a list of paths) in rig.toml set to ``value``
     (the first such line, at its indent)."""
@@ -52,19 +67,25 @@ def new_package(name: str, source: str, cwd: Path | None = None) -> Path:
     files: set = set()
     _mjcf_files(pkg.model, pkg.model.parent, files)
     model_root = pkg.model.parent
-    for f in files:  # includes above the model's folder would leave the copy
-        if model_root not in f.parents:
-            raise InputError(f"the model includes {f}, outside its folder {model_root}: copy "
-                             "the package by hand", pkg.source, "model")
+    # a file the model names from outside its folder (the shipped rigs' shared
+    # rigs/common/rig_defaults.xml) is copied into model/common/ and the copy's reference to
+    # it rewritten, so that the new package is a folder of its own
+    outside = {f: Path("common") / f.name for f in files if model_root not in f.parents}
+    if len(set(outside.values())) < len(outside):
+        raise InputError("the model includes two files of one name from outside its folder: "
+                         "copy the package by hand", pkg.source, "model")
     tmp = folder.with_name(folder.name + ".partial")
     if tmp.exists():
         shutil.rmtree(tmp)
     try:
         (tmp / "model").mkdir(parents=True)
         for f in sorted(files):
-            dest = tmp / "model" / f.relative_to(model_root)
+            rel = outside.get(f) or f.relative_to(model_root)
+            dest = tmp / "model" / rel
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(f, dest)
+            if outside and f.suffix.lower() == ".xml":
+                _repoint(dest, f.parent, dest.parent, outside, tmp / "model")
         sources = pkg.plc_sources
         if sources.is_dir():
             shutil.copytree(sources, tmp / "plc", ignore=shutil.ignore_patterns("__pycache__"))
@@ -104,7 +125,7 @@ def new_package(name: str, source: str, cwd: Path | None = None) -> Path:
 def _new_based(folder: Path, found: Path, pkg, source: str) -> Path:
     """A package made of a base and a concept (rigs/force, rigs/cable): its own copy of the
     base in NAME/base (made as above), and NAME/rig.toml putting the same concept on it (the
-    concept's ST and data stay rthmt_mj/plc/st_actuation's: rthmt_mj/rig/concept_package.py)."""
+    concept's ST and data stay rthmt_mj/rigs/concepts's: rthmt_mj/rig/concept_package.py)."""
     t = read_toml(found / "rig.toml", what="rig package file")
     tmp = folder.with_name(folder.name + ".partial")
     if tmp.exists():

@@ -66,7 +66,7 @@ class TrackingConfig:
                                              doc="[assumption] residual (mm) per mm of offset")
     residual_mm: float = field(0.3, check=non_negative,
                                doc="[assumption] residual of a good frame")
-    # FB_PoseFilter (rthmt_mj/plc/st/FB_PoseFilter.st), written into the PLC at start-up
+    # FB_PoseFilter (rthmt_mj/rigs/dry/plc/FB_PoseFilter.st), written into the PLC at start-up
     filter: bool = field(True, doc="outlier gate and low-pass on (off: raw frames, held)")
     filter_cutoff_hz: float = field(5.0, check=positive,
                                     doc="[assumption] first-order low-pass, above the wave "

@@ -42,9 +42,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
+from ..shipped import RIGS_DIR
 
-ROOT = Path(__file__).resolve().parents[2]
-RIGS_DIR = ROOT / "rigs"
 # the old rig.model values and the shipped package each stands for
 LEGACY_MODELS = {"rig.xml": "dry", "hull_in_water.xml": "hull"}
 AXES = ("x", "y", "z")

@@ -45,7 +45,7 @@ class SpringRangeError(Exception):
 
 
 def drive_to_actuator(drive: Drive, a: int, dt: float, act, ctrl, gain, bias, forcerange) -> None:
-    """One cycle of a drive into its MuJoCo actuator ``a`` (models/rig.xml: the reference
+    """One cycle of a drive into its MuJoCo actuator ``a`` (rthmt_mj/rigs/dry/model/rig.xml: the reference
     position as the actuator state, its rate as ctrl, the loop gains as gain and bias)."""
     limit = drive.force_limit_n
     forcerange[a, 0] = -limit

@@ -1,6 +1,6 @@
 """The hull's members as the MJCF draws them: vertical cylinders ``column_*`` and boxes
 ``pontoon_*`` of the body ``hull``. rthmt_mj.water.hydro computes the loads on them, so the
-geometry has one source, models/hull_in_water.xml.
+geometry has one source, rthmt_mj/rigs/hull/model/hull_in_water.xml.
 """
 from __future__ import annotations
 

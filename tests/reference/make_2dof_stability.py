@@ -26,7 +26,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
-SCENARIO = ROOT / "scenarios" / "rthmt_2dof.toml"
+SCENARIO = ROOT / "rthmt_mj" / "scenarios" / "rthmt_2dof.toml"
 MASSES_KG = (40.0, 45.0, 50.0, 55.0, 60.0, 70.0, 80.0, 90.0)
 DURATION_S = 20.0
 
@@ -44,7 +44,7 @@ def _probes(masses, duration_s: float) -> list[dict]:
 def _write(**entries) -> None:
     f = HERE / "twin_2dof_growth.json"
     data = json.loads(f.read_text()) if f.exists() else {}
-    data.update({"scenario": "scenarios/rthmt_2dof.toml", **entries})
+    data.update({"scenario": "rthmt_mj/scenarios/rthmt_2dof.toml", **entries})
     f.write_text(json.dumps(data, indent=1) + "\n")
 
 
@@ -72,7 +72,7 @@ def model() -> None:
     K = {f"{i}{j}": [[z.real, z.imag] for z in fems["xy".index(j)].cross_dynamic(freqs, amp, i)]
          for i in "xy" for j in "xy"}
     (HERE / "k_2dof_matrix.json").write_text(json.dumps(
-        {"scenario": "scenarios/rthmt_2dof.toml", "band_points": 24, "amplitude_full_m": amp,
+        {"scenario": "rthmt_mj/scenarios/rthmt_2dof.toml", "band_points": 24, "amplitude_full_m": amp,
          "fem_start_offset_m": list(fems[0].offset or (0.0, 0.0)),
          "freqs_hz": freqs, "K_n_per_m": K,
          "k_wave_table": {a: m["k_wave_table"] for a, m in zip("xy", models)}}, indent=1) + "\n")

@@ -5,7 +5,11 @@ same short runs and compares with the numbers this script wrote from main's code
 speed work (2026-12-17, main at c81da55); re-written on 2026-12-17 for the link's sub-step path
 (link.substep_prediction = "smooth", a physics change: tests/test_link_substeps.py):
 
-    PYTHONPATH=/work/main python tests/reference/make_loop_fingerprint.py
+    python -m tests.reference.make_loop_fingerprint              record, print what moved
+    python -m tests.reference.make_loop_fingerprint --check [--exact]
+
+Re-recorded on 2026-12-22 with main's code unchanged on mujoco 4.2.0, numpy 2.4.6, scipy
+1.17.1 (what moved: round-off only, as printed by the command).
 
 Each case: the outcome, the FEM step count, and per recorded channel its sum, its sum of
 squares, its extremes and its last value over the run's rows.
@@ -17,7 +21,9 @@ import math
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.reference.regression import SIGNAL_REL, max_step
+
+from rthmt_mj.shipped import SCENARIOS_DIR
 OUT = Path(__file__).with_name("loop_fingerprint.json")
 
 CASES = {
@@ -34,7 +40,7 @@ def fingerprint(name: str) -> dict:
     from rthmt_mj.scenario import load_scenario
 
     file, overrides = CASES[name]
-    s = load_scenario(ROOT / "scenarios" / file, overrides)
+    s = load_scenario(SCENARIOS_DIR / file, overrides)
     from rthmt_mj.loop.hybrid import HybridRun
 
     run = HybridRun(s)  # one loop for every package, N coupled DOFs (issue 16)
@@ -49,15 +55,53 @@ def fingerprint(name: str) -> dict:
         out["channels"][key] = {
             "sum": math.fsum(finite), "sum_sq": math.fsum(v * v for v in finite),
             "min": min(finite, default=0.0), "max": max(finite, default=0.0),
-            "last": vals[-1] if math.isfinite(vals[-1]) else None,
+            "last": vals[-1] if math.isfinite(vals[-1]) else None, "max_step": max_step(vals),
             "non_finite": len(vals) - len(finite)}
     return out
 
 
-if __name__ == "__main__":
+def compare(got: dict, ref: dict, exact: bool = False) -> list:
+    """(channel, statistic, recorded, new) of every number that moved: counts exactly; an
+    extreme or the last value within the channel's largest change in one cycle plus 1e-6 of
+    its range, its mean (sum / rows) so too, its mean square within twice that times its
+    scale (tests/reference/regression.py); or ``exact``: to the bit."""
+    bad = [(k, "", ref[k], got[k]) for k in ("outcome", "fem_steps", "rows") if got[k] != ref[k]]
+    rows = ref["rows"]
+    for channel, stats in ref["channels"].items():
+        scale = max(abs(stats["min"]), abs(stats["max"]), 1e-12)
+        delta = stats.get("max_step", 0.0) + SIGNAL_REL * scale
+        for key, value in stats.items():
+            new = got["channels"][channel][key]
+            if value is None or new is None or key in ("non_finite", "max_step"):
+                if key != "max_step" and new != value:
+                    bad.append((channel, key, value, new))
+                continue
+            tol = {"sum": delta * rows, "sum_sq": 2.0 * scale * delta * rows}.get(key, delta)
+            if exact and new != value or not math.isclose(new, value, rel_tol=0.0, abs_tol=tol):
+                bad.append((channel, key, value, new))
+    return bad
+
+
+def main(argv: list[str]) -> int:
     import rthmt_mj
 
+    check, exact = "--check" in argv, "--exact" in argv
     print("code:", rthmt_mj.__file__, file=sys.stderr)
-    data = {name: fingerprint(name) for name in CASES}
-    OUT.write_text(json.dumps(data, indent=1) + "\n")
-    print(f"wrote {OUT}")
+    ref = json.loads(OUT.read_text()) if OUT.exists() else {}
+    data, moved = {}, 0
+    for name in CASES:
+        data[name] = fingerprint(name)
+        lines = compare(data[name], ref[name], exact or not check) if name in ref else ["new"]
+        moved += bool(lines)
+        print(f"{name}: " + ("unchanged" if not lines else f"{len(lines)} number(s) "
+                             f"{'differ' if check else 'moved'}"))
+        for line in lines:
+            print("  ", line)
+    if not check:
+        OUT.write_text(json.dumps(data, indent=1) + "\n")
+        print(f"wrote {OUT}")
+    return 1 if check and moved else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -23,9 +23,16 @@ J4/J5 by 41 %/35 % (both on the tracker's 25 Hz frames, docs/compensation.md), p
 by at most 0.3 %, the others' J4/J5 by at most 0.9 %; rthmt_2dof on 2026-12-17 for its
 carriage, 40 -> 120 kg (the shipped 40 kg ran away in sway at 10.0 s with
 the RTHMT tuning; 120 kg is 1.5 times the twin's sway boundary, scenarios/rthmt_2dof.toml;
-every other scenario unchanged; recorded with the smooth sub-step path). Run from the repository root:
+every other scenario unchanged; recorded with the smooth sub-step path). Every entry
+re-recorded on 2026-12-22 with each channel's range and largest change in one row
+(``ranges``, ``max_steps``: the suite's tolerance, tests/reference/regression.py), main's code unchanged, mujoco 4.2.0,
+numpy 2.4.6, scipy 1.17.1 (the command below printed what moved: round-off only).
 
-    python tests/reference/make_shipped_baseline.py [NAME ...]
+Run from the repository root:
+
+    python -m tests.reference.make_shipped_baseline [NAME ...]      record, print what moved
+    python -m tests.reference.make_shipped_baseline --check [--exact] [NAME ...]
+                                                                    compare (a refactor's check)
 """
 from __future__ import annotations
 
@@ -35,7 +42,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.reference.regression import max_step, number_close, summary_close
+
+from rthmt_mj.shipped import SCENARIOS_DIR
+
 OUT = Path(__file__).resolve().parent / "shipped_baseline.json"
 
 # scenario file: overrides that make it short (same seed, same everything else)
@@ -70,8 +80,10 @@ def numbers(value):
     return value
 
 
-def last_row(run_dir: Path) -> dict:
-    """The last recorded row of the run's time series at full precision."""
+def last_row(run_dir: Path, ranges: dict | None = None, steps: dict | None = None) -> dict:
+    """The last recorded row of the run's time series at full precision (and into
+    ``ranges`` each channel's max - min over the run's finite values, into ``steps`` its
+    largest change between two rows)."""
     from rthmt_mj.record.timeseries import read_timeseries
 
     folder = run_dir / "timeseries"
@@ -83,8 +95,14 @@ def last_row(run_dir: Path) -> dict:
     out = {}
     if table.num_rows:
         for name in table.column_names:
-            x = float(table.column(name)[-1].as_py())
+            column = [float(v) for v in table.column(name).to_pylist() if v is not None]
+            x = column[-1] if column else math.nan
             out[name] = x if math.isfinite(x) else repr(x)
+            finite = [v for v in column if math.isfinite(v)]
+            if ranges is not None:
+                ranges[name] = (max(finite) - min(finite)) if finite else 0.0
+            if steps is not None:
+                steps[name] = max_step(finite)
     return out
 
 
@@ -92,42 +110,68 @@ def record(name: str, overrides: list[str]) -> dict:
     from rthmt_mj.run import run_file
 
     with tempfile.TemporaryDirectory() as tmp:
-        path, summary = run_file(ROOT / "scenarios" / f"{name}.toml", overrides, out_dir=tmp,
+        path, summary = run_file(SCENARIOS_DIR / f"{name}.toml", overrides, out_dir=tmp,
                                  report=False)
+        ranges: dict = {}
+        steps: dict = {}
+        row = last_row(Path(path), ranges, steps)
         return {"overrides": overrides, "outcome": summary.get("outcome"),
                 "metrics": numbers(summary.get("metrics", {})),
-                "last_row": last_row(Path(path))}
+                "last_row": row, "ranges": ranges, "max_steps": steps}
 
 
-def main(names: list[str]) -> None:
-    table = json.loads(OUT.read_text()) if OUT.exists() else {}
-    for name in names or CASES:
-        table[name] = record(name, CASES[name])
-        print(name, table[name]["outcome"], flush=True)
-        OUT.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
-
-
-if __name__ == "__main__":
-    main(sys.argv[1:])
-
-
-def differences(name: str, expected: dict) -> list[str]:
-    """What a fresh run of ``name`` gives that differs from ``expected`` (one line each):
-    the summary's numbers exactly (they are rounded there), the last row to 1e-9 relative."""
-    got = record(name, expected["overrides"])
+def compare(name: str, got: dict, expected: dict, exact: bool = False) -> list[str]:
+    """What ``got`` (a fresh record of ``name``) gives that differs from ``expected``, one
+    line each: the outcome exactly, the summary's numbers within their resolution, the last
+    row within each channel's largest change in one row plus 1e-6 of its range
+    (tests/reference/regression.py; ``exact``: to the bit)."""
     out = []
     if got["outcome"] != expected["outcome"]:
         out.append(f"{name}: outcome {got['outcome']} != {expected['outcome']}")
-    if got["metrics"] != json.loads(json.dumps(expected["metrics"])):
-        for key in sorted(set(got["metrics"]) | set(expected["metrics"])):
-            a, b = got["metrics"].get(key), expected["metrics"].get(key)
-            if json.loads(json.dumps(a)) != b:
-                out.append(f"{name}: metrics.{key} {a!r} != {b!r}")
+    new_metrics = json.loads(json.dumps(got["metrics"]))
+    for key in sorted(set(new_metrics) | set(expected["metrics"])):
+        a, b = new_metrics.get(key), expected["metrics"].get(key)
+        if not summary_close(a, b, exact):
+            out.append(f"{name}: metrics.{key} {a!r} != {b!r}")
+    ranges, steps = expected.get("ranges", {}), expected.get("max_steps", {})
     for key, b in expected["last_row"].items():
         a = got["last_row"].get(key)
         if isinstance(b, str) or a is None or isinstance(a, str):
             if a != b:
                 out.append(f"{name}: last_row.{key} {a!r} != {b!r}")
-        elif abs(a - b) > 1e-9 * max(1.0, abs(b)):
+        elif not number_close(a, b, scale=max(ranges.get(key, 0.0), 1e-300),
+                              step=steps.get(key, 0.0), exact=exact):
             out.append(f"{name}: last_row.{key} {a!r} != {b!r}")
     return out
+
+
+def differences(name: str, expected: dict, exact: bool = False) -> list[str]:
+    """What a fresh run of ``name`` gives that differs from ``expected`` (see compare)."""
+    return compare(name, record(name, expected["overrides"]), expected, exact)
+
+
+def main(argv: list[str]) -> int:
+    check = "--check" in argv
+    exact = "--exact" in argv
+    names = [a for a in argv if not a.startswith("--")] or list(CASES)
+    table = json.loads(OUT.read_text()) if OUT.exists() else {}
+    moved = 0
+    for name in names:
+        got = record(name, CASES[name])
+        lines = compare(name, got, table[name], exact=True) if name in table else \
+            [f"{name}: new entry"]
+        if check:
+            lines = compare(name, got, table[name], exact) if name in table else lines
+        moved += bool(lines)
+        print(f"{name}: {got['outcome']}, " + ("unchanged" if not lines else
+              f"{len(lines)} number(s) {'differ' if check else 'moved'}"), flush=True)
+        for line in lines:
+            print("  " + line)
+        if not check:
+            table[name] = got
+            OUT.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+    return 1 if check and moved else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
