@@ -6,7 +6,7 @@ import time
 
 from .config import build
 from .run import _one_blas_thread
-from .experiments.harness import Bench
+from .procedures.dry_bench import DryBench
 from .scenario import Scenario
 from .shipped import SCENARIOS_DIR
 
@@ -22,7 +22,7 @@ def bench_rig(args) -> dict:
 
         with tempfile.TemporaryDirectory() as tmp:
             scenario = build(Scenario, {"kind": "decay", "duration_s": seconds})
-            bench = Bench(scenario, Path(tmp) / "ts" if record else None)
+            bench = DryBench(scenario, Path(tmp) / "ts" if record else None)
             bench.rig.place_carriage(0.25)
             n = int(round(seconds / scenario.cycle_s))
             if record:
@@ -173,12 +173,12 @@ def _hybrid(scenario, writer):
 def bench_loop(args) -> dict:
     """A scenario's hybrid loop alone (default rthmt_regular), in this process after building
     the run, recording its time series as `rthmt run` does; no reference, no summary. With
-    ``--profile`` a second run, instrumented (rthmt_mj/loop/profile.py), gives the per-cycle
+    ``--profile`` a second run, instrumented (rthmt_mj/profile.py), gives the per-cycle
     cost of each part; the first run's factor is the one without instrumentation."""
     import tempfile
     from pathlib import Path
 
-    from .loop import profile
+    from . import profile
     from .record.timeseries import TimeSeriesWriter
     from .scenario import load_scenario
 

@@ -13,7 +13,7 @@
 comparison.md and comparison.png.
 
 An optional table adds each case's critical carriage mass, by bisection as the stability map
-finds it (rthmt_mj.loop.runs.bisect_critical_mass; probes of the case's own scenario and
+finds it (rthmt_mj.procedures.rthmt.bisect_critical_mass; probes of the case's own scenario and
 overrides; stable = completes without a trip), at each latency, as the metrics
 ``critical_mass_<latency in ms>ms_kg`` (cached in the case folder's critical_mass.json):
 
@@ -116,7 +116,7 @@ def load_critical_mass_spec(path: str | Path) -> CriticalMassSpec | None:
 
 def case_critical_masses(case: Case, spec: CriticalMassSpec, folder: Path) -> dict:
     """The case's critical mass at each latency (bisection), cached in critical_mass.json."""
-    from .loop.runs import bisect_critical_mass, probe_stable
+    from .procedures.rthmt import bisect_critical_mass, probe_stable
 
     path = folder / "critical_mass.json"
     if path.exists():

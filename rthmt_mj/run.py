@@ -12,8 +12,8 @@ from pathlib import Path
 
 from . import guard
 from .errors import ConfigError, RthmtError, RunFailed
-from .experiments.dry import RUNNERS
-from .experiments.harness import Bench
+from .procedures import PROCEDURES, sections_by_kind
+from .procedures.dry_bench import DryBench
 from .record.run_dir import RunDir, new_run_dir
 from .record.summary import build_summary
 from .record.timeseries import read_timeseries
@@ -29,7 +29,7 @@ def _preflight(scenario: Scenario, source: str, watch=()) -> None:
             raise RthmtError(f"--watch: a {scenario.kind} run has no ST PLC to watch "
                              "(kind = \"rthmt\" has)")
         from .loop.plc_setup import package_plc
-        from .record.watch import watch_channels
+        from .plc.watch import watch_channels
         from .rig.package import package_of
 
         watch_channels(package_plc(package_of(scenario.rig), scenario.cycle_s,
@@ -61,7 +61,7 @@ def _preflight(scenario: Scenario, source: str, watch=()) -> None:
                               f"{concept} package runs rthmt, pullout, stability_map, "
                               "load_tracking and disturbance_rejection", source, "rig.package")
         return
-    bench = Bench(scenario, None)
+    bench = DryBench(scenario, None)
     hydro = bench.rig.model.hydro
     if hydro is not None:
         # the hydrostatics need the columns to pierce the surface
@@ -183,7 +183,7 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
         from .record.rerun_log import RerunLogger
 
         if scenario.kind in DRY_KINDS:
-            from .experiments.harness import CHANNELS as channels
+            from .procedures.dry_bench import CHANNELS as channels
         else:  # the loop's layout for the package's coupled DOFs (rthmt_mj/loop/rows.py)
             from .loop.rows import channels_of
             from .rig.package import package_of
@@ -194,10 +194,10 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
                              spawn=viewer.spawn, connect=viewer.connect, cycle_s=scenario.cycle_s)
     progress = None if quiet else _progress_printer()
     if scenario.kind in DRY_KINDS:
-        bench = Bench(scenario, run.timeseries)
+        bench = DryBench(scenario, run.timeseries)
         bench.observer = logger
         try:
-            metrics = RUNNERS[scenario.kind](bench, read_timeseries)
+            metrics = PROCEDURES[scenario.kind].run(bench, read_timeseries)
             summary["outcome"] = "completed"
             summary["metrics"] = metrics
         except RthmtError as exc:
@@ -214,22 +214,16 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
                 logger.close()
                 summary["rerun_samples"] = logger.counts
     else:
-        from .loop import runs
-
-        from .loop.qualification import run_qualification
-
-        runner = {"rthmt": runs.run_rthmt, "pullout": runs.run_pullout,
-                  "stability_map": runs.run_stability_map,
-                  "rthmt_2dof": runs.run_rthmt, "load_tracking": run_qualification,
-                  "disturbance_rejection": run_qualification}[scenario.kind]
+        procedure = PROCEDURES[scenario.kind]
         try:
             if scenario.kind == "rthmt":
-                metrics = runner(scenario, run, observer=logger, progress=progress, ads=ads,
-                                 watch=watch, qtm=qtm)
+                metrics = procedure.run(scenario, run, observer=logger, progress=progress,
+                                        watch=watch, attachments=_attachments(scenario, ads, qtm))
             elif scenario.kind == "rthmt_2dof":  # the same loop, N = 2 (no ADS, no tracker)
-                metrics = runner(scenario, run, observer=logger, progress=progress, watch=watch)
+                metrics = procedure.run(scenario, run, observer=logger, progress=progress,
+                                        watch=watch)
             else:
-                metrics = runner(scenario, run)
+                metrics = procedure.run(scenario, run)
             summary["metrics"] = metrics
             summary["outcome"] = metrics.get("outcome", "completed")
         except RthmtError as exc:
@@ -247,6 +241,19 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
                 import sys
 
                 print(file=sys.stderr)
+
+
+def _attachments(scenario: Scenario, ads, qtm) -> list:
+    """The twin mode's servers (rthmt_mj/bridge/attach.py), wired here, outside the engine:
+    ``ads`` (ip, port, Symbols[, engine, cpu]), ``qtm`` (host, port, allowed IPs)."""
+    from .bridge.attach import AdsServing, QtmStreaming
+
+    out = []
+    if qtm is not None:
+        out.append(QtmStreaming(scenario.tracking.frame_rate_hz, *qtm))
+    if ads is not None:
+        out.append(AdsServing(*ads))
+    return out
 
 
 def _one_blas_thread():
@@ -278,7 +285,8 @@ def _finish(run: RunDir, found: dict, caught: "guard.RunGuard", scenario: dict,
     outcome, metrics = found.pop("outcome"), found.pop("metrics")
     wall_s, sim_s = found.pop("wall_time_s", 0.0), found.pop("simulated_time_s", None)
     summary = build_summary(scenario, source, outcome, metrics, wall_time_s=wall_s,
-                            simulated_time_s=sim_s, extra=found)
+                            simulated_time_s=sim_s, extra=found,
+                            sections=sections_by_kind().get(scenario["kind"], ()))
     run.write_json("summary.json", summary)
     return summary
 

@@ -1,8 +1,8 @@
-"""Where the shipped data lives: the rig packages (``rigs/``: each rig's rig.toml, MJCF, ST and
-I/O map; the actuation concepts) and the example scenarios with their decks (``scenarios/``)
-travel inside the package, so that a wheel installed anywhere runs from any folder. They are
-found through importlib.resources, never through a repository root; no other module knows
-these folders' places (rthmt_mj/rig/package.py asks here for the rigs)."""
+"""Where the shipped examples live: the scenarios, campaigns, comparisons and their decks
+(``scenarios/``) travel inside the package, so that a wheel installed anywhere runs from any
+folder. They are found through importlib.resources, never through a repository root; no
+other module knows this folder's place. (The shipped rigs are the rig room's:
+rthmt_mj/rig/package.py.)"""
 from __future__ import annotations
 
 from importlib.resources import files
@@ -11,8 +11,6 @@ from pathlib import Path
 # a wheel installs as plain files, so the package's folder is a real path (a zipped install,
 # which would need importlib.resources.as_file, is not supported)
 PACKAGE_DIR = Path(str(files("rthmt_mj")))
-RIGS_DIR = PACKAGE_DIR / "rigs"
-CONCEPTS_DIR = RIGS_DIR / "concepts"
 SCENARIOS_DIR = PACKAGE_DIR / "scenarios"
 DECKS_DIR = SCENARIOS_DIR / "decks"
 

@@ -2,7 +2,7 @@ import numpy as np
 
 from rthmt_mj.config import build
 from rthmt_mj.loop.hybrid import CHANNELS, HybridRun
-from rthmt_mj.loop.runs import rthmt_metrics
+from rthmt_mj.procedures.rthmt import rthmt_metrics
 from rthmt_mj.scenario import Scenario
 
 

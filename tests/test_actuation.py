@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from rthmt_mj.loop.qualification import run_disturbance_rejection, run_load_tracking
+from rthmt_mj.procedures.qualification import run_disturbance_rejection, run_load_tracking
 from rthmt_mj.plc.runtime import PLC
 from rthmt_mj.rig.concepts import CableRig, ForceRig, make_rig
 from rthmt_mj.rig.package import load_package, package_of, shipped
@@ -17,7 +17,7 @@ from rthmt_mj.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 SC = ROOT / "rthmt_mj" / "scenarios"
-FB = ROOT / "rthmt_mj" / "rigs" / "concepts" / "FB_ForceLoop.st"
+FB = ROOT / "rthmt_mj" / "rigs" / "concepts" / "common" / "FB_ForceLoop.st"
 
 
 def scenario(name, package, *sets):

@@ -119,7 +119,7 @@ def test_a_2dof_concept_package_passes_rig_check(tmp_path, concept):
     """A package of four lines (rigs/2dof with the concept, as rigs/force is rigs/dry's):
     `rig check` finds its MJCF (the winch pairs), PLC (the concept's programs after MAIN) and
     I/O map (every signal the twin produces or consumes) consistent."""
-    from rthmt_mj.loop.rig_check import check_package
+    from rthmt_mj.rig_check import check_package
 
     (tmp_path / "rig.toml").write_text(
         f'name = "2dof_{concept}"\ndescription = "the 2-DOF rig, {concept}"\n'

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from rthmt_mj.loop.hybrid import CHANNELS, HybridRun
-from rthmt_mj.loop.runs import probe_stable
+from rthmt_mj.procedures.rthmt import probe_stable
 from rthmt_mj.rig.concepts import CableRig, ForceRig
 from rthmt_mj.scenario import load_scenario
 
@@ -112,7 +112,7 @@ def test_lag_parts_add_up_to_j1_through_a_stage_that_is_not_a_delay():
     they add up to J1 even where a stage adds a term of its own: here a velocity term (the
     cable concept's environmental-ring error) advances the force; neighbour-to-neighbour lags
     (the old parts) would give 8 + 0 + 2 ms for a J1 of about 4 ms."""
-    from rthmt_mj.loop import criteria
+    from rthmt_mj.procedures import criteria
 
     dt = 0.001
     t = np.arange(0, 20, dt)
@@ -138,7 +138,7 @@ def test_bandwidths_are_interpolated_between_the_measured_points():
     the analytic 1.2 Hz and 1.2 tan(10 deg) = 0.212 Hz."""
     import math
 
-    from rthmt_mj.loop.qualification import bandwidth_hz
+    from rthmt_mj.procedures.qualification import bandwidth_hz
 
     fc = 1.2
     grid = [0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0]

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from rthmt_mj.experiments.metrics import coulomb_decay
+from rthmt_mj.procedures.dry_metrics import coulomb_decay
 from tests.helpers import run_kind
 
 DECREMENT_TOL = 0.10  # issue: decrement per period 4F/k within 10 %

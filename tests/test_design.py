@@ -72,7 +72,7 @@ def test_lines_on_the_hand_case():
 
 
 def test_delay_margin_is_where_the_critical_mass_meets_the_floater():
-    from rthmt_mj.loop import stability
+    from rthmt_mj.design import stability
 
     # a dashpot of 300 N s/m: the delayed damping force is what runs the loop away
     s = scenario(wave_amplitude_counts=1.0e6)

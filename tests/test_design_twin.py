@@ -1,5 +1,5 @@
 """`rthmt design` against the twin and the stability map: the drive budget against a twin run
-(tests/reference/design_twin_regular.json, experiments/design_twin_reference.py), the
+(tests/reference/design_twin_regular.json, studies/design_twin_reference.py), the
 tracker's ripple in the surge the FEM is sent, the critical mass as the stability map's
 model computes it, and the 2-DOF rig's lines per axis."""
 import dataclasses
@@ -14,7 +14,7 @@ from rthmt_mj.design import sensing
 from rthmt_mj.design.check import design_check, motion_lines
 from rthmt_mj.design.mooring import FemMooring, LinearMooring
 from rthmt_mj.design.response import floater, forcing, respond
-from rthmt_mj.loop import stability
+from rthmt_mj.design import stability
 from rthmt_mj.scenario import Scenario, load_scenario
 from tests.fem_helpers import ROOT
 

@@ -18,12 +18,12 @@ def test_sine_lag_is_about_3_ms():
 
 def test_sine_lag_is_constant_along_the_path():
     # thesis 8.0.1: "constant along the path of sine curve": the same lag in each half
-    from rthmt_mj.experiments.metrics import lag_ms
+    from rthmt_mj.procedures.dry_metrics import lag_ms
     import numpy as np
 
     _, bench = run_kind("drive_sine", duration_s=10.0)
     cols = list(zip(*bench.rows))
-    from rthmt_mj.experiments.harness import CHANNELS
+    from rthmt_mj.procedures.dry_bench import CHANNELS
     data = {n: np.asarray(c) for n, c in zip(CHANNELS, cols)}
     half = len(data["t_s"]) // 2
     first = lag_ms(data["target_left_m"][2000:half], data["drive_left_m"][2000:half], 0.001)

@@ -6,17 +6,16 @@ the 0.15 m, 2 s motion after its ramp: about 6 s simulated each."""
 from __future__ import annotations
 
 import functools
-import sys
 from pathlib import Path
 
 import numpy as np
 
-from rthmt_mj.loop.qualification import _after_start, run_disturbance_rejection
+from rthmt_mj.procedures.qualification import _after_start, run_disturbance_rejection
 from rthmt_mj.scenario import load_scenario
+from studies import hull_overrides
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "experiments"))
-from actuation_comparison import HULL  # noqa: E402  the hull as the comparison holds it
+HULL = hull_overrides()  # the hull as the actuation studies run it (studies/hull.toml)
 
 SHORT = ["qualification.motion_periods=1"]
 

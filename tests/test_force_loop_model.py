@@ -1,11 +1,10 @@
 """The linear model of the force concept's loop (rthmt_mj/design/force_loop.py) against the
 twin: its critical Ki and ringing frequency against the twin's disturbance rejection runs at
-several Ki (tests/reference/force_loop_twin.json, experiments/force_loop_boundary.py), on the
+several Ki (tests/reference/force_loop_twin.json, studies/force_loop_boundary.py), on the
 dry rig and on the hull; wrong models miss; the hull package's gains are the rule's."""
 from __future__ import annotations
 
 import json
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -13,10 +12,10 @@ import pytest
 
 from rthmt_mj.design import force_loop as fl
 from rthmt_mj.scenario import load_scenario
+from studies import hull_overrides
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "experiments"))
-from actuation_comparison import HULL  # noqa: E402  the hull as the comparison holds it
+HULL = hull_overrides()  # the hull as the actuation studies run it (studies/hull.toml)
 
 REF = json.loads((ROOT / "tests" / "reference" / "force_loop_twin.json").read_text())
 # the model's critical Ki within 5 % outside the twin's bracket (the last Ki that does not

@@ -20,10 +20,10 @@ def test_kinetic_friction_is_3_40_n():
 
 def test_no_creep_below_static_friction():
     from rthmt_mj.config import build
-    from rthmt_mj.experiments.harness import Bench
+    from rthmt_mj.procedures.dry_bench import DryBench
     from rthmt_mj.scenario import Scenario
 
-    bench = Bench(build(Scenario, {"kind": "friction_static", "rig": NO_SPRINGS}), None)
+    bench = DryBench(build(Scenario, {"kind": "friction_static", "rig": NO_SPRINGS}), None)
     x0 = bench.rig.model.carriage_position_m()
     bench.rig.external_force_n = 0.97 * 2.81
     bench.run_for(5.0)

@@ -1,4 +1,4 @@
-"""The FEM's sub-steps inside a link step (rthmt_mj/loop/coupling.py, link.substep_prediction)
+"""The FEM's sub-steps inside a link step (rthmt_mj/link/coupling.py, link.substep_prediction)
 must not put a force of their own into the loop: the mooring drive chattered at 125 Hz
 (+-900 N, its I2t at 1.0 after 40 s of rthmt_regular) while the link's "linear" predictor
 made the coupled points' path jump at every link step (docs/design-check.md)."""
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from rthmt_mj.fem.system import MooringSystem, translate
-from rthmt_mj.loop.coupling import FemCoupling
+from rthmt_mj.link.coupling import FemCoupling
 from rthmt_mj.loop.hybrid import HybridRun
-from rthmt_mj.loop.link import LinkConfig
+from rthmt_mj.link.model import LinkConfig
 from rthmt_mj.scaling import RIG
 from rthmt_mj.scenario import load_scenario
 from tests.fem_helpers import ROOT

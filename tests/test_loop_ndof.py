@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from rthmt_mj.fem.system import MooringSystem
-from rthmt_mj.loop.dof_metrics import dof_metrics
+from rthmt_mj.procedures.dof_metrics import dof_metrics
 from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.loop.reference import PointMass, simulate
 from rthmt_mj.loop.rows import CHANNELS, dof_channels

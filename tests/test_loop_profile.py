@@ -1,9 +1,9 @@
-"""The loop's cost table (rthmt_mj/loop/profile.py): the instrumented run is the same run
+"""The loop's cost table (rthmt_mj/profile.py): the instrumented run is the same run
 (same rows), every part is counted where it runs, and the parts add up to the wall."""
 import time
 from pathlib import Path
 
-from rthmt_mj.loop import profile
+from rthmt_mj import profile
 from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.scenario import load_scenario
 

@@ -15,10 +15,11 @@ RIGS_DIR = Path(__file__).resolve().parents[1] / "rthmt_mj" / "rigs"
 RIGS = {"1dof": RIGS_DIR / "dry" / "plc", "2dof": RIGS_DIR / "2dof" / "plc"}
 SWITCHES = {"1dof": ("GVL.startRHTMT", "GVL.runRHTMT", "EnvironmentalForcing.TurnOnWaves"),
             "2dof": ("GVL.bDrivesOn", "GVL.startRTHMT", "GVL.runRTHMT")}
-# the actuation concepts' programs on each rig's PLC (rthmt_mj/rigs/concepts/*.toml):
+# the actuation concepts' programs on each rig's PLC (rthmt_mj/rigs/concepts/*/concept*.toml):
 # (rig, concept data file); fewer scans than the rigs' own (the suite's time)
-CONCEPTS = {"1dof_force": ("1dof", "force"), "1dof_cable": ("1dof", "cable"),
-            "2dof_force": ("2dof", "force_2dof"), "2dof_cable": ("2dof", "cable_2dof")}
+CONCEPTS = {"1dof_force": ("1dof", "force/concept"), "1dof_cable": ("1dof", "cable/concept"),
+            "2dof_force": ("2dof", "force/concept_2dof"),
+            "2dof_cable": ("2dof", "cable/concept_2dof")}
 
 
 def _bits(v):
@@ -60,11 +61,11 @@ def _concept(name):
     import tomllib
 
     rig, data = CONCEPTS[name]
-    folder = RIGS_DIR / "concepts"
-    t = tomllib.loads((folder / f"{data}.toml").read_text())
-    files = sorted([*RIGS[rig].glob("*.st"), *(folder / f for f in t["sources"])],
+    path = RIGS_DIR / "concepts" / f"{data}.toml"
+    t = tomllib.loads(path.read_text())
+    files = sorted([*RIGS[rig].glob("*.st"), *((path.parent / f).resolve() for f in t["sources"])],
                    key=lambda p: p.name)  # one folder's order, as the exported project's
-    return rig, files, folder / t["io_map"], ["MAIN", *t["tasks"]]
+    return rig, files, path.parent / t["io_map"], ["MAIN", *t["tasks"]]
 
 
 @pytest.mark.parametrize("rig", sorted(RIGS) + sorted(CONCEPTS))

@@ -5,8 +5,8 @@ import math
 
 import pytest
 
-from tests.reference.make_loop_fingerprint import CASES, compare, fingerprint
-from tests.reference.make_shipped_baseline import OUT, compare as compare_baseline, record
+from studies.make_loop_fingerprint import CASES, compare, fingerprint
+from studies.make_shipped_baseline import OUT, compare as compare_baseline, record
 from tests.reference.regression import max_step, number_close, resolution, summary_close
 
 BASELINE = json.loads(OUT.read_text())

@@ -1,5 +1,5 @@
 """The 2-DOF rig (rigs/2dof: rthmt_mj/rigs/2dof/model/rig_2dof.xml, rthmt_mj/rigs/2dof/plc) in the one loop
-(rthmt_mj/loop/hybrid.py, N = 2) and its criteria per DOF (rthmt_mj/loop/dof_metrics.py)."""
+(rthmt_mj/loop/hybrid.py, N = 2) and its criteria per DOF (rthmt_mj/procedures/dof_metrics.py)."""
 import math
 
 import numpy as np
@@ -7,7 +7,7 @@ import pytest
 
 from rthmt_mj.fem.analysis import horizontal_equilibrium
 from rthmt_mj.fem.system import MooringSystem
-from rthmt_mj.loop.dof_metrics import dof_metrics, dof_reference
+from rthmt_mj.procedures.dof_metrics import dof_metrics, dof_reference
 from rthmt_mj.loop.hybrid import HybridRun
 from rthmt_mj.rig.params import DriveConfig, RigConfig
 from rthmt_mj.rig.package import shipped

@@ -1,5 +1,5 @@
 """Every shipped scenario gives the numbers it gave before the rig packages (issue 16): short
-runs against tests/reference/shipped_baseline.json (tests/reference/make_shipped_baseline.py),
+runs against tests/reference/shipped_baseline.json (studies/make_shipped_baseline.py),
 the summary's numbers within their resolution and the last row within 1e-6 of each channel's
 range (tests/reference/regression.py). The bit-identical check of a refactor is the script's
 `--check --exact`, on one machine, not a suite test."""
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.reference.make_shipped_baseline import OUT, differences
+from studies.make_shipped_baseline import OUT, differences
 
 BASELINE = json.loads(Path(OUT).read_text())
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from rthmt_mj.errors import ConfigError
-from rthmt_mj.loop.rig_check import check_package
+from rthmt_mj.rig_check import check_package
 from rthmt_mj.rig.new import new_package
 from rthmt_mj.rig.package import RIGS_DIR, load_package, shipped_names
 from rthmt_mj.scenario import load_scenario

@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from rthmt_mj.loop.criteria import hold_lengths
-from rthmt_mj.loop.link import Link, LinkConfig
+from rthmt_mj.procedures.criteria import hold_lengths
+from rthmt_mj.link.model import Link, LinkConfig
 from rthmt_mj.scaling import RIG, Scales
 from rthmt_mj.loop.hybrid import CHANNELS
 from tests.rthmt_helpers import hybrid
@@ -132,7 +132,7 @@ def test_link_chain_delay_is_the_hand_count():
     # the link model's phase delay at 1 Hz: the cycle-old surge (1 ms), the latency, the
     # round-up to the next cycle (0.5 ms with +-1 ms jitter), the 0-3 cycle hold (1.5 ms)
     from rthmt_mj.config import build
-    from rthmt_mj.loop.stability import link_response
+    from rthmt_mj.design.stability import link_response
     from rthmt_mj.scenario import Scenario
 
     s = build(Scenario, {"kind": "rthmt"})
@@ -153,7 +153,7 @@ def test_linear_model_boundary_meets_the_twin_at_long_latencies():
     # (16 and 32 ms); below 8 ms the model finds the loop stable where the twin runs away
     # (docs/VALIDATION.md, Loop: what the model lacks there)
     from rthmt_mj.config import build
-    from rthmt_mj.loop.stability import critical_mass, fem_stiffness
+    from rthmt_mj.design.stability import critical_mass, fem_stiffness
     from rthmt_mj.scenario import Scenario
 
     s = build(Scenario, {"kind": "rthmt"})
@@ -165,7 +165,7 @@ def test_linear_model_boundary_meets_the_twin_at_long_latencies():
 
 def test_pullout_matches_the_static_restoring_curve(tmp_path):
     from rthmt_mj.record.run_dir import RunDir
-    from rthmt_mj.loop.runs import run_pullout
+    from rthmt_mj.procedures.rthmt import run_pullout
     from rthmt_mj.scenario import load_scenario
     from tests.fem_helpers import ROOT
 

@@ -4,7 +4,7 @@ item 7). Nothing here was tuned on these numbers: the drive tuning comes from th
 import numpy as np
 import pytest
 
-from rthmt_mj.experiments.metrics import lag_ms
+from rthmt_mj.procedures.dry_metrics import lag_ms
 from rthmt_mj.rig.params import TUNINGS
 from tests.rthmt_helpers import hybrid_file
 

@@ -11,7 +11,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rthmt_mj.keys import keys
+from rthmt_mj.procedures import sections_by_kind
+from rthmt_mj.scenario.keys import keys
 from rthmt_mj.record.summary import round_sig
 from rthmt_mj.scenario import Scenario
 
@@ -120,7 +121,7 @@ def test_keys_lists_every_scenario_key_with_unit_default_and_doc():
     bad = cli("keys", "nope")
     assert bad.returncode == 2 and "sections: top, rig, drive" in bad.stderr
     assert "rthmt keys" in cli("run", "--help").stdout
-    kind = {r["key"].split(".")[0] for r in keys(kind="decay") if "." in r["key"]}
+    kind = {r["key"].split(".")[0] for r in keys(kind="decay", sections_by_kind=sections_by_kind()) if "." in r["key"]}
     assert kind == {"rig", "drive", "decay", "water"}  # a hull (rig.model) brings its basin
 
 

@@ -1,4 +1,4 @@
-"""The coupled 2 x 2 loop of the 2-DOF rig (rthmt_mj/loop/stability_coupled.py): its algebra on
+"""The coupled 2 x 2 loop of the 2-DOF rig (rthmt_mj/design/stability_2dof.py): its algebra on
 moorings built by hand, and its critical mass against the twin's (tests/reference/
 make_2dof_stability.py: the 2-DOF twin's oscillation growth per carriage mass, and the 16-line
 mooring's K matrix where the twin's FEM starts)."""
@@ -11,7 +11,7 @@ import pytest
 
 from rthmt_mj.design.check import axis_scenario
 from rthmt_mj.design.response import floater
-from rthmt_mj.loop import stability, stability_coupled
+from rthmt_mj.design import stability, stability_2dof as stability_coupled
 from rthmt_mj.scenario import load_scenario
 
 from conftest import SCENARIOS
@@ -176,7 +176,7 @@ def test_the_shipped_2dof_scenario_outlasts_the_old_carriages_trip():
     """A short run of the shipped scenario (140 elements a line, its carriage) past the 10.0 s
     at which the 40 kg carriage tripped: it completes and its small oscillation does not grow."""
     from rthmt_mj.loop.hybrid import HybridRun
-    from rthmt_mj.loop.runs import loop_band_growth
+    from rthmt_mj.procedures.rthmt import loop_band_growth
 
     s = _scenario("duration_s=11", "reference.enabled=false")
     run = HybridRun(s)

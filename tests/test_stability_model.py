@@ -3,8 +3,7 @@ import numpy as np
 import pytest
 
 from rthmt_mj.config import build
-from rthmt_mj.loop.stability import (fem_stiffness, link_response, loop_fem_response,
-                                     wave_velocity_m_per_s)
+from rthmt_mj.design.stability import (fem_stiffness, link_response, loop_fem_response, wave_velocity_m_per_s)
 from rthmt_mj.scenario import Scenario
 
 RUNAWAY_HZ = 3.4  # the band where the twin runs away (2.7-4.5 Hz)
@@ -67,7 +66,7 @@ def test_loop_band_rms_sees_the_runaway_not_the_waves():
     """The stability map's oscillation criterion (map.oscillation_limit_n): the command's RMS in
     2-8 Hz over the last wave period, up to a trip; the 5 s wave itself does not count."""
     from rthmt_mj.loop.hybrid import CHANNELS
-    from rthmt_mj.loop.runs import loop_band_rms
+    from rthmt_mj.procedures.rthmt import loop_band_rms
 
     t = np.arange(0, 10, 0.001)
     cmd = 18.0 * np.sin(2 * np.pi * t / 5.0) + 3.0 * np.sin(2 * np.pi * 3.3 * t) * (t > 5)
@@ -96,7 +95,7 @@ def test_link_response_is_the_exchange_scan_by_scan(link):
     HybridRun's exchange scan by scan (_held_through_link, as loop_fem_response does)."""
     import math
 
-    from rthmt_mj.loop.stability import _first_harmonic, _held_through_link
+    from rthmt_mj.design.stability import _first_harmonic, _held_through_link
 
     s = build(Scenario, {"kind": "rthmt", "rthmt": {"waves": "none"}, "link": link})
     cfg, dt = s.link, s.cycle_s

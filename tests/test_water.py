@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from rthmt_mj.errors import ConfigError
-from rthmt_mj.experiments.dry import _series, run_decay
-from rthmt_mj.experiments.harness import Bench
+from rthmt_mj.procedures.dry import _series, run_decay
+from rthmt_mj.procedures.dry_bench import DryBench
 from rthmt_mj.record.timeseries import read_timeseries
 from rthmt_mj.run import run_scenario
 from rthmt_mj.scaling import froude
@@ -24,7 +24,7 @@ DESIGN_DRAUGHT_M = 25.0 / 60.0  # Asgard B draught 25 m [table B.1] at lambda 60
 
 
 def hull_bench(*overrides):
-    return Bench(load_scenario(SCENARIOS / "decay_in_water.toml", list(overrides)), None)
+    return DryBench(load_scenario(SCENARIOS / "decay_in_water.toml", list(overrides)), None)
 
 
 def xml_geometry():
@@ -132,7 +132,7 @@ def test_decay_in_water_keeps_oscillating_where_the_dry_rig_stops():
     ext = np.abs(np.asarray(m["extremes_m"]) - (-m["rest_position_m"]))
     assert ext[1] / ext[0] < ext[-1] / ext[-2]  # relative loss per swing falls with amplitude
     assert m["natural_period_s"] == pytest.approx(m["analytic_period_s"], rel=0.03)
-    dry = Bench(load_scenario(SCENARIOS / "decay.toml"), None)
+    dry = DryBench(load_scenario(SCENARIOS / "decay.toml"), None)
     d = run_decay(dry, read_timeseries)
     assert d["periods_to_rest"] <= 3.0
     assert math.isnan(m["periods_to_rest"]) or m["periods_to_rest"] > 6

@@ -9,6 +9,7 @@ editable install of this checkout is not seen) so that the test installs nothing
 network but the wheel's build backend."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -30,8 +31,13 @@ def installed(tmp_path_factory):
     """(the new environment's python, an empty working folder, its environment variables)."""
     base = tmp_path_factory.mktemp("wheel")
     dist = base / "dist"
+    # built from a copy of the sources: setuptools' build/ in the checkout may hold files a
+    # move left behind, which a wheel built there would carry
+    src = base / "src"
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
+        ".git", "build", "dist", ".venv*", "runs", "*.egg-info", "__pycache__", ".pytest_cache"))
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
-                            str(dist), str(ROOT)], capture_output=True, text=True,
+                            str(dist), str(src)], capture_output=True, text=True,
                            timeout=TIMEOUT_S)
     assert build.returncode == 0, build.stderr[-3000:]
     wheel = next(dist.glob("rthmt_mj-*.whl"))
@@ -60,8 +66,8 @@ def _rthmt(installed, *args, timeout=TIMEOUT_S):
 
 def test_the_wheel_carries_the_package_not_this_checkout(installed):
     python, work, env = installed
-    where = subprocess.run([str(python), "-c", "import rthmt_mj, rthmt_mj.shipped as s; "
-                            "print(rthmt_mj.__file__); print(s.RIGS_DIR)"], cwd=work, env=env,
+    where = subprocess.run([str(python), "-c", "import rthmt_mj, rthmt_mj.rig.package as p; "
+                            "print(rthmt_mj.__file__); print(p.RIGS_DIR)"], cwd=work, env=env,
                            capture_output=True, text=True, check=True).stdout.split()
     assert all(str(python.parents[1]) in w and str(ROOT) not in w for w in where), where
 

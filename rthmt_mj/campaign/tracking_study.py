@@ -3,7 +3,7 @@ decay with the carriage encoder and with tracking at 25, 100 and 400 Hz, with an
 the PLC's filter. J1, J2, J4 from each run. The stability margin two ways: the twin's
 critical extra delay, by bisection on time-domain probes (extra link latency until a short
 run trips, as the stability map bisects the mass), and the linear delay model's critical mass
-(rthmt_mj/loop/stability.py, the dry rig's loop, no hydrodynamics) with the sensor's delay.
+(rthmt_mj/design/stability.py, the dry rig's loop, no hydrodynamics) with the sensor's delay.
 
     python -m rthmt_mj.campaign.tracking_study --out DIR [--duration S] [--probe-s 20]
         [--margin-tol-s 0.125] [--case ...] [--only TEXT]
@@ -16,7 +16,7 @@ import argparse
 import json
 from pathlib import Path
 
-from ..loop import stability
+from ..design import stability
 from ..run import run_file
 from ..scenario import load_scenario
 from ..shipped import SCENARIOS_DIR
@@ -54,7 +54,7 @@ def loop_latency_s(s) -> float:
 def probe_trips(s, extra_latency_s: float, duration_s: float) -> dict:
     """One short run of ``s`` (reference off) with ``extra_latency_s`` added to the link's
     latency: stable when it completes without a trip (the stability map's criterion,
-    rthmt_mj/loop/runs.py). The link watchdog is widened by the added latency (plus 0.5 s),
+    rthmt_mj/procedures/rthmt.py). The link watchdog is widened by the added latency (plus 0.5 s),
     so that the start-up wait for the first late force is not what trips."""
     import dataclasses
 

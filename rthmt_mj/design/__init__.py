@@ -1,3 +1,3 @@
-"""The design check before the first run (`rthmt design SCENARIO`, docs/design-check.md):
-``rthmt_mj.design.check.design_check``. The scenario schema imports ``design.params`` only,
-so nothing here imports the loop at package import."""
+"""Linear models of the loop and the design check before the first run (`rthmt design`,
+docs/design-check.md): the stability models (stability.py, stability_2dof.py), the mooring
+at rig scale, the forced response. Imports the engine and the rooms below; never a procedure."""

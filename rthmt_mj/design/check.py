@@ -5,7 +5,7 @@ RTHMT kinds (rthmt, rthmt_2dof, stability_map, pullout): the springs against the
 stiffness (thesis 8.3), the strokes of the floater, of both drives and of both springs in the
 scenario's sea (design.response), the carriage friction against the mooring force, the
 drives' peak force, speed and I2t, the critical mass and the delay margin of the stability
-model (rthmt_mj.loop.stability) with the loop's delay (the link and the optical sensor).
+model (rthmt_mj.design.stability) with the loop's delay (the link and the optical sensor).
 The dry rig's own tests (decay, friction, drive): their prescribed strokes and forces.
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..loop import stability, stability_coupled
+from . import stability, stability_2dof as stability_coupled
 from ..loop.tracking import sensor_delay_s
 from ..scaling import for_scenario
 from .mooring import FemMooring
@@ -163,7 +163,7 @@ def axis_scenario(s, fl: Floater, axis: str):
 
 def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axis: str,
                     axis_name: str = "x") -> list[Line]:
-    """The critical mass and the delay margin of rthmt_mj.loop.stability, with the model
+    """The critical mass and the delay margin of rthmt_mj.design.stability, with the model
     the stability map uses (stability_model). ``velocity``: the predicted floater's velocity
     amplitude, the friction's damping where the model has no wave velocity of its own (no
     sine: the map's model would take 0.05 m/s [assumption])."""
@@ -231,7 +231,7 @@ def delay_line(s, mass, m_crit: float, floater_kg: float, axis: str) -> Line:
 
 def coupled_lines(s, axes: list, mooring_factory=FemMooring) -> list[Line]:
     """The 2-DOF rig's critical mass and delay margin of the coupled loop
-    (rthmt_mj.loop.stability_coupled): both axes' loops and the mooring's 2 x 2 K(i w) where
+    (rthmt_mj.design.stability_2dof): both axes' loops and the mooring's 2 x 2 K(i w) where
     the FEM starts, the cross terms included. ``axes``: (axis, Floater) per coupled DOF."""
     d = s.design
     fems = [mooring_factory(s, a) for a, _ in axes]

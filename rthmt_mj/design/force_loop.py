@@ -2,7 +2,7 @@
 it rings at the load link's resonance on the hull, and which force-loop gains keep it stable
 on a given floater.
 
-The loop, per 1 ms PLC cycle k, in the order the twin runs it (rthmt_mj/loop/qualification.py,
+The loop, per 1 ms PLC cycle k, in the order the twin runs it (rthmt_mj/procedures/qualification.py,
 rthmt_mj/rig/concepts.py ForceRig):
 
 * the load cell reads the link's tension ``y_k = k_link (x_floater - x_forcer)`` (its

@@ -1,6 +1,6 @@
 """The floater's and the drives' linear response to the scenario's sea, model scale.
 
-The RTHMT loop of rthmt_mj.loop.stability, forced: for each frequency of the forcing,
+The RTHMT loop of rthmt_mj.design.stability, forced: for each frequency of the forcing,
 
     X_c = (k2 X_e + F_ext) / Z,  Z = -m w^2 + i w c + k1 + k2 - k1 r,  X_d = r X_c,
 
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..loop.stability import LoopParameters, drive_ratio, effective_delay_s
+from .stability import LoopParameters, drive_ratio, effective_delay_s
 from ..scaling import for_scenario
 from . import sensing
 
@@ -106,7 +106,7 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
         env = np.where(on, amp * np.sin(ENV_SINE_TWO_PI * (t - r.waves_s) / r.wave_period_s), 0.0)
         kind = "sine"
     elif r.waves == "series":
-        from ..loop.environment import irregular_force_series
+        from ..water.spectrum import irregular_force_series
 
         ts, f = irregular_force_series(s.duration_s, s.cycle_s, r.hs_full_m, r.tp_full_s,
                                        r.jonswap_gamma, r.env_force_amplitude_n, s.seed,

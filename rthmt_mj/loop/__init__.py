@@ -1,1 +1,3 @@
-"""The RTHMT loop: rig, PLC, link and FEM at their own rates, and the numerical reference."""
+"""The engine: rig, PLC, link and FEM at their own rates (hybrid.py), what it records
+(rows.py), the numerical reference, start-up and PLC constants, tracking in the loop.
+Imports record, scenario and the rooms below; never a procedure, design or a server."""

@@ -32,9 +32,9 @@ from ..rig.concepts import make_rig
 from ..rig.package import package_of
 from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
-from .coupling import FemCoupling
-from .environment import irregular_force_series
-from .link import Link
+from ..link.coupling import FemCoupling
+from ..water.spectrum import irregular_force_series
+from ..link.model import Link
 from .plc_constants import package_constants, write_rig_constants
 from .plc_setup import package_plc, start_up
 from .rows import CHANNELS, channels_of, dof_row, one_dof_row, one_dof_scene
@@ -189,7 +189,7 @@ class HybridRun:
         self.link_cycles = int(round(s.link.step_s / s.cycle_s))
         if self.link_cycles < 1 or abs(self.link_cycles * s.cycle_s - s.link.step_s) > 1e-12:
             raise ValueError("link.step_s must be a whole number of PLC cycles")
-        # the FEM's side of the link for the coupled DOFs (rthmt_mj/loop/coupling.py)
+        # the FEM's side of the link for the coupled DOFs (rthmt_mj/link/coupling.py)
         self.coupling = FemCoupling(self.fem, self.x0_coupled, [c.axis for c in pkg.coupled],
                                     self.link, self.scales, s.link.step_s, s.link.substeps,
                                     self.sym_to_fem, self.sym_from_fem,

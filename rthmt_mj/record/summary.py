@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 
-from ..keys import ALWAYS, SECTIONS_BY_KIND as SECTIONS
 
 # The run's status: at the top of summary.json, not repeated among the metrics.
 STATUS_KEYS = ("outcome", "trip_cause", "trip_time_s")
@@ -46,10 +45,9 @@ def _round(value, key: str = "", digits: int = METRIC_DIGITS):
     return round_sig(value, digits)
 
 
-def scenario_sections(scenario: dict) -> dict:
-    """The scenario's own keys and the sections its kind uses."""
-    kind = scenario["kind"]
-    used = set(ALWAYS) | set(SECTIONS.get(kind, ()))
+def scenario_sections(scenario: dict, sections: tuple = ()) -> dict:
+    """The scenario's own keys and ``sections`` (those its kind reads)."""
+    used = set(sections)
     if scenario.get("rig", {}).get("model") == "hull_in_water.xml":
         used.add("water")
     return {k: v for k, v in scenario.items() if not isinstance(v, dict) or k in used}
@@ -57,7 +55,7 @@ def scenario_sections(scenario: dict) -> dict:
 
 def build_summary(scenario: dict, source: str, outcome: str, metrics: dict, *,
                   wall_time_s: float, simulated_time_s: float | None, loop_rtf=None,
-                  extra: dict | None = None) -> dict:
+                  extra: dict | None = None, sections: tuple = ()) -> dict:
     """The summary of one run, rounded. ``metrics`` as the runner returned them: the status
     keys and the software limits move out of them; ``loop_rtf`` is the real-time factor of
     the 1 ms loop alone (without building the rig, the reference and the writing)."""
@@ -86,5 +84,5 @@ def build_summary(scenario: dict, source: str, outcome: str, metrics: dict, *,
         summary["software_limits_m"] = _round(limits)
     summary.update(extra or {})
     summary["source"] = source
-    summary["scenario"] = scenario_sections(scenario)
+    summary["scenario"] = scenario_sections(scenario, sections)
     return summary

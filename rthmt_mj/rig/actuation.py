@@ -4,7 +4,7 @@
   sends a force set point; the drive's current loop imposes it on the forcer, limited by the
   peak force and the I2t model as in position mode. The forcer is joined to the floater by a
   stiff load link with a load cell (instead of the 60.9 N/m spring); the ST closes a force loop
-  on that load cell (rthmt_mj/rigs/concepts/FB_ForceLoop.st). This is the thesis' first wish
+  on that load cell (rthmt_mj/rigs/concepts/common/FB_ForceLoop.st). This is the thesis' first wish
   for further work (ch. 10: force control instead of position control through a spring).
 * ``cable``: an opposing pair of winches (motor + drum, drum radius, torque limit, each with its
   own velocity servo loop) paying out cables to the floater (rthmt_mj/rig/cable_model.py), a load cell
@@ -39,7 +39,7 @@ class ActuationConfig:
     force_kp: float = field(0.0, check=non_negative, doc="[calibrated] force loop, N/N")
     # These are the dry rig's. On another floater the link's resonance may need less Ki: the
     # hull package's are a design choice by the rule of docs/actuation.md (rigs/hull/rig.toml
-    # [defaults.actuation], experiments/force_loop_tuning.py, rthmt_mj/design/force_loop.py).
+    # [defaults.actuation], studies/force_loop_tuning.py, rthmt_mj/design/force_loop.py).
     force_ki_per_s: float = field(20.0, check=non_negative, doc="[calibrated] force loop, 1/s")
     force_loop: bool = field(True, doc="false: set point straight to the actuator (open loop), "
                                        "for the qualification tests' comparison")

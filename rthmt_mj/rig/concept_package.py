@@ -2,7 +2,7 @@
 ``"cable"`` on any 1-DOF package with the thesis' PLC and I/O map (rigs/dry, rigs/hull, a
 lab's copy), or on a package with the 2-DOF rig's PLC and I/O map (rigs/2dof, rthmt_mj/plc/
 st_2dof), so that every scenario runs with every concept without a second copy of the
-package. What a concept adds is data beside its ST (rthmt_mj/rigs/concepts/force.toml,
+package. What a concept adds is data beside its ST (rthmt_mj/rigs/concepts/force/concept.toml,
 cable.toml for the thesis' PLC; force_2dof.toml, cable_2dof.toml for st_2dof's): its programs
 and tasks, its I/O map, each mooring drive's new keys (force) or the drives that replace it
 (cable: a winch pair per axis, whose MJCF rthmt_mj/rig/cable_model.py puts in place of the
@@ -17,9 +17,8 @@ import dataclasses
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
-from ..shipped import CONCEPTS_DIR as CONCEPT_DIR
-from ..shipped import RIGS_DIR
-from .package import RigPackage, _constant, _drive
+from .package import CONCEPTS_DIR as CONCEPT_DIR
+from .package import RIGS_DIR, RigPackage, _constant, _drive
 
 THESIS_IO = (RIGS_DIR / "dry" / "plc" / "rig_io.toml").resolve()
 PLC_2DOF = (RIGS_DIR / "2dof" / "plc").resolve()
@@ -29,7 +28,7 @@ CONCEPTS = ("force", "cable")
 
 def concept_file(concept: str, dof: int = 1) -> Path:
     """The concept's data file for the thesis' PLC (1-DOF) or the 2-DOF rig's (st_2dof)."""
-    return CONCEPT_DIR / (f"{concept}.toml" if dof == 1 else f"{concept}_{dof}dof.toml")
+    return CONCEPT_DIR / concept / ("concept.toml" if dof == 1 else f"concept_{dof}dof.toml")
 
 
 def _mooring_drive(pkg: RigPackage, axis: int, source: str, key: str) -> int:
@@ -107,10 +106,10 @@ def with_actuation(pkg: RigPackage, concept: str, key: str = "rig.actuation",
     csrc = str(path)
     drives, edits = _replaced_drives(pkg, t.get("drives", []), src, key, csrc)
     constants = [_constant(c, j, csrc) for j, c in enumerate(t.get("constants", []))]
-    sources = tuple((CONCEPT_DIR / f).resolve() for f in t["sources"])
+    sources = tuple((path.parent / f).resolve() for f in t["sources"])
     cable_edit = edits if concept == "cable" else ()
     return dataclasses.replace(
         pkg, actuation=concept, drives=drives, constants=list(pkg.constants) + constants,
         plc_tasks=list(pkg.plc_tasks) + list(t["tasks"]),
         extra_sources=tuple(pkg.extra_sources) + sources,
-        io_map=(CONCEPT_DIR / t["io_map"]).resolve(), cable_edit=cable_edit)
+        io_map=(path.parent / t["io_map"]).resolve(), cable_edit=cable_edit)

@@ -9,8 +9,7 @@ from pathlib import Path
 import mujoco
 
 from ..errors import RthmtError
-from ..shipped import RIGS_DIR
-from .package import package_of
+from .package import RIGS_DIR, package_of
 from .params import RigConfig
 
 RIG_XML = RIGS_DIR / "dry" / "model" / "rig.xml"

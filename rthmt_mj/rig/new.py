@@ -14,7 +14,7 @@ import shutil
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
-from .package import find_package, load_package
+from .package import BASE_KEYS, find_package, load_package
 
 FILE_ATTR = re.compile(r'\bfile\s*=\s*"([^"]+)"')
 
@@ -62,30 +62,14 @@ def new_package(name: str, source: str, cwd: Path | None = None) -> Path:
         raise InputError("already exists: choose a new folder for the package", str(folder))
     found = find_package(source, cwd, "--from", key="--from")
     pkg = load_package(found)
-    if "base" in read_toml(found / "rig.toml", what="rig package file"):
-        return _new_based(folder, found, pkg, source)
-    files: set = set()
-    _mjcf_files(pkg.model, pkg.model.parent, files)
-    model_root = pkg.model.parent
-    # a file the model names from outside its folder (the shipped rigs' shared
-    # rigs/common/rig_defaults.xml) is copied into model/common/ and the copy's reference to
-    # it rewritten, so that the new package is a folder of its own
-    outside = {f: Path("common") / f.name for f in files if model_root not in f.parents}
-    if len(set(outside.values())) < len(outside):
-        raise InputError("the model includes two files of one name from outside its folder: "
-                         "copy the package by hand", pkg.source, "model")
-    tmp = folder.with_name(folder.name + ".partial")
-    if tmp.exists():
-        shutil.rmtree(tmp)
-    try:
-        (tmp / "model").mkdir(parents=True)
-        for f in sorted(files):
-            rel = outside.get(f) or f.relative_to(model_root)
-            dest = tmp / "model" / rel
-            dest.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(f, dest)
-            if outside and f.suffix.lower() == ".xml":
-                _repoint(dest, f.parent, dest.parent, outside, tmp / "model")
+    own = read_toml(found / "rig.toml", what="rig package file")
+    if "base" in own:
+        if set(own) <= set(BASE_KEYS) and "actuation" in own:
+            return _new_based(folder, found, pkg, source)
+        return _new_merged(folder, found, own, pkg, source)
+
+    def build(tmp: Path) -> None:
+        _copy_model(pkg, tmp)
         sources = pkg.plc_sources
         if sources.is_dir():
             shutil.copytree(sources, tmp / "plc", ignore=shutil.ignore_patterns("__pycache__"))
@@ -114,12 +98,71 @@ def new_package(name: str, source: str, cwd: Path | None = None) -> Path:
         header = (f"# Made by `rthmt rig new {folder.name} --from {source}` from {pkg.folder}: "
                   "change it freely,\n# then `rthmt rig check` it (docs/your-own-rig.md).\n")
         (tmp / "rig.toml").write_text(header + text, encoding="utf-8")
-        load_package(tmp)  # the copy must load as its source did
+
+    return _staged(folder, build)  # the copy must load as its source did
+
+
+def _copy_model(pkg, tmp: Path) -> None:
+    """The package's MJCF and every file it names, into ``tmp``/model/. A file it names from
+    outside its folder (the shipped rigs' shared rigs/common/rig_defaults.xml) is copied into
+    model/common/ and the copy's reference to it rewritten, so that the new package is a
+    folder of its own."""
+    files: set = set()
+    _mjcf_files(pkg.model, pkg.model.parent, files)
+    model_root = pkg.model.parent
+    outside = {f: Path("common") / f.name for f in files if model_root not in f.parents}
+    if len(set(outside.values())) < len(outside):
+        raise InputError("the model includes two files of one name from outside its folder: "
+                         "copy the package by hand", pkg.source, "model")
+    (tmp / "model").mkdir(parents=True)
+    for f in sorted(files):
+        rel = outside.get(f) or f.relative_to(model_root)
+        dest = tmp / "model" / rel
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(f, dest)
+        if outside and f.suffix.lower() == ".xml":
+            _repoint(dest, f.parent, dest.parent, outside, tmp / "model")
+
+
+def _staged(folder: Path, build) -> Path:
+    """``build(tmp)`` writes the new package into NAME.partial, which becomes NAME once it
+    loads as a package; on any failure nothing is left."""
+    tmp = folder.with_name(folder.name + ".partial")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    try:
+        tmp.mkdir(parents=True)
+        build(tmp)
+        load_package(tmp)
         tmp.rename(folder)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return folder
+
+
+def _new_merged(folder: Path, found: Path, own: dict, pkg, source: str) -> Path:
+    """A package written as its differences from a base (rigs/hull): its own copy of the base
+    in NAME/base (made as above), its own files copied (its MJCF, if it names one) and its
+    rig.toml's text kept with ``base`` and those paths pointing at the copies."""
+    if "plc" in own:
+        raise InputError("a package with its own [plc] over a base: copy it by hand", pkg.source,
+                         "plc")
+
+    def build(tmp: Path) -> None:
+        new_package(str(tmp / "base"), str((found / own["base"]).resolve()))
+        text = (found / "rig.toml").read_text(encoding="utf-8")
+        src = pkg.source
+        if "model" in own:
+            _copy_model(pkg, tmp)
+            text = _set(text, "model", f"model/{pkg.model.name}", src)
+        text = _set(_set(text, "base", "base", src), "name", folder.name, src)
+        header = (f"# Made by `rthmt rig new {folder.name} --from {source}` from {pkg.folder}: "
+                  "its base copied to base/;\n# change it freely, then `rthmt rig check` it "
+                  "(docs/your-own-rig.md).\n")
+        (tmp / "rig.toml").write_text(header + text, encoding="utf-8")
+
+    return _staged(folder, build)
 
 
 def _new_based(folder: Path, found: Path, pkg, source: str) -> Path:
@@ -127,22 +170,14 @@ def _new_based(folder: Path, found: Path, pkg, source: str) -> Path:
     base in NAME/base (made as above), and NAME/rig.toml putting the same concept on it (the
     concept's ST and data stay rthmt_mj/rigs/concepts's: rthmt_mj/rig/concept_package.py)."""
     t = read_toml(found / "rig.toml", what="rig package file")
-    tmp = folder.with_name(folder.name + ".partial")
-    if tmp.exists():
-        shutil.rmtree(tmp)
-    try:
-        tmp.mkdir(parents=True)
-        base = (found / t["base"]).resolve()
-        new_package(str(tmp / "base"), str(base))
+
+    def build(tmp: Path) -> None:
+        new_package(str(tmp / "base"), str((found / t["base"]).resolve()))
         (tmp / "rig.toml").write_text(
             f"# Made by `rthmt rig new {folder.name} --from {source}` from {pkg.folder}: its base\n"
             "# copied to base/ (change it freely), the concept put on as in the source;\n"
             "# then `rthmt rig check` it (docs/your-own-rig.md).\n"
             f'name = "{folder.name}"\ndescription = "{pkg.description}"\nbase = "base"\n'
             f'actuation = "{pkg.actuation}"\n', encoding="utf-8")
-        load_package(tmp)
-        tmp.rename(folder)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return folder
+
+    return _staged(folder, build)

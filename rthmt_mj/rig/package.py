@@ -42,7 +42,12 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..inputs import InputError, read_toml
-from ..shipped import RIGS_DIR
+from ..shipped import PACKAGE_DIR
+
+# the shipped rig packages travel in the package (importlib.resources, rthmt_mj/shipped.py);
+# no module outside rig/ knows where they are
+RIGS_DIR = PACKAGE_DIR / "rigs"
+CONCEPTS_DIR = RIGS_DIR / "concepts"
 
 # the old rig.model values and the shipped package each stands for
 LEGACY_MODELS = {"rig.xml": "dry", "hull_in_water.xml": "hull"}
@@ -300,18 +305,61 @@ def _paths(folder, plc, key, src, kind):
     return _path(folder, plc, key, src, "plc.", kind=kind), ()
 
 
+# the packages read in this process, by folder and their files' (path, mtime, size): a run
+# resolves its package once, however many rooms ask (a RigPackage is frozen, so one may be
+# shared); an edited rig.toml (or its base's) is read again
+_LOADED: dict = {}
+
+
+def _chain(folder: Path) -> list:
+    """The rig.toml files a package is read from: its own and its bases'."""
+    files, seen = [], set()
+    while folder not in seen and (folder / "rig.toml").is_file():
+        seen.add(folder)
+        files.append(folder / "rig.toml")
+        base = read_toml(folder / "rig.toml", what="rig package file").get("base")
+        if not isinstance(base, str):
+            break
+        folder = (folder / base).resolve()
+    return files
+
+
+def _stats(files) -> tuple:
+    try:
+        return tuple((f.stat().st_mtime_ns, f.stat().st_size) for f in files)
+    except OSError:
+        return ()
+
+
 def load_package(folder: str | Path) -> RigPackage:
     """The rig package in ``folder`` (its rig.toml), checked as data; what the MJCF and the
     PLC must hold is checked by ``rthmt rig check`` (rthmt_mj.rig.check)."""
     folder = Path(folder).resolve()
-    path = folder / "rig.toml"
     if not folder.is_dir():
         raise InputError("rig package not found (a folder with rig.toml)", str(folder))
+    hit = _LOADED.get(folder)
+    if hit is not None and hit[1] and _stats(hit[0]) == hit[1]:
+        return hit[2]
+    pkg = _load(folder)
+    files = _chain(folder)
+    _LOADED[folder] = (files, _stats(files), pkg)
+    return pkg
+
+
+def _load(folder: Path) -> RigPackage:
+    path = folder / "rig.toml"
     t = read_toml(path, what="rig package file")
     src = str(path)
     _unknown(t, TOP_KEYS, src)
     if "base" in t:
-        return _based(folder, t, src)
+        if set(t) <= set(BASE_KEYS) and "actuation" in t:
+            return _based(folder, t, src)
+        t = merged_table(folder, t, src)
+    return _from_table(folder, t, src)
+
+
+def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
+    """A package from its table (a rig.toml's, or a base's merged with its differences)."""
     plc = _table(t, "plc", src)
     _unknown(plc, ("sources", "tasks", "io_map"), src, "plc.")
     tasks = plc.get("tasks", ["MAIN"])
@@ -367,6 +415,68 @@ def load_package(folder: str | Path) -> RigPackage:
         drives, coupled, causes, start_up, constants, limits,
         _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io,
         fem_start)
+
+
+PATH_KEYS = (("model",), ("plc", "sources"), ("plc", "io_map"))
+
+
+def _absolute(t: dict, folder: Path) -> dict:
+    """``t`` with its file paths (model, plc.sources, plc.io_map) made absolute against
+    ``folder``, so that a table keeps its meaning when merged into another folder's."""
+    import copy
+
+    t = copy.deepcopy(t)
+    for keys in PATH_KEYS:
+        table = t
+        for k in keys[:-1]:
+            table = table.get(k) if isinstance(table.get(k), dict) else {}
+        value = table.get(keys[-1])
+        if isinstance(value, str):
+            table[keys[-1]] = str((folder / value).resolve())
+        elif isinstance(value, list):
+            table[keys[-1]] = [str((folder / v).resolve()) if isinstance(v, str) else v
+                               for v in value]
+    return t
+
+
+def _merge(base, mine):
+    """``mine`` over ``base``: a table key by key, an array of tables entry by entry (the
+    n-th entry's keys over the base's n-th), any other value replaced."""
+    if isinstance(base, dict) and isinstance(mine, dict):
+        out = dict(base)
+        for k, v in mine.items():
+            out[k] = _merge(base[k], v) if k in base else v
+        return out
+    if isinstance(base, list) and isinstance(mine, list) and \
+            all(isinstance(x, dict) for x in base + mine):
+        return [_merge(base[i], m) if i < len(base) else m for i, m in enumerate(mine)] + \
+            base[len(mine):]
+    return mine
+
+
+def merged_table(folder: Path, t: dict, src: str, seen: tuple = ()) -> dict:
+    """A package written as its differences from another (``base``, a folder against this
+    one: rigs/hull is rigs/dry on a hull): the base's table, its paths absolute, with this
+    file's keys merged over it (``_merge``) and this file's paths read against its folder."""
+    if "actuation" in t and t["actuation"] != "springs":
+        raise InputError("a package with differences from its base keeps the base's "
+                         "actuation; put a concept on with base and actuation alone", src,
+                         "actuation")
+    base = _path(folder, t, "base", src, kind="any")
+    if base == folder or base in seen:
+        raise InputError("a package cannot be its own base", src, "base")
+    bsrc = str(base / "rig.toml")
+    if not (base / "rig.toml").is_file():
+        raise InputError(f"no rig package (a folder with rig.toml) at {base}", src, "base")
+    bt = read_toml(base / "rig.toml", what="rig package file")
+    _unknown(bt, TOP_KEYS, bsrc)
+    if "base" in bt:
+        if set(bt) <= set(BASE_KEYS) and "actuation" in bt:
+            raise InputError("the base puts a concept on its own base: name that one",
+                             src, "base")
+        bt = merged_table(base, bt, bsrc, seen + (folder,))
+    mine = {k: v for k, v in t.items() if k != "base"}
+    return _merge(_absolute(bt, base), _absolute(mine, folder))
 
 
 def _based(folder: Path, t: dict, src: str) -> RigPackage:

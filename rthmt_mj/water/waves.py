@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..loop.environment import jonswap_components
+from .spectrum import jonswap_components
 from ..scaling import Scales
 
 G_M_PER_S2 = 9.81

@@ -34,7 +34,6 @@ thesis 4.3), anchor -> fairlead: bottom chain 700 m + 300 m, wire 180 m, connect
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 from rthmt_mj.shipped import DECKS_DIR

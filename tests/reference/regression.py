@@ -14,8 +14,8 @@ the last digit the summary keeps, its own resolution. A change of the physics mo
 by more than a cycle's step (a 1 % spring stiffness moves the 0.2 m surge amplitude by 2 mm,
 the carriage's largest step in a cycle is 0.17 mm). ``exact=True`` is the developer's
 bit-identical check of a refactor, run on one machine before and after a change
-(`python -m tests.reference.make_shipped_baseline --check --exact`,
-`python -m tests.reference.make_loop_fingerprint --check --exact`), never in the suite."""
+(`python -m studies.make_shipped_baseline --check --exact`,
+`python -m studies.make_loop_fingerprint --check --exact`), never in the suite."""
 from __future__ import annotations
 
 import math

@@ -1,0 +1,275 @@
+"""The actuators' two qualification tests ("Performance of a Cable-Driven Robot Used for
+Cyber-Physical Testing of Floating Wind Turbines", J. Mar. Sci. Eng. 12, 1669, 2024), run on
+the rig twin with its PLC in the loop, for any actuation concept (actuation.concept).
+
+The force command enters where the FEM's does: MAIN.DoubleFromJava (full scale; the PLC scales
+it), with MAIN.HlATime advanced each cycle as a link would. No FEM runs. Appendix E's start-up
+runs as in an RTHMT run (drives on, calibration, startRTHMT, runRTHMT).
+
+* load_tracking: the floater held by a stiff grip; stepped sines of force, one frequency after
+  the other, each a whole number of periods starting at zero phase; per frequency the first
+  harmonic of the measured force over the commanded one (gain, phase). Two measured forces:
+  the mooring force the actuation truly puts on the floater (the twin's physics) and the one
+  its load cells / force rings read (what a lab sees).
+* disturbance_rejection: the floater driven through a large sine of surge by a stiff grip on a
+  prescribed path while the actuation is asked a constant force; the force error's RMS, peak
+  and spectrum.
+
+The mooring force on the floater is, for every concept, everything that pulls it except the
+environmental drive's own motion: right spring - k (env drive - its rest) - the mooring
+actuation's pull (rthmt_mj/rig/concepts.py), as the RTHMT loop records it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..rig.concepts import following, make_rig
+from ..scaling import check_plc_scales, for_scenario
+from ..rig.package import package_of
+from ..loop.plc_constants import package_constants, write_rig_constants
+from ..loop.plc_setup import package_plc, start_up
+
+
+def segments(q) -> list[tuple[float, float, float]]:
+    """(frequency, start offset, duration) of each stepped sine: ceil(settle_s f) settle
+    periods then periods_per_frequency fitted ones, a whole number in all."""
+    out, t = [], 0.0
+    for f in q.frequencies_hz:
+        n_settle = max(1, math.ceil(q.settle_s * f))
+        n_fit = max(1, math.ceil(q.periods_per_frequency))
+        out.append((f, t, (n_settle + n_fit) / f))
+        t += (n_settle + n_fit) / f
+    return out
+
+
+class QualificationRun:
+    """The rig and its PLC, cycled with a force command and a grip on the floater."""
+
+    def __init__(self, s):
+        self.s = s
+        self.scales = for_scenario(s)
+        self.package = pkg = package_of(s.rig)
+        self.rig = make_rig(s, pkg, s.cycle_s, rng=np.random.default_rng(s.seed),
+                            water=s.water, scales=self.scales, seed=s.seed)
+        self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources)
+        self.plc.write(pkg.scales["length"], self.scales.length)
+        self.plc.write(pkg.scales["force"], self.scales.force)
+        check_plc_scales(self.plc, self.scales, pkg.scales)
+        write_rig_constants(self.plc, package_constants(pkg, s))
+        self.sequence = start_up(pkg, s)
+        p = self.plc
+        self.sym_force = p.symbol("MAIN.DoubleFromJava")
+        self.sym_time = p.symbol("MAIN.HlATime")
+        self.sym_trip = p.symbol("GVL.bTrip")
+        self.sym_cause = p.symbol("GVL.TripCause")
+        self.sym_env0 = p.symbol("SurgeForce.EnvDrivePos0")
+
+    def run(self, duration_s: float, command, path=None) -> dict:
+        """``command(t)``: the force (N, model scale) asked from t; ``path(t)``: the floater's
+        prescribed (position, velocity) from its start (None: held where it stands)."""
+        s, rig, plc = self.s, self.rig, self.plc
+        q = s.qualification
+        mdl = rig.model
+        d = mdl.data
+        i_l, i_r = mdl.i_left, mdl.i_right
+        ring_l = self.package.drives[i_l].signals["ring"]
+        ring_r = self.package.drives[i_r].signals["ring"]
+        tgt_l = self.package.drives[i_l].signals["target"]
+        k_env = s.rig.spring_stiffness_n_per_m
+        force_full = self.scales.force ** 3  # the PLC divides by scaleForce^3 [C.1]
+        n = int(round(duration_s / s.cycle_s))
+        cols = {k: np.empty(n) for k in ("t_s", "command_n", "true_n", "measured_n", "surge_m",
+                                          "left_pull_n", "drive_left_set_m", "drive_left_m",
+                                          "line_left_n", "line_right_n")}
+        lines = getattr(rig, "line_tensions_n", None)  # the cable rig's true line tensions
+        bit = s.drive.position_bit_m
+        q_l = mdl.q_left
+        x0 = mdl.carriage_position_m()
+        run_s = None
+        trip = None
+        for i in range(n):
+            t = i * s.cycle_s
+            for step in self.sequence.due(t, {"drives_following": following(rig),
+                                              "numerical_side_ready": True}):
+                for name, value in step.writes.items():
+                    plc.write(name, value)
+                if step.action == "release":
+                    run_s = t
+            t_run = t - run_s if run_s is not None else -1.0
+            f_cmd = command(t_run) if t_run >= 0 else 0.0
+            self.sym_force.set(f_cmd * force_full)
+            self.sym_time.set(t)  # a new force every cycle: the watchdog stays quiet
+            x, v = mdl.carriage_position_m(), mdl.carriage_velocity_m_per_s()
+            xp, vp = path(t_run) if (path is not None and t_run >= 0) else (0.0, 0.0)
+            rig.external_force_n = (q.hold_stiffness_n_per_m * (x0 + xp - x)
+                                    + q.hold_damping_n_s_per_m * (vp - v))
+            plc.write_inputs(rig.inputs)
+            out = plc.scan()
+            inp = rig.cycle(out)
+            tension = rig.spring_tensions_n
+            tl, tr = tension[i_l], tension[i_r]
+            env = float(d.qpos[mdl.q_right]) - self.sym_env0.get()
+            cols["t_s"][i] = t_run
+            cols["command_n"][i] = f_cmd
+            cols["true_n"][i] = (tr - k_env * env) - tl
+            cols["measured_n"][i] = (inp[ring_r] - k_env * env) - inp[ring_l]
+            cols["surge_m"][i] = mdl.carriage_position_m() - x0
+            cols["left_pull_n"][i] = tl
+            # the mooring drive's set point and position (springs: the thesis' 3 ms lag)
+            cols["drive_left_set_m"][i] = out[tgt_l] * bit
+            cols["drive_left_m"][i] = float(d.qpos[q_l]) if q_l is not None else math.nan
+            cols["line_left_n"][i], cols["line_right_n"][i] = (lines() if lines is not None
+                                                               else (math.nan, math.nan))
+            if trip is None and (self.sym_trip.get() or plc.stopped):
+                trip = (t, int(self.sym_cause.get()), plc.fault)
+        cols["trip"] = trip
+        return cols
+
+
+def first_harmonic(t, y, f_hz) -> complex:
+    """Least-squares a cos + b sin (+ mean) at f over the samples: a complex amplitude."""
+    w = 2 * math.pi * f_hz
+    A = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
+    a, b, _ = np.linalg.lstsq(A, y, rcond=None)[0]
+    return complex(b, a)  # y = Im(c e^{iwt}): sin has amplitude b, cos a
+
+
+def bandwidth_hz(freqs, values, limit) -> float | None:
+    """The first frequency where ``values`` (|gain dB| or |phase deg|) passes ``limit``,
+    interpolated in log frequency between the two measured frequencies around it; None if it
+    never does in the range, 0.0 if it does already at the lowest (below the range: nothing
+    measured to interpolate from)."""
+    for i, v in enumerate(values):
+        if v > limit:
+            if i == 0:
+                return 0.0
+            f0, f1, v0, v1 = freqs[i - 1], freqs[i], values[i - 1], v
+            u = (limit - v0) / (v1 - v0)
+            return float(math.exp(math.log(f0) + u * (math.log(f1) - math.log(f0))))
+    return None
+
+
+def bode(data: dict, q) -> dict:
+    t = data["t_s"]
+    rows = []
+    for f, start, dur in segments(q):
+        n_fit = max(1, math.ceil(q.periods_per_frequency))
+        w = (t >= start + dur - n_fit / f - 1e-9) & (t < start + dur - 1e-9)
+        c = first_harmonic(t[w], data["command_n"][w], f)
+        row = {"frequency_hz": f}
+        for name in ("true", "measured"):
+            h = first_harmonic(t[w], data[f"{name}_n"][w], f) / c
+            phase = math.degrees(math.atan2(h.imag, h.real))
+            row[f"{name}_gain"] = abs(h)
+            row[f"{name}_phase_deg"] = phase
+            row[f"{name}_lag_ms"] = -phase / 360.0 / f * 1e3
+        rows.append(row)
+    out = {"bode": rows}
+    freqs = [r["frequency_hz"] for r in rows]
+    for name in ("true", "measured"):
+        db = [abs(20 * math.log10(max(r[f"{name}_gain"], 1e-12))) for r in rows]
+        ph = [abs(r[f"{name}_phase_deg"]) for r in rows]
+        out[f"{name}_bandwidth_3db_hz"] = bandwidth_hz(freqs, db, 3.0)
+        out[f"{name}_bandwidth_10deg_hz"] = bandwidth_hz(freqs, ph, 10.0)
+    return out
+
+
+def run_load_tracking(s) -> tuple[dict, dict]:
+    q = s.qualification
+    segs = segments(q)
+    total = segs[-1][1] + segs[-1][2]
+    amp = q.force_amplitude_n
+
+    def command(t):
+        for f, start, dur in segs:
+            if t < start + dur:
+                return amp * math.sin(2 * math.pi * f * (t - start))
+        return 0.0
+
+    runner = QualificationRun(s)
+    data = runner.run(s.rthmt.run_s + total + 0.01, command)
+    m = _outcome(data)
+    after = _after_start(data)
+    m.update(bode(after, q))
+    if runner_concept(s) == "springs":
+        from .dry_metrics import lag_ms
+
+        m["drive_position_lag_ms"] = lag_ms(after["drive_left_set_m"], after["drive_left_m"],
+                                            s.cycle_s)
+    return m, data
+
+
+def run_disturbance_rejection(s) -> tuple[dict, dict]:
+    q = s.qualification
+    w = 2 * math.pi / q.motion_period_s
+    a = q.motion_amplitude_m
+    ramp = q.motion_period_s  # the amplitude grows over the first period (no velocity jump)
+
+    def path(t):
+        g = min(t / ramp, 1.0)
+        dg = 1.0 / ramp if t < ramp else 0.0
+        s_, c_ = math.sin(w * t), math.cos(w * t)
+        return g * a * s_, a * (g * w * c_ + dg * s_)
+
+    total = q.motion_period_s * (q.motion_periods + 1)
+    runner = QualificationRun(s)
+    data = runner.run(s.rthmt.run_s + total + 0.01, lambda t: q.constant_force_n, path)
+    m = _outcome(data)
+    d = _after_start(data)
+    win = d["t_s"] >= ramp  # the full-amplitude periods
+    dt = s.cycle_s
+    for name in ("true", "measured"):
+        err = d[f"{name}_n"][win] - d["command_n"][win]
+        m[f"{name}_error_rms_n"] = float(np.sqrt(np.mean((err - 0.0) ** 2)))
+        m[f"{name}_error_peak_n"] = float(np.max(np.abs(err)))
+        m[f"{name}_error_mean_n"] = float(np.mean(err))
+        spec = np.abs(np.fft.rfft(err)) * 2 / len(err)
+        freqs = np.fft.rfftfreq(len(err), dt)
+        top = np.argsort(spec[1:])[::-1][:3] + 1
+        m[f"{name}_error_spectrum_peaks"] = [{"frequency_hz": float(freqs[i]),
+                                              "amplitude_n": float(spec[i])} for i in top]
+        data[f"{name}_error_spectrum"] = (freqs, spec)
+    m["surge_amplitude_m"] = float(np.max(np.abs(d["surge_m"][win])))
+    if np.isfinite(d["line_left_n"]).all():  # a cable rig: its lines' least tension
+        m["line_min_tension_n"] = float(min(d["line_left_n"].min(), d["line_right_n"].min()))
+    return m, data
+
+
+def _after_start(data: dict) -> dict:
+    keep = data["t_s"] >= 0
+    return {k: v[keep] for k, v in data.items() if isinstance(v, np.ndarray)}
+
+
+def _outcome(data: dict) -> dict:
+    trip = data.get("trip")
+    if trip is None:
+        return {"outcome": "completed", "trip_cause": None}
+    return {"outcome": "tripped", "trip_time_s": trip[0], "trip_cause": f"trip cause {trip[1]}"
+            + (f" ({trip[2]})" if trip[2] else "")}
+
+
+def run_qualification(s, run_dir) -> dict:
+    """A qualification kind into a run folder: qualification.parquet (the series after
+    runRTHMT), the metrics for summary.json; report.png draws them
+    (rthmt_mj/record/report_qualification.py)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    runner = run_load_tracking if s.kind == "load_tracking" else run_disturbance_rejection
+    m, data = runner(s)
+    series = _after_start(data)
+    pq.write_table(pa.table(series), run_dir.path / "qualification.parquet")
+    for name in ("true", "measured"):
+        spec = data.get(f"{name}_error_spectrum")
+        if spec is not None:
+            pq.write_table(pa.table({"frequency_hz": spec[0], "amplitude_n": spec[1]}),
+                           run_dir.path / f"{name}_error_spectrum.parquet")
+    m["concept"] = runner_concept(s)
+    m["simulated_time_s"] = float(len(data["t_s"]) * s.cycle_s)
+    return m
+
+
+def runner_concept(s) -> str:
+    return package_of(s.rig).actuation

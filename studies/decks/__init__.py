@@ -1,0 +1,1 @@
+"""The decks and their MoorDyn references: python -m studies.decks.NAME."""
