@@ -289,6 +289,63 @@ def bench_rerun(args) -> dict:
                         "the PLC compile, the kernel load, the reference or the summary"}
 
 
+def bench_ads_hold(args) -> dict:
+    """The real-time twin held with the ADS bridge on loopback for ``args.hold`` seconds of a
+    full RTHMT run (rthmt_regular: the bridge computes the FEM, the twin's loop on CPU 0, the
+    ADS server and the bridge on CPU 1): the twin's 1 ms cycles paced, how many started more
+    than 0.5 ms late (target: at most 0.1 %), its overruns and worst lateness; the bridge's
+    link steps and those that missed the 8 ms link step; the run's outcome (a lost link step
+    run trips the PLC's watchdog); the load average. With ``--loaded``: the same with one
+    busy process per core beside it, to show what degrades and how it is reported."""
+    import json
+    import os
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    exe = [sys.executable, "-m", "rthmt_mj.cli"]
+    out = {"hold_s": args.hold, "loaded": bool(args.loaded), "load_before": os.getloadavg()}
+    hogs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            if args.loaded:  # bounded: killed below, and each ends by itself after the hold
+                hogs = [subprocess.Popen([sys.executable, "-c", "import time\n"
+                                          f"end = time.monotonic() + {args.hold + 60}\n"
+                                          "while time.monotonic() < end: pass"])
+                        for _ in range(os.cpu_count() or 1)]
+            twin = subprocess.Popen(
+                exe + ["twin", str(SCENARIOS_DIR / "rthmt_regular.toml"), "--set",
+                       f"duration_s={args.hold}", "--set", "reference.enabled=false",
+                       "--out", f"{tmp}/twin", "--no-report", "--cpu", "0", "--ads-cpu", "1"],
+                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            bridge = subprocess.run(
+                exe + ["bridge", "--ams-net-id", "127.0.0.1.1.1", "--deck", "asgard_b_2line",
+                       "--cpu", "1", "--json-out", f"{tmp}/bridge.json"],
+                capture_output=True, text=True)
+            twin.wait()
+        finally:
+            for hog in hogs:
+                hog.kill()
+                hog.wait()
+        summary_path = Path(tmp) / "twin" / "summary.json"
+        summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+        b = Path(tmp) / "bridge.json"
+        bridge_stats = json.loads(b.read_text()) if b.exists() else {
+            "error": (bridge.stderr.strip().splitlines() or ["?"])[-1]}
+    out["load_after"] = os.getloadavg()
+    out["twin_outcome"] = summary.get("outcome")
+    out["twin_trip_cause"] = summary.get("trip_cause")
+    out["twin_pacing"] = summary.get("metrics", {}).get("pacing")
+    out["bridge"] = {k: bridge_stats.get(k) for k in ("steps", "overruns", "step_p50_ms",
+                                                      "step_p99_ms", "error") if k in bridge_stats}
+    pacing = out["twin_pacing"] or {}
+    out["target_late_fraction_max"] = 0.001
+    out["meets_target"] = bool(pacing) and pacing.get("late_fraction", 1.0) <= 0.001 and \
+        out["twin_outcome"] == "completed" and not bridge_stats.get("overruns")
+    return out
+
+
 def bench_ads(args) -> dict:
     """ADS round trip on loopback against the running twin, per configuration: rthmt_mj's
     AMS server or pyads' test server, with the twin's loop on one CPU and the ADS server and
@@ -301,6 +358,8 @@ def bench_ads(args) -> dict:
     import tempfile
     from pathlib import Path
 
+    if getattr(args, "hold", 0):
+        return bench_ads_hold(args)
     scenario = SCENARIOS_DIR / "rthmt_regular.toml"
     exe = [sys.executable, "-m", "rthmt_mj.cli"]
     two = (os.cpu_count() or 1) >= 2

@@ -90,6 +90,10 @@ class RunGuard:
 def tidy_timeseries(folder: Path) -> None:
     """A run stopped before its first part leaves no empty timeseries/ (readers fail on it)."""
     folder = Path(folder)
+    import shutil
+
+    # the first part's staging folder of a writer stopped mid-write (record/timeseries.py)
+    shutil.rmtree(folder.with_name(f".{folder.name}.tmp"), ignore_errors=True)
     if folder.is_dir() and not any(folder.glob("part-*.parquet")):
         for tmp in folder.glob("*.tmp"):
             tmp.unlink()

@@ -13,14 +13,34 @@ class Pacer:
     ``slack_s`` late carries on from now instead of racing to catch up, as a PLC task would;
     ``tick`` then returns True."""
 
+    # a cycle that starts more than this after its deadline counts as late in ``stats`` (the
+    # load target of issue 36: at most 0.1 % of 1 ms cycles more than 0.5 ms late) [choice]
+    LATE_S = 0.0005
+
     def __init__(self, period_s: float, slack_s: float = 0.0):
         self.period_s = period_s
         self.slack_s = slack_s
         self.deadline = time.perf_counter() + period_s
+        self.cycles = self.late = self.overruns = 0
+        self.max_late_s = 0.0
+
+    def stats(self) -> dict:
+        """Cycles paced, how many started more than LATE_S after their deadline, how many
+        were so late that the loop carried on from now (an overrun), the worst lateness."""
+        return {"cycles": self.cycles, "late_over_0_5_ms": self.late,
+                "late_fraction": self.late / self.cycles if self.cycles else 0.0,
+                "overruns": self.overruns, "max_late_ms": 1e3 * self.max_late_s}
 
     def tick(self) -> bool:
         now = time.perf_counter()
-        late = now - self.deadline > self.slack_s
+        behind = now - self.deadline
+        self.cycles += 1
+        if behind > self.LATE_S:
+            self.late += 1
+        if behind > self.max_late_s:
+            self.max_late_s = behind
+        late = behind > self.slack_s
+        self.overruns += late
         if late:
             self.deadline = now
         elif self.deadline > now:

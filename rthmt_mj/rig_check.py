@@ -123,7 +123,8 @@ class Checker:
 
         p = self.p
         try:
-            plc = PLC.from_files([p.plc_sources, *p.extra_sources], p.plc_tasks)
+            plc = PLC.from_files([p.plc_sources, *p.extra_sources], p.plc_tasks,
+                                 fp_exceptions=p.fp_exceptions)
         except (PLCCompileError, RthmtError) as exc:
             self.problem("plc.sources", f"the PLC does not compile: {' '.join(str(exc).split())}")
             return None, None

@@ -152,6 +152,10 @@ def scenario_mutants(seed: int = 20, n: int = 200) -> list[Mutant]:
     scen_file("a 17 MB file", b"# " + b"x" * (17 * 1024 * 1024) + b"\n")
     scen_file("an unknown table", b'kind = "decay"\n[rigg]\nx = 1\n')
     scen_file("a missing deck", b'kind = "rthmt"\n[fem]\ndeck = "decks/none.txt"\n')
+    # issue 36: absurd but well-formed
+    scen_file("an empty file", b"")
+    scen_file("only comments", b"# nothing here\n\n# at all\n")
+    scen_file("a negative natural length", b'kind = "decay"\n[rig]\nspring_preelongation_m = 2.0\n')
     scen_file("a deck that is a folder", b'kind = "rthmt"\n[fem]\ndeck = "decks"\n')
     # values, in the file and by --set
     while len(out) < n:
@@ -275,6 +279,11 @@ def campaign_mutants(seed: int = 20, n: int = 100) -> list[Mutant]:
     camp("non-UTF-8", base.encode() + b"# \xe9t\xe9\n")
     camp("nested 1000 deep", base + "x = " + "[" * 1000 + "]" * 1000 + "\n")
     camp("TOML syntax error", base + "metrics = = 3\n")
+    # issue 36: a bad value in the middle of the grid is refused before any run starts
+    grid_line = next(line for line in base.splitlines() if line.startswith('"rig.'))
+    key = grid_line.split("=")[0].strip()
+    for bad in ('"abc"', "-1.0"):
+        camp(f"grid value {bad} in the middle", base.replace(grid_line, f"{key} = [15.0, {bad}, 14.0]"))
     while len(out) < n:  # random byte damage that keeps the file invalid
         data = bytearray(base.encode())
         pos = rng.randrange(len(data))
@@ -387,6 +396,10 @@ def st_mutants(seed: int = 20, n: int = 90) -> list[Mutant]:
     def stmt(label, s):
         st(label, _st_insert(base, body=s))
 
+    # issue 36: control statements nested past the compiler's bound (Python's own limits)
+    stmt("IF nested 200 deep", "IF bRun THEN\n" * 200 + "fSinePos := 1.0;\n" + "END_IF\n" * 200)
+    st("FOR nested 30 deep", _st_insert(base, decls="    iNest : INT;", body="FOR iNest := 1 TO 1 DO\n" * 30
+                                        + "fSinePos := 1.0;\n" + "END_FOR\n" * 30))
     # declarations: initial values of the wrong type or out of range
     for d in ("xBad : INT := 'abc';", "xBad : REAL := 1e400;", "xBad : LREAL := -1e400;",
               "xBad : BOOL := 1.5;", "xBad : DINT := TRUE;", "xBad : INT := 99999;",

@@ -189,16 +189,17 @@ def test_requests_for_another_net_id_or_port_are_refused():
 
 
 def test_a_connection_flood_is_refused_cleanly():
-    """1100 connections at once (select() failed past ~1020): at most MAX_CONNECTIONS held, the
-    rest closed by the server, which then still answers."""
+    """1100 connections at once (select() failed past ~1020): at most MAX_PENDING held (none
+    of them sends a request, so none is established), the rest closed by the server, which
+    then still answers."""
     from ads_fuzz import alive, flood
 
-    from rthmt_mj.bridge.ams_server import MAX_CONNECTIONS
+    from rthmt_mj.bridge.ams_server import MAX_PENDING
 
     image, proc, port = _served_process()
     try:
         held, refused = flood(port, 1100)
-        assert held <= MAX_CONNECTIONS and held + refused == 1100
+        assert held <= MAX_PENDING and held + refused == 1100
         assert proc.poll() is None
         assert alive(port)
     finally:
@@ -216,4 +217,65 @@ def test_binding_beyond_loopback_needs_an_allow_list():
         assert proc.returncode == 2 and "allow-list" in proc.stderr
         assert "Traceback" not in proc.stderr
     finally:
+        image.close()
+
+
+def test_a_thousand_idle_sockets_never_lock_the_bridge_out():
+    """While a client talks to the server as the bridge does (a request every few ms), 1000
+    idle sockets are opened and held: every one of the client's requests is answered, a new
+    client connecting during the flood is answered at once, and the idle ones are closed
+    after their hand-shake time (issue 36)."""
+    import threading
+
+    from ads_fuzz import alive
+
+    from rthmt_mj.bridge.ams_server import HANDSHAKE_S
+
+    image, proc, port = _served_process()
+    idle, stop, answered, failures = [], threading.Event(), [0], []
+
+    def bridge():
+        with socket.create_connection(("127.0.0.1", port), timeout=2.0) as s:
+            while not stop.is_set():
+                try:
+                    assert struct.unpack("<IHH", _request(s, 4, b"")) == (0, 5, 0)
+                    answered[0] += 1
+                except Exception as exc:  # noqa: BLE001 - recorded, asserted below
+                    failures.append(repr(exc))
+                    return
+                time.sleep(0.004)
+
+    talker = threading.Thread(target=bridge)
+    try:
+        talker.start()
+        time.sleep(0.3)
+        for _ in range(1000):
+            try:
+                idle.append(socket.create_connection(("127.0.0.1", port), timeout=2.0))
+            except OSError:
+                pass
+        assert alive(port)  # a new client during the flood
+        before = answered[0]
+        time.sleep(HANDSHAKE_S + 1.0)
+        still_open = 0
+        for s in idle:
+            s.settimeout(0.01)
+            try:
+                still_open += s.recv(1) != b""
+            except (socket.timeout, TimeoutError):
+                still_open += 1
+            except OSError:
+                pass
+        stop.set()
+        talker.join(timeout=10)
+        assert failures == []
+        assert answered[0] > before  # it kept talking through the flood
+        assert still_open == 0  # every idle socket closed after its hand-shake time
+        assert proc.poll() is None
+    finally:
+        stop.set()
+        for s in idle:
+            s.close()
+        proc.terminate()
+        proc.wait(timeout=5)
         image.close()

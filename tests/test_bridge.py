@@ -265,3 +265,20 @@ def test_bridge_with_the_moordyn_backend_follows_our_fem(monkeypatch, tmp_path):
     dphase = np.degrees(np.angle(hm / ho))
     print("MoorDyn - ours: |F1| ratio", abs(hm / ho), "phase", dphase, "deg")
     assert abs(dphase) < 1.0
+
+
+def test_a_refused_symbol_file_leaves_no_shared_memory(tmp_path):
+    """`rthmt twin --symbols` with a name the PLC lacks: one line, exit 2, and no
+    shared-memory segment left behind (the image is made only after the symbols pass)."""
+    shm = Path("/dev/shm")
+    before = set(shm.iterdir()) if shm.is_dir() else set()
+    symbols = tmp_path / "symbols.toml"
+    symbols.write_text('force = "MAIN.NoSuchForce"\n')
+    proc = subprocess.run([*CLI, "twin", str(REGULAR), "--out", str(tmp_path / "twin"),
+                           "--symbols", str(symbols), "--ip", "127.0.0.1", "--set",
+                           "duration_s=1"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert "NoSuchForce" in proc.stderr and "leaked" not in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    if shm.is_dir():
+        assert not [p for p in set(shm.iterdir()) - before if p.name.startswith("psm_")]

@@ -78,11 +78,17 @@ def test_killed_campaign_resumes_without_redoing_finished_runs(tmp_path):
 
 
 def test_a_failing_run_is_recorded_and_the_campaign_goes_on(tmp_path):
-    spec = _campaign(tmp_path, grid='"rig.carriage_mass_kg" = [15.0, -1.0, 10.0]', seeds=1)
+    """A run that fails at run time (its valid but coarse 10 ms physics step lets a spring
+    leave its range: found only by running it) is recorded and the others run; a value a
+    scenario refuses is refused before any run starts instead
+    (test_every_run_is_checked_before_the_first_starts)."""
+    spec = _campaign(tmp_path, grid='"rig.physics_step_s" = [0.0005, 0.01, 0.0005]', seeds=1,
+                     duration=0.5)
+    spec.write_text(spec.read_text().replace('"duration_s=0.5"', '"duration_s=0.5", "cycle_s=0.01"'))
     table, rows, _ = run_campaign(load_campaign(spec), tmp_path / "c")
     status = [r["status"] for r in rows]
     assert status == ["done", "failed", "done"]
-    assert "must be > 0" in rows[1]["error"]
+    assert "SpringRangeError" in rows[1]["error"]
     frame = pd.read_parquet(table)
     assert frame["error"].notna().sum() == 1
 
@@ -111,3 +117,20 @@ def test_random_without_count_is_an_error(tmp_path):
         load_campaign(path)
     path.write_text(path.read_text().replace("[random]\n", "[random]\ncount = 3\n"))
     assert len(load_campaign(path).runs) == 3
+
+
+@pytest.mark.parametrize("bad", ["\"abc\"", "-1.0"])
+def test_every_run_is_checked_before_the_first_starts(tmp_path, bad):
+    """A bad value anywhere in the grid (here the middle of three) is one refusal naming the
+    run, the key and the value, before any run folder exists (issue 36)."""
+    from rthmt_mj.cli import main
+
+    path = tmp_path / "c.toml"
+    path.write_text(f'name = "t"\nscenario = "{ROOT / "rthmt_mj" / "scenarios" / "decay.toml"}"\n'
+                    'overrides = ["duration_s=0.5"]\nseeds = 1\nmetrics = ["outcome"]\n'
+                    f'[grid]\n"rig.carriage_mass_kg" = [15.0, {bad}, 14.0]\n')
+    with pytest.raises(ConfigError, match=r"run-0001.*rig\.carriage_mass_kg"):
+        load_campaign(path)
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out)]) == 2
+    assert not out.exists() or not any(out.rglob("summary.json"))

@@ -67,6 +67,18 @@ MUTANTS = {
     "truncated mid-row": (lambda t: t[: len(t) // 2], ["columns"]),
     "unknown line type": (_sub(r"^(3\s+)wire", r"\1rope"), ["unknown line type"]),
     "unknown point": (_sub(r"^(3\s+wire\s+)3", r"\g<1>99"), ["point 99"]),
+    # issue 36: absurd but well-formed input, refused with the reason
+    "wire UnstrLen 1e-9": (_sub(r"^(3\s+wire\s+3\s+4\s+)180\.00", r"\g<1>1e-9"),
+                           ["line 3", "elements of", "UnstrLen"]),
+    "chain EA 1e-3 N": (_type_field(3, "1e-3"), ["bottom_chain", "EA", "wet weight"]),
+    "every UnstrLen 1e5 m": (_sub(r"^(\d+\s+\w+\s+\d+\s+\d+\s+)\d+\.\d+", r"\g<1>1e5",
+                                  count=0), ["UnstrLen", "times their distance"]),
+    "anchor 50 m above the water": (_sub(r"^(1\s+Fixed\s+\S+\s+\S+\s+)-300\.0", r"\g<1>50.0"),
+                                    ["anchor 1", "above the water"]),
+    "a chain coupled at both ends": (_sub(r"^1(\s+)Fixed", r"1\1Coupled"),
+                                     ["coupled at both ends", "through free points"]),
+    "latin-1 title": (lambda t: t.replace("Asgard B simplified", "Åsgard B simplified"),
+                      ["UTF-8"]),
 }
 
 
@@ -74,7 +86,8 @@ MUTANTS = {
 def test_bad_deck_is_one_clear_line(name, tmp_path, capsys):
     mutate, words = MUTANTS[name]
     deck = tmp_path / "mutant.txt"
-    deck.write_text(mutate(BASE))
+    text = mutate(BASE)
+    deck.write_bytes(text.encode("latin-1") if name == "latin-1 title" else text.encode())
     code = main(["fem", "statics", str(deck), "--json"])
     out, err = capsys.readouterr()
     assert code != 0
@@ -87,3 +100,28 @@ def test_bad_deck_is_one_clear_line(name, tmp_path, capsys):
         assert w in lines[0], lines[0]
     if words and any(w in ("twice", "outside", "not a number") for w in words):
         assert re.search(r"mutant\.txt:\d+:", lines[0]), "names the file line"
+
+
+def test_a_deck_beyond_the_input_limit_is_refused_unread(tmp_path, capsys):
+    """The deck reader keeps the inputs' 16 MB limit (rthmt_mj/inputs.py): a 20 MB deck (the
+    shipped one padded with comment lines) is one line, not seconds of parsing."""
+    deck = tmp_path / "big.txt"
+    deck.write_text(BASE + ("# padding " * 9 + "\n") * 220_000)
+    code = main(["fem", "statics", str(deck), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    assert "too large" in err and "16 MB" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_16_line_deck_with_a_vanishing_segment_is_refused_not_a_traceback(tmp_path, capsys):
+    from tests.fem_helpers import DECKS
+
+    text = (DECKS / "asgard_b_16line.txt").read_text()
+    new = re.sub(r"^(\d+\s+wire\w*\s+\d+\s+\d+\s+)\d+(\.\d+)?", r"\g<1>1e-9", text, count=1,
+                 flags=re.M)
+    assert new != text
+    deck = tmp_path / "d16.txt"
+    deck.write_text(new)
+    code = main(["fem", "statics", str(deck), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 2 and "Traceback" not in err and "elements of" in err, err

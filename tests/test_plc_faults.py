@@ -1,5 +1,6 @@
 """Never unsafe (issue 15 item 4): any fault inside a scan stops the PLC with file:line and
-its outputs at their safe values; math functions return IEEE NaN/inf as TwinCAT does."""
+its outputs at their safe values; floating-point faults follow TwinCAT's task option (on:
+they stop the PLC, as TwinCAT's default; off: IEEE NaN/inf)."""
 import json
 import re
 import math
@@ -36,21 +37,45 @@ def plc_with(tmp_path, body: str, **kw) -> PLC:
     return PLC.from_files([path], ["T"], iomap=iomap, **kw)
 
 
-@pytest.mark.parametrize("expr, check", [
+# TwinCAT's task option Floating Point Exceptions (Beckhoff Infosys TE1400/TE1420, "Exception
+# handling"): on by default, a divide-by-zero or an invalid operation stops the program;
+# off, each gives its IEEE value. An overflow is +inf either way.
+FP_FAULTS = [  # (expression, its IEEE value when the option is off)
     ("ASIN(2.0)", math.isnan), ("ACOS(-3.0)", math.isnan), ("SQRT(-1.0)", math.isnan),
     ("LN(-1.0)", math.isnan), ("LN(0.0)", lambda v: v == -math.inf),
-    ("LOG(0.0)", lambda v: v == -math.inf), ("EXP(1000.0)", lambda v: v == math.inf),
-    ("EXPT(10.0, 400.0)", lambda v: v == math.inf), ("EXPT(0.0, -1.0)", lambda v: v == math.inf),
+    ("LOG(0.0)", lambda v: v == -math.inf), ("EXPT(0.0, -1.0)", lambda v: v == math.inf),
     ("EXPT(-8.0, 0.5)", math.isnan), ("SIN(EXP(1000.0))", math.isnan),
-])
-def test_math_functions_return_nan_and_inf_as_twincat(tmp_path, expr, check):
+    ("1.0 / 0.0", lambda v: v == math.inf), ("-1.0 / 0.0", lambda v: v == -math.inf),
+    ("0.0 / 0.0", math.isnan),
+]
+OVERFLOWS = [("EXP(1000.0)", lambda v: v == math.inf),
+             ("EXPT(10.0, 400.0)", lambda v: v == math.inf)]
+
+
+@pytest.mark.parametrize("expr, check", FP_FAULTS)
+def test_with_fp_exceptions_on_an_invalid_operation_stops_the_plc(tmp_path, expr, check):
+    plc = plc_with(tmp_path, f"x := {expr};")
+    plc.scan()
+    _assert_stopped_safe(plc, f"{tmp_path / 't.st'}:12:", "floating")
+
+
+@pytest.mark.parametrize("expr, check", FP_FAULTS + OVERFLOWS)
+def test_with_fp_exceptions_off_every_one_gives_its_ieee_value(tmp_path, expr, check):
+    plc = plc_with(tmp_path, f"x := {expr};", fp_exceptions=False)
+    plc.scan()
+    assert not plc.stopped and check(plc.read("T.x"))
+
+
+@pytest.mark.parametrize("expr, check", OVERFLOWS)
+def test_an_overflow_is_inf_with_fp_exceptions_on(tmp_path, expr, check):
     plc = plc_with(tmp_path, f"x := {expr};")
     plc.scan()
     assert not plc.stopped and check(plc.read("T.x"))
 
 
 def test_the_st_guards_see_the_nan(tmp_path):
-    plc = plc_with(tmp_path, "x := ASIN(2.0); IF x <> x THEN ctrl := 0; END_IF")
+    plc = plc_with(tmp_path, "x := ASIN(2.0); IF x <> x THEN ctrl := 0; END_IF",
+                   fp_exceptions=False)
     plc.scan()
     assert not plc.stopped and plc.outputs["ctrl_word"] == 0
 
@@ -108,7 +133,7 @@ def test_any_python_error_inside_a_scan_stops_safely(tmp_path, monkeypatch):
 
     def broken(*_):
         raise KeyError("boom")
-    monkeypatch.setattr(stdlib, "limit", broken)
+    monkeypatch.setattr(plc.project.namespace["STD"], "limit", broken)  # this PLC's library
     plc.scan()
     _assert_stopped_safe(plc, f"{tmp_path / 't.st'}:12:", "internal error in the scan (KeyError")
 

@@ -261,3 +261,22 @@ def test_pointer_misuse_is_refused(tmp_path, extra, needle):
     with pytest.raises(PLCCompileError) as info:
         PLC.from_files([path])
     assert needle in str(info.value).split("\n")[0]
+
+
+def test_a_byte_order_mark_is_read_as_windows_editors_write_it(tmp_path):
+    """A UTF-8 BOM before PROGRAM (TwinCAT and Windows editors write one) is not part of the
+    source: the program compiles and runs as without it (issue 36)."""
+    from rthmt_mj.plc.runtime import PLC
+
+    text = "PROGRAM MAIN\nVAR\n    x : INT;\nEND_VAR\nx := x + 1;\nEND_PROGRAM\n"
+    plain, bom = tmp_path / "plain" / "MAIN.st", tmp_path / "bom" / "MAIN.st"
+    for path, data in ((plain, text.encode()), (bom, b"\xef\xbb\xbf" + text.encode())):
+        path.parent.mkdir()
+        path.write_bytes(data)
+    runs = []
+    for path in (plain, bom):
+        plc = PLC.from_files([path])
+        for _ in range(3):
+            plc.scan()
+        runs.append(plc.read("MAIN.x"))
+    assert runs == [3, 3]

@@ -40,3 +40,42 @@ def test_sigkill_keeps_the_data_up_to_the_last_second(tmp_path):
     t = table.column("t_s").to_numpy()
     assert (t[1:] > t[:-1]).all()
     assert not (out / "summary.json").exists()
+
+
+def test_sigkill_before_the_first_part_leaves_no_empty_timeseries(tmp_path):
+    """Killed as soon as its run folder exists (before the first part, while the PLC and the
+    FEM start): no timeseries/ folder that polars or pandas would fail on (issue 36)."""
+    import polars as pl
+
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "rthmt_mj.cli", "run",
+                             str(ROOT / "rthmt_mj" / "scenarios" / "rthmt_regular.toml"), "--out",
+                             str(out), "--no-report"], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not out.is_dir():
+        time.sleep(0.01)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert out.is_dir()
+    parts = out / "timeseries"
+    if parts.exists():  # the kill came after the first part: it must then be readable
+        assert list(parts.glob("part-*.parquet"))
+        assert pl.read_parquet(parts / "*.parquet").height > 0
+    assert not [p for p in parts.glob(".*")] if parts.exists() else True
+
+
+def test_the_first_part_appears_whole_with_its_folder(tmp_path):
+    from rthmt_mj.record.timeseries import TimeSeriesWriter
+
+    folder = tmp_path / "timeseries"
+    writer = TimeSeriesWriter(folder, {"t_s": "f8"})
+    writer.append((0.0,))
+    assert not folder.exists()  # nothing on disk before the first part
+    writer.flush()
+    assert sorted(p.name for p in folder.iterdir()) == ["part-000000.parquet"]
+    writer.append((0.001,))
+    writer.close()
+    assert sorted(p.name for p in folder.iterdir()) == ["part-000000.parquet",
+                                                         "part-000001.parquet"]
+    assert not list(tmp_path.glob(".*"))

@@ -16,7 +16,8 @@ MAX_PACKET_BYTES, or an AMS data length that disagrees with it) closes that conn
 request for another AMS net id or port is refused as TwinCAT's router refuses it
 (ERR_TARGET_MACHINE / ERR_TARGET_PORT in the AMS header). Memory is bounded: MAX_PACKET_BYTES
 buffered per connection, MAX_RESPONSE_BYTES per answer, MAX_SUM sub-commands per sum command,
-MAX_CONNECTIONS connections (beyond it, new ones are accepted and closed at once). An
+MAX_CONNECTIONS established connections, MAX_PENDING that have not yet sent a request, each
+with a time-out, so that no client can lock another out (the bounds' reasons below). An
 allow-list of client addresses and AMS net ids (TwinCAT's routes) is required for a binding
 other than loopback. ADS itself has no authentication: anyone who reaches the port and passes
 the allow-list can write the PLC's force.
@@ -56,6 +57,16 @@ MAX_PACKET_BYTES = 65536
 MAX_RESPONSE_BYTES = 65536
 MAX_SUM = 500  # TwinCAT's limit of sub-commands in one sum command
 MAX_CONNECTIONS = 16  # a bridge opens one or two
+# Nobody can lock the bridge out (issue 36): a connection counts against MAX_CONNECTIONS only
+# once it has sent a whole, routed request ("established"); until then it is pending, at most
+# MAX_PENDING of them, the oldest closed to admit a new one, and each has HANDSHAKE_S to send
+# its first request (a bridge sends it within milliseconds of connecting) [choice]. An
+# established connection silent for IDLE_S is closed (the bridge talks every 8 ms link step;
+# 10 s is 1250 of them) [choice]; when all MAX_CONNECTIONS are established, a new one takes
+# the slot of the one silent longest, so idle or slow sockets never hold out an active client.
+MAX_PENDING = 64
+HANDSHAKE_S = 2.0
+IDLE_S = 10.0
 ADST_REAL64, ADST_BIT = 5, 33
 
 _TCP = struct.Struct("<HI")  # reserved, length of the AMS packet
@@ -109,7 +120,7 @@ class AmsServer:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         self.sock.bind((ip, port))
-        self.sock.listen(64)
+        self.sock.listen(256)
         self.sock.setblocking(False)
         self.requests = 0
 
@@ -278,34 +289,67 @@ class AmsServer:
 
     def serve(self, stop) -> None:
         """Serve until ``stop()`` is true (checked every 50 ms). A connection whose requests
-        break the framing, or that raises anything unforeseen, is closed; the server goes on."""
+        break the framing, or that raises anything unforeseen, is closed; the server goes on.
+        Connections are admitted as MAX_PENDING, HANDSHAKE_S and IDLE_S say above."""
+        import time
+
         sel = selectors.DefaultSelector()
         sel.register(self.sock, selectors.EVENT_READ, None)
-        clients: dict = {}
+        clients: dict = {}  # conn -> its unanswered bytes
+        last: dict = {}  # conn -> when it last sent a request (or connected)
+        established: set = set()
+        self.evicted = 0  # pending or idle connections closed to make room or by timeout
 
         def drop(conn):
             sel.unregister(conn)
             clients.pop(conn, None)
+            last.pop(conn, None)
+            established.discard(conn)
             conn.close()
 
+        def oldest(conns):
+            return min(conns, key=lambda c: last[c])
+
+        def sweep(now):
+            for conn in list(clients):
+                limit = IDLE_S if conn in established else HANDSHAKE_S
+                if now - last[conn] > limit:
+                    self.evicted += 1
+                    drop(conn)
+
+        swept = time.monotonic()
         try:
             while not stop():
+                now = time.monotonic()
+                if now - swept > 0.25:
+                    sweep(now)
+                    swept = now
                 for key, _ in sel.select(0.05):
                     s = key.fileobj
                     if s is self.sock:
-                        try:
-                            conn, address = self.sock.accept()
-                        except OSError:  # out of file descriptors, a reset in the backlog
-                            self.refused += 1
-                            continue
-                        if len(clients) >= MAX_CONNECTIONS or not self._allowed(address):
-                            self.refused += 1
-                            conn.close()
-                            continue
-                        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-                        conn.setblocking(False)
-                        clients[conn] = bytearray()
-                        sel.register(conn, selectors.EVENT_READ, None)
+                        while True:  # every connection the backlog holds
+                            try:
+                                conn, address = self.sock.accept()
+                            except BlockingIOError:
+                                break
+                            except OSError:  # out of file descriptors, a reset in the backlog
+                                self.refused += 1
+                                break
+                            if not self._allowed(address):
+                                self.refused += 1
+                                conn.close()
+                                continue
+                            pending = [c for c in clients if c not in established]
+                            if len(pending) >= MAX_PENDING:
+                                self.evicted += 1
+                                drop(oldest(pending))
+                            conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+                            conn.setblocking(False)
+                            clients[conn] = bytearray()
+                            last[conn] = time.monotonic()
+                            sel.register(conn, selectors.EVENT_READ, None)
+                        continue
+                    if s not in clients:  # closed earlier in this round
                         continue
                     try:
                         chunk = s.recv(MAX_PACKET_BYTES)
@@ -325,6 +369,13 @@ class AmsServer:
                         ok = False
                     if not ok:
                         self.dropped += 1
+                    elif out:
+                        last[s] = time.monotonic()
+                        if s not in established:
+                            if len(established) >= MAX_CONNECTIONS:
+                                self.evicted += 1
+                                drop(oldest(established))
+                            established.add(s)
                     try:
                         if out:
                             s.setblocking(True)

@@ -97,7 +97,8 @@ class TwinADSServer:
         self.plc = plc
         self.symbols = symbols or Symbols()
         s = self.symbols
-        self.image = SharedImage()
+        if engine not in ("rthmt", "pyads"):
+            raise ValueError(f"unknown ADS server engine {engine!r} (rthmt or pyads)")
         self._sym = {}
         for slot in ("clock", "surge", "force", "time", "fault", "end"):
             try:
@@ -106,14 +107,15 @@ class TwinADSServer:
                 raise ConfigError(str(exc), "--symbols", slot) from None
         check_types(s, {slot: getattr(sym.type, "name", str(sym.type))
                         for slot, sym in self._sym.items()})
+        # the shared image only once every symbol is checked: a refused symbol file leaves
+        # no shared-memory segment behind (issue 36)
+        self.image = SharedImage()
         self.died = ""  # why the server process ended, if it did (the twin trips on it)
         self._polls = 0
         for slot in ("force", "time", "fault", "end"):
             self.image.set(slot, float(self._sym[slot].get()))
         self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
         self.ip, self.port = ip, port
-        if engine not in ("rthmt", "pyads"):
-            raise ValueError(f"unknown ADS server engine {engine!r} (rthmt or pyads)")
         self.engine = engine
         self.cpu = cpu  # pin the server process to this CPU (rthmt_mj.pacing.pin_cpu)
         self.options = ((["--net-id", net_id] if net_id else [])

@@ -183,8 +183,13 @@ def load_campaign(path: str | Path) -> Campaign:
                 overrides = base_overrides + [f"{k}={_fmt(v)}" for k, v in params.items()]
                 digest = hashlib.sha1(json.dumps([params, seed], sort_keys=True).encode()).hexdigest()[:10]
                 runs.append(RunSpec(f"run-{len(runs):04d}-{digest}", params, seed, overrides))
-    # the first and last run's scenario must load: bad keys are found before anything runs
-    for run in runs[:1] + runs[-1:]:
+    # every run's scenario must load (once per distinct set of values; seeds do not change
+    # what is checked): a bad key or value is found, naming the run, before anything runs
+    checked = set()
+    for run in runs:
+        if tuple(run.overrides) in checked:
+            continue
+        checked.add(tuple(run.overrides))
         try:
             load_scenario(scenario, run.overrides, run.seed)
         except ConfigError as exc:

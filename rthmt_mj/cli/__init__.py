@@ -430,6 +430,11 @@ def build_parser() -> argparse.ArgumentParser:
                        help="loop: the scenario, a file or a shipped name (default rthmt_regular)")
     bench.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                        help="loop: scenario overrides")
+    bench.add_argument("--hold", type=float, default=0.0, metavar="SECONDS",
+                       help="ads: hold the real-time twin with the bridge this long and report "
+                            "its late cycles (target: <= 0.1 %% more than 0.5 ms late)")
+    bench.add_argument("--loaded", action="store_true",
+                       help="ads --hold: beside one busy process per core")
     bench.add_argument("--profile", action="store_true",
                        help="loop: also a run with the per-cycle cost table")
     bench.set_defaults(func=_cmd_bench)

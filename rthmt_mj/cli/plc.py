@@ -73,7 +73,8 @@ def _run(args) -> int:
     try:
         plc = PLC.from_files(args.files, [args.program] if args.program else None,
                              cycle_s=args.cycle_ms / 1e3,
-                             watchdog_s=None if args.watchdog_ms is None else args.watchdog_ms / 1e3)
+                             watchdog_s=None if args.watchdog_ms is None else args.watchdog_ms / 1e3,
+                             fp_exceptions=args.fp_exceptions == "on")
     except RthmtError as exc:
         if args.program and str(exc).startswith("no PROGRAM named"):
             raise RthmtError(f"--program {args.program}: {exc}") from None
@@ -165,6 +166,10 @@ def register(sub) -> None:
     p.add_argument("--watchdog-ms", type=float, default=None,
                    help="the scan's wall-time budget (default: 10 cycles, at least 10 ms)")
     p.add_argument("--program", default=None, help="PROGRAM to run (default: the first)")
+    p.add_argument("--fp-exceptions", choices=("on", "off"), default="on",
+                   help="TwinCAT's task option Floating Point Exceptions: on (TwinCAT's "
+                        "default) stops the PLC at a divide-by-zero or invalid operation, off "
+                        "gives IEEE NaN/inf")
     p.add_argument("--set", action="append", default=[], metavar="VAR=VALUE")
     p.add_argument("--watch", action="append", default=[], metavar="VAR")
     p.add_argument("--trace", type=Path, default=None, metavar="FILE",

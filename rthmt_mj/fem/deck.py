@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RthmtError
+from ..inputs import InputError, read_text
 
 
 class DeckError(RthmtError):
@@ -153,6 +154,15 @@ POINT_RANGES = {"Mass": (0.0, 1.0e9), "Volume": (0.0, 1.0e7), "CdA": (0.0, 1.0e5
 MAX_SEGMENTS = 2000
 MAX_ELEMENTS = 50000
 LENGTH_LIMIT_M = 1.0e5
+# Physical plausibility of a line in its water (issue 36) [choice: each far beyond any real
+# mooring, so only a typo or absurd input is refused]: an element shorter than a centimetre
+# (a chain link is 0.1-0.5 m; EA / L then makes the step's matrix singular to round-off);
+# more line between two fixed ends than ten times their distance plus the depth (a slack
+# catenary or a buoyed line uses 1-3); a line stretched by more than half its length by its
+# own weight hanging over the water depth (beyond the break of any steel or fibre line)
+MIN_ELEMENT_M = 0.01
+MAX_LINE_PER_SPAN = 10.0
+MAX_SELF_WEIGHT_STRAIN = 0.5
 # numeric OPTIONS: (low, high, low inclusive)
 OPTION_RANGES = {"wtrdpth": (0.0, 1.2e4, False), "dtm": (0.0, 10.0, False),
                  "kbot": (0.0, 1.0e12, True), "cbot": (0.0, 1.0e12, True),
@@ -199,11 +209,11 @@ def read_deck(path: str | Path) -> Deck:
     path = Path(path)
     spath = str(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
-    except FileNotFoundError:
-        raise DeckError(spath, None, "deck file not found") from None
-    except OSError as exc:
-        raise DeckError(spath, None, f"cannot read: {exc.strerror}") from None
+        text = read_text(path, what="deck")  # the inputs' limits: 16 MB, UTF-8, no NUL
+    except InputError as exc:
+        if not path.exists():
+            raise DeckError(spath, None, "deck file not found") from None
+        raise DeckError(spath, None, " ".join(str(exc).split(": ", 1)[-1].split())) from None
     lines = text.splitlines()
     deck = Deck(spath)
     section = None
@@ -416,7 +426,28 @@ def _check(deck: Deck) -> None:
                 what = "fairlead" if pt.kind == "coupled" else "point"
                 raise DeckError(p, pt.source_line, f"{what} {pt.id} is below the seabed "
                                 f"(Z = {pt.position_m[2]:g} m, WtrDpth {depth:g} m)")
+    for pt in deck.points.values():
+        if pt.kind == "fixed" and pt.position_m[2] > 0.0:
+            raise DeckError(p, pt.source_line, f"anchor {pt.id} is above the water surface "
+                            f"(Z = {pt.position_m[2]:g} m; Z is 0 at the surface, negative down)")
+    for line in deck.lines:
+        element = line.length_m / line.segments
+        if element < MIN_ELEMENT_M:
+            raise DeckError(p, line.source_line, f"line {line.id}: elements of {element:.3g} m "
+                            f"(UnstrLen {line.length_m:g} m / NumSegs {line.segments}), shorter "
+                            f"than {MIN_ELEMENT_M:g} m: check UnstrLen and NumSegs")
+        lt = deck.line_types[line.line_type]
+        wet = (lt.mass_per_m_kg - deck.rho_kg_m3 * math.pi * lt.diameter_m ** 2 / 4.0) * \
+            deck.g_m_s2
+        hanging = min(line.length_m, depth) if depth > 0 else line.length_m
+        strain = abs(wet) * hanging / lt.ea_n
+        if strain > MAX_SELF_WEIGHT_STRAIN:
+            raise DeckError(p, line.source_line, f"line type '{lt.name}': EA {lt.ea_n:g} N "
+                            f"against its wet weight {abs(wet):.4g} N/m: {hanging:g} m of it "
+                            f"hanging stretches by {strain:.3g} of its length (line {line.id}); "
+                            "check EA")
     _check_spans(deck)
+
 
 
 def _check_spans(deck: Deck) -> None:
@@ -444,8 +475,19 @@ def _check_spans(deck: Deck) -> None:
         seen.update(m.id for m in members)
         if any(deck.points[e].kind == "free" for e in ends):
             continue
+        if len(members) > 1 and all(deck.points[e].kind == "coupled" for e in ends):
+            raise DeckError(deck.path, line.source_line,
+                            f"lines {', '.join(str(m.id) for m in members)} are coupled at both "
+                            f"ends (points {ends[0]} and {ends[1]}) through free points; one "
+                            "end must be an anchor")
         length = sum(m.length_m for m in members)
         span = math.dist(deck.points[ends[0]].position_m, deck.points[ends[1]].position_m)
+        if length > MAX_LINE_PER_SPAN * (span + deck.depth_m):
+            raise DeckError(deck.path, line.source_line,
+                            f"line {line.id}: {length:g} m of line between points {ends[0]} and "
+                            f"{ends[1]}, {span:g} m apart in {deck.depth_m:g} m of water (more "
+                            f"than {MAX_LINE_PER_SPAN:g} times their distance plus the depth); "
+                            "check UnstrLen")
         if span > 1.5 * length:
             raise DeckError(deck.path, line.source_line,
                             f"line {line.id}: its {length:g} m of line span {span:g} m between "

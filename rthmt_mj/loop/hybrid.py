@@ -108,6 +108,8 @@ class HybridResult:
     release_time_s: float | None = None
     fem_steps: int = 0
     link_delays_s: list = field(default_factory=list)
+    # a real-time run's pacing (rthmt_mj/pacing.py Pacer.stats): cycles, late ones, overruns
+    pacing: dict | None = None
 
 
 def note_trip(result: HybridResult, plc, cause_code: int, causes: dict, t_s: float,
@@ -336,4 +338,5 @@ class HybridRun:
                 pacer.tick()
         result.sequence = self.sequence.log
         result.link_delays_s = list(link.delays_s)
+        result.pacing = pacer.stats() if pacer is not None else None
         return result

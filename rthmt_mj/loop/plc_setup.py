@@ -33,7 +33,7 @@ def package_plc(package, cycle_s: float = 0.001, sources: str = "") -> PLC:
     project or folder holding the same programs; the I/O map stays the package's)."""
     paths = [sources or package.plc_sources] + list(package.extra_sources)
     return PLC.from_files(paths, package.plc_tasks, cycle_s=cycle_s,
-                          iomap=package_iomap(package))
+                          iomap=package_iomap(package), fp_exceptions=package.fp_exceptions)
 
 
 def package_iomap(package):

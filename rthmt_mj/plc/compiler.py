@@ -49,10 +49,11 @@ class CompiledProject:
 _CACHE: dict = {}
 
 
-def compile_files(paths) -> CompiledProject:
+def compile_files(paths, fp_exceptions: bool = True) -> CompiledProject:
     """Parse and compile once per set of sources: in memory by path, size and mtime; on disk
     (plc/cache.py) by content and the compiler's version. Every call gets fresh PLC state:
-    the generated module is executed anew."""
+    the generated module is executed anew. ``fp_exceptions``: the task's Floating Point
+    Exceptions option (rthmt_mj/plc/stdlib.py runtime; TwinCAT's default is on)."""
     from . import cache
     from .frontend import check_readable
 
@@ -72,7 +73,7 @@ def compile_files(paths) -> CompiledProject:
             cached = (compiler, source, origin, code)
         _CACHE[key] = cached
     compiler, source, origin, code = cached
-    namespace = {"STD": stdlib, "math": math}
+    namespace = {"STD": stdlib.runtime(fp_exceptions), "math": math}
     exec(code, namespace)
     return CompiledProject(namespace, source, origin, compiler)
 

@@ -120,6 +120,8 @@ class Expressions(Calls):
         if isinstance(node, T.DirectVariable):
             raise self.error("direct addresses (%IX0.0) are not supported; use AT %I* with an "
                              "I/O mapping", node)
+        if node is None:
+            raise self.error("an expression is missing here", None)
         raise self.error(f"{type(node).__name__} is not supported in expressions", node)
 
     def _typed_int(self, node, base):

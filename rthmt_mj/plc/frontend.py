@@ -63,6 +63,17 @@ MAX_BYTES = 1_000_000
 # rig's ST has at most ~15 operators in a statement and 4 levels of parentheses.
 MAX_STATEMENT_OPERATORS = 240
 MAX_PARENTHESES = 40
+# control statements nested in one another (IF in IF in FOR ...): the generated Python
+# indents a level or two for each, and Python refuses more than 100 levels [choice: 40;
+# TwinCAT documents no bound, and real programs nest fewer than ten]
+MAX_BLOCK_NESTING = 40
+_OPENS = {"IF", "CASE", "FOR", "WHILE", "REPEAT"}
+_CLOSES = {"END_IF", "END_CASE", "END_FOR", "END_WHILE", "END_REPEAT"}
+# loops nested in loops: each is a Python loop block, of which Python nests at most 20
+# ("too many statically nested blocks", measured: 19 FOR compile) [choice: 16, a margin]
+MAX_LOOP_NESTING = 16
+_LOOP_OPENS = {"FOR", "WHILE", "REPEAT"}
+_LOOP_CLOSES = {"END_FOR", "END_WHILE", "END_REPEAT"}
 _OPERATOR_WORDS = {"AND", "OR", "XOR", "MOD", "AND_THEN", "OR_ELSE"}
 _LEX = re.compile(r"//[^\n]*|\(\*.*?\*\)|/\*.*?\*/|'(?:\$.|[^'$])*'|\"(?:\$.|[^\"$])*\""
                   r"|[A-Za-z_]\w*|\d[\w.#]*(?:[eE][+-]?\d+)?|\*\*|<=|>=|<>|:=|=>|\S", re.S)
@@ -70,7 +81,7 @@ _LEX = re.compile(r"//[^\n]*|\(\*.*?\*\)|/\*.*?\*/|'(?:\$.|[^'$])*'|\"(?:\$.|[^\
 
 def check_sizes(text: str, path: str) -> None:
     """Refuse a statement of too many operators or too deep parentheses, before parsing."""
-    depth = ops = 0
+    depth = ops = blocks = loops = 0
     operand = False  # the previous token ends an operand: a following + - is binary
     line = 1
     pos = 0
@@ -84,6 +95,21 @@ def check_sizes(text: str, path: str) -> None:
             ops, operand = 0, False
             continue
         word = tok.upper()
+        if word in _OPENS:
+            blocks += 1
+            if blocks > MAX_BLOCK_NESTING:
+                raise PLCCompileError(f"control statements nested more than {MAX_BLOCK_NESTING} "
+                                      "deep (the twin's compiler bound; split into functions)",
+                                      path, line)
+        elif word in _CLOSES:
+            blocks = max(blocks - 1, 0)
+        if word in _LOOP_OPENS:
+            loops += 1
+            if loops > MAX_LOOP_NESTING:
+                raise PLCCompileError(f"loops nested more than {MAX_LOOP_NESTING} deep (the "
+                                      "twin's compiler bound; split into functions)", path, line)
+        elif word in _LOOP_CLOSES:
+            loops = max(loops - 1, 0)
         if tok == "(":
             depth += 1
             if depth > MAX_PARENTHESES:
@@ -139,12 +165,27 @@ def parse_file(path: str | Path) -> list[Unit]:
     path = Path(path)
     check_readable(path)
     units = []
+    data = path.read_bytes()
+    source, tmp = path, None
+    if path.suffix.lower() == ".st" and data.startswith(b"\xef\xbb\xbf"):
+        # a UTF-8 byte-order mark, as Windows editors write: blark reads it as a character;
+        # the same file without it goes to the parser (errors still name this file)
+        import tempfile
+
+        tmp = Path(tempfile.mkdtemp(prefix="rthmt-st-"))
+        source = tmp / path.name
+        source.write_bytes(data[3:])
     try:
-        results = list(parse(str(path)))
+        results = list(parse(str(source)))
     except RecursionError:
         raise PLCCompileError("nested too deeply for the parser", str(path)) from None
     except Exception as exc:  # blark raises on unreadable XML
         raise PLCCompileError(f"cannot read: {exc}", str(path)) from None
+    finally:
+        if tmp is not None:
+            import shutil
+
+            shutil.rmtree(tmp, ignore_errors=True)
     for res in results:
         exc = res.exception
         line_map = res.line_map or None

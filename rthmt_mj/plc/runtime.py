@@ -217,12 +217,15 @@ class PLC:
 
     @classmethod
     def from_files(cls, paths, programs: list[str] | None = None, cycle_s: float = 0.001,
-                   iomap: IOMap | None = None, watchdog_s: float | None = None) -> "PLC":
-        """``paths``: .st, .TcPOU, .TcGVL, .TcDUT files, a .plcproj or a folder of them."""
+                   iomap: IOMap | None = None, watchdog_s: float | None = None,
+                   fp_exceptions: bool = True) -> "PLC":
+        """``paths``: .st, .TcPOU, .TcGVL, .TcDUT files, a .plcproj or a folder of them;
+        ``fp_exceptions``: TwinCAT's task option (on: a divide-by-zero or invalid operation
+        stops the PLC with file:line; off: IEEE NaN/inf), on by default as TwinCAT's."""
         from .project import expand_sources
 
         sources = expand_sources(paths)
-        project = compile_files(sources)
+        project = compile_files(sources, fp_exceptions)
         if not any(p.kind == "program" for p in project.compiler.pous.values()):
             names = ", ".join(Path(s).name for s in sources)
             raise PLCCompileError(f"no PROGRAM in the sources ({names})")

@@ -31,8 +31,10 @@ class Scope(Expressions, Statements):
         return self.unit.file_line(ln) if self.unit else ln
 
     def error(self, message: str, node=None) -> PLCCompileError:
-        if node is None:
-            return PLCCompileError(message, self.file)
+        if node is None:  # no node of its own (a missing part): the statement's line
+            node = getattr(self, "cur_node", None)
+            if node is None:
+                return PLCCompileError(message, self.file)
         meta = getattr(node, "meta", None)
         column = getattr(meta, "column", None) if meta is not None else None
         line = self.line(node)

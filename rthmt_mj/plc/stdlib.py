@@ -268,3 +268,86 @@ def clone(value):
 # the standard function blocks, as STD.FB_TON etc. for the generated code
 from .stdfbs import (FB_CTD, FB_CTU, FB_F_TRIG, FB_R_TRIG, FB_TOF, FB_TON, FB_TP,  # noqa: E402,F401
                      STANDARD_FBS)
+
+
+# ---------------------------------------------------------------- floating-point exceptions
+# TwinCAT's task option "Floating Point Exceptions" (Beckhoff Infosys, TE1400/TE1420
+# "Exception handling"): on by default, a divide-by-zero or an invalid operation stops the
+# program with an error; off, every such operation yields its IEEE value (+-inf, NaN) and the
+# program goes on (the ST's own x <> x guards then act). An overflow (EXP(1000.0)) is +inf
+# either way; a NaN operand gives NaN without an exception (a quiet NaN, IEEE 754).
+FP_EXCEPTIONS_DEFAULT = True
+
+
+def _invalid(what: str):
+    raise PLCRuntimeError(f"floating-point exception: {what} (the task's Floating Point "
+                          "Exceptions are on, as TwinCAT's default; [plc] fp_exceptions = false "
+                          "gives NaN/inf instead)")
+
+
+def _strict_sqrt(x):
+    return math.sqrt(x) if x >= 0 or x != x else _invalid(f"SQRT({x:g}), a negative number")
+
+
+def _strict_log(fn, name):
+    def f(x):
+        if x > 0 or x != x or x == math.inf:
+            return fn(x)
+        return _invalid(f"{name}({x:g}): " + ("a division by zero" if x == 0 else
+                                             "a negative number"))
+    return f
+
+
+def _strict_arc(fn, name):
+    def f(x):
+        if -1.0 <= x <= 1.0 or x != x:
+            return fn(x)
+        return _invalid(f"{name}({x:g}), outside -1..1")
+    return f
+
+
+def _strict_expt(a, b):
+    if a == 0 and b < 0:
+        return _invalid(f"EXPT({a:g}, {b:g}), a division by zero")
+    if a < 0 and b == b and b not in (math.inf, -math.inf) and not float(b).is_integer():
+        return _invalid(f"EXPT({a:g}, {b:g}), a negative base to a fractional power")
+    return expt(a, b)
+
+
+def _strict_trig(fn, name):
+    def f(x):
+        if x in (math.inf, -math.inf):
+            return _invalid(f"{name}({x:g})")
+        return fn(x)
+    return f
+
+
+def _ieee_fdiv(a: float, b: float) -> float:
+    if b == 0:
+        if a == 0 or a != a:
+            return math.nan
+        return math.copysign(math.inf, a) * math.copysign(1.0, b)
+    return a / b
+
+
+def runtime(fp_exceptions: bool = FP_EXCEPTIONS_DEFAULT):
+    """The standard library a compiled project calls (its ``STD``), with the task's floating-
+    point exceptions on (a divide-by-zero or invalid operation stops the PLC with file:line)
+    or off (IEEE values)."""
+    import types
+
+    std = types.SimpleNamespace(**{k: v for k, v in globals().items() if not k.startswith("__")})
+    if fp_exceptions:
+        std.fdiv = fdiv  # raises on a zero divisor
+        std.sqrt = _strict_sqrt
+        std.ln = _strict_log(math.log, "LN")
+        std.log = std.log10 = _strict_log(math.log10, "LOG")
+        std.asin = _strict_arc(math.asin, "ASIN")
+        std.acos = _strict_arc(math.acos, "ACOS")
+        std.expt = _strict_expt
+        std.sin = _strict_trig(sin, "SIN")
+        std.cos = _strict_trig(cos, "COS")
+        std.tan = _strict_trig(tan, "TAN")
+    else:
+        std.fdiv = _ieee_fdiv
+    return std

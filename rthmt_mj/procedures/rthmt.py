@@ -167,6 +167,8 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, watch: list[st
         metrics.update(ref.get("metrics", {}))
         reference = ref.get("series", {})
     metrics["loop_real_time_factor"] = float(data["t_s"][-1]) / loop_wall
+    if result.pacing is not None:  # a real-time run (the twin): how its 1 ms cycle held
+        metrics["pacing"] = result.pacing
     metrics["loop_start_s"] = loop_start_s
     metrics["loop_start_cpu_s"] = loop_start_cpu_s
     metrics["loop_wall_s"] = loop_wall

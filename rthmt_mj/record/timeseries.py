@@ -23,8 +23,9 @@ class TimeSeriesWriter:
 
     def __init__(self, folder: Path, channels: dict[str, str], flush_rows: int = 1000,
                  flush_wall_s: float = 0.5):
+        # the folder appears with its first complete part (flush), never empty: a run killed
+        # before it (SIGKILL cannot be caught) leaves no timeseries/ a reader would fail on
         self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
         self.names = list(channels)
         self.dtypes = [np.dtype(t) for t in channels.values()]
         self.flush_rows = flush_rows
@@ -54,10 +55,18 @@ class TimeSeriesWriter:
         table = pa.Table.from_arrays([_column(np.asarray(col, dtype=dtype), typ, n) for
                                       typ, dtype, col in zip(self._types, self.dtypes, columns)],
                                      names=self.names)
-        final = self.folder / f"part-{self.part:06d}.parquet"
-        tmp = final.with_suffix(".parquet.tmp")
-        pq.write_table(table, tmp)
-        os.replace(tmp, final)
+        name = f"part-{self.part:06d}.parquet"
+        if self.folder.is_dir():
+            # written under a hidden name (readers skip names starting with '.') and renamed
+            # whole: a kill mid-write leaves no half part
+            tmp = self.folder / f".{name}.tmp"
+            pq.write_table(table, tmp)
+            os.replace(tmp, self.folder / name)
+        else:  # the first part: its folder made beside, complete, then renamed into place
+            staging = self.folder.with_name(f".{self.folder.name}.tmp")
+            staging.mkdir(parents=True, exist_ok=True)
+            pq.write_table(table, staging / name)
+            os.replace(staging, self.folder)
         self.part += 1
         self.rows_written += len(self._rows)
         self._rows = []

@@ -5,7 +5,8 @@ this module reads and checks the file (every problem one line naming the file an
     name, description
     model        the MJCF file (a path relative to the package folder)
     floater      the MJCF body the FEM's coupled points follow (the carriage, the hull)
-    [plc]        sources (ST folder, TwinCAT project folder or .plcproj), tasks, io_map
+    [plc]        sources (ST folder, TwinCAT project folder or .plcproj), tasks, io_map,
+                 fp_exceptions (TwinCAT's task option, default true)
     [scales]     the PLC symbols the length and force scales are written into
     [link]       the PLC symbols of the link: fem_time, fault, trip, trip_cause, and
                  optionally wave_series, env_drive_zero
@@ -140,6 +141,10 @@ class RigPackage:
     # that rthmt_mj/rig/cable_model.py replaces by the winch pair in the package's MJCF; ()
     # the MJCF as it is
     cable_edit: tuple = ()
+    # TwinCAT's task option "Floating Point Exceptions" ([plc] fp_exceptions): on, as
+    # TwinCAT's default, a divide-by-zero or invalid operation stops the PLC with file:line;
+    # off, IEEE NaN/inf (rthmt_mj/plc/stdlib.py runtime)
+    fp_exceptions: bool = True
 
     @property
     def source(self) -> str:
@@ -361,7 +366,10 @@ def _load(folder: Path) -> RigPackage:
 def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
     """A package from its table (a rig.toml's, or a base's merged with its differences)."""
     plc = _table(t, "plc", src)
-    _unknown(plc, ("sources", "tasks", "io_map"), src, "plc.")
+    _unknown(plc, ("sources", "tasks", "io_map", "fp_exceptions"), src, "plc.")
+    fp_exceptions = plc.get("fp_exceptions", True)
+    if not isinstance(fp_exceptions, bool):
+        raise InputError(f"expected true or false, got {fp_exceptions!r}", src, "plc.fp_exceptions")
     tasks = plc.get("tasks", ["MAIN"])
     if not isinstance(tasks, list) or not tasks or not all(isinstance(x, str) for x in tasks):
         raise InputError("expected a list of program names", src, "plc.tasks")
@@ -414,7 +422,7 @@ def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
         {k: _str(scales, k, src, "scales.") for k in ("length", "force")}, link_syms,
         drives, coupled, causes, start_up, constants, limits,
         _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io,
-        fem_start)
+        fem_start, fp_exceptions=fp_exceptions)
 
 
 PATH_KEYS = (("model",), ("plc", "sources"), ("plc", "io_map"))

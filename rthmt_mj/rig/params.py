@@ -36,7 +36,9 @@ class RigConfig:
     # 0.355 m [C.6] [derived]. Their difference is what one start-up left: the carriage stood
     # 2.15 cm off equilibrium, inside the 2.3 cm that static friction holds, and the PLC
     # calibrates its offsets against the force rings at each start (appendix E).
-    spring_preelongation_m: float = field(0.3335, check=positive, doc="[derived from C.6]")
+    # 0 (a spring at its natural length at home) is a lab's choice too; at or beyond the home
+    # length the natural length would be zero or negative (rthmt_mj/scenario/checks.py)
+    spring_preelongation_m: float = field(0.3335, check=non_negative, doc="[derived from C.6]")
     # The 0.17-0.70 m linear range [6] is read as the spring's length between its hooks; the
     # home length sits in its middle so the 0.25 m decay release [8.1] stays inside it.
     spring_length_home_m: float = field(0.435, check=positive, doc="[assumption]")

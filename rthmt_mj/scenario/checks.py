@@ -124,6 +124,13 @@ def _check_values(s: Scenario, source: str) -> None:
         _range(getattr(k, key), source, f"link.{key}", low=0, high=1)
     if not 0 < k.substeps <= 1000:
         raise ConfigError(f"must be 1-1000, got {k.substeps}", source, "link.substeps")
+    rig = s.rig
+    if rig.spring_preelongation_m >= rig.spring_length_home_m:
+        raise ConfigError(f"{rig.spring_preelongation_m:g} m of pre-elongation at a home length of "
+                          f"{rig.spring_length_home_m:g} m leaves the spring a natural length of "
+                          f"{rig.spring_length_home_m - rig.spring_preelongation_m:.4g} m: it "
+                          "must be shorter than rig.spring_length_home_m", source,
+                          "rig.spring_preelongation_m")
     r = s.rthmt
     for key, low in (("watchdog_cycles", 0), ("rampstep_cycles", 1)):
         value = getattr(r, key)

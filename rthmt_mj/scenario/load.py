@@ -18,6 +18,10 @@ def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None 
     """Read, override and validate a scenario; errors name the file and the key."""
     path = Path(path)
     table = load_toml(path)
+    if not table:  # nothing but comments: it would run the default decay without a word
+        raise ConfigError("the scenario file is empty: it must say at least its kind (kind = "
+                          "\"rthmt\", ...; rthmt examples lists the shipped ones)", str(path),
+                          "kind")
     source = str(path) + (" (with --set)" if overrides else "")
     _resolve_deck(table, path.resolve().parent)
     _resolve_package(table, path.resolve().parent, str(path))
