@@ -337,7 +337,7 @@ def bench_ads_hold(args) -> dict:
     out["twin_outcome"] = summary.get("outcome")
     out["twin_trip_cause"] = summary.get("trip_cause")
     out["twin_pacing"] = summary.get("metrics", {}).get("pacing")
-    out["bridge"] = {k: bridge_stats.get(k) for k in ("steps", "overruns", "step_p50_ms",
+    out["bridge"] = {k: bridge_stats.get(k) for k in ("steps", "overruns", "late_steps", "step_p50_ms",
                                                       "step_p99_ms", "error") if k in bridge_stats}
     pacing = out["twin_pacing"] or {}
     out["target_late_fraction_max"] = 0.001

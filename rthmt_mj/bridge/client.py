@@ -168,6 +168,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
     link = connect(cfg)
     errors = _ads_errors(link.pyads)
     lat, overruns, late_run = [], 0, 0
+    late_steps: list = []  # the first steps that missed the link step (for the record)
     fem_t = 0.0
     try:
         c_prev, x_prev = link.read_sample()
@@ -222,6 +223,7 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
                 trace.append((t_start, clock, x, dt_model, fx, fem.substeps_taken))
             if pacer.tick():
                 overruns += 1
+                late_steps.append(n)
                 late_run += 1
                 if late_run >= cfg.max_late_steps:
                     link.fault(cfg.symbols.safe_force_n)
@@ -234,7 +236,8 @@ def run_bridge(cfg: BridgeConfig, log=print, trace: list | None = None) -> dict:
     finally:
         link.close()
     lat = np.array(lat) if lat else np.zeros(1)
-    return {"steps": len(lat), "overruns": overruns, "run_ended_by_plc": ended,
+    return {"steps": len(lat), "overruns": overruns, "late_steps": late_steps[:20],
+            "run_ended_by_plc": ended,
             "step_p50_ms": float(np.percentile(lat, 50) * 1e3),
             "step_p99_ms": float(np.percentile(lat, 99) * 1e3)}
 

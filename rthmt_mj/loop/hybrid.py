@@ -230,6 +230,35 @@ class HybridRun:
 
     # ------------------------------------------------------------------ the loop
     def run(self) -> HybridResult:
+        if not self.realtime:
+            return self._run()
+        # real time (the twin): Python's cyclic garbage collector paused for the loop, as a
+        # PLC runtime allocates nothing in its task (a full collection of the objects the
+        # start-up made takes milliseconds, a late cycle); the start-up's objects frozen out
+        # of it, reference counting still frees the loop's own garbage
+        # The recorder writes its parts from a thread of its own, and a thread holding the
+        # interpreter gives it back within 0.2 ms (Python's default switch interval, 5 ms,
+        # would be five late cycles)
+        import gc
+        import sys
+
+        if self.writer is not None and hasattr(self.writer, "start_background"):
+            self.writer.start_background()
+        interval = sys.getswitchinterval()
+        sys.setswitchinterval(0.0002)
+        gc.collect()
+        gc.freeze()
+        enabled = gc.isenabled()
+        gc.disable()
+        try:
+            return self._run()
+        finally:
+            if enabled:
+                gc.enable()
+            gc.unfreeze()
+            sys.setswitchinterval(interval)
+
+    def _run(self) -> HybridResult:
         s = self.s
         rig, plc, link = self.rig, self.plc, self.link
         coupling, link_cycles = self.coupling, self.link_cycles

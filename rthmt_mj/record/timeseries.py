@@ -44,18 +44,57 @@ class TimeSeriesWriter:
                                     time.monotonic() - self._last_flush > self.flush_wall_s):
             self.flush()
 
+    _queue = None
+    _thread = None
+    _error = None
+
+    def start_background(self) -> None:
+        """Write the parts from a thread of their own from now on (the real-time twin: a
+        part's Parquet write takes milliseconds, a late 1 ms cycle if the loop made it);
+        ``close`` waits for the last part and raises what the thread met."""
+        import queue
+        import threading
+
+        if self._thread is not None:
+            return
+        self._queue = queue.Queue()
+        self._thread = threading.Thread(target=self._drain, name="timeseries", daemon=True)
+        self._thread.start()
+
+    def _drain(self) -> None:
+        while True:
+            item = self._queue.get()
+            if item is None:
+                return
+            if self._error is None:
+                try:
+                    self._write(*item)
+                except BaseException as exc:  # noqa: BLE001 - raised again by close()
+                    self._error = exc
+
     def flush(self) -> None:
         if not self._rows:
             return
-        columns = list(zip(*self._rows))
-        n = len(self._rows)
+        rows, self._rows = self._rows, []
+        part = self.part
+        self.part += 1
+        self.rows_written += len(rows)
+        self._last_flush = time.monotonic()
+        if self._queue is not None:
+            self._queue.put((part, rows))
+        else:
+            self._write(part, rows)
+
+    def _write(self, part: int, rows: list) -> None:
+        columns = list(zip(*rows))
+        n = len(rows)
         # each column from its numpy buffer (every channel is a fixed-width number): the same
         # values as pa.table({name: array}), without pyarrow's check for pandas objects, which
         # imports pandas (0.3-0.9 s of start-up or of the loop's first flush, issue 22)
         table = pa.Table.from_arrays([_column(np.asarray(col, dtype=dtype), typ, n) for
                                       typ, dtype, col in zip(self._types, self.dtypes, columns)],
                                      names=self.names)
-        name = f"part-{self.part:06d}.parquet"
+        name = f"part-{part:06d}.parquet"
         if self.folder.is_dir():
             # written under a hidden name (readers skip names starting with '.') and renamed
             # whole: a kill mid-write leaves no half part
@@ -67,13 +106,16 @@ class TimeSeriesWriter:
             staging.mkdir(parents=True, exist_ok=True)
             pq.write_table(table, staging / name)
             os.replace(staging, self.folder)
-        self.part += 1
-        self.rows_written += len(self._rows)
-        self._rows = []
-        self._last_flush = time.monotonic()
 
     def close(self) -> None:
         self.flush()
+        if self._thread is not None:
+            self._queue.put(None)
+            self._thread.join()
+            self._thread = self._queue = None
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
 
 
 def _column(values: np.ndarray, typ, n: int):
