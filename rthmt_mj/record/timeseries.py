@@ -75,15 +75,17 @@ class TimeSeriesWriter:
     def flush(self) -> None:
         if not self._rows:
             return
-        rows, self._rows = self._rows, []
-        part = self.part
+        rows, part = self._rows, self.part
+        if self._queue is None:
+            # written first, counted after: a write interrupted (SIGINT mid-part) keeps its
+            # rows for the flush at close, which writes the same part again
+            self._write(part, rows)
+        else:
+            self._queue.put((part, rows))
+        self._rows = []
         self.part += 1
         self.rows_written += len(rows)
         self._last_flush = time.monotonic()
-        if self._queue is not None:
-            self._queue.put((part, rows))
-        else:
-            self._write(part, rows)
 
     def _write(self, part: int, rows: list) -> None:
         columns = list(zip(*rows))
