@@ -79,3 +79,35 @@ def test_the_first_part_appears_whole_with_its_folder(tmp_path):
     assert sorted(p.name for p in folder.iterdir()) == ["part-000000.parquet",
                                                          "part-000001.parquet"]
     assert not list(tmp_path.glob(".*"))
+
+
+def test_a_write_interrupted_mid_part_keeps_its_rows_for_the_close(tmp_path, monkeypatch):
+    """SIGINT during a part's write (KeyboardInterrupt inside pyarrow): the rows stay in the
+    writer and its count is unchanged, so the close writes them and the count matches the
+    rows on disk (a .ci/lowest run found the count ahead of the files)."""
+    import pyarrow.parquet as pq_module
+
+    from rthmt_mj.record import timeseries as ts
+
+    writer = ts.TimeSeriesWriter(tmp_path / "timeseries", {"t_s": "f8"})
+    writer.append((0.0,))
+    writer.flush()
+    writer.append((0.001,))
+    real = pq_module.write_table
+    calls = {"n": 0}
+
+    def interrupted(*a, **k):
+        calls["n"] += 1
+        if calls["n"] == 1:
+            raise KeyboardInterrupt
+        return real(*a, **k)
+
+    monkeypatch.setattr(ts.pq, "write_table", interrupted)
+    try:
+        writer.flush()
+    except KeyboardInterrupt:
+        pass
+    assert writer.rows_written == 1
+    writer.close()
+    assert writer.rows_written == 2
+    assert len(read_timeseries(tmp_path)) == 2
