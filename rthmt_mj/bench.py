@@ -42,15 +42,23 @@ def bench_rig(args) -> dict:
 
 
 def bench_plc(args) -> dict:
-    """The rig's ST program set (MAIN and the six programs it calls) on one core."""
-    from .loop.plc_setup import rig_plc
+    """The dry rig's ST program set (MAIN and the six programs it calls) on one core, after
+    its whole start-up (rigs/dry [[start_up]]: RTHMT running, waves on), its drives
+    following and its encoder off zero."""
+    from .loop.plc_setup import package_plc, start_up
+    from .rig.drive import STATUS_FOLLOWING
+    from .rig.package import load_package, shipped
+    from .scenario import load_scenario
+    from .shipped import SCENARIOS_DIR
 
-    plc = rig_plc()
-    plc.write_inputs({"wStatusWord1": 8, "wStatusWord2": 8, "LM10": 12345,
-                      "diPosActualValue1": 1000, "diPosActualValue2": -1000})
-    plc.write("GVL.startRHTMT", True)
-    plc.write("GVL.runRHTMT", True)
-    plc.write("EnvironmentalForcing.TurnOnWaves", True)
+    pkg = load_package(shipped("dry"))
+    plc = package_plc(pkg)
+    plc.write_inputs({**{d.signals["status_word"]: STATUS_FOLLOWING for d in pkg.drives},
+                      **{d.signals["position"]: 1000 * int(d.side) for d in pkg.drives},
+                      pkg.coupled[0].encoder: 12345})
+    for step in start_up(pkg, load_scenario(SCENARIOS_DIR / "rthmt_regular.toml")).steps:
+        for name, value in step.writes.items():
+            plc.write(name, value)
     n = int(args.seconds * 1000)
     t0 = time.perf_counter()
     for _ in range(n):

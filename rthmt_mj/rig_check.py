@@ -259,9 +259,11 @@ class Checker:
                          f"{type(exc).__name__}: {' '.join(str(exc).split())}")
 
 
-def check_package(folder, scenario=None) -> list[str]:
+def check_package(folder, scenario=None, run: bool = True) -> list[str]:
     """Every problem of the rig package in ``folder``, one line each ([] if it passes).
-    ``scenario``: the parameters to run it with (default: its [defaults], kind rthmt)."""
+    ``scenario``: the parameters to run it with (default: its [defaults], kind rthmt);
+    ``run``: also the second with the drives off (a run's preflight leaves it out: the run
+    itself is that)."""
     import dataclasses
 
     from .config import build
@@ -280,12 +282,19 @@ def check_package(folder, scenario=None) -> list[str]:
             return [" ".join(str(exc).split())]
     scenario = dataclasses.replace(scenario, rig=dataclasses.replace(
         scenario.rig, package=str(p.folder), model=p.model.name))
+    # what a run refuses of the scenario's rig values (rthmt_mj/loop/plc_constants.py)
+    from .loop.plc_constants import check_rig_constants
+
+    try:
+        check_rig_constants(scenario, f"{p.source} [defaults]")
+    except RthmtError as exc:
+        c.problems.append(" ".join(str(exc).split()))
     model = c.model()
     plc, iomap = c.plc()
     if plc is not None:
         if iomap is not None:
             c.io_map(plc, iomap)
         c.symbols(plc, scenario)
-    if model is not None and plc is not None and not c.problems:
+    if run and model is not None and plc is not None and not c.problems:
         c.run_drives_off(scenario)
     return c.problems

@@ -24,10 +24,21 @@ from .scenario import DRY_KINDS, Scenario, load_scenario
 def _preflight(scenario: Scenario, source: str, watch=()) -> None:
     """Build the rig once and check its start state (springs inside their linear range);
     read the FEM deck of a hybrid run; find the PLC symbols to watch."""
+    # the rig package as `rthmt rig check` checks it (its model, PLC, I/O map, link and
+    # start-up symbols): a broken package is refused here with its file and key, before a
+    # run folder exists
+    from .rig_check import check_package
+
+    problems = check_package(scenario.rig.package, scenario, run=False) \
+        if scenario.rig.package else []
+    if problems:
+        raise ConfigError("; ".join(problems[:3]) + (f" (and {len(problems) - 3} more: rthmt "
+                                                     "rig check)" if len(problems) > 3 else ""),
+                          None, None)
     if watch:
-        if scenario.kind != "rthmt":
+        if scenario.kind not in ("rthmt", "rthmt_2dof"):
             raise RthmtError(f"--watch: a {scenario.kind} run has no ST PLC to watch "
-                             "(kind = \"rthmt\" has)")
+                             "(kinds rthmt and rthmt_2dof have)")
         from .loop.plc_setup import package_plc
         from .plc.watch import watch_channels
         from .rig.package import package_of
@@ -280,6 +291,10 @@ def _finish(run: RunDir, found: dict, caught: "guard.RunGuard", scenario: dict,
     """What the run found, with the warnings caught during it, written as summary.json
     (record/summary.py lays it out); no empty timeseries/ left. Returns that summary."""
     found = dict(found)
+    if scenario.get("rig", {}).get("package"):
+        from .rig.package import load_package, package_summary
+
+        found.setdefault("rig_package", package_summary(load_package(scenario["rig"]["package"])))
     found["warnings"] = list(found.get("warnings", [])) + caught.warnings()
     guard.tidy_timeseries(run.timeseries)
     outcome, metrics = found.pop("outcome"), found.pop("metrics")

@@ -69,10 +69,9 @@ def for_scenario(scenario) -> Scales:
     return Scales(length=scenario.scale.length, force=scenario.scale.force)
 
 
-def check_plc_scales(plc, scales: Scales = RIG, symbols: dict | None = None) -> None:
-    """The ST program's scaleDisp / scaleForce (or the rig package's ``symbols``: length,
-    force) must equal this module's."""
-    symbols = symbols or {"length": "GVL.scaleDisp", "force": "MAIN.scaleForce"}
+def check_plc_scales(plc, scales: Scales, symbols: dict) -> None:
+    """The PLC's scales (the rig package's [scales] ``symbols``: length, force) must equal
+    this module's."""
     disp = plc.read(symbols["length"])
     force = plc.read(symbols["force"])
     if abs(disp - scales.length) > 1e-12 or abs(force - scales.force) > 1e-12:

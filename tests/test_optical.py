@@ -9,8 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rthmt_mj.loop.plc_setup import TRIP_CAUSES, rig_plc
-from rthmt_mj.loop.tracking import filter_delay_s, filter_settings, sensor_delay_s
+from rthmt_mj.loop.plc_setup import TRIP_CAUSES, rig_plc, start_up
+from rthmt_mj.loop.tracking import filter_delay_s, sensor_delay_s
+from rthmt_mj.rig.package import package_of
+from rthmt_mj.shipped import SCENARIOS_DIR
 from rthmt_mj.rig.optical import OpticalTracker, TrackingConfig, euler_from_matrix, \
     matrix_from_euler, uses_tracking
 from rthmt_mj.scenario import load_scenario
@@ -76,7 +78,11 @@ def test_euler_angles_round_trip():
 # ------------------------------------------------------------------ the PLC's filter
 def _plc(cfg: TrackingConfig, use=True, run=True):
     p = rig_plc(CYCLE_S)
-    for name, value in filter_settings(cfg, CYCLE_S).items():
+    # the dry package's start-up step for the tracker (rigs/dry/rig.toml)
+    s = load_scenario(SCENARIOS_DIR / "rthmt_in_water.toml")
+    s = dataclasses.replace(s, tracking=cfg, cycle_s=CYCLE_S)
+    step = next(x for x in start_up(package_of(s.rig), s).steps if x.name == "optical tracking")
+    for name, value in step.writes.items():
         p.write(name, value)
     p.write("GVL.bUseQTM", use)
     p.write("GVL.runRHTMT", run)
@@ -157,9 +163,9 @@ def test_in_water_scenarios_track_and_the_dry_rig_keeps_the_encoder():
     water = load_scenario(SCENARIOS / "rthmt_in_water.toml")
     decay = load_scenario(SCENARIOS / "rthmt_decay_in_water.toml")
     dry = load_scenario(SCENARIOS / "rthmt_regular.toml")
-    assert uses_tracking(water.tracking, water.rig.model)
-    assert uses_tracking(decay.tracking, decay.rig.model)
-    assert not uses_tracking(dry.tracking, dry.rig.model)
+    assert uses_tracking(water.tracking, package_of(water.rig).in_water)
+    assert uses_tracking(decay.tracking, package_of(decay.rig).in_water)
+    assert not uses_tracking(dry.tracking, package_of(dry.rig).in_water)
     assert sensor_delay_s(dry) == 0.0
     # 25 Hz: 5.5 ms latency (half the exposure, processing, network) + 0.5 ms jitter + half
     # a PLC cycle + 20 ms hold (half a frame), and the 5 Hz filter
@@ -172,9 +178,9 @@ def test_hull_in_water_loop_runs_on_tracking():
     s = load_scenario(SCENARIOS / "rthmt_decay_in_water.toml", ["duration_s=2.5"])
     s = dataclasses.replace(s, tracking=dataclasses.replace(s.tracking, frame_rate_hz=100.0))
     run = HybridRun(s)
-    assert run.plc.read("GVL.bUseQTM")
     result = run.run()
     assert result.outcome == "completed"
+    assert run.plc.read("GVL.bUseQTM")  # the package's start-up switched the PLC to it
     cols = dict(zip(CHANNELS, map(np.array, zip(*result.rows))))
     t, plc_m, true_m = cols["t_s"], cols["surge_m"], cols["surge_true_m"]
     moving = t > 1.0  # the hand pulls the hull out from 0.6 s

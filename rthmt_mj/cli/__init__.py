@@ -75,10 +75,11 @@ def _cmd_twin(args) -> int:
     qtm = None
     if args.qtm_port is not None:
         from ..rig.optical import uses_tracking
+        from ..rig.package import in_water
 
         if not 0 <= args.qtm_port <= 65535:
             raise ConfigError("must be a TCP port, 0 to 65535", "<command line>", "--qtm-port")
-        if not uses_tracking(scenario.tracking, scenario.rig.model):
+        if not uses_tracking(scenario.tracking, in_water(scenario.rig)):
             raise ConfigError("streaming QTM needs the optical tracker: set tracking.sensor = "
                               "\"tracking\" (or a hull in water)", "<command line>", "--qtm-port")
         try:
@@ -313,7 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--rerun-connect", default=None, metavar="ADDR",
                      help="stream to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy")
     run.add_argument("--watch", action="append", default=[], metavar="SYMBOL",
-                     help="record a PLC symbol (e.g. GVL.motorpos2) every cycle into the time "
+                     help="record a PLC symbol (PROGRAM.var or LIST.var) every cycle into the time "
                           "series, as a column of its name (repeatable; kind rthmt)")
     run.epilog = "Scenario keys for --set: `rthmt keys` (all), `rthmt keys SECTION`, " \
                  "`rthmt keys --kind KIND`."

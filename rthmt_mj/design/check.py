@@ -21,6 +21,8 @@ from ..loop.tracking import sensor_delay_s
 from ..scaling import for_scenario
 from .mooring import FemMooring
 from .response import Floater, floater, forcing, respond
+from ..rig.package import package_of
+from ..rig.springs import net_stiffness_n_per_m, springs_of
 
 PASS, WARN, FAIL = "pass", "warn", "fail"
 ORDER = {PASS: 0, WARN: 1, FAIL: 2}
@@ -55,7 +57,8 @@ def worst(lines) -> str:
 # ---------------------------------------------------------------------------- lines
 def stiffness_line(s, k_static: float, k_wave: complex | None, axis: str) -> Line:
     d = s.design
-    ks = 2 * s.rig.spring_stiffness_n_per_m
+    pkg = package_of(s.rig)
+    ks = net_stiffness_n_per_m(pkg, springs_of(pkg, s.rig), "xyz".index(axis_letter(axis)))
     ratio = ks / k_static if k_static > 0 else math.inf
     spread = max(ratio, 1 / ratio) if ratio > 0 else math.inf
     status = FAIL if spread > d.stiffness_ratio_fail else WARN if spread > d.stiffness_ratio_warn else PASS
@@ -66,6 +69,11 @@ def stiffness_line(s, k_static: float, k_wave: complex | None, axis: str) -> Lin
                 f"1/{d.stiffness_ratio_fail:g}..{d.stiffness_ratio_fail:g} warn", status,
                 f"springs {ks:.4g} N/m, mooring {k_static:.4g} N/m static at rig scale{wave}: "
                 f"{what} (thesis 8.3)", "design.stiffness_ratio_warn")
+
+
+def axis_letter(tag: str) -> str:
+    """The FEM axis of a line's tag ("" x, " (surge)" x, " (sway)" y)."""
+    return "y" if "sway" in tag else "z" if "heave" in tag else "x"
 
 
 def stroke_line(s, name: str, peak: float, limit: float, key: str, note: str = "") -> Line:
@@ -149,6 +157,13 @@ def stability_model(s, fem: FemMooring) -> dict:
     return model
 
 
+def coupled_index(s, axis: str) -> int:
+    """The place of FEM axis ``axis`` ("x", "y", "z") among the package's coupled DOFs."""
+    from ..rig.package import package_of
+
+    return [c.axis for c in package_of(s.rig).coupled].index("xyz".index(axis))
+
+
 def axis_scenario(s, fl: Floater, axis: str):
     """``s`` as the stability model sees one coupled DOF: the mass that moves along it (the
     floater and its yoke) and, on the 2-DOF rig, the sine's share on that axis."""
@@ -174,11 +189,13 @@ def stability_lines(s, fl: Floater, fem: FemMooring, velocity: float | None, axi
     latency = s.link.latency_s + sensor_delay_s(s)
     H = stability.link_response(s, freqs, latency)
     w = 2 * math.pi * freqs
-    own = stability.wave_velocity_m_per_s(sa, model) is not None  # the map's V0
+    dof = coupled_index(s, axis_name)
+    own = stability.wave_velocity_m_per_s(sa, model, dof=dof) is not None  # the map's V0
 
     def mass(extra_s: float) -> float:
         return stability.critical_mass(sa, model, link=H * np.exp(-1j * w * extra_s),
-                                       friction_velocity_m_per_s=None if own else (velocity or None))
+                                       friction_velocity_m_per_s=None if own else (velocity or None),
+                                       dof=dof)
 
     m_crit = mass(0.0)
     margin = fl.mass_kg / m_crit if m_crit > 0 else math.inf
@@ -283,7 +300,7 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
         fl_axis = floater(s, axis)
         fem = mooring_factory(s, axis)
         fo = forcing(s, fl_axis, axis)
-        rsp = respond(s, fl_axis, fo, fem, s.design.forcing_points)
+        rsp = respond(s, fl_axis, fo, fem, s.design.forcing_points, axis=axis)
         k_static = fem.static(rsp.amplitude_full_m)
         forced = fo.kind != "none" or fo.floater_m is not None
         k_wave = complex(rsp.k_n_per_m[0]) if fo.kind == "sine" else None
@@ -306,31 +323,46 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
 
 
 def motion_lines(s, rsp, tag: str) -> list[Line]:
-    r, dr = s.rig, s.drive
-    k, pre, md = r.spring_stiffness_n_per_m, r.spring_preelongation_m, r.drive_wagon_mass_kg
-    xc, xd, xe = rsp.floater_m, rsp.mooring_drive_m, rsp.env_drive_m
+    """The floater's stroke and, per drive of the package on this axis (by name and role),
+    its stroke, its spring's length and its peak force, I2t and speed."""
+    from .stability import scenario_value
+
+    r = s.rig
+    pkg = package_of(r)
+    springs = springs_of(pkg, r)
+    md = r.drive_wagon_mass_kg
+    xc = rsp.floater_m
     lines = [
         stroke_line(s, f"floater stroke{tag}", float(np.max(np.abs(xc))), r.surge_limit_m,
-                    "rig.surge_limit_m", f"K taken at {rsp.amplitude_full_m:.3g} m full scale"),
-        stroke_line(s, f"mooring drive stroke{tag}", float(np.max(np.abs(xd))),
-                    min(dr.software_limit_left_m, r.end_switch_m), "drive.software_limit_left_m"),
-        stroke_line(s, f"environmental drive stroke{tag}", float(np.max(np.abs(rsp.env_set_m))),
-                    min(dr.software_limit_right_m, r.end_switch_m), "drive.software_limit_right_m"),
-        spring_line(s, f"mooring spring{tag}", r.spring_length_home_m + xc - xd),
-        spring_line(s, f"environmental spring{tag}", r.spring_length_home_m + xe - xc),
-    ]
-    f_left = md * rsp.derivative(xd, 2) - k * (pre + xc - xd)
-    f_right = md * rsp.derivative(xe, 2) + k * (pre + xe - xc)
-    mooring = drive_lines(s, "mooring drive", f_left, rsp.derivative(xd, 1), tag)
-    # the twin's mooring drive also answers every step of the held FEM force (a new value
-    # each 3-5 ms, thesis 8.2.3), which no smooth model here has (docs/design-check.md: 94 N
-    # RMS and I2t 0.06 after 60 s of rthmt_regular in the twin, 0.003 here)
-    mooring[1] = dataclasses.replace(mooring[1], note=mooring[1].note + "; not in it: the "
-                                     "drive's answer to the held force's 3-5 ms steps "
-                                     "(docs/design-check.md)")
-    lines += mooring
-    lines += drive_lines(s, "environmental drive", f_right, rsp.derivative(xe, 1), tag)
-    return lines
+                    "rig.surge_limit_m", f"K taken at {rsp.amplitude_full_m:.3g} m full scale")]
+    drive_rows = []
+    for d, sp, xd in zip(pkg.drives, springs, rsp.drives_m):
+        if xd is None:  # on another axis
+            continue
+        name = f"{d.role} drive {d.name}"
+        # the stroke of its set point (an environmental drive's: the sine it is given)
+        stroke = rsp.env_set_m if d.role == "environmental" else xd
+        limit = scenario_value(s, d.limit_key)
+        lines.append(stroke_line(s, f"{name} stroke{tag}", float(np.max(np.abs(stroke))),
+                                 min(limit, r.end_switch_m), d.limit_key))
+        # its spring: stretched by side (x_d - x_c) from home; it pulls the drive towards the
+        # floater, so the drive holds side * tension besides its wagon's inertia
+        stretch = d.side * (xd - xc)
+        lines.append(spring_line(s, f"{d.spring} ({d.role}){tag}", r.spring_length_home_m + stretch))
+        tension = sp.stiffness_n_per_m * (sp.preelongation_m + stretch)
+        if sp.slack:
+            tension = np.maximum(tension, 0.0)
+        force = md * rsp.derivative(xd, 2) + d.side * tension
+        rows = drive_lines(s, name, force, rsp.derivative(xd, 1), tag)
+        if d.role == "mooring":
+            # the twin's mooring drive also answers every step of the held FEM force (a new
+            # value each 3-5 ms, thesis 8.2.3), which no smooth model here has
+            # (docs/design-check.md)
+            rows[1] = dataclasses.replace(rows[1], note=rows[1].note + "; not in it: the "
+                                          "drive's answer to the held force's 3-5 ms steps "
+                                          "(docs/design-check.md)")
+        drive_rows += rows
+    return lines + drive_rows
 
 
 def prescribed_lines(s) -> list[Line]:

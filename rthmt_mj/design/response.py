@@ -2,13 +2,15 @@
 
 The RTHMT loop of rthmt_mj.design.stability, forced: for each frequency of the forcing,
 
-    X_c = (k2 X_e + F_ext) / Z,  Z = -m w^2 + i w c + k1 + k2 - k1 r,  X_d = r X_c,
+    X_c = (k_e X_e + F_ext) / Z,  Z = -m w^2 + i w c - A + B K H,  X_d = (Dx - Df K H) X_c,
 
-r = stability.drive_ratio (the mooring drive's wagon over the carriage, with its position and
-velocity loops, the PLC's set point path and the FEM's K(i w) behind the loop's delay, here a
-pure delay exp(-i w tau), tau = stability.effective_delay_s: the link and, where the floater
-is tracked optically, the sensor). X_e is the environmental drive's set point (the sine of
-C.7 or the force series, over k2), F_ext the water's surge force on the hull held at rest
+A, B, Dx, Df the package's actuation identified on the twin (rthmt_mj.design.actuation: the
+springs' force on the floater and each drive's position against the floater's motion and the
+force the PLC holds), K(i w) the FEM's behind the loop's delay, here a pure delay
+H = exp(-i w tau), tau = stability.effective_delay_s (the link and, where the floater is
+tracked optically, the sensor). X_e is the environmental drive's position (the sine of C.7
+or the force series, over k_e, its spring's stiffness; none on an axis without such a drive),
+F_ext the water's surge force on the hull held at rest
 (rthmt_mj.water.hydro: Morison inertia, drag on the water's velocity and the slow drift).
 m is the floater's mass with its surge added mass; c the linear equivalent of the carriage's
 Coulomb friction and of the hull's drag on its own velocity (describing functions: a sine's
@@ -27,7 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .stability import LoopParameters, drive_ratio, effective_delay_s
+from ..rig.package import package_of
+from .actuation import identify, on_grid
+from .stability import environmental_spring_n_per_m, effective_delay_s
 from ..scaling import for_scenario
 from . import sensing
 
@@ -68,7 +72,7 @@ def yoke_mass_kg(s, axis: str) -> float:
 
 
 def floater(s, axis: str = "x") -> Floater:
-    if s.rig.model != "hull_in_water.xml":
+    if not package_of(s.rig).in_water:
         yoke = yoke_mass_kg(s, axis)
         return Floater(s.rig.carriage_mass_kg + yoke, 0.0, 0.0, s.rig.friction_kinetic_n,
                        yoke_mass_kg=yoke)
@@ -102,7 +106,9 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
         if s.kind == "rthmt_2dof":
             h = math.radians(r.wave_heading_deg)
             share = math.cos(h) if axis == "x" else math.sin(h)
-        amp = r.wave_amplitude_counts * s.drive.position_bit_m * share
+        # no environmental drive on the axis: no sine
+        amp = (r.wave_amplitude_counts * s.drive.position_bit_m * share
+               if environmental_spring_n_per_m(s, coupled_dof(s, axis)) else 0.0)
         env = np.where(on, amp * np.sin(ENV_SINE_TWO_PI * (t - r.waves_s) / r.wave_period_s), 0.0)
         kind = "sine"
     elif r.waves == "series":
@@ -111,7 +117,8 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
         ts, f = irregular_force_series(s.duration_s, s.cycle_s, r.hs_full_m, r.tp_full_s,
                                        r.jonswap_gamma, r.env_force_amplitude_n, s.seed,
                                        scales=for_scenario(s))
-        env = np.where(on, np.interp(t, ts, f) / s.rig.spring_stiffness_n_per_m, 0.0)
+        k_env = environmental_spring_n_per_m(s, coupled_dof(s, axis))
+        env = np.where(on, np.interp(t, ts, f) / k_env, 0.0) if k_env else np.zeros_like(t)
         kind = "random"
     if fl.hydro is not None and s.water.waves != "none" and axis == "x":
         force = np.array([fl.hydro.surge_force_n(float(ti), 0.0, 0.0) for ti in t])
@@ -146,7 +153,7 @@ def drive_follows(s, set_point_m: np.ndarray) -> np.ndarray:
 class Response:
     t_s: np.ndarray
     floater_m: np.ndarray
-    mooring_drive_m: np.ndarray
+    drives_m: list  # every drive's position, in the package's order (None: not on this axis)
     env_drive_m: np.ndarray
     env_set_m: np.ndarray
     mooring_force_n: np.ndarray  # the FEM's force at rig scale, -K x_c
@@ -154,6 +161,8 @@ class Response:
     k_n_per_m: np.ndarray
     amplitude_full_m: float
     damping_n_s_per_m: float
+    # the axis' first mooring drive's position (zeros: it has none)
+    mooring_drive_m: np.ndarray | None = None
 
     def derivative(self, x: np.ndarray, order: int) -> np.ndarray:
         """d^order x / dt^order by central differences (in time: the series' ends are not
@@ -229,19 +238,36 @@ def _equivalent_damping(fl: Floater, kind: str, sigma_v: float) -> float:
             + math.sqrt(8 / math.pi) * fl.half_rho_cd_area_kg_per_m * sigma_v)
 
 
+def held_padding(x: np.ndarray, N: int) -> np.ndarray:
+    """``x`` padded to ``N`` samples for the FFT by a half cosine from its last value to its
+    first: a path held at its end (a hand's pull) must not wrap back to its start as a step,
+    whose response (the drives' speed, force) would be the padding's, not the path's."""
+    n = len(x)
+    tau = np.linspace(0.0, 1.0, N - n + 2)[1:-1]
+    tail = x[0] + (x[-1] - x[0]) * 0.5 * (1 + np.cos(math.pi * tau))
+    return np.concatenate([x, tail])
+
+
+def coupled_dof(s, axis: str) -> int:
+    """The place of FEM axis ``axis`` ("x", "y", "z") among the package's coupled DOFs."""
+    return [c.axis for c in package_of(s.rig).coupled].index("xyz".index(axis))
+
+
 def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
-            amplitude_full_m: float | None = None) -> Response:
+            amplitude_full_m: float | None = None, axis: str = "x") -> Response:
     """The linear response to ``fo`` with ``mooring`` (design.mooring's FemMooring or
     LinearMooring) taken at the response's amplitude."""
     sc = for_scenario(s)
-    p = LoopParameters.of(s)
-    k1 = k2 = p.spring_n_per_m
+    dof = coupled_dof(s, axis)
+    k_env = environmental_spring_n_per_m(s, dof)
     n = len(fo.t_s)
     N = 2 * n
     w = 2 * math.pi * np.fft.rfftfreq(N, RESPONSE_STEP_S)
     w[0] = 1e-6  # the PI's 1 / s: its limit, not its pole
     H = np.exp(-1j * w * effective_delay_s(s))
-    U = np.fft.rfft(k2 * fo.env_m + fo.force_n, N)
+    act = on_grid(identify(s, dof), w / (2 * math.pi))
+    A, B = act["A"], act["B"]
+    U = np.fft.rfft(k_env * fo.env_m + fo.force_n, N)
     prescribed = fo.floater_m is not None and not np.any(fo.env_m) and not np.any(fo.force_n)
     amp = amplitude_full_m
     if amp is None:  # first guess: the static response
@@ -261,14 +287,14 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
         grid = _band(fo, fl, k_static, points, sc)
         Kg = _dynamic(mooring, grid, amp, vamp, sc)
         K = _on_grid(w, grid, Kg, k_static)
-        r = drive_ratio(w, p, K, H)
+        restoring = B * K * H - A  # the actuation's and the FEM's force on the floater, -/x
         if prescribed:
-            Xc = np.fft.rfft(fo.floater_m, N)
+            Xc = np.fft.rfft(held_padding(fo.floater_m, N))
             xc = np.fft.irfft(Xc, N)[:n]
             new_amp = max(sc.length_to_full(float(np.max(np.abs(fo.floater_m)))), 0.01)
         else:
             for _ in range(DAMPING_ITERATIONS):  # the damping's describing function, at this K
-                Xc = U / (-fl.mass_kg * w ** 2 + 1j * w * c + k1 + k2 - k1 * r)
+                Xc = U / (-fl.mass_kg * w ** 2 + 1j * w * c + restoring)
                 v = np.fft.irfft(Xc * 1j * w, N)[:n][after]
                 c_new = _equivalent_damping(fl, fo.kind, float(np.std(v)) if len(v) else 0.0)
                 if abs(c_new - c) <= 0.01 * max(c, 1e-9):
@@ -288,9 +314,18 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
             amp = new_amp
             break
         amp = new_amp
-    xd = np.fft.irfft(Xc * r, N)[:n]
+    pkg = package_of(s.rig)
+    drives = []
+    for i, d in enumerate(pkg.drives):
+        if d.axis != pkg.coupled[dof].axis:
+            drives.append(None)
+            continue
+        x = np.fft.irfft(Xc * (act["Dx"][i] - act["Df"][i] * K * H), N)[:n]
+        drives.append(x + fo.env_m if d.role == "environmental" else x)
     force = mooring_force(s, fo.t_s, xc, w, grid, Kg, k_static, mooring, sc)
-    return Response(fo.t_s, xc, xd, fo.env_m, fo.env_set_m, force, grid, Kg, used, c)
+    moor = next((x for x, d in zip(drives, pkg.drives) if x is not None and d.role == "mooring"),
+                np.zeros_like(xc))
+    return Response(fo.t_s, xc, drives, fo.env_m, fo.env_set_m, force, grid, Kg, used, c, moor)
 
 
 def mooring_force(s, t_s, xc, w, grid, Kg, k_static, mooring, sc) -> np.ndarray:

@@ -24,12 +24,13 @@ import numpy as np
 
 from ..loop.tracking import TRACKER_STREAM
 from ..rig.optical import uses_tracking
+from ..rig.package import in_water
 
 HARMONICS = 4  # the frame rate's harmonics at which the lines' K is taken
 
 
 def tracked(s) -> bool:
-    return uses_tracking(s.tracking, s.rig.model)
+    return uses_tracking(s.tracking, in_water(s.rig))
 
 
 def ripple_m(s, t_s: np.ndarray, x_m: np.ndarray) -> np.ndarray:

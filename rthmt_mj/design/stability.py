@@ -1,37 +1,32 @@
-"""A linear model of the RTHMT loop, and its stability boundary (critical carriage mass).
+"""A linear model of the RTHMT loop of ANY rig package, and its stability boundary (critical
+floater mass).
 
-Model scale, small motions about the rest state, s = i w. Unknowns: the carriage x_c and the
-mooring drive's wagon x_d (the environmental drive holds).
+Model scale, small motions about the rest state, s = i w, along one coupled DOF:
 
-* carriage: m s^2 x_c = k1 x_d - (k1 + k2) x_c - c_f s x_c, c_f the carriage friction's
-  equivalent damping (below);
-* mooring drive (rthmt_mj.rig.drive): position loop Kv into the velocity PI loop,
-  F_d = P(s) (Kv (r - x_d) - s x_d), P = C (1 + 1 / (Ti s)), C = force constant x Kp, on the
-  wagon m_d s^2 x_d = F_d - k1 (x_d - x_c);
-* PLC (SurgeForce): r = E(s) [x_d + (F_cmd - F) / S], F = k1 x_d - (k1 + k2) x_c its
-  SumMooring from the encoders, S = springstiff = 95.8 N/m, E = exp(-2 s dt): MAIN calls
-  DriveCommandsLeft before SurgeForce, so the set point computed in one scan goes out in the
-  next, and the drive reaches it a cycle later (it interpolates linearly over the cycle);
-* FEM and link: F_cmd = -K(i w) H(i w) x_c. K is the lines' dynamic stiffness
+* the actuation (the package's PLC, drives, springs, sensors) as identified on the twin
+  itself (rthmt_mj.design.actuation): the force of the springs on the floater
+  F_s = A(i w) x + B(i w) F_h, F_h the force the PLC holds from the link;
+* FEM and link: F_h = -K(i w) H(i w) x. K is the lines' dynamic stiffness
   (rthmt_mj.fem.stiffness, k_real + i k_imag, full scale, converted by rthmt_mj.scaling),
-  H the link chain measured on the link model itself (link_response: the surge one cycle old
-  -- MAIN scales FromPlc before ReadSurgePos updates it --, sampled every link step,
-  extrapolated over the FEM sub-steps, published, delayed, held by the PLC).
+  H the link chain measured on the link model itself (link_response: the surge one cycle old,
+  sampled every link step, extrapolated over the FEM sub-steps, published, delayed, held by
+  the PLC);
+* the floater: -m w^2 x = F_s - i w c_f x, c_f its friction's equivalent damping (below).
 
-The determinant of the 2 x 2 system is linear in m, so for each w the mass that puts a root
-at s = i w is m(w) = [c_f i w + k_s + k1 R21(w) / B(w)] / w^2; where m(w) is real and
-positive a pair of roots crosses the imaginary axis. The critical mass is the largest such
-mass: lighter carriages are unstable (thesis 8.1.2's transient instability).
+So a root sits at s = i w for the mass m(w) = [i w c_f - A(w) + B(w) K(w) H(w)] / w^2; where
+m(w) is real and positive a pair of roots crosses the imaginary axis. The critical mass is the
+largest such mass: lighter floaters are unstable (thesis 8.1.2's transient instability).
 
-Friction's equivalent damping: a small oscillation on top of the carriage's wave motion
+Friction's equivalent damping: a small oscillation on top of the floater's wave motion
 (velocity amplitude V0) sees the Coulomb force switch only where the wave velocity crosses
 zero, twice a wave period: c_f = 2 F_k / (pi V0) (dual-input describing function). V0 is
-this model's response to the environmental sine (the carriage's mass, its friction's
-single-input describing function, and K at the wave period at the carriage's own amplitude:
-metres at full scale, where the lines' drag and the seabed friction make K far more
-damped than at 0.1 m), or ``friction_velocity_m_per_s`` if given; no waves: the single-input
-4 F_k / (pi U) at U = ``friction_velocity_m_per_s`` (default 0.05 m/s [assumption]). The
-critical mass is solved with the damping of its own wave motion (V0 depends on the mass).
+this model's response to the environmental sine (the floater's mass, its friction's
+single-input describing function, the actuation's A and B and K at the wave period at the
+floater's own amplitude: metres at full scale, where the lines' drag and the seabed friction
+make K far more damped than at 0.1 m), or ``friction_velocity_m_per_s`` if given; no waves:
+the single-input 4 F_k / (pi U) at U = ``friction_velocity_m_per_s`` (default 0.05 m/s
+[assumption]). The critical mass is solved with the damping of its own wave motion (V0
+depends on the mass).
 """
 from __future__ import annotations
 
@@ -44,7 +39,6 @@ from ..scaling import for_scenario
 from ..loop.hybrid import deck_path
 from ..link.model import Link
 
-PLC_SPRINGSTIFF_N_PER_M = 95.8  # SurgeForce.springstiff [C.6]
 # the loop's band, model scale: 100 frequencies, 3.8 % apart (a coarser grid interpolated
 # across the lines' resonances moved the crossings: 36 points gave crossings that 100 do not)
 DEFAULT_FREQS_HZ = tuple(np.round(np.geomspace(0.5, 20.0, 100), 5))
@@ -170,8 +164,9 @@ def fem_stiffness(s, freqs_hz=DEFAULT_FREQS_HZ, amplitude_full_m: float = 0.1,
         out["k_wave_table"] = {"amplitude_full_m": list(WAVE_AMPLITUDES_FULL_M),
                                "k_real_n_per_m": kr, "k_imag_n_per_m": ki}
         v0 = wave_velocity_m_per_s(s, out)
-        out["k_wave_n_per_m"] = list(_k_wave(s, out, v0 * s.rthmt.wave_period_s / (2 * math.pi)))
-        out["wave_velocity_m_per_s"] = v0
+        if v0 is not None:
+            out["k_wave_n_per_m"] = list(_k_wave(s, out, v0 * s.rthmt.wave_period_s / (2 * math.pi)))
+            out["wave_velocity_m_per_s"] = v0
     return out
 
 
@@ -184,25 +179,6 @@ def _k_wave(s, model: dict, amplitude_m: float) -> tuple[float, float]:
             float(np.interp(a_full, tab["amplitude_full_m"], tab["k_imag_n_per_m"])))
 
 
-@dataclasses.dataclass(frozen=True)
-class LoopParameters:
-    spring_n_per_m: float
-    kv_per_s: float
-    velocity_c_n_s_per_m: float
-    velocity_ti_s: float
-    wagon_mass_kg: float
-    cycle_s: float
-    friction_kinetic_n: float
-
-    @classmethod
-    def of(cls, s) -> "LoopParameters":
-        kv, _ = s.drive.resolved()
-        return cls(s.rig.spring_stiffness_n_per_m, kv,
-                   s.drive.force_constant_n_per_a * s.drive.velocity_kp_a_per_m_per_s,
-                   s.drive.velocity_ti_s, s.rig.drive_wagon_mass_kg, s.cycle_s,
-                   s.rig.friction_kinetic_n)
-
-
 def effective_delay_s(s, latency_s: float | None = None) -> float:
     """The link's delay, plus the surge sensor's when it is optical tracking (its frame
     latency, frame hold and filter, rthmt_mj/loop/tracking.py)."""
@@ -212,30 +188,50 @@ def effective_delay_s(s, latency_s: float | None = None) -> float:
     return latency + 0.5 * s.link.step_s / s.link.substeps + s.cycle_s + sensor_delay_s(s)
 
 
-def drive_ratio(w: np.ndarray, p: LoopParameters, K: np.ndarray, H: np.ndarray) -> np.ndarray:
-    """x_d / x_c at s = i w: the mooring drive's wagon over the carriage, -R21 / B (the
-    wagon's equation with the PLC's set point; -> (k1 + k2 - K H) / k1 where the drive
-    tracks its set point)."""
-    s = 1j * w
-    k1 = p.spring_n_per_m
-    ks = 2 * k1
-    S = PLC_SPRINGSTIFF_N_PER_M
-    P = p.velocity_c_n_s_per_m * (1 + 1 / (p.velocity_ti_s * s))
-    E = np.exp(-2 * s * p.cycle_s)
-    D = p.wagon_mass_kg * s ** 2 + P * s + P * p.kv_per_s + k1
-    B = D - P * p.kv_per_s * E * (1 - k1 / S)
-    R21 = -k1 - P * p.kv_per_s * E * (ks - K * H) / S
-    return -R21 / B
+def actuation(s, freqs_hz, dof: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of scenario ``s``'s rig along coupled DOF ``dof`` at ``freqs_hz`` (identified on
+    the twin: rthmt_mj.design.actuation)."""
+    from .actuation import identify, on_grid
+
+    g = on_grid(identify(s, dof), freqs_hz)
+    return g["A"], g["B"]
 
 
-def mass_at(w: np.ndarray, p: LoopParameters, K: np.ndarray, H: np.ndarray,
+def mass_at(w: np.ndarray, A: np.ndarray, B: np.ndarray, K: np.ndarray, H: np.ndarray,
             friction_damping_n_s_per_m: float = 0.0) -> np.ndarray:
-    """m(w) (complex): the carriage mass that puts a root of the loop at s = i w."""
-    k1 = p.spring_n_per_m
-    return (friction_damping_n_s_per_m * 1j * w + 2 * k1 - k1 * drive_ratio(w, p, K, H)) / w ** 2
+    """m(w) (complex): the floater mass that puts a root of the loop at s = i w."""
+    return (friction_damping_n_s_per_m * 1j * w - A + B * K * H) / w ** 2
 
 
-def wave_velocity_m_per_s(s, model: dict, mass_kg: float | None = None) -> float | None:
+def scenario_value(s, key: str):
+    """A scenario key's value (rthmt_mj.loop.plc_setup.scenario_value)."""
+    from ..loop.plc_setup import scenario_value as value
+
+    return value(s, key)
+
+
+def environmental_spring_n_per_m(s, dof: int = 0) -> float:
+    """The stiffness of the environmental drive's spring along coupled DOF ``dof`` (the first
+    such drive's; 0: the rig has none on that axis)."""
+    from ..rig.package import package_of
+    from ..rig.springs import springs_of
+
+    pkg = package_of(s.rig)
+    springs = springs_of(pkg, s.rig)
+    axis = pkg.coupled[dof].axis
+    k = [sp.stiffness_n_per_m for sp, d in zip(springs, pkg.drives)
+         if d.axis == axis and d.role == "environmental"]
+    return k[0] if k else 0.0
+
+
+def environmental_force_n(s, dof: int = 0) -> float:
+    """The environmental sine's force amplitude on the floater along coupled DOF ``dof``:
+    its drive's spring's stiffness times the sine's stroke (0: the rig has no such drive)."""
+    return environmental_spring_n_per_m(s, dof) * s.rthmt.wave_amplitude_counts * s.drive.position_bit_m
+
+
+def wave_velocity_m_per_s(s, model: dict, mass_kg: float | None = None,
+                          dof: int = 0) -> float | None:
     """The carriage's velocity amplitude V0 under the environmental sine: the environmental
     spring's k1 a_e against the FEM's K at the wave period, the mass and the friction's
     single-input describing function 4 F_k / (pi V0), solved for V0 by fixed point (the
@@ -248,7 +244,11 @@ def wave_velocity_m_per_s(s, model: dict, mass_kg: float | None = None) -> float
         return None
     w = 2 * math.pi / s.rthmt.wave_period_s
     m = s.rig.carriage_mass_kg if mass_kg is None else mass_kg
-    force = s.rig.spring_stiffness_n_per_m * s.rthmt.wave_amplitude_counts * s.drive.position_bit_m
+    force = environmental_force_n(s, dof)
+    if force == 0.0:
+        return None
+    A, B = actuation(s, [1.0 / s.rthmt.wave_period_s], dof)
+    A, B = complex(A[0]), complex(B[0])
 
     def k_at(v):
         if "k_wave_table" in model:
@@ -257,10 +257,12 @@ def wave_velocity_m_per_s(s, model: dict, mass_kg: float | None = None) -> float
             kr, ki = model["k_wave_n_per_m"]
         return complex(kr, ki)
 
-    v = w * force / max(abs(k_at(0.0) - m * w * w), 1e-9)
+    # the actuation makes the springs' mooring share B K at the wave period (the wave's
+    # period is far above the link's delay: H = 1 there)
+    v = w * force / max(abs(B * k_at(0.0) - A - m * w * w), 1e-9)
     for _ in range(200):
         c = 4 * s.rig.friction_kinetic_n / (math.pi * v) if v > 0 else 0.0
-        v_new = w * force / abs(k_at(v) - m * w * w + 1j * w * c)
+        v_new = w * force / abs(B * k_at(v) - A - m * w * w + 1j * w * c)
         if abs(v_new - v) < 1e-7:
             break
         v = 0.5 * (v + v_new)
@@ -268,13 +270,13 @@ def wave_velocity_m_per_s(s, model: dict, mass_kg: float | None = None) -> float
 
 
 def friction_damping(s, model: dict, velocity_m_per_s: float | None = None,
-                     mass_kg: float | None = None) -> float:
+                     mass_kg: float | None = None, dof: int = 0) -> float:
     """The carriage friction's equivalent damping (N s/m) for a small oscillation on the
     wave motion of a carriage of ``mass_kg`` (default: the scenario's)."""
     fk = s.rig.friction_kinetic_n
     if fk <= 0:
         return 0.0
-    v0 = (wave_velocity_m_per_s(s, model, mass_kg) if velocity_m_per_s is None
+    v0 = (wave_velocity_m_per_s(s, model, mass_kg, dof) if velocity_m_per_s is None
           else velocity_m_per_s)
     if v0:
         return 2 * fk / (math.pi * v0)
@@ -283,7 +285,7 @@ def friction_damping(s, model: dict, velocity_m_per_s: float | None = None,
 
 def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool = True,
                   friction_velocity_m_per_s: float | None = None,
-                  link: np.ndarray | None = None, n_fine: int = 4000) -> float:
+                  link: np.ndarray | None = None, n_fine: int = 4000, dof: int = 0) -> float:
     """The largest carriage mass (kg) at which the linear model has a root on the imaginary
     axis: lighter carriages are unstable. ``model``: fem_stiffness's dict (any K(i w) on a
     frequency grid, model scale)."""
@@ -299,11 +301,11 @@ def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool
         ph = np.interp(np.log(ff), lf, np.unwrap(np.angle(z)))
         return np.exp(mag + 1j * ph)
 
-    p = LoopParameters.of(s)
     w, Kf, Hf = 2 * math.pi * ff, fine(K), fine(H)
+    A, B = actuation(s, ff, dof)
 
     def boundary(c_f):
-        m = mass_at(w, p, Kf, Hf, c_f)
+        m = mass_at(w, A, B, Kf, Hf, c_f)
         im = m.imag
         masses = [0.0]
         for i in np.flatnonzero(np.sign(im[:-1]) != np.sign(im[1:])):
@@ -319,7 +321,7 @@ def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool
     # boundary is the mass whose own wave motion gives the damping that puts it there
     mass = s.rig.carriage_mass_kg
     for _ in range(30):
-        new = boundary(friction_damping(s, model, friction_velocity_m_per_s, mass or None))
+        new = boundary(friction_damping(s, model, friction_velocity_m_per_s, mass or None, dof))
         if abs(new - mass) < 1e-3:
             break
         mass = new

@@ -1,15 +1,15 @@
 """The linear RTHMT loop of rthmt_mj.design.stability with two coupled DOFs (the 2-DOF rig: surge
 and sway), and its critical carriage mass.
 
-Each axis has its own loop as stability.py models it (a carriage mass, its friction's
-equivalent damping, its spring pair, its mooring drive with the PLC's set point path, the link
-chain H), and the FEM couples them: the force it returns along axis i is -sum_j K_ij(i w) H x_j,
-K(i w) the lines' 2 x 2 dynamic stiffness matrix (rthmt_mj.fem.stiffness.dynamic_stiffness's
-``cross``: K_ij from the force along i for the motion along j, full scale, converted by
-rthmt_mj.scaling), taken where the run's FEM starts. The drive's set point is affine in the
-FEM's force, so per axis (stability.drive_ratio)
+Each axis has its own loop as stability.py models it (a floater mass, its friction's
+equivalent damping, its actuation identified on the twin along that axis with the others
+held: A_i, B_i of rthmt_mj.design.actuation; the link chain H), and the FEM couples them: the
+force it returns along axis i is -sum_j K_ij(i w) H x_j, K(i w) the lines' 2 x 2 dynamic
+stiffness matrix (rthmt_mj.fem.stiffness.dynamic_stiffness's ``cross``: K_ij from the force
+along i for the motion along j, full scale, converted by rthmt_mj.scaling), taken where the
+run's FEM starts. Per axis the actuation's restoring term is affine in the FEM's force:
 
-    k1 + k2 - k1 r(K) = Z0(w) + T(w) K,    Z0 = k1 + k2 - k1 r(0),  T = k1 (r(0) - r(1)),
+    -A_i + B_i (K H x)_i  =  Z0_i x_i + T_i (K x)_i,    Z0_i = -A_i,  T_i = B_i H,
 
 and a root of the coupled loop sits at s = i w where
 
@@ -34,25 +34,25 @@ import numpy as np
 from . import stability
 
 
-def loop_terms(w: np.ndarray, p: stability.LoopParameters, H: np.ndarray):
-    """(Z0, T) at s = i w: k1 + k2 - k1 r(K) = Z0 + T K for the drive's ratio r (affine in K)."""
-    k1 = p.spring_n_per_m
-    r0 = stability.drive_ratio(w, p, np.zeros_like(H), H)
-    r1 = stability.drive_ratio(w, p, np.ones_like(H), H)
-    return 2 * k1 - k1 * r0, k1 * (r0 - r1)
+def loop_terms(A: np.ndarray, B: np.ndarray, H: np.ndarray):
+    """(Z0, T) of one axis at s = i w from its identified actuation (A, B) and the link H."""
+    return -A, B * H
 
 
-def branch_masses(w: np.ndarray, p: stability.LoopParameters, K: np.ndarray, H: np.ndarray,
-                  damping_n_s_per_m, yoke_kg) -> np.ndarray:
-    """(n, 2) complex: the two carriage masses that put a root of the coupled loop at s = i w,
-    K (n, 2, 2) model scale, ordered along w by continuity."""
-    z0, t = loop_terms(w, p, H)
+def branch_masses(w: np.ndarray, terms, K: np.ndarray, damping_n_s_per_m,
+                  yoke_kg) -> np.ndarray:
+    """(n, 2) complex: the two floater masses that put a root of the coupled loop at s = i w,
+    K (n, 2, 2) model scale, ``terms`` each axis' (Z0, T) (loop_terms), ordered along w by
+    continuity."""
     c, y = np.asarray(damping_n_s_per_m, float), np.asarray(yoke_kg, float)
     w2 = w ** 2
-    # det = (a_x - m w^2)(a_y - m w^2) - T^2 K_xy K_yx, a_i = i w c_i - yoke_i w^2 + Z0 + T K_ii
-    a = [1j * w * c[i] - y[i] * w2 + z0 + t * K[:, i, i] for i in (0, 1)]
+    (z0x, tx), (z0y, ty) = terms
+    # det = (a_x - m w^2)(a_y - m w^2) - T_x T_y K_xy K_yx, a_i = i w c_i - yoke_i w^2 + Z0_i
+    # + T_i K_ii
+    a = [1j * w * c[i] - y[i] * w2 + z + t * K[:, i, i]
+         for i, (z, t) in enumerate(terms)]
     half = 0.5 * (a[0] + a[1])
-    root = np.sqrt((0.5 * (a[0] - a[1])) ** 2 + t ** 2 * K[:, 0, 1] * K[:, 1, 0])
+    root = np.sqrt((0.5 * (a[0] - a[1])) ** 2 + tx * ty * K[:, 0, 1] * K[:, 1, 0])
     m = np.column_stack([(half + root) / w2, (half - root) / w2])
     for i in range(1, len(w)):  # the square root's sign flips at its cut: follow each branch
         keep = abs(m[i, 0] - m[i - 1, 0]) + abs(m[i, 1] - m[i - 1, 1])
@@ -105,19 +105,21 @@ def critical_mass(axis_scenarios, axis_models, freqs_hz, K: np.ndarray, H: np.nd
                            else 0.0)
     Hf = _fine(f, ff, np.asarray(H), polar=True)
     s0 = axis_scenarios[0]
-    p = stability.LoopParameters.of(s0)
+    terms = [loop_terms(*stability.actuation(sa, ff, dof), Hf)
+             for dof, sa in enumerate(axis_scenarios)]
     yoke = np.asarray(yoke_kg, float)
 
     def damping(mass):
         if not friction:
             return np.zeros(2)
-        return np.array([stability.friction_damping(sa, md, None, (mass + y) or None)
-                         for sa, md, y in zip(axis_scenarios, axis_models, yoke)])
+        return np.array([stability.friction_damping(sa, md, None, (mass + y) or None, dof)
+                         for dof, (sa, md, y) in enumerate(zip(axis_scenarios, axis_models,
+                                                                yoke))])
 
     mass = s0.rig.carriage_mass_kg
     for _ in range(30):
         c = damping(mass)
-        new, f_cross = boundary(w, branch_masses(w, p, Kf, Hf, c, yoke))
+        new, f_cross = boundary(w, branch_masses(w, terms, Kf, c, yoke))
         if abs(new - mass) < 1e-3:
             break
         mass = new

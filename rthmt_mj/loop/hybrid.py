@@ -29,7 +29,7 @@ from ..shipped import SCENARIOS_DIR
 from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.optical import uses_tracking
 from ..rig.concepts import make_rig
-from ..rig.package import package_of
+from ..rig.package import in_water, package_of
 from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
 from ..link.coupling import FemCoupling
@@ -155,8 +155,8 @@ class HybridRun:
         write_rig_constants(self.plc, package_constants(pkg, s))
         # in water the floater's surge comes from optical tracking (rthmt_mj/loop/tracking)
         mdl = self.rig.model
-        self.tracking = (TrackingInLoop(s, self.plc, mdl.model, mdl.data, mdl.floater_body)
-                         if uses_tracking(s.tracking, s.rig.model) else None)
+        self.tracking = (TrackingInLoop(s, self.plc, mdl.model, mdl.data, mdl.floater_body, pkg)
+                         if uses_tracking(s.tracking, in_water(s.rig)) else None)
         self.fem = fem_system(s)
         self.fem.warm_up()  # the kernel's first call must not land inside the 1 ms loop
         self.x0_coupled = self.fem.coupled_x0.reshape(-1, 3).copy()

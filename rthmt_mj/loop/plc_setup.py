@@ -8,7 +8,10 @@ from dataclasses import dataclass, field
 
 from ..plc.iomap import load_iomap
 from ..plc.runtime import PLC
-from ..rig.package import load_package, shipped
+from ..rig.optical import uses_tracking
+from ..rig.package import in_water, load_package, package_of, shipped
+from ..rig.springs import springs_of
+from .tracking import hold_cycles, trip_cycles
 
 # the dry rig's trip causes (rigs/dry/rig.toml [trip_causes]): one name per drive, as in the
 # plots: the left drive moors, the right one makes the waves
@@ -120,10 +123,23 @@ def scenario_value(s, key: str):
             "drive_compensation": lambda: r.drive_feedforward or r.adaptive_compensation,
             "wave_amplitude_x_counts": lambda: r.wave_amplitude_counts * math.cos(heading),
             "wave_amplitude_y_counts": lambda: r.wave_amplitude_counts * math.sin(heading),
-            "waves_on": lambda: r.waves != "none"}
+            "waves_on": lambda: r.waves != "none",
+            # the floater's surge from the optical tracker (rthmt_mj/loop/tracking.py)
+            "tracking": lambda: uses_tracking(s.tracking, in_water(s.rig)),
+            "tracking_hold_cycles": lambda: hold_cycles(s.tracking, s.cycle_s),
+            "tracking_trip_cycles": lambda: trip_cycles(s.tracking, s.cycle_s)}
         if key[8:] not in derived:
             raise KeyError(key)
         return derived[key[8:]]()
+    if key.startswith("spring."):
+        # a spring's own value by its drive's name: spring.NAME.stiffness_n_per_m,
+        # spring.NAME.preelongation_m (rthmt_mj/rig/springs.py)
+        _, name, what = (key.split(".") + ["", ""])[:3]
+        pkg = package_of(s.rig)
+        names = [d.name for d in pkg.drives]
+        if name not in names or what not in ("stiffness_n_per_m", "preelongation_m"):
+            raise KeyError(key)
+        return getattr(springs_of(pkg, s.rig)[names.index(name)], what)
     value = s
     for part in key.split("."):
         value = getattr(value, part)

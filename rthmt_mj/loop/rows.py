@@ -10,8 +10,9 @@ x surge, y sway, z heave (``DOF_NAMES``; <a> below is the axis letter, <dof> its
     t_s                      the rig's clock
     <dof>_m                  per DOF: the position the PLC measures ([[coupled]] position)
     force_command_<a>_n      per DOF: the force the PLC commands ([[coupled]] command)
-    force_achieved_<a>_n     per DOF: the springs' true force along a, less the environmental
-                             drive's share (k times its travel since startRTHMT)
+    force_achieved_<a>_n     per DOF: the springs' true force on the floater along a, each
+                             towards its drive's side, less the environmental drives' share
+                             (k times the travel since startRTHMT; rthmt_mj/rig/springs.py)
     fem_force_<a>_full_n     per DOF: the FEM's newest force along a, full scale
     drive_<name>_m           per drive ([[drives]] name): its position
     link_new, trip           a new force arrived this cycle; the PLC's trip
@@ -22,6 +23,8 @@ x surge, y sway, z heave (``DOF_NAMES``; <a> below is the axis letter, <dof> its
 The 2-DOF rig's (rigs/2dof) are these with N = 2: surge_m, sway_m, force_command_x_n, ...
 """
 from __future__ import annotations
+
+from ..rig.springs import axis_force
 
 CHANNELS = {
     "t_s": "f8", "surge_m": "f8", "carriage_position_m": "f8", "carriage_velocity_m_per_s": "f8",
@@ -75,7 +78,12 @@ def one_dof_row(run):
     mdl = rig.model
     d = mdl.data
     bit = s.drive.position_bit_m
-    k_spring = s.rig.spring_stiffness_n_per_m
+    # the force on the floater along the first coupled axis from every drive's spring on it,
+    # by its side and role (rthmt_mj/rig/springs.py)
+    axis = axis_force(run.package, rig.model.springs, run.package.coupled[0].axis)
+    rings = tuple(dr.signals.get("ring") for dr in run.package.drives)
+    q_drive = tuple(mdl.q_drive)
+    env_i = tuple(i for i, _, k in axis.terms if k)
     q_c, q_l, q_r = mdl.q_carriage, mdl.q_left, mdl.q_right
     # the mooring (left) and environmental (right) drive of the surge, by the package's
     # signal names; a rig without one records zeros for it
@@ -95,8 +103,15 @@ def one_dof_row(run):
     # the environmental drive's zero: the PLC's (link.env_drive_zero), or where it stood at
     # startRTHMT (as the N-DOF layout)
     sym_env0 = run.sym_env0
-    env0 = sym_env0.get if sym_env0 is not None else (
-        lambda: run.env_zero_m[i_r] if run.env_zero_m and has_r else 0.0)
+    def zeros():
+        """The drives' positions at startRTHMT (the PLC's zero of the environmental drive
+        where it keeps one), None before."""
+        if sym_env0 is not None:
+            z = [0.0] * len(q_drive)
+            for i in env_i:
+                z[i] = sym_env0.get()
+            return z
+        return run.env_zero_m or None
 
     def row(out, inp, new, delay_ms, tracker_x, tripped):
         qp = d.qpos.tolist()
@@ -107,9 +122,10 @@ def one_dof_row(run):
         x_r = qp[q_r] if has_r else 0.0
         rl = inp[ring_l] if ring_l else 0.0
         rr = inp[ring_r] if ring_r else 0.0
-        env = x_r - env0()
-        achieved = (tr - k_spring * env) - tl
-        ring_moor = (rr - k_spring * env) - rl
+        xs = [qp[q] for q in q_drive]
+        z = zeros()
+        achieved = axis.of(tension, xs, z)
+        ring_moor = axis.of([inp[r] if r else 0.0 for r in rings], xs, z)
         return (d.time, sym_surge.get(), qp[q_c], float(d.qvel[dof_c]), x_l, x_r,
                 out[tgt_l] * bit if has_l else 0.0, out[tgt_r] * bit if has_r else 0.0,
                 sym_cmd.get(), achieved, tl, tr, rl,
@@ -145,31 +161,21 @@ def dof_row(run):
     """``row(out, inp, new, delay_ms, tracker_x, tripped)`` of the N-DOF layout: per DOF its
     mooring and environmental drive along its axis; the environmental drives' travel from
     where they stood at startRTHMT (``run.env_zero_m``, zero before)."""
-    s, rig, pkg = run.s, run.rig, run.package
-    k = s.rig.spring_stiffness_n_per_m
+    rig, pkg = run.rig, run.package
     coupling = run.coupling
     positions = tuple(run.plc.symbol(c.link["position"]) for c in pkg.coupled)
     commands = tuple(run.plc.symbol(c.link["command"]) for c in pkg.coupled)
-    pairs = []
-    for c in pkg.coupled:
-        i_m, i_e = axis_drives(pkg, c.axis)
-        ring_m = pkg.drives[i_m].signals.get("ring") if i_m is not None else ""
-        ring_e = pkg.drives[i_e].signals.get("ring") if i_e is not None else ""
-        pairs.append((i_m, i_e, ring_m, ring_e))
-    zeros = (0.0,) * len(pkg.drives)
+    # per DOF the force of its springs on the floater by side and role (rig/springs.py)
+    axes = tuple(axis_force(pkg, rig.model.springs, c.axis) for c in pkg.coupled)
+    ring_keys = tuple(d.signals.get("ring") for d in pkg.drives)
 
     def row(out, inp, new, delay_ms, tracker_x, tripped):
         drives = rig.drive_positions_m()
         tension = rig.spring_tensions_n
-        e = run.env_zero_m or zeros
-        achieved, rings = [], []
-        for i_m, i_e, ring_m, ring_e in pairs:
-            env = drives[i_e] - e[i_e] if i_e is not None else 0.0
-            t_e = tension[i_e] if i_e is not None else 0.0
-            t_m = tension[i_m] if i_m is not None else 0.0
-            achieved.append((t_e - k * env) - t_m)
-            rings.append(((inp[ring_e] if ring_e else 0.0) - k * env)
-                         - (inp[ring_m] if ring_m else 0.0))
+        e = run.env_zero_m or None
+        ring_n = [inp[r] if r else 0.0 for r in ring_keys]
+        achieved = [a.of(tension, drives, e) for a in axes]
+        rings = [a.of(ring_n, drives, e) for a in axes]
         return (rig.time_s, *[p.get() for p in positions], *[c.get() for c in commands],
                 *achieved, *coupling.last, *drives, new, tripped, *rings, *rig.position_m())
     return row

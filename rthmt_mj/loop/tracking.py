@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from ..rig.package import in_water
 from ..rig.optical import (OpticalTracker, TrackingConfig, frame_delay_s, process_image,
                            uses_tracking)
 
@@ -14,18 +15,14 @@ from ..rig.optical import (OpticalTracker, TrackingConfig, frame_delay_s, proces
 TRACKER_STREAM = 21
 
 
-def filter_settings(cfg: TrackingConfig, cycle_s: float) -> dict:
-    """ReadTracking's settings from the scenario's [tracking] (PLC symbol -> value)."""
-    frame_cycles = 1.0 / (cfg.frame_rate_hz * cycle_s)
-    return {
-        "ReadTracking.bFilter": cfg.filter,
-        "ReadTracking.fCutoff_Hz": cfg.filter_cutoff_hz,
-        "ReadTracking.fMaxResidual_mm": cfg.filter_max_residual_mm,
-        "ReadTracking.fGate_m": cfg.filter_gate_m,
-        "ReadTracking.fMaxSpeed_m_per_s": cfg.filter_max_speed_m_per_s,
-        "ReadTracking.nHoldCycles": int(math.ceil(cfg.hold_frames * frame_cycles)),
-        "ReadTracking.nTripCycles": int(math.ceil(cfg.trip_after_s / cycle_s)),
-    }
+def hold_cycles(cfg: TrackingConfig, cycle_s: float) -> int:
+    """The PLC cycles without a good frame before the tracker's hold flag."""
+    return int(math.ceil(cfg.hold_frames / (cfg.frame_rate_hz * cycle_s)))
+
+
+def trip_cycles(cfg: TrackingConfig, cycle_s: float) -> int:
+    """The PLC cycles on hold before the trip (cause 9)."""
+    return int(math.ceil(cfg.trip_after_s / cycle_s))
 
 
 def filter_delay_s(cfg: TrackingConfig) -> float:
@@ -43,7 +40,7 @@ def tracking_latency_s(cfg: TrackingConfig, cycle_s: float) -> float:
 def sensor_delay_s(s) -> float:
     """The surge's extra delay in the loop of scenario ``s``: tracking_latency_s when the
     tracker measures it, 0 with the encoder (read every cycle)."""
-    if not uses_tracking(s.tracking, s.rig.model):
+    if not uses_tracking(s.tracking, in_water(s.rig)):
         return 0.0
     return tracking_latency_s(s.tracking, s.cycle_s)
 
@@ -51,7 +48,7 @@ def sensor_delay_s(s) -> float:
 class TrackingInLoop:
     """The tracker on the floater body of a rig model, feeding ReadTracking's inputs."""
 
-    def __init__(self, s, plc, model, data, body: str):
+    def __init__(self, s, plc, model, data, body: str, package):
         self.tracker = OpticalTracker(s.tracking, s.cycle_s,
                                       np.random.default_rng([s.seed, TRACKER_STREAM]))
         self.plc, self.data = plc, data
@@ -59,9 +56,8 @@ class TrackingInLoop:
 
         self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
         self.sent = None
-        for name, value in filter_settings(s.tracking, s.cycle_s).items():
-            plc.write(name, value)
-        plc.write("GVL.bUseQTM", True)
+        # the PLC's switch to the tracker and its filter's settings are the package's
+        # start-up ([[start_up]] when = "derived.tracking"), as an operator sets them
         self.image = process_image(None)
         self.on_frame = None  # f(frame) as each frame arrives, e.g. QTMServer.publish
 

@@ -103,7 +103,7 @@ def _parse_symbol(name: str) -> list:
         m = token.match(text, pos)
         if m is None or (m.group(1) and steps and not text[pos:m.end()].lstrip().startswith(".")
                          and steps[-1][0] == "a"):
-            raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, GVL.var, "
+            raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, LIST.var, "
                                   "inst.member, arr[3])")
         if m.group(1):
             steps.append(("a", m.group(1)))
@@ -117,7 +117,7 @@ def _parse_symbol(name: str) -> list:
                     raise PLCCompileError(f"'{name}': the index must be an integer") from None
         pos = m.end()
     if not steps or steps[0][0] != "a":
-        raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, GVL.var, "
+        raise PLCCompileError(f"'{name}' is not a symbol name (PROGRAM.var, LIST.var, "
                               "inst.member, arr[3])")
     return steps
 

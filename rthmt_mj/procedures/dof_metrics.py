@@ -30,19 +30,22 @@ def dof_reference(s: Scenario, hybrid, result: HybridResult, data: dict) -> dict
     environmental forces are the springs' share that each DOF's environmental drive puts on
     the floater (k times its displacement)."""
     t = data["t_s"]
-    i0 = int(np.searchsorted(t, result.run_time_s + 0.5 * s.cycle_s))
+    # from the release of a decay's pull (the hand holds the floater until then), as the
+    # 1-DOF reference (procedures/rthmt.py), else from runRTHMT
+    start_s = result.release_time_s if result.release_time_s is not None else result.run_time_s
+    i0 = int(np.searchsorted(t, start_s + 0.5 * s.cycle_s))
     end = result.trip_time_s if result.trip_time_s is not None else t[-1]
     stop = int(np.searchsorted(t, end)) - i0
     if not s.reference.enabled or stop < 100:
         return {}
-    k = s.rig.spring_stiffness_n_per_m
     pkg = hybrid.package
+    springs = hybrid.rig.model.springs
     env = np.zeros((len(t) - i0, len(pkg.coupled)))
     for j, c in enumerate(pkg.coupled):
         i_env = axis_drives(pkg, c.axis)[1]
         if i_env is not None:
             x = data[f"drive_{pkg.drives[i_env].name}_m"]
-            env[:, j] = k * (x[i0:] - x[i0])
+            env[:, j] = springs[i_env].stiffness_n_per_m * (x[i0:] - x[i0])
     names = dofs(pkg)
     start = [float(data[f"{name}_m"][i0]) for _, _, name in names]
     floaters = [PointMass(m, x) for m, x in zip(hybrid.rig.axis_mass_kg, start)]

@@ -25,11 +25,8 @@ import math
 
 import numpy as np
 
-from ..rig.concepts import following, make_rig
-from ..scaling import check_plc_scales, for_scenario
+from ..loop.held_rig import QualificationRun
 from ..rig.package import package_of
-from ..loop.plc_constants import package_constants, write_rig_constants
-from ..loop.plc_setup import package_plc, start_up
 
 
 def segments(q) -> list[tuple[float, float, float]]:
@@ -42,90 +39,6 @@ def segments(q) -> list[tuple[float, float, float]]:
         out.append((f, t, (n_settle + n_fit) / f))
         t += (n_settle + n_fit) / f
     return out
-
-
-class QualificationRun:
-    """The rig and its PLC, cycled with a force command and a grip on the floater."""
-
-    def __init__(self, s):
-        self.s = s
-        self.scales = for_scenario(s)
-        self.package = pkg = package_of(s.rig)
-        self.rig = make_rig(s, pkg, s.cycle_s, rng=np.random.default_rng(s.seed),
-                            water=s.water, scales=self.scales, seed=s.seed)
-        self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources)
-        self.plc.write(pkg.scales["length"], self.scales.length)
-        self.plc.write(pkg.scales["force"], self.scales.force)
-        check_plc_scales(self.plc, self.scales, pkg.scales)
-        write_rig_constants(self.plc, package_constants(pkg, s))
-        self.sequence = start_up(pkg, s)
-        p = self.plc
-        self.sym_force = p.symbol("MAIN.DoubleFromJava")
-        self.sym_time = p.symbol("MAIN.HlATime")
-        self.sym_trip = p.symbol("GVL.bTrip")
-        self.sym_cause = p.symbol("GVL.TripCause")
-        self.sym_env0 = p.symbol("SurgeForce.EnvDrivePos0")
-
-    def run(self, duration_s: float, command, path=None) -> dict:
-        """``command(t)``: the force (N, model scale) asked from t; ``path(t)``: the floater's
-        prescribed (position, velocity) from its start (None: held where it stands)."""
-        s, rig, plc = self.s, self.rig, self.plc
-        q = s.qualification
-        mdl = rig.model
-        d = mdl.data
-        i_l, i_r = mdl.i_left, mdl.i_right
-        ring_l = self.package.drives[i_l].signals["ring"]
-        ring_r = self.package.drives[i_r].signals["ring"]
-        tgt_l = self.package.drives[i_l].signals["target"]
-        k_env = s.rig.spring_stiffness_n_per_m
-        force_full = self.scales.force ** 3  # the PLC divides by scaleForce^3 [C.1]
-        n = int(round(duration_s / s.cycle_s))
-        cols = {k: np.empty(n) for k in ("t_s", "command_n", "true_n", "measured_n", "surge_m",
-                                          "left_pull_n", "drive_left_set_m", "drive_left_m",
-                                          "line_left_n", "line_right_n")}
-        lines = getattr(rig, "line_tensions_n", None)  # the cable rig's true line tensions
-        bit = s.drive.position_bit_m
-        q_l = mdl.q_left
-        x0 = mdl.carriage_position_m()
-        run_s = None
-        trip = None
-        for i in range(n):
-            t = i * s.cycle_s
-            for step in self.sequence.due(t, {"drives_following": following(rig),
-                                              "numerical_side_ready": True}):
-                for name, value in step.writes.items():
-                    plc.write(name, value)
-                if step.action == "release":
-                    run_s = t
-            t_run = t - run_s if run_s is not None else -1.0
-            f_cmd = command(t_run) if t_run >= 0 else 0.0
-            self.sym_force.set(f_cmd * force_full)
-            self.sym_time.set(t)  # a new force every cycle: the watchdog stays quiet
-            x, v = mdl.carriage_position_m(), mdl.carriage_velocity_m_per_s()
-            xp, vp = path(t_run) if (path is not None and t_run >= 0) else (0.0, 0.0)
-            rig.external_force_n = (q.hold_stiffness_n_per_m * (x0 + xp - x)
-                                    + q.hold_damping_n_s_per_m * (vp - v))
-            plc.write_inputs(rig.inputs)
-            out = plc.scan()
-            inp = rig.cycle(out)
-            tension = rig.spring_tensions_n
-            tl, tr = tension[i_l], tension[i_r]
-            env = float(d.qpos[mdl.q_right]) - self.sym_env0.get()
-            cols["t_s"][i] = t_run
-            cols["command_n"][i] = f_cmd
-            cols["true_n"][i] = (tr - k_env * env) - tl
-            cols["measured_n"][i] = (inp[ring_r] - k_env * env) - inp[ring_l]
-            cols["surge_m"][i] = mdl.carriage_position_m() - x0
-            cols["left_pull_n"][i] = tl
-            # the mooring drive's set point and position (springs: the thesis' 3 ms lag)
-            cols["drive_left_set_m"][i] = out[tgt_l] * bit
-            cols["drive_left_m"][i] = float(d.qpos[q_l]) if q_l is not None else math.nan
-            cols["line_left_n"][i], cols["line_right_n"][i] = (lines() if lines is not None
-                                                               else (math.nan, math.nan))
-            if trip is None and (self.sym_trip.get() or plc.stopped):
-                trip = (t, int(self.sym_cause.get()), plc.fault)
-        cols["trip"] = trip
-        return cols
 
 
 def first_harmonic(t, y, f_hz) -> complex:

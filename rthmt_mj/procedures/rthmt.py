@@ -9,6 +9,7 @@ import pyarrow.parquet as pq
 
 from .dry_metrics import lag_ms
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
+from ..rig.package import package_of
 from ..plc.watch import watch_channels
 from ..scaling import for_scenario
 from ..scenario import Scenario
@@ -36,6 +37,16 @@ def desired_series(s: Scenario, data: dict, start_s: float, stop_i: int,
                          for_scenario(s), x0_coupled=x0_coupled)
 
 
+def achieved_channel(s: Scenario) -> str:
+    """The achieved force the criteria judge: what the force rings read where the rig's
+    drives on the coupled axis have rings (the benchmark's, Silva et al. 2020), else the
+    springs' true force (a rig without load cells: the twin's physics)."""
+    pkg = package_of(s.rig)
+    axis = pkg.coupled[0].axis
+    has_rings = any(d.signals.get("ring") for d in pkg.drives if d.axis == axis)
+    return "ring_mooring_n" if has_rings else "force_achieved_n"
+
+
 def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dict, dict]:
     """The criteria of a 1-DOF run (N DOF: rthmt_mj.procedures.dof_metrics) and its numerical
     reference series; ``x0_coupled``: where the run's FEM started (default: the deck's)."""
@@ -58,7 +69,7 @@ def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dic
         data["force_desired_n"] = np.concatenate([desired, np.full(len(t) - stop_i, np.nan)])
         # the window where the desired force exists (the fresh FEM ends on its last whole step)
         w = window[:stop_i] & np.isfinite(desired)
-        ring = data["ring_mooring_n"][:stop_i][w]
+        ring = data[achieved_channel(s)][:stop_i][w]
         m.update(criteria.tracking(desired[w], ring, dt))
         # J1's parts, measured on the run (diagnostics): link + FEM, mooring drive, ring
         m["lag_parts_ms"] = criteria.lag_parts(desired[w], data["force_command_n"][:stop_i][w],
@@ -85,7 +96,7 @@ def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dic
         env = k * (data["target_right_m"] - env0)
         surge0 = float(data["surge_true_m"][i0])
         scales = for_scenario(s)
-        if s.rig.model == "hull_in_water.xml":
+        if package_of(s.rig).in_water:
             # the same hull in the same waves (same seed), the force at its deck hooks
             floater = FloatingHull(s, scales, surge0, float(data["heave_m"][i0]),
                                    float(data["pitch_rad"][i0]), float(t[i0]))
@@ -177,7 +188,7 @@ def run_rthmt(s: Scenario, run_dir, observer=None, progress=None, watch: list[st
         pq.write_table(pa.table(reference), run_dir.path / "reference.parquet")
     if "force_desired_n" in data:  # the benchmark's two forces, for the report and checks
         pq.write_table(pa.table({"t_s": data["t_s"], "force_desired_n": data["force_desired_n"],
-                                 "force_achieved_n": data["ring_mooring_n"]}),
+                                 "force_achieved_n": data[achieved_channel(s)]}),
                        run_dir.path / "criteria.parquet")
     metrics["simulated_time_s"] = float(data["t_s"][-1])
     return metrics
@@ -191,10 +202,10 @@ def run_pullout(s: Scenario, run_dir) -> dict:
     writer = TimeSeriesWriter(run_dir.timeseries, CHANNELS)
     hybrid = HybridRun(s, writer)
     plc = hybrid.plc
-    sym_pull = plc.symbol("ReadSurgePos.PULLOUT")
-    sym_step = plc.symbol("ReadSurgePos.pulloutStep")
-    sym_emt = plc.symbol("ReadSurgePos.EMT")
-    sym_from = plc.symbol("GVL.FromPlc")
+    # the package's pull-out mode ([link] pullout, pullout_step, pullout_encoder, pullout_surge)
+    link = hybrid.package.link
+    sym_pull, sym_step, sym_emt, sym_from = (
+        plc.symbol(link[k]) for k in ("pullout", "pullout_step", "pullout_encoder", "pullout_surge"))
     targets = [i * p.record_every_m for i in range(1, int(round(p.max_offset_m / p.record_every_m)) + 1)]
     targets += [-x for x in [0.0] + targets]
     state = {"i": 0, "hold": 0, "records": [(0.0, None)], "acc": []}
@@ -308,10 +319,21 @@ def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: floa
     completed = result.outcome == "completed"
     limit = s.map.oscillation_limit_n
     rms = loop_band_rms(result.rows, s.map.oscillation_band_hz, s.rthmt.wave_period_s)
-    return {"mass_kg": mass_kg, "latency_s": latency_s,
-            "stable": completed and (limit <= 0 or rms <= limit),
-            "completed": completed, "oscillation_rms_n": rms,
-            "trip_time_s": result.trip_time_s}
+    out = {"mass_kg": mass_kg, "latency_s": latency_s,
+           "stable": completed and (limit <= 0 or rms <= limit),
+           "completed": completed, "oscillation_rms_n": rms,
+           "trip_time_s": result.trip_time_s}
+    if s.map.criterion == "growth":
+        rate = None
+        if completed:
+            cols = list(zip(*result.rows))
+            t = np.asarray(cols[list(CHANNELS).index("t_s")])
+            force = np.asarray(cols[list(CHANNELS).index("force_command_n")])
+            rate = loop_band_growth(t, force, float(t[-1]), s.map.oscillation_band_hz,
+                                    s.rthmt.wave_period_s)["growth_per_s"]
+        out["growth_per_s"] = rate
+        out["stable"] = completed and rate is not None and rate <= s.map.growth_limit_per_s
+    return out
 
 
 def bisect_critical_mass(probe, lo_kg: float, hi_kg: float, tol_kg: float) -> tuple[dict, list]:

@@ -52,7 +52,7 @@ def rthmt_figure(run_dir: Path, summary: dict, table, plt):
     col = lambda name: table.column(name).to_numpy()  # noqa: E731
     t = col("t_s")
     sc = summary["scenario"]
-    floater = "hull" if sc["rig"].get("model") == "hull_in_water.xml" else "carriage"
+    floater = summary.get("rig_package", {}).get("floater", "floater")
     scales = Scales(**sc["scale"]) if "scale" in sc else Scales()
     trip_s = summary.get("trip_time_s")
     limits = summary.get("software_limits_m", {})

@@ -45,10 +45,11 @@ def _round(value, key: str = "", digits: int = METRIC_DIGITS):
     return round_sig(value, digits)
 
 
-def scenario_sections(scenario: dict, sections: tuple = ()) -> dict:
-    """The scenario's own keys and ``sections`` (those its kind reads)."""
+def scenario_sections(scenario: dict, sections: tuple = (), in_water: bool = False) -> dict:
+    """The scenario's own keys and ``sections`` (those its kind reads; the water's for a rig
+    in water)."""
     used = set(sections)
-    if scenario.get("rig", {}).get("model") == "hull_in_water.xml":
+    if in_water:
         used.add("water")
     return {k: v for k, v in scenario.items() if not isinstance(v, dict) or k in used}
 
@@ -84,5 +85,6 @@ def build_summary(scenario: dict, source: str, outcome: str, metrics: dict, *,
         summary["software_limits_m"] = _round(limits)
     summary.update(extra or {})
     summary["source"] = source
-    summary["scenario"] = scenario_sections(scenario, sections)
+    summary["scenario"] = scenario_sections(
+        scenario, sections, bool(summary.get("rig_package", {}).get("in_water")))
     return summary

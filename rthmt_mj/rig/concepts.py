@@ -15,7 +15,7 @@ import mujoco
 from .actuation import ActuationConfig, ForceDrive, WinchDrive
 from .drive import STATUS_FOLLOWING, wrap_dint
 from .rig import ProcessImage, Rig
-from .sensors import ForceRing, carriage_encoder_counts
+from .sensors import ForceRing
 
 
 def _loadcell(act: ActuationConfig, cycle_s: float) -> ForceRing:
@@ -188,8 +188,8 @@ class CableRig(Rig):
             inp[k_pos] = wrap_dint(floor(qp[q] / self._bit + 0.5))
             if k_vel:
                 inp[k_vel] = wrap_dint(floor(qv[dof] / self._vbit + 0.5))
-        for key, q, zero in self._encoders:
-            inp[key] = carriage_encoder_counts(qp[q] - zero)
+        for key, q, zero, counts in self._encoders:
+            inp[key] = counts(qp[q] - zero)
         f = self._act_force.tolist()
         cells = self.cells
         tensions = [0.0] * len(self.package.drives)

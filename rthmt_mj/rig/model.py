@@ -20,23 +20,31 @@ class PhysicsWarning(RthmtError):
 
 
 def configure(m: mujoco.MjModel, d: mujoco.MjData, c: RigConfig, floater: int,
-              drives: list[tuple[int, int, int, int, float]]) -> None:
+              drives: list[tuple[int, int, int, int, float]], springs=None) -> None:
     """A RigConfig into a loaded rig model (any rig package): physics step, the floater's
     mass (inertia scaled with it), the drive wagons' mass and friction, the drives placed so
     that each spring spans ``spring_length_home_m`` at home, the springs' stiffness and rest
     length. ``floater``: its body id; ``drives``: (drive body id, its joint's dof, its
-    spring's tendon id, the axis it moves along, the side it sits on: -1 or +1)."""
+    spring's tendon id, the axis it moves along, the side it sits on: -1 or +1); ``springs``:
+    each drive's Spring (rthmt_mj/rig/springs.py; None: all the scenario's rig.spring_*). A
+    slack spring's rest length is the upper end of a dead band from 0 (MuJoCo's two-valued
+    springlength): no force below it."""
+    from .springs import Spring
+
+    springs = springs or [Spring(c.spring_stiffness_n_per_m, c.spring_preelongation_m, False)
+                          for _ in drives]
     m.opt.timestep = c.physics_step_s
     for b, mass in [(floater, c.carriage_mass_kg)] + [(body, c.drive_wagon_mass_kg)
                                                        for body, *_ in drives]:
         m.body_inertia[b] *= mass / m.body_mass[b]
         m.body_mass[b] = mass
     mujoco.mj_forward(m, d)
-    for b, dof, ten, axis, sign in drives:
+    for (b, dof, ten, axis, sign), sp in zip(drives, springs):
         m.dof_frictionloss[dof] = c.drive_wagon_friction_n
         m.body_pos[b, axis] += sign * (c.spring_length_home_m - d.ten_length[ten])
-        m.tendon_stiffness[ten] = c.spring_stiffness_n_per_m if c.springs_attached else 0.0
-        m.tendon_lengthspring[ten] = c.spring_length_home_m - c.spring_preelongation_m
+        m.tendon_stiffness[ten] = sp.stiffness_n_per_m if c.springs_attached else 0.0
+        rest = c.spring_length_home_m - sp.preelongation_m
+        m.tendon_lengthspring[ten] = (0.0, rest) if sp.slack else (rest, rest)
 
 
 def spring_range_warning(c: RigConfig, names, lengths, t_s: float) -> str:
@@ -124,21 +132,25 @@ class RigModel:
         self._apply(config)
         self.hydro = None
         self.q_heave = self.q_pitch = None  # the hull's heave and pitch, if it has them
-        if body == "hull":
+        if pkg.in_water:
             from ..water.hydro import Hydrodynamics
 
             if water is None or scales is None:
                 raise RthmtError(f"{xml_path} floats a hull: it needs the water and the scales")
-            self.hydro = Hydrodynamics(m, self.data, water, scales, seed)
+            self.hydro = Hydrodynamics(m, self.data, water, scales, seed, body=body)
             self.q_heave, self.q_pitch = self.hydro.qadr[1], self.hydro.qadr[2]
         self._warnings = [self.data.warning[i] for i in range(int(mujoco.mjtWarning.mjNWARNING))]
         mujoco.mj_resetDataKeyframe(m, self.data, 0)
         mujoco.mj_forward(m, self.data)
 
     def _apply(self, c: RigConfig) -> None:
+        from .springs import springs_of
+
+        self.springs = springs_of(self.package, c)
         configure(self.model, self.data, c, self.floater_body_id,
                   [(b, dof, ten, d.axis, d.side) for b, dof, ten, d in
-                   zip(self.body_drive, self.dof_drive, self.ten_drive, self.package.drives)])
+                   zip(self.body_drive, self.dof_drive, self.ten_drive, self.package.drives)],
+                  self.springs)
         for dof in self.dof_axis:
             self.model.dof_frictionloss[dof] = c.friction_kinetic_n
         mujoco.mj_setConst(self.model, self.data)

@@ -83,10 +83,11 @@ class TrackingConfig:
                                 doc="[assumption] hold longer than this trips (cause 9)")
 
 
-def uses_tracking(cfg: TrackingConfig, model: str) -> bool:
-    """The floater's surge sensor: the encoder on the rail, the tracker in water."""
+def uses_tracking(cfg: TrackingConfig, in_water: bool) -> bool:
+    """The floater's surge sensor: the encoder on the rail, the tracker in water (``in_water``:
+    the rig package's)."""
     if cfg.sensor == "auto":
-        return model == "hull_in_water.xml"
+        return in_water
     return cfg.sensor == "tracking"
 
 

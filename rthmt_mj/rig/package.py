@@ -9,18 +9,23 @@ this module reads and checks the file (every problem one line naming the file an
                  fp_exceptions (TwinCAT's task option, default true)
     [scales]     the PLC symbols the length and force scales are written into
     [link]       the PLC symbols of the link: fem_time, fault, trip, trip_cause, and
-                 optionally wave_series, env_drive_zero
+                 optionally wave_series, env_drive_zero, pullout, pullout_step,
+                 pullout_encoder, pullout_surge (OPTIONAL_LINK)
     [[drives]]   one per drive: model (DRIVE_MODELS, default "position"), MJCF joint,
                  actuator, spring tendon, axis, side, role, and
                  the twin's signal names of its control word, set point, status word,
-                 position, velocity and force ring (the I/O map links them to the PLC)
+                 position, velocity and force ring (the I/O map links them to the PLC),
+                 and its spring's own spring_stiffness_n_per_m, spring_preelongation_m,
+                 spring_slack (SPRING_KEYS)
     [[coupled]]  one per coupled degree of freedom: MJCF joint, FEM axis, friction actuator,
-                 encoder signal, yoke, start_scatter, and its link symbols to_fem,
+                 encoder signal (encoder_type, encoder_bit_m, encoder_sign), yoke,
+                 start_scatter, and its link symbols to_fem,
                  from_fem, position, command
     [trip_causes]  TripCause code = text
     [[start_up]]   appendix E as data: at (s or a scenario key), name, writes, wait_for,
                  action, when
     [[constants]]  PLC symbols that follow scenario keys: symbol, key, per, factor
+    in_water     the floater floats in the basin (hydrodynamics, waves; default false)
     fem_start    where the FEM's coupled points start: "deck" (its fairleads, the default)
                  or "equilibrium" (the lines' horizontal equilibrium, our FEM only)
     [defaults]   scenario keys of this rig ([defaults.rig] carriage_mass_kg = 10.0), under
@@ -50,8 +55,13 @@ from ..shipped import PACKAGE_DIR
 RIGS_DIR = PACKAGE_DIR / "rigs"
 CONCEPTS_DIR = RIGS_DIR / "concepts"
 
-# the old rig.model values and the shipped package each stands for
-LEGACY_MODELS = {"rig.xml": "dry", "hull_in_water.xml": "hull"}
+# the old rig.model values (a shipped package's MJCF file name) and the package each stands for
+LEGACY_PACKAGES = ("dry", "hull")
+
+
+def legacy_models() -> dict:
+    """{the old rig.model value: the shipped package it stands for}."""
+    return {load_package(shipped(n)).model.name: n for n in LEGACY_PACKAGES}
 AXES = ("x", "y", "z")
 ACTIONS = ("start_fem", "release")
 CONDITIONS = ("drives_following", "numerical_side_ready")
@@ -62,7 +72,19 @@ DRIVE_MODELS = ("position", "force", "winch")  # force, winch: rthmt_mj/rig/actu
 DRIVE_SIGNALS = ("ctrl_word", "target", "status_word", "position", "velocity", "ring")
 COUPLED_LINK = ("to_fem", "from_fem", "position", "command")
 LINK_SYMBOLS = ("fem_time", "fault", "trip", "trip_cause")
-OPTIONAL_LINK = ("wave_series", "env_drive_zero")
+# optional: the surge the PLC sends while the rig is held (pullout: its command, step per
+# cycle, the encoder switch and the surge it sends, the thesis' ReadSurgePos.PULLOUT,
+# pulloutStep, EMT, GVL.FromPlc)
+OPTIONAL_LINK = ("wave_series", "env_drive_zero", "pullout", "pullout_step", "pullout_encoder",
+                 "pullout_surge")
+# what a [[drives]] entry may say of its spring (over the scenario's rig.spring_* keys, which
+# are the defaults of every spring): its stiffness, pre-elongation at home, and whether it
+# goes slack in compression (a tension spring or a cable: no push)
+SPRING_KEYS = ("spring_stiffness_n_per_m", "spring_preelongation_m", "spring_slack")
+# the floater's encoder per coupled DOF: the PLC type its counts wrap in, its bit and the
+# sign of its count against the axis (the thesis' LM10: UDINT, 1 um, counting down [C.5])
+ENCODER_TYPES = {"UDINT": (0, 2 ** 32), "DINT": (-2 ** 31, 2 ** 32), "UINT": (0, 2 ** 16),
+                 "INT": (-2 ** 15, 2 ** 16), "ULINT": (0, 2 ** 64), "LINT": (-2 ** 63, 2 ** 64)}
 
 
 @dataclass(frozen=True)
@@ -76,6 +98,20 @@ class DriveSpec:
     role: str  # mooring | environmental
     signals: dict  # DRIVE_SIGNALS -> the twin's signal name ("" if it has none)
     model: str = "position"  # DRIVE_MODELS
+    # its spring's own values (None: the scenario's rig.spring_stiffness_n_per_m /
+    # rig.spring_preelongation_m); slack: no force in compression (rthmt_mj/rig/springs.py)
+    spring_stiffness_n_per_m: float | None = None
+    spring_preelongation_m: float | None = None
+    spring_slack: bool = False
+    # the scenario key of its set point's software limit (m, model scale): by default the
+    # thesis' per role, drive.software_limit_left_m (mooring) / _right_m (environmental)
+    software_limit: str = ""
+
+    @property
+    def limit_key(self) -> str:
+        return self.software_limit or (
+            "drive.software_limit_left_m" if self.role == "mooring" else
+            "drive.software_limit_right_m")
 
 
 @dataclass(frozen=True)
@@ -89,6 +125,9 @@ class CoupledSpec:
     # the encoder zeroes where friction left the floater at start-up, 1-2 cm from start to
     # start [5.2.13] (rig.start_position_scatter_m); false: at the springs' equilibrium
     start_scatter: bool = True
+    encoder_type: str = "UDINT"  # ENCODER_TYPES
+    encoder_bit_m: float = 1e-6
+    encoder_sign: int = -1  # -1: moving towards +axis counts down
 
 
 @dataclass(frozen=True)
@@ -145,6 +184,10 @@ class RigPackage:
     # TwinCAT's default, a divide-by-zero or invalid operation stops the PLC with file:line;
     # off, IEEE NaN/inf (rthmt_mj/plc/stdlib.py runtime)
     fp_exceptions: bool = True
+    # the floater floats in the basin (in_water = true): rthmt_mj.water's hydrodynamics act
+    # on it (its MJCF has the column_* geoms the water reads), the waves are the basin's,
+    # the numerical reference floats the same hull; false: a dry rig
+    in_water: bool = False
 
     @property
     def source(self) -> str:
@@ -205,7 +248,7 @@ def _axis(value, src, key) -> int:
 def _drive(t: dict, i: int, src: str) -> DriveSpec:
     w = f"drives[{i}]."
     _unknown(t, ("name", "model", "joint", "actuator", "spring", "axis", "side", "role",
-                 *DRIVE_SIGNALS), src, w)
+                 *DRIVE_SIGNALS, *SPRING_KEYS, "software_limit"), src, w)
     model = t.get("model", "position")
     if model not in DRIVE_MODELS:
         raise InputError(f"expected one of {', '.join(DRIVE_MODELS)}, got {model!r}", src,
@@ -222,22 +265,47 @@ def _drive(t: dict, i: int, src: str) -> DriveSpec:
     for k in needed:
         if not signals[k]:
             raise InputError("missing", src, w + k)
+    spring = {}
+    for k in SPRING_KEYS[:2]:
+        if k in t:
+            v = t[k]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 or \
+                    (k == "spring_stiffness_n_per_m" and v <= 0):
+                raise InputError(f"expected a {'positive' if 'stiff' in k else 'non-negative'} "
+                                 f"number, got {v!r}", src, w + k)
+            spring[k] = float(v)
+    slack = t.get("spring_slack", False)
+    if not isinstance(slack, bool):
+        raise InputError(f"expected true or false, got {slack!r}", src, w + "spring_slack")
     return DriveSpec(_str(t, "name", src, w), _str(t, "joint", src, w),
                      _str(t, "actuator", src, w), _str(t, "spring", src, w),
-                     _axis(t.get("axis"), src, w + "axis"), float(side), role, signals, model)
+                     _axis(t.get("axis"), src, w + "axis"), float(side), role, signals, model,
+                     spring.get("spring_stiffness_n_per_m"), spring.get("spring_preelongation_m"),
+                     slack, _str(t, "software_limit", src, w, default=""))
 
 
 def _coupled(t: dict, i: int, src: str) -> CoupledSpec:
     w = f"coupled[{i}]."
     _unknown(t, ("joint", "axis", "stiction", "encoder", "yoke", "start_scatter",
-                 *COUPLED_LINK), src, w)
+                 "encoder_type", "encoder_bit_m", "encoder_sign", *COUPLED_LINK), src, w)
     scatter = t.get("start_scatter", True)
     if not isinstance(scatter, bool):
         raise InputError(f"expected true or false, got {scatter!r}", src, w + "start_scatter")
+    kind = t.get("encoder_type", "UDINT")
+    if kind not in ENCODER_TYPES:
+        raise InputError(f"expected one of {', '.join(ENCODER_TYPES)}, got {kind!r}", src,
+                         w + "encoder_type")
+    bit = t.get("encoder_bit_m", 1e-6)
+    if isinstance(bit, bool) or not isinstance(bit, (int, float)) or not bit > 0:
+        raise InputError(f"expected a positive number, got {bit!r}", src, w + "encoder_bit_m")
+    sign = t.get("encoder_sign", -1)
+    if sign not in (-1, 1) or isinstance(sign, bool):
+        raise InputError(f"expected -1 or 1, got {sign!r}", src, w + "encoder_sign")
     return CoupledSpec(_str(t, "joint", src, w), _axis(t.get("axis"), src, w + "axis"),
                        _str(t, "stiction", src, w), _str(t, "encoder", src, w),
                        _str(t, "yoke", src, w, default=""),
-                       {k: _str(t, k, src, w) for k in COUPLED_LINK}, scatter)
+                       {k: _str(t, k, src, w) for k in COUPLED_LINK}, scatter, kind,
+                       float(bit), int(sign))
 
 
 def _value_spec(value, src, key):
@@ -292,7 +360,7 @@ def _constant(t: dict, i: int, src: str) -> ConstantSpec:
 
 TOP_KEYS = ("name", "description", "model", "floater", "plc", "scales", "link", "drives",
             "coupled", "trip_causes", "start_up", "constants", "software_limits", "defaults",
-            "actuation", "fem_start", "base")
+            "actuation", "fem_start", "base", "in_water")
 # a package made of another and a concept (rigs/force: base = "../dry", actuation = "force")
 BASE_KEYS = ("name", "description", "base", "actuation")
 ACTUATIONS = ("springs", "force", "cable")
@@ -413,6 +481,9 @@ def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
     if fem_start not in FEM_STARTS:
         raise InputError(f"expected one of {', '.join(FEM_STARTS)}, got {fem_start!r}", src,
                          "fem_start")
+    in_water = t.get("in_water", False)
+    if not isinstance(in_water, bool):
+        raise InputError(f"expected true or false, got {in_water!r}", src, "in_water")
     sources, extra_sources = _paths(folder, plc, "sources", src, "any")
     io_map, extra_io = _paths(folder, plc, "io_map", src, "file")
     return RigPackage(
@@ -422,7 +493,7 @@ def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
         {k: _str(scales, k, src, "scales.") for k in ("length", "force")}, link_syms,
         drives, coupled, causes, start_up, constants, limits,
         _table(t, "defaults", src, required=False), actuation, extra_sources, extra_io,
-        fem_start, fp_exceptions=fp_exceptions)
+        fem_start, fp_exceptions=fp_exceptions, in_water=in_water)
 
 
 PATH_KEYS = (("model",), ("plc", "sources"), ("plc", "io_map"))
@@ -502,6 +573,19 @@ def _based(folder: Path, t: dict, src: str) -> RigPackage:
                    description=_str(t, "description", src, "", default=pkg.description))
 
 
+def in_water(rig_config) -> bool:
+    """The scenario's rig floats in the basin (its package's ``in_water``)."""
+    return package_of(rig_config).in_water
+
+
+def package_summary(pkg: RigPackage) -> dict:
+    """What a run's summary says of its rig (the report's labels read it): its name, floater,
+    whether it floats, and its drives by name with their role, axis and side."""
+    return {"name": pkg.name, "floater": pkg.floater, "in_water": pkg.in_water,
+            "drives": [{"name": d.name, "role": d.role, "axis": AXES[d.axis], "side": int(d.side)}
+                       for d in pkg.drives]}
+
+
 def shipped(name: str) -> Path:
     return RIGS_DIR / name
 
@@ -533,5 +617,5 @@ def package_of(rig_config) -> RigPackage:
     if rig_config.package:
         pkg = load_package(rig_config.package)
     else:
-        pkg = load_package(shipped(LEGACY_MODELS.get(rig_config.model, "dry")))
+        pkg = load_package(shipped(legacy_models().get(rig_config.model, "dry")))
     return with_actuation(pkg, getattr(rig_config, "actuation", ""))

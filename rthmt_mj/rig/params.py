@@ -21,7 +21,7 @@ class RigConfig:
     # "hull_in_water.xml" the hull's. With rig.package set it is the package's MJCF file
     # name (set when the scenario is loaded; given, it must agree). The in-water scenarios
     # set the hull's mass, carriage_mass_kg, and zero friction.
-    model: str = field("", doc="old: rig.xml or hull_in_water.xml (use rig.package)")
+    model: str = field("", doc="old: a shipped package's MJCF file name (use rig.package)")
     # The mooring actuation put onto the package (issue 18, rthmt_mj/rig/concept_package.py):
     # "force" (the mooring drive in torque mode on a load link) or "cable" (an opposing winch
     # pair), on any 1-DOF package with the thesis' PLC (rigs/dry, rigs/hull); '' the

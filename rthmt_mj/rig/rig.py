@@ -16,7 +16,7 @@ from .drive import Drive, wrap_dint
 from .friction import Stiction, friction_law
 from .model import RigModel, spring_range_warning
 from .params import DriveConfig, RigConfig
-from .sensors import ForceRing, carriage_encoder_counts
+from .sensors import ForceRing, encoder_of
 
 
 @dataclass
@@ -119,10 +119,13 @@ class Rig:
                                       mdl.q_drive, mdl.dof_drive))
         self.status_keys = tuple(x["status_word"] for x in sig)
         self._ten = tuple(mdl.ten_drive)
-        self._spring_k = tuple((float(m.tendon_stiffness[t]), float(m.tendon_lengthspring[t, 0]))
+        # (stiffness, rest length): a slack spring's rest is its dead band's upper end
+        self._spring_k = tuple((float(m.tendon_stiffness[t]), float(m.tendon_lengthspring[t, 1]))
                                for t in mdl.ten_drive)
+        self._slack = tuple(sp.slack for sp in mdl.springs)
         self._ring_keys = tuple(x["ring"] for x in sig)
-        self._encoders = tuple(zip([c.encoder for c in pkg.coupled], mdl.q_axis, self.zero_m))
+        self._encoders = tuple(zip([c.encoder for c in pkg.coupled], mdl.q_axis, self.zero_m,
+                                   [encoder_of(c) for c in pkg.coupled]))
         self._axes = tuple(zip(self.stictions, mdl.q_axis, mdl.dof_axis))
         for st, zero in zip(self.stictions, self.zero_m):
             st.stick_at(zero)
@@ -219,11 +222,13 @@ class Rig:
             inp[k_pos] = wrap_dint(floor(qp[q] / bit + 0.5))
             if k_vel:
                 inp[k_vel] = wrap_dint(floor(qv[dof] / vbit + 0.5))
-        for key, q, zero in self._encoders:
-            inp[key] = carriage_encoder_counts(qp[q] - zero)
+        for key, q, zero, counts in self._encoders:
+            inp[key] = counts(qp[q] - zero)
         length = self._ten_length.tolist()
         lengths = [length[t] for t in self._ten]
         tensions = tuple([k * (x - rest) for x, (k, rest) in zip(lengths, self._spring_k)])
+        if True in self._slack:
+            tensions = tuple([max(t, 0.0) if sl else t for t, sl in zip(tensions, self._slack)])
         self.spring_tensions_n = tensions  # true tensions, for the recorders
         for key, ring, tension in zip(self._ring_keys, self.rings, tensions):
             if key:

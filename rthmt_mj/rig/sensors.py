@@ -17,6 +17,26 @@ def carriage_encoder_counts(surge_m: float) -> int:
     return (-int(math.floor(surge_m / CARRIAGE_BIT_M + 0.5))) % UDINT_MOD
 
 
+def encoder_counts(position_m: float, bit_m: float, sign: int, low: int, modulus: int) -> int:
+    """A floater encoder's counts at ``position_m`` (a rig package's [[coupled]] encoder_*):
+    ``sign`` counts of ``bit_m`` per bit of travel, wrapped into the PLC type's range
+    [low, low + modulus) (UDINT: [0, 2^32)). The thesis' LM10 is
+    ``carriage_encoder_counts``: UDINT, 1 um, counting down [C.5]."""
+    n = sign * int(math.floor(position_m / bit_m + 0.5))
+    return (n - low) % modulus + low
+
+
+def encoder_of(coupled):
+    """``counts(position_m)`` of a [[coupled]] entry's encoder."""
+    from .package import ENCODER_TYPES
+
+    low, modulus = ENCODER_TYPES[coupled.encoder_type]
+    bit, sign = coupled.encoder_bit_m, coupled.encoder_sign
+    if (coupled.encoder_type, bit, sign) == ("UDINT", CARRIAGE_BIT_M, -1):
+        return carriage_encoder_counts
+    return lambda x: encoder_counts(x, bit, sign, low, modulus)
+
+
 def surge_from_counts(counts: int) -> float:
     """The inverse, as ReadSurgePos computes it (valid for surge in (-4294 m, 1 m))."""
     if counts > UDINT_MOD - 1_000_000:

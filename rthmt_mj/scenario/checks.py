@@ -6,6 +6,8 @@ import dataclasses
 import re
 
 from ..config import ConfigError
+from ..rig.package import package_of
+from ..rig.springs import springs_of
 from .schema import QUALIFICATION_KINDS, Scenario
 
 # Bounds on values that no field check covers: each keeps a run finite in time and memory or
@@ -125,12 +127,17 @@ def _check_values(s: Scenario, source: str) -> None:
     if not 0 < k.substeps <= 1000:
         raise ConfigError(f"must be 1-1000, got {k.substeps}", source, "link.substeps")
     rig = s.rig
-    if rig.spring_preelongation_m >= rig.spring_length_home_m:
-        raise ConfigError(f"{rig.spring_preelongation_m:g} m of pre-elongation at a home length of "
-                          f"{rig.spring_length_home_m:g} m leaves the spring a natural length of "
-                          f"{rig.spring_length_home_m - rig.spring_preelongation_m:.4g} m: it "
-                          "must be shorter than rig.spring_length_home_m", source,
-                          "rig.spring_preelongation_m")
+    pkg = package_of(rig)
+    for d, sp in zip(pkg.drives, springs_of(pkg, rig)):
+        if sp.preelongation_m >= rig.spring_length_home_m:
+            own = d.spring_preelongation_m is not None
+            raise ConfigError(f"{sp.preelongation_m:g} m of pre-elongation of {d.spring} at a "
+                              f"home length of {rig.spring_length_home_m:g} m leaves it a natural "
+                              f"length of {rig.spring_length_home_m - sp.preelongation_m:.4g} m: "
+                              "it must be shorter than rig.spring_length_home_m",
+                              pkg.source if own else source,
+                              f"drives[{pkg.drives.index(d)}].spring_preelongation_m" if own
+                              else "rig.spring_preelongation_m")
     r = s.rthmt
     for key, low in (("watchdog_cycles", 0), ("rampstep_cycles", 1)):
         value = getattr(r, key)
@@ -217,9 +224,15 @@ def _check(s: Scenario, source: str) -> None:
         if s.fem.backend != "rthmt":
             raise ConfigError("the 2-DOF rig runs our FEM only (its start needs the lines' "
                               "horizontal equilibrium from our statics)", source, "fem.backend")
-    if s.water.waves != "none" and r.model != "hull_in_water.xml":
-        raise ConfigError("waves in the basin need a hull: rig.model = \"hull_in_water.xml\"",
-                          source, "water.waves")
+    if s.water.waves != "none" and not package_of(r).in_water:
+        raise ConfigError("waves in the basin need a floater in water: a rig package with "
+                          "in_water = true (rthmt_mj/rigs/hull)", source, "water.waves")
+    if s.kind == "pullout":
+        pkg = package_of(r)
+        for k in ("pullout", "pullout_step", "pullout_encoder", "pullout_surge"):
+            if k not in pkg.link:
+                raise ConfigError(f"{pkg.source}: key 'link.{k}': missing, and a pull-out test "
+                                  "needs the PLC's pull-out mode", source, "kind")
     if s.kind == "rthmt_2dof" and s.tracking.sensor == "tracking":
         raise ConfigError("the 2-DOF rig's PLC reads its encoders only", source,
                           "tracking.sensor")

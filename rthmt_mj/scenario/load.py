@@ -105,7 +105,7 @@ def _package_defaults(table: dict) -> None:
 def with_package(s: Scenario, source: str | None = None) -> Scenario:
     """The scenario with its rig package named (an absolute rig.package) and rig.model its
     MJCF file's name: the package given, or the shipped one of the old rig.model value."""
-    from ..rig.package import LEGACY_MODELS, load_package, shipped, shipped_names
+    from ..rig.package import legacy_models, load_package, shipped, shipped_names
 
     r = s.rig
     if r.package:
@@ -114,14 +114,14 @@ def with_package(s: Scenario, source: str | None = None) -> Scenario:
             raise ConfigError(f"the rig package {package.folder} has its own model "
                               f"({package.model.name}); leave rig.model out", source, "rig.model")
     else:
-        if r.model and r.model not in LEGACY_MODELS:
+        if r.model and r.model not in legacy_models():
             raise ConfigError(f"{r.model!r} is not a shipped model: name the rig as rig.package "
                               f"= \"rigs/NAME\" (shipped: {', '.join(shipped_names())})", source,
                               "rig.model")
         if s.kind == "rthmt_2dof" and r.model in ("", "rig.xml"):
             name = "2dof"  # the 2-DOF rig's package, as kind rthmt_2dof meant before packages
         else:
-            name = LEGACY_MODELS.get(r.model, "dry")
+            name = legacy_models().get(r.model, "dry")
         package = load_package(shipped(name))
     key = "rig.package" if r.package else "rig.model"
     if r.actuation:

@@ -91,7 +91,7 @@ class RTHMTConfig:
     wave_heading_deg: float = field(0.0, doc="2-DOF rig: wave direction off the surge axis")
     rampstep_cycles: int = field(10000, doc="[C.5] start ramp of the mooring drive")
     stop_after_trip_s: float = field(1.0, check=non_negative)
-    watchdog_cycles: int = field(50, doc="MAIN.WatchdogCycles: trip after so many cycles "
+    watchdog_cycles: int = field(50, doc="the link watchdog: trip after so many cycles "
                                       "without a new force (0: off) [assumption]")
     plc_sources: str = field("", doc="the PLC's sources: a TwinCAT .plcproj, a folder of "
                              ".TcPOU/.TcGVL/.TcDUT or .st files ('': the rig's .st files)")
@@ -169,6 +169,15 @@ class MapConfig:
     # limit-cycling loops 2.5-7.8 N]
     oscillation_limit_n: float = field(2.0, check=non_negative)
     oscillation_band_hz: list[float] = field([2.0, 8.0], doc="the runaway's band, 2.7-4.5 Hz")
+    # How a probe is judged: "oscillation" (above: a trip, or the band's RMS over the last
+    # wave period above oscillation_limit_n; the waves keep a stable loop moving) or "growth"
+    # (a trip, or the band's oscillation growing: its RMS over 1 s windows from 4 s rises,
+    # procedures.rthmt.loop_band_growth, faster than growth_limit_per_s) for a rig without a
+    # wave maker, whose probes are excited by a decay's pull and whose stable loops ring down
+    criterion: str = field("oscillation", check=one_of("oscillation", "growth"),
+                           doc="oscillation (waves) | growth (a decay)")
+    # [choice: 0, growing at all is unstable]
+    growth_limit_per_s: float = field(0.0, doc="criterion growth: the largest stable rate")
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,70 @@
+"""The springs of a rig package, each its own (issue 37), and the force they put on the floater.
+
+A spring is the tendon of a ``[[drives]]`` entry: its stiffness and pre-elongation at home
+are the drive's ``spring_stiffness_n_per_m`` / ``spring_preelongation_m`` in rig.toml, or
+the scenario's ``rig.spring_stiffness_n_per_m`` / ``rig.spring_preelongation_m`` where the
+package says nothing (the thesis' two alike springs [6]); ``spring_slack`` makes it a
+tension spring that goes slack in compression (MuJoCo's dead-band spring length).
+
+The force on the floater along an axis, as the rig's mooring actuation makes it (what the
+PLC is asked to apply, ``force_achieved``): each spring pulls the floater towards the side
+its drive sits on, ``side * tension``; an environmental drive's travel ``x - x0`` since
+startRTHMT adds ``k (x - x0)`` along the axis whichever its side (its spring is stretched by
+``side (x - x0)`` and pulls along ``side``), which is the wave's share, not the mooring's:
+
+    F_mooring = sum_i side_i T_i  -  sum_(environmental i) k_i (x_i - x0_i)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Spring:
+    stiffness_n_per_m: float
+    preelongation_m: float
+    slack: bool  # no force in compression
+
+
+def springs_of(package, rig_config) -> tuple:
+    """One Spring per [[drives]] entry of ``package``, in its order."""
+    c = rig_config
+    return tuple(Spring(d.spring_stiffness_n_per_m if d.spring_stiffness_n_per_m is not None
+                        else c.spring_stiffness_n_per_m,
+                        d.spring_preelongation_m if d.spring_preelongation_m is not None
+                        else c.spring_preelongation_m, d.spring_slack)
+                 for d in package.drives)
+
+
+def tension_n(spring: Spring, length_m: float, rest_m: float) -> float:
+    """The spring's tension at ``length_m`` (rest length ``rest_m``); slack: never below 0."""
+    t = spring.stiffness_n_per_m * (length_m - rest_m)
+    return max(t, 0.0) if spring.slack else t
+
+
+@dataclass(frozen=True)
+class AxisForce:
+    """The terms of F_mooring along one axis (module docstring): per drive on it, its index,
+    side, and, for an environmental drive, its spring's stiffness (0 for a mooring drive)."""
+    terms: tuple  # (drive index, side, k_env)
+
+    def of(self, tensions, positions_m, zeros_m) -> float:
+        """F_mooring from the springs' tensions (or force rings' readings), the drives'
+        positions and their positions at startRTHMT (``zeros_m``; None: 0)."""
+        f = 0.0
+        for i, side, k_env in self.terms:
+            f += side * tensions[i]
+            if k_env:
+                f -= k_env * (positions_m[i] - (zeros_m[i] if zeros_m is not None else 0.0))
+        return f
+
+
+def axis_force(package, springs, axis: int) -> AxisForce:
+    """The AxisForce of ``package``'s drives along ``axis`` (0 x, 1 y, 2 z)."""
+    return AxisForce(tuple((i, d.side, springs[i].stiffness_n_per_m if d.role == "environmental"
+                            else 0.0) for i, d in enumerate(package.drives) if d.axis == axis))
+
+
+def net_stiffness_n_per_m(package, springs, axis: int) -> float:
+    """The springs' stiffness on the floater along ``axis`` with the drives held: their sum."""
+    return sum(s.stiffness_n_per_m for s, d in zip(springs, package.drives) if d.axis == axis)
