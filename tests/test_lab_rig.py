@@ -4,8 +4,6 @@ side, no wave maker, its own MJCF, ST, I/O map and names, a DINT encoder of 10 u
 up, at 1:25. Everything that judges its runs reads the package."""
 from __future__ import annotations
 
-import dataclasses
-import math
 import shutil
 from pathlib import Path
 
@@ -122,12 +120,12 @@ def test_the_design_check_describes_the_sleds_one_drive_and_one_spring(tmp_path)
     r = design_check(load_scenario(sled_scenario(tmp_path)))
     names = [ln["quantity"] for ln in r["lines"]]
     assert not any("environmental" in n for n in names), names
-    assert "mooring drive servo stroke" in names and "coil (mooring) length" in names
+    assert "mooring drive stroke" in names and "mooring spring length" in names
     stiff = next(ln for ln in r["lines"] if ln["quantity"].startswith("springs / mooring"))
     assert "springs 120 N/m" in stiff["note"]
     assert stiff["key"]
     limits = {ln["quantity"]: ln["key"] for ln in r["lines"]}
-    assert limits["mooring drive servo stroke"] == "drive.software_limit_left_m"
+    assert limits["mooring drive stroke"] == "drive.software_limit_left_m"
 
 
 def test_a_pullout_needs_the_packages_pullout_mode(tmp_path):

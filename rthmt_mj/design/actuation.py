@@ -5,6 +5,9 @@ package's own PLC, drives, springs and sensors. No PLC, drive or spring is writt
 Two periodic multisine runs of the rig and its PLC without a FEM (rthmt_mj/loop/held_rig.py,
 the package's own start-up; the waves off, so that the environmental drives hold):
 
+The runs start as the package's start-up starts an RTHMT run; the periods fitted begin after
+its start ramp (rthmt.rampstep_cycles) and SETTLE_S.
+
 * **held**: the floater held by the grip, the PLC given the force F_h(t) where the link
   writes the FEM's ([[coupled]] from_fem);
 * **moved**: the PLC given no force, the floater driven on a path x(t) by the grip.
@@ -53,13 +56,15 @@ LINES = 48
 BAND_HZ = (0.1, 40.0)
 SETTLE_S = 3.0
 PERIODS = 2
-# the amplitudes [choice]: per line so that the sum's RMS is 1 N (held) and 1 mm (moved):
-# small against the rigs' forces (tens of N) and strokes (dm), large against a 1 um encoder
-# bit and a force ring's noise; the loop near its stability boundary oscillates at this size
-FORCE_RMS_N = 1.0
-MOTION_RMS_M = 1.0e-3
+# the amplitudes [choice]: per line so that the sum's RMS is 0.3 N (held) and 0.3 mm (moved):
+# the drives must stay linear (at 5 N / 10 mm the thesis drive saturates and its identified
+# stroke came out 24 % short; at 1 N / 1 mm 4 %), yet the signal must stay well above a 1 um
+# encoder bit and a force ring's noise; the loop near its stability boundary oscillates at
+# this size
+FORCE_RMS_N = 0.3
+MOTION_RMS_M = 3.0e-4
 CACHE = cache_folder("RTHMT_ACTUATION_CACHE", "actuation")
-VERSION = 1  # bump when the identification changes: the cache's key carries it
+VERSION = 2  # bump when the identification changes: the cache's key carries it
 
 
 def line_frequencies_hz(period_s: float = PERIOD_S, lines: int = LINES,
@@ -97,9 +102,10 @@ def _identify(s, dof: int = 0) -> dict:
 
     freqs = line_frequencies_hz()
     dt = s.cycle_s
-    # t counts from the release (runRTHMT): the start-up before it, then the multisine
-    duration = s.rthmt.run_s + SETTLE_S + PERIODS * PERIOD_S + 0.1
-    fit_from = SETTLE_S  # the whole periods fitted
+    # t counts from the release (runRTHMT): the start-up before it, then the multisine; the
+    # whole periods fitted after the start's ramp (rthmt.rampstep_cycles) and SETTLE_S
+    fit_from = s.rthmt.rampstep_cycles * dt + SETTLE_S
+    duration = s.rthmt.run_s + fit_from + PERIODS * PERIOD_S + 0.1
 
     def run(command, path):
         bench = QualificationRun(s)
@@ -153,7 +159,9 @@ def _key(s) -> str:
             h.update(f.read_bytes())
     # the mass does not enter (the floater is held or moved), the link and the FEM neither
     rig = dataclasses.replace(s.rig, carriage_mass_kg=0.0)
-    parts = {"v": VERSION, "files": h.hexdigest(), "rig": dataclasses.asdict(rig),
+    parts = {"v": VERSION, "files": h.hexdigest(),
+             "multisine": [PERIOD_S, LINES, list(BAND_HZ), SETTLE_S, PERIODS, FORCE_RMS_N,
+                           MOTION_RMS_M], "rig": dataclasses.asdict(rig),
              "drive": dataclasses.asdict(s.drive), "actuation": dataclasses.asdict(s.actuation),
              "cycle_s": s.cycle_s, "scale": dataclasses.asdict(s.scale),
              "grip": [s.qualification.hold_stiffness_n_per_m,
@@ -168,7 +176,8 @@ def identify(s, dof: int = 0) -> dict:
     others held; module docstring), from the cache or measured (two runs of the rig and its
     PLC, ~2 x 44 s of rig time)."""
     quiet = dataclasses.replace(s, rthmt=dataclasses.replace(s.rthmt, waves="none",
-                                                             decay_release_m=0.0),
+                                                             decay_release_m=0.0,
+                                                             decay_release_dof_m=[]),
                                 water=dataclasses.replace(s.water, waves="none"))
     return cached(CACHE, f"{_key(quiet)}-{dof}", lambda: _identify(quiet, dof))
 

@@ -336,10 +336,14 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
         stroke_line(s, f"floater stroke{tag}", float(np.max(np.abs(xc))), r.surge_limit_m,
                     "rig.surge_limit_m", f"K taken at {rsp.amplitude_full_m:.3g} m full scale")]
     drive_rows = []
+    on_axis = [d for d, xd in zip(pkg.drives, rsp.drives_m) if xd is not None]
     for d, sp, xd in zip(pkg.drives, springs, rsp.drives_m):
         if xd is None:  # on another axis
             continue
-        name = f"{d.role} drive {d.name}"
+        # by role where the axis has one drive of it, else by role and name
+        alone = sum(o.role == d.role for o in on_axis) == 1
+        name = f"{d.role} drive" if alone else f"{d.role} drive {d.name}"
+        spring = f"{d.role} spring" if alone else f"spring {d.spring}"
         # the stroke of its set point (an environmental drive's: the sine it is given)
         stroke = rsp.env_set_m if d.role == "environmental" else xd
         limit = scenario_value(s, d.limit_key)
@@ -348,7 +352,7 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
         # its spring: stretched by side (x_d - x_c) from home; it pulls the drive towards the
         # floater, so the drive holds side * tension besides its wagon's inertia
         stretch = d.side * (xd - xc)
-        lines.append(spring_line(s, f"{d.spring} ({d.role}){tag}", r.spring_length_home_m + stretch))
+        lines.append(spring_line(s, f"{spring}{tag}", r.spring_length_home_m + stretch))
         tension = sp.stiffness_n_per_m * (sp.preelongation_m + stretch)
         if sp.slack:
             tension = np.maximum(tension, 0.0)

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..loop.hybrid import decay_pulls
 from ..rig.package import package_of
 from .actuation import identify, on_grid
 from .stability import environmental_spring_n_per_m, effective_delay_s
@@ -59,8 +60,6 @@ class Floater:
 def yoke_mass_kg(s, axis: str) -> float:
     """The mass of the MJCF body the package names as the axis' yoke (rig.toml [[coupled]]
     yoke): it moves with the floater along that axis, as rthmt_mj.rig.Rig counts it."""
-    from ..rig.package import package_of
-
     pkg = package_of(s.rig)
     yokes = [c.yoke for c in pkg.coupled if c.axis == "xyz".index(axis) and c.yoke]
     if not yokes:
@@ -125,10 +124,11 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
         kind = "sine" if s.water.waves == "regular" else "random"
     set_point = env
     env = drive_follows(s, env)
-    if r.decay_release_m:
+    pull = decay_pulls(s, len(package_of(s.rig).coupled))[coupled_dof(s, axis)]
+    if pull:
         start = r.run_s
         ramp = np.clip((t - start) / r.decay_pull_s, 0.0, 1.0)
-        path = r.decay_release_m * 0.5 * (1 - np.cos(math.pi * ramp))  # held from there on
+        path = pull * 0.5 * (1 - np.cos(math.pi * ramp))  # held from there on
     return Forcing(t, env, set_point, force, path, kind)
 
 
@@ -272,7 +272,7 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
     amp = amplitude_full_m
     if amp is None:  # first guess: the static response
         peak = (np.max(np.abs(fo.floater_m)) if prescribed else
-                np.max(np.abs(k2 * fo.env_m + fo.force_n)) / max(mooring.static(1.0), 1e-9))
+                np.max(np.abs(k_env * fo.env_m + fo.force_n)) / max(mooring.static(1.0), 1e-9))
         amp = max(sc.length_to_full(peak) / math.sqrt(2), 0.01)
     cap = sc.length_to_full(s.rig.surge_limit_m)  # beyond it the floater line fails anyway
     amp = min(amp, cap)

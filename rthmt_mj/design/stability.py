@@ -16,6 +16,9 @@ Model scale, small motions about the rest state, s = i w, along one coupled DOF:
 So a root sits at s = i w for the mass m(w) = [i w c_f - A(w) + B(w) K(w) H(w)] / w^2; where
 m(w) is real and positive a pair of roots crosses the imaginary axis. The critical mass is the
 largest such mass: lighter floaters are unstable (thesis 8.1.2's transient instability).
+Above it the loop is as it is for a very heavy floater, whose slow mode is stable when the
+loop's damping Im[i w c_f - A + B K H] / w is positive at low frequency (at the band's lowest,
+0.5 Hz): where it is negative no mass is stable and the critical mass is infinite.
 
 Friction's equivalent damping: a small oscillation on top of the floater's wave motion
 (velocity amplitude V0) sees the Coulomb force switch only where the wave velocity crosses
@@ -307,6 +310,11 @@ def critical_mass(s, model: dict, latency_s: float | None = None, friction: bool
     def boundary(c_f):
         m = mass_at(w, A, B, Kf, Hf, c_f)
         im = m.imag
+        if im[0] < 0:
+            # negative damping at the band's lowest frequency: the slow mode of a heavy
+            # floater grows (the delay's phase beats the actuation's and the lines' damping),
+            # so no mass above the crossings is stable
+            return math.inf
         masses = [0.0]
         for i in np.flatnonzero(np.sign(im[:-1]) != np.sign(im[1:])):
             frac = im[i] / (im[i] - im[i + 1])

@@ -76,6 +76,9 @@ def _fine(f: np.ndarray, ff: np.ndarray, z: np.ndarray, polar: bool) -> np.ndarr
 def boundary(w: np.ndarray, m: np.ndarray) -> tuple[float, float]:
     """(mass, frequency Hz) of the largest real positive crossing of the branches (0, nan)."""
     best = (0.0, math.nan)
+    if np.any(m[0].imag < 0):
+        # negative damping at the band's lowest frequency: no mass is stable (stability.py)
+        return math.inf, float(w[0] / (2 * math.pi))
     for b in range(m.shape[1]):
         im = m[:, b].imag
         for i in np.flatnonzero(np.sign(im[:-1]) != np.sign(im[1:])):

@@ -63,6 +63,8 @@ class QualificationRun:
                   for j in range(len(mdl.q_axis)) if j != dof]
         rings = tuple(dr.signals.get("ring") for dr in self.package.drives)
         env_i = tuple(i for i, _, k in axis.terms if k)
+        # force rings on this axis (a rig without them has no measured force: NaN)
+        ringed = any(rings[i] for i, _, _ in axis.terms)
         force_full = self.scales.force ** 3  # the PLC divides by scaleForce^3 [C.1]
         n = int(round(duration_s / s.cycle_s))
         cols = {k: np.empty(n) for k in ("t_s", "command_n", "true_n", "measured_n", "surge_m",
@@ -114,7 +116,8 @@ class QualificationRun:
             cols["t_s"][i] = t_run
             cols["command_n"][i] = f_cmd
             cols["true_n"][i] = axis.of(tension, xs, zeros)
-            cols["measured_n"][i] = axis.of([inp[r] if r else 0.0 for r in rings], xs, zeros)
+            cols["measured_n"][i] = (axis.of([inp[r] if r else 0.0 for r in rings], xs, zeros)
+                                     if ringed else math.nan)
             cols["surge_m"][i] = float(d.qpos[q_dof]) - x0
             cols["drives_m"][i] = xs
             cols["left_pull_n"][i] = tl

@@ -93,6 +93,23 @@ class _Hand:
         return self.k * (target - x) + self.c * (v_target - v)
 
 
+def decay_pulls(s, n_dof: int) -> list:
+    """The hand's pull per coupled DOF (rthmt.decay_release_dof_m, else decay_release_m on
+    the first)."""
+    per = list(s.rthmt.decay_release_dof_m)
+    if per:
+        if len(per) != n_dof:
+            raise ConfigError(f"{len(per)} pulls for {n_dof} coupled degrees of freedom", None,
+                              "rthmt.decay_release_dof_m")
+        return [float(p) for p in per]
+    return [s.rthmt.decay_release_m] + [0.0] * (n_dof - 1)
+
+
+def rig_masses(rig, s) -> list:
+    """What moves along each coupled DOF (the floater and its yoke)."""
+    return list(getattr(rig, "axis_mass_kg", None) or [s.rig.carriage_mass_kg] * len(rig.model.q_axis))
+
+
 @dataclass
 class HybridResult:
     outcome: str = "completed"
@@ -303,13 +320,22 @@ class HybridRun:
                     self.env_zero_m = rig.drive_positions_m()
                 elif step.action == "release":
                     result.run_time_s = t
-                    if s.rthmt.decay_release_m:
-                        hand = _Hand(mdl.carriage_position_m(), s.rthmt.decay_release_m, t,
-                                     s.rthmt.decay_pull_s, s.rig.carriage_mass_kg)
-                        result.release_time_s = hand.release_s
+                    pulls = decay_pulls(s, len(mdl.q_axis))
+                    if any(pulls):
+                        hand = [_Hand(float(mdl.data.qpos[q]), p, t, s.rthmt.decay_pull_s,
+                                      mass) if p else None
+                                for p, q, mass in zip(pulls, mdl.q_axis, rig_masses(rig, s))]
+                        result.release_time_s = next(h.release_s for h in hand if h)
             if hand is not None:
-                rig.external_force_n = hand.force(t, mdl.carriage_position_m(),
-                                                  mdl.carriage_velocity_m_per_s())
+                for j, h in enumerate(hand):
+                    if h is None:
+                        continue
+                    f = h.force(t, float(mdl.data.qpos[mdl.q_axis[j]]),
+                                float(mdl.data.qvel[mdl.dof_axis[j]]))
+                    if j == 0:
+                        rig.external_force_n = f
+                    else:
+                        mdl.data.qfrc_applied[mdl.dof_axis[j]] = f
             new = False
             if self.external is not None:
                 new = self.external.sync_in()

@@ -15,6 +15,9 @@ x surge, y sway, z heave (``DOF_NAMES``; <a> below is the axis letter, <dof> its
                              (k times the travel since startRTHMT; rthmt_mj/rig/springs.py)
     fem_force_<a>_full_n     per DOF: the FEM's newest force along a, full scale
     drive_<name>_m           per drive ([[drives]] name): its position
+    target_<name>_m          per drive: its set point (the PLC's target counts times
+                             drive.position_bit_m)
+    spring_<name>_n          per drive: its spring's true tension
     link_new, trip           a new force arrived this cycle; the PLC's trip
     ring_mooring_<a>_n       per DOF: the force rings as the PLC combines them (achieved force
                              of the benchmark)
@@ -55,6 +58,9 @@ def dof_channels(package) -> dict:
     out.update({"link_new": "u1", "trip": "u1"})
     out.update({f"ring_mooring_{a}_n": "f8" for a in axes})
     out.update({f"carriage_{a}_m": "f8" for a in axes})
+    # per drive its set point and its spring's true tension
+    out.update({f"target_{d.name}_m": "f8" for d in package.drives})
+    out.update({f"spring_{d.name}_n": "f8" for d in package.drives})
     return out
 
 
@@ -168,6 +174,8 @@ def dof_row(run):
     # per DOF the force of its springs on the floater by side and role (rig/springs.py)
     axes = tuple(axis_force(pkg, rig.model.springs, c.axis) for c in pkg.coupled)
     ring_keys = tuple(d.signals.get("ring") for d in pkg.drives)
+    targets = tuple(d.signals["target"] for d in pkg.drives)
+    bit = run.s.drive.position_bit_m
 
     def row(out, inp, new, delay_ms, tracker_x, tripped):
         drives = rig.drive_positions_m()
@@ -177,5 +185,6 @@ def dof_row(run):
         achieved = [a.of(tension, drives, e) for a in axes]
         rings = [a.of(ring_n, drives, e) for a in axes]
         return (rig.time_s, *[p.get() for p in positions], *[c.get() for c in commands],
-                *achieved, *coupling.last, *drives, new, tripped, *rings, *rig.position_m())
+                *achieved, *coupling.last, *drives, new, tripped, *rings, *rig.position_m(),
+                *[out[k] * bit for k in targets], *tension)
     return row

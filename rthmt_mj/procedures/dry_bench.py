@@ -11,8 +11,8 @@ import numpy as np
 
 from ..record.timeseries import TimeSeriesWriter
 from ..rig.drive import BIT_ENABLE, BIT_ON, BIT_RUN
-from ..rig.rig import Commands, Rig
-from ..rig.sensors import surge_from_counts
+from ..rig.rig import Rig
+from ..rig.sensors import position_from_counts
 from ..scaling import for_scenario
 from ..scenario import Scenario
 
@@ -51,7 +51,20 @@ class DryBench:
         self.rng = np.random.default_rng(scenario.seed)
         self.rig = Rig(scenario.rig, scenario.drive, scenario.cycle_s, rng=self.rng,
                        water=scenario.water, scales=for_scenario(scenario), seed=scenario.seed)
-        self.cmd = Commands(DRIVE_ON, 0, DRIVE_ON, 0)
+        # the %Q* image by the package's signal names: the mooring (left) and environmental
+        # (right) drive of its first coupled DOF, as the thesis' test programs drove them
+        mdl = self.rig.model
+        pkg = self.rig.package
+        sig = [pkg.drives[i].signals if i is not None else None
+               for i in (mdl.i_left, mdl.i_right)]
+        self._sig = sig
+        self.cmd = {}
+        for x in sig:
+            if x is not None:
+                self.cmd[x["ctrl_word"]] = DRIVE_ON
+                self.cmd[x["target"]] = 0
+        self._coupled = pkg.coupled[0]
+        self._encoder = self._coupled.encoder
         self.writer = TimeSeriesWriter(timeseries_dir, CHANNELS) if timeseries_dir else None
         self.bit = scenario.drive.position_bit_m
         self.observer = None  # e.g. a RerunLogger
@@ -62,8 +75,14 @@ class DryBench:
         self.rows: list[tuple] | None = [] if timeseries_dir is None else None
 
     def set_targets(self, left_m: float, right_m: float) -> None:
-        self.cmd.target_left_counts = int(round(left_m / self.bit))
-        self.cmd.target_right_counts = int(round(right_m / self.bit))
+        for x, value in zip(self._sig, (left_m, right_m)):
+            if x is not None:
+                self.cmd[x["target"]] = int(round(value / self.bit))
+
+    def _inp(self, inp, side: int, key: str):
+        """The %I* value of a drive's signal ``key`` (0: the rig has no such drive/signal)."""
+        x = self._sig[side]
+        return inp[x[key]] if x is not None and x.get(key) else 0
 
     def cycle(self) -> None:
         rig = self.rig
@@ -74,12 +93,16 @@ class DryBench:
         force = d.actuator_force.tolist()
         tl, tr = rig.spring_tensions_n
         bit = self.bit
-        row = (d.time, surge_from_counts(inp.LM10), qp[mdl.q_carriage],
-               float(d.qvel[mdl.dof_carriage]), inp.LM10, qp[mdl.q_left], qp[mdl.q_right],
-               self.cmd.target_left_counts * bit, self.cmd.target_right_counts * bit,
-               inp.diPosActualValue1, inp.diPosActualValue2, force[mdl.act_left],
-               force[mdl.act_right], tl, tr, inp.VenstreKraftring, inp.HoyreKraftring,
-               rig.external_force_n, inp.wStatusWord1, inp.wStatusWord2, rig.stiction.bound_n,
+        enc = inp[self._encoder]
+        left, right = self._sig
+        row = (d.time, position_from_counts(enc, self._coupled), qp[mdl.q_carriage],
+               float(d.qvel[mdl.dof_carriage]), enc, qp[mdl.q_left], qp[mdl.q_right],
+               self.cmd[left["target"]] * bit, self.cmd[right["target"]] * bit,
+               self._inp(inp, 0, "position"), self._inp(inp, 1, "position"),
+               force[mdl.act_left], force[mdl.act_right], tl, tr,
+               self._inp(inp, 0, "ring"), self._inp(inp, 1, "ring"),
+               rig.external_force_n, self._inp(inp, 0, "status_word"),
+               self._inp(inp, 1, "status_word"), rig.stiction.bound_n,
                qp[mdl.q_heave] if mdl.q_heave is not None else 0.0,
                qp[mdl.q_pitch] if mdl.q_pitch is not None else 0.0)
         if self.writer is not None:

@@ -72,7 +72,7 @@ def bode(data: dict, q) -> dict:
         w = (t >= start + dur - n_fit / f - 1e-9) & (t < start + dur - 1e-9)
         c = first_harmonic(t[w], data["command_n"][w], f)
         row = {"frequency_hz": f}
-        for name in ("true", "measured"):
+        for name in forces(data):
             h = first_harmonic(t[w], data[f"{name}_n"][w], f) / c
             phase = math.degrees(math.atan2(h.imag, h.real))
             row[f"{name}_gain"] = abs(h)
@@ -81,7 +81,7 @@ def bode(data: dict, q) -> dict:
         rows.append(row)
     out = {"bode": rows}
     freqs = [r["frequency_hz"] for r in rows]
-    for name in ("true", "measured"):
+    for name in forces(data):
         db = [abs(20 * math.log10(max(r[f"{name}_gain"], 1e-12))) for r in rows]
         ph = [abs(r[f"{name}_phase_deg"]) for r in rows]
         out[f"{name}_bandwidth_3db_hz"] = bandwidth_hz(freqs, db, 3.0)
@@ -133,7 +133,7 @@ def run_disturbance_rejection(s) -> tuple[dict, dict]:
     d = _after_start(data)
     win = d["t_s"] >= ramp  # the full-amplitude periods
     dt = s.cycle_s
-    for name in ("true", "measured"):
+    for name in forces(data):
         err = d[f"{name}_n"][win] - d["command_n"][win]
         m[f"{name}_error_rms_n"] = float(np.sqrt(np.mean((err - 0.0) ** 2)))
         m[f"{name}_error_peak_n"] = float(np.max(np.abs(err)))
@@ -148,6 +148,12 @@ def run_disturbance_rejection(s) -> tuple[dict, dict]:
     if np.isfinite(d["line_left_n"]).all():  # a cable rig: its lines' least tension
         m["line_min_tension_n"] = float(min(d["line_left_n"].min(), d["line_right_n"].min()))
     return m, data
+
+
+def forces(data: dict) -> tuple:
+    """The measured forces a run has: the true one, and the force rings' where the rig has
+    rings on the axis (a rig without load cells has no measured force: NaN)."""
+    return ("true", "measured") if np.isfinite(data["measured_n"]).any() else ("true",)
 
 
 def _after_start(data: dict) -> dict:
@@ -173,6 +179,11 @@ def run_qualification(s, run_dir) -> dict:
     runner = run_load_tracking if s.kind == "load_tracking" else run_disturbance_rejection
     m, data = runner(s)
     series = _after_start(data)
+    # every drive's position, one column each by its name
+    drives = series.pop("drives_m", None)
+    if drives is not None:
+        for i, d in enumerate(package_of(s.rig).drives):
+            series[f"drive_{d.name}_m"] = drives[:, i]
     pq.write_table(pa.table(series), run_dir.path / "qualification.parquet")
     for name in ("true", "measured"):
         spec = data.get(f"{name}_error_spectrum")

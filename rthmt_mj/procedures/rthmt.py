@@ -113,7 +113,7 @@ def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dic
         w = window[i0:i0 + stop]
         if w.sum() > 100:
             m.update(criteria.response(true[i0:i0 + stop][w], ref[:stop][w]))
-        if s.rthmt.decay_release_m:
+        if result.release_time_s is not None:
             # equilibrium: where the carriage stood before the pull-out (zero mooring force)
             rest = float(data["surge_true_m"][int(np.searchsorted(t, result.run_time_s))])
             m["damping_ratio"] = criteria.damping_ratio(t[i0:i0 + stop],
@@ -411,9 +411,13 @@ def _boundary_plot(rows, boundary, path) -> None:
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     lat = [r["latency_s"] * 1e3 for r in rows]
+    def half_bracket(r):
+        lo, hi = r["twin_bracket_kg"]
+        return 0.5 * (hi - lo) if lo is not None and hi is not None else 0.0
+
     ax.errorbar(lat, [r["twin_critical_mass_kg"] or np.nan for r in rows],
-                yerr=[0.5 * ((r["twin_bracket_kg"][1] or 0) - (r["twin_bracket_kg"][0] or 0))
-                      for r in rows], fmt="o", capsize=3, label="twin (bisection)")
+                yerr=[half_bracket(r) for r in rows], fmt="o", capsize=3,
+                label="twin (bisection)")
     ax.plot([b[0] * 1e3 for b in boundary], [b[1] for b in boundary], "k-",
             label="linear model")
     ax.set_xlabel("link latency [ms]")

@@ -16,6 +16,8 @@ def qualification_figure(run_dir: Path, summary: dict, plt):
         rows = m.get("bode") or []
         f = [r["frequency_hz"] for r in rows]
         for name, style in (("true", "o-"), ("measured", "x--")):
+            if rows and f"{name}_gain" not in rows[0]:
+                continue  # a rig without force rings has no measured force
             a0.semilogx(f, [20 * _log10(r[f"{name}_gain"]) for r in rows], style,
                         label=f"{name} mooring force")
             a1.semilogx(f, [r[f"{name}_phase_deg"] for r in rows], style, label=name)

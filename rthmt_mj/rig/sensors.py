@@ -37,6 +37,19 @@ def encoder_of(coupled):
     return lambda x: encoder_counts(x, bit, sign, low, modulus)
 
 
+def position_from_counts(counts: int, coupled) -> float:
+    """The inverse of ``encoder_of(coupled)`` (near zero: an unsigned count above half its
+    range is a negative position)."""
+    from .package import ENCODER_TYPES
+
+    if (coupled.encoder_type, coupled.encoder_bit_m, coupled.encoder_sign) == (
+            "UDINT", CARRIAGE_BIT_M, -1):
+        return surge_from_counts(counts)
+    low, modulus = ENCODER_TYPES[coupled.encoder_type]
+    n = counts - modulus if low == 0 and counts >= modulus // 2 else counts
+    return coupled.encoder_sign * n * coupled.encoder_bit_m
+
+
 def surge_from_counts(counts: int) -> float:
     """The inverse, as ReadSurgePos computes it (valid for surge in (-4294 m, 1 m))."""
     if counts > UDINT_MOD - 1_000_000:

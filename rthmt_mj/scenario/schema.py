@@ -124,6 +124,10 @@ class RTHMTConfig:
     decay_release_m: float = field(0.0, doc="pull the carriage out by this much from run_s, "
                                              "hold 1 s, release (0: no decay)")
     decay_pull_s: float = field(3.0, check=positive, doc="duration of the slow pull-out")
+    # a decay on every coupled DOF of the package (issue 37): the pull per DOF in the order of
+    # [[coupled]] (the 2-DOF rig: surge, sway), each pulled, held and released together;
+    # given, it replaces decay_release_m
+    decay_release_dof_m: list[float] = field([], doc="per coupled DOF: its pull (m)")
     # irregular sea (waves = "series"): JONSWAP, full scale, first order + slow drift
     hs_full_m: float = field(14.7, check=positive, doc="[table 4.2]")
     tp_full_s: float = field(17.2, check=positive, doc="[table 4.2]")
