@@ -6,7 +6,8 @@ fresh FEM is driven along the recorded surge (rthmt_mj.loop.reference.desired_fo
 them (the right ring less the environmental drive's share, less the left ring). Over one
 window (after the start ramp, up to a trip):
 
-* J1 (ms): the lag of achieved behind desired at the peak of their cross-correlation;
+* J1 (ms): the lag of achieved behind desired at the peak of their cross-correlation,
+  searched from -200 to +200 ms: a lead reads negative; no peak inside the window reads None;
 * J2 (%): std(achieved - desired) / std(desired);
 * J3 (%): max |achieved - desired| / max |desired|;
 * J4 (%): std(surge - reference) / std(reference), the numerical reference's surge;
@@ -25,13 +26,14 @@ import numpy as np
 from .dry_metrics import lag_ms
 
 KEYS = ("J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct")
-MAX_LAG_S = 0.2  # J1's search window: ten times the thesis' 8-20 ms loop delays
+MAX_LAG_S = 0.2  # J1's search window, both ways: ten times the thesis' 8-20 ms loop delays
 
 
 def _lag(desired: np.ndarray, achieved: np.ndarray, dt_s: float) -> float | None:
-    if len(desired) <= int(round(MAX_LAG_S / dt_s)) + 10 or np.std(desired) == 0:
+    if len(desired) < 2 * int(round(MAX_LAG_S / dt_s)) + 10 or np.std(desired) == 0:
         return None
-    return lag_ms(desired, achieved, dt_s, max_lag_s=MAX_LAG_S)
+    lag = lag_ms(desired, achieved, dt_s, max_lag_s=MAX_LAG_S)
+    return None if math.isnan(lag) else lag
 
 
 def tracking(desired: np.ndarray, achieved: np.ndarray, dt_s: float) -> dict:

@@ -72,28 +72,31 @@ def coulomb_decay(amplitude_m: float, mass_kg: float, stiffness_n_per_m: float,
 
 
 def lag_ms(setpoint: np.ndarray, actual: np.ndarray, dt_s: float, max_lag_s: float = 0.2) -> float:
-    """Delay of ``actual`` behind ``setpoint``: the peak of their normalized cross-correlation
-    over one fixed window of the set point, refined by a parabola through the three samples
-    around it."""
+    """Delay of ``actual`` behind ``setpoint``, two-sided: positive where ``actual`` lags,
+    negative where it leads. The peak of their normalized cross-correlation over lags from
+    -``max_lag_s`` to +``max_lag_s``, the set point's window fixed (its samples from
+    ``max_lag_s`` to ``max_lag_s`` before its end, so every lag compares as many samples),
+    refined by a parabola through the three samples around the peak. A peak on the search
+    window's edge is no peak (the delay lies outside the window, or the signals are not a
+    shifted copy of each other): NaN, never the edge's value."""
     n_lag = int(round(max_lag_s / dt_s))
-    m = len(setpoint) - n_lag
+    m = len(setpoint) - 2 * n_lag
     if m < 10:
         raise ValueError("series too short for the lag window")
-    a = setpoint[:m] - setpoint[:m].mean()
+    a = setpoint[n_lag:n_lag + m] - setpoint[n_lag:n_lag + m].mean()
     na = np.linalg.norm(a)
-    cc = np.empty(n_lag + 1)
-    for L in range(n_lag + 1):
-        b = actual[L:L + m] - actual[L:L + m].mean()
+    cc = np.empty(2 * n_lag + 1)
+    for i in range(2 * n_lag + 1):
+        b = actual[i:i + m] - actual[i:i + m].mean()
         nb = np.linalg.norm(b)
-        cc[L] = np.dot(a, b) / (na * nb) if na > 0 and nb > 0 else 0.0
+        cc[i] = np.dot(a, b) / (na * nb) if na > 0 and nb > 0 else 0.0
     k = int(np.argmax(cc))
-    shift = 0.0
-    if 0 < k < n_lag:
-        y0, y1, y2 = cc[k - 1], cc[k], cc[k + 1]
-        denom = y0 - 2 * y1 + y2
-        if denom != 0:
-            shift = 0.5 * (y0 - y2) / denom
-    return float((k + shift) * dt_s * 1e3)
+    if k == 0 or k == 2 * n_lag:
+        return float("nan")
+    y0, y1, y2 = cc[k - 1], cc[k], cc[k + 1]
+    denom = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / denom if denom != 0 else 0.0
+    return float((k - n_lag + shift) * dt_s * 1e3)
 
 
 def rise_time_90_ms(t_s: np.ndarray, actual_m: np.ndarray, step_time_s: float,

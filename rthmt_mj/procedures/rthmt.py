@@ -2,6 +2,7 @@
 the pull-out and the stability map. Each returns the metrics for summary.json."""
 from __future__ import annotations
 
+import math
 
 import numpy as np
 import pyarrow as pa
@@ -64,8 +65,8 @@ def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dic
         m["lag_parts_ms"] = criteria.lag_parts(desired[w], data["force_command_n"][:stop_i][w],
                                                data["force_achieved_n"][:stop_i][w], ring, dt)
         # the mooring drive's set point against its actual position, as fig. 8.7 compares them
-        m["drive_lag_ms"] = lag_ms(data["target_left_m"][window],
-                                  data["drive_left_m"][window], dt)
+        drive_lag = lag_ms(data["target_left_m"][window], data["drive_left_m"][window], dt)
+        m["drive_lag_ms"] = None if math.isnan(drive_lag) else drive_lag
         holds = criteria.hold_lengths(data["force_command_n"][window])
         if len(holds):
             m["link_hold_ms"] = {"mean": float(holds.mean() * dt * 1e3),
