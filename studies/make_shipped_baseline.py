@@ -27,6 +27,13 @@ every other scenario unchanged; recorded with the smooth sub-step path). Every e
 re-recorded on 2026-12-22 with each channel's range and largest change in one row
 (``ranges``, ``max_steps``: the suite's tolerance, tests/reference/regression.py), main's code unchanged, mujoco 4.2.0,
 numpy 2.4.6, scipy 1.17.1 (the command below printed what moved: round-off only).
+drive_sine, instability and rthmt_decay_in_water re-recorded on 2026-12-22 for the two-sided
+lag (issue 30: metrics.lag_ms searches -200..+200 ms with the set point's window in the middle,
+a peak on the window's edge is None): drive_sine's lag 2.996 -> 3.001 ms, instability's J1
+47.21 -> 47.29 ms, drive lag 13.06 -> 13.14 ms, its parts within 0.2 ms; the 4 s
+rthmt_decay_in_water's J1 29.85 ms -> None (its window is too short for a peak inside +-200 ms)
+and its command-spring lag 14.25 -> -185.2 ms (a decay's two short signals: no delay to read);
+every other scenario unchanged.
 
 Run from the repository root:
 
