@@ -21,6 +21,7 @@ EXIT_BAD_INPUT = 2
 EXIT_TRIPPED = 6
 EXIT_FAILED = 7
 EXIT_DESIGN_FAILED = 8
+EXIT_STUDY_STALE = 9  # `rthmt study check`: a result older than its code/inputs, or a doc block
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141  # stdout's reader closed the pipe (`| head`): 128 + SIGPIPE, quietly
 OUTCOME_EXIT = {"completed": EXIT_COMPLETED, "tripped": EXIT_TRIPPED, "failed": EXIT_FAILED,

@@ -150,8 +150,11 @@ def _cmd_view(args) -> int:
 
 def _cmd_keys(args) -> int:
     from ..procedures import sections_by_kind
-    from ..scenario.keys import format_keys, keys
+    from ..scenario.keys import calibrated, format_calibrated, format_keys, keys
 
+    if args.calibrated:
+        print(format_calibrated(calibrated()), end="")
+        return 0
     print(format_keys(keys(args.section, args.kind, sections_by_kind())), end="")
     return 0
 
@@ -324,6 +327,8 @@ def build_parser() -> argparse.ArgumentParser:
     keys.add_argument("section", nargs="?", default=None,
                       help="one section (rig, drive, link, rthmt, ...; top: the top-level keys)")
     keys.add_argument("--kind", default=None, help="the sections a kind of run reads")
+    keys.add_argument("--calibrated", action="store_true",
+                      help="the calibrated keys, each with the target it was calibrated on")
     keys.set_defaults(func=_cmd_keys)
 
     twin = sub.add_parser("twin", help="run the twin (rig + PLC) in real time, serving its "
@@ -461,9 +466,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     from . import fem as fem_cli  # noqa: PLC0415 (sub-commands register themselves)
     from . import plc as plc_cli  # noqa: PLC0415
+    from . import study as study_cli  # noqa: PLC0415
 
     fem_cli.register(sub)
     plc_cli.register(sub)
+    study_cli.register(sub)
     return parser
 
 

@@ -1,6 +1,8 @@
 """Every scenario key, as ``rthmt keys [SECTION]`` lists it: the dotted key ``--set`` takes,
 its type, default, unit (read from the SI suffix of its name) and its documentation (the
-field's ``doc`` and the comment above it in the source)."""
+field's ``doc`` and the comment above it in the source), and where its default comes from
+(scenario/provenance.py: [thesis ...], [calibration: target], [assumption], [choice],
+[source: ...])."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,6 +11,7 @@ import re
 import typing
 
 from ..errors import RthmtError
+from .provenance import CALIBRATIONS, provenance
 from .schema import Scenario
 
 # The sections each kind reads; the other sections keep their defaults.
@@ -96,9 +99,11 @@ def _rows(cls, fields, prefix: str) -> list[dict]:
         default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
         parts = [x.rstrip(".") for x in (f.metadata.get("doc", ""), notes.get(f.name, "")) if x]
         doc = ". ".join(parts) + ("." if parts else "")
+        source = provenance(prefix + f.name, doc)
         out.append({"key": prefix + f.name, "type": _type_name(hints[f.name]),
                     "default": default, "unit": unit_of(f.name), "doc": doc,
-                    "allowed": _allowed(f, hints[f.name])})
+                    "allowed": _allowed(f, hints[f.name]),
+                    "source": f"[{source[0]}: {source[1]}]" if source else "[unknown]"})
     return out
 
 
@@ -128,7 +133,38 @@ def format_keys(rows: list[dict], width: int = 100) -> str:
         unit = f" [{r['unit']}]" if r["unit"] else ""
         allowed = f", {r['allowed']}" if r.get("allowed") else ""
         lines.append(f"{r['key']} = {default}{unit}  ({r['type']}{allowed})")
+        if r.get("source"):
+            lines += textwrap.wrap("from: " + r["source"], width, initial_indent="    ",
+                                   subsequent_indent="      ")
         if r["doc"]:
             lines += textwrap.wrap(r["doc"], width, initial_indent="    ",
                                    subsequent_indent="    ")
+    return "\n".join(lines) + "\n"
+
+
+def calibrated(rows: list[dict] | None = None) -> list[dict]:
+    """The calibrated keys: key, default, unit, the target each was calibrated on and where
+    that is done (scenario/provenance.py CALIBRATIONS)."""
+    by_key = {r["key"]: r for r in (rows if rows is not None else keys())}
+    out = []
+    for key, (target, where) in CALIBRATIONS.items():
+        if key not in by_key:
+            raise RthmtError(f"scenario/provenance.py: CALIBRATIONS names {key!r}, no such key")
+        r = by_key[key]
+        out.append({"key": key, "default": r["default"], "unit": r["unit"], "target": target,
+                    "where": where})
+    return out
+
+
+def format_calibrated(rows: list[dict], width: int = 100) -> str:
+    import textwrap
+
+    lines = []
+    for r in rows:
+        unit = f" [{r['unit']}]" if r["unit"] else ""
+        lines.append(f"{r['key']} = {r['default']!r}{unit}")
+        lines += textwrap.wrap("target: " + r["target"], width, initial_indent="    ",
+                               subsequent_indent="      ")
+        lines += textwrap.wrap("where: " + r["where"], width, initial_indent="    ",
+                               subsequent_indent="      ")
     return "\n".join(lines) + "\n"
