@@ -1,6 +1,6 @@
 """Exceptions that the CLI turns into one clear line and a non-zero exit, and the exit codes.
 
-Exit codes (docs/cli-exit-codes.md):
+Exit codes (docs/reference/exit-codes.md):
 
     0    completed: the run (every run of a campaign or comparison) ended as planned
     1    an internal error: a bug (the only case that may print a traceback)

@@ -39,7 +39,7 @@ def _cmd_run(args) -> int:
             print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
-    return outcome_exit_code(summary["outcome"])  # docs/cli-exit-codes.md
+    return outcome_exit_code(summary["outcome"])  # docs/reference/exit-codes.md
 
 
 def _csv(text: str | None) -> list[str] | None:
@@ -294,7 +294,7 @@ def _cmd_design(args) -> int:
     _preflight(scenario, str(args.scenario))  # the checks `rthmt run` makes: deck, rig, limits
     result = design_check(scenario)
     print(json.dumps(result, indent=2) if args.json else format_table(result), end="\n" if args.json else "")
-    return EXIT_DESIGN_FAILED if result["status"] == FAIL else 0  # docs/cli-exit-codes.md
+    return EXIT_DESIGN_FAILED if result["status"] == FAIL else 0  # docs/reference/exit-codes.md
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -420,7 +420,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     design = sub.add_parser("design", help="the design check before the first run: strokes, "
                             "forces, stiffness, friction, stability margins against the rig's "
-                            "limits (docs/design-check.md)")
+                            "limits (docs/explanation/design-check.md)")
     design.add_argument("scenario", type=example_file())
     design.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     design.add_argument("--json", action="store_true", help="the lines as JSON")
