@@ -19,14 +19,15 @@ def scenario_file(name: str) -> str:
     return f"rthmt_mj/scenarios/{name}.toml"
 
 
-def run_shipped(name: str, overrides=(), out_dir: Path | None = None, keep=PICTURES) -> dict:
-    """Run a shipped scenario (with --set overrides); its pictures are copied into
-    ``out_dir`` as NAME_picture.png. Returns the run's summary.json."""
+def run_shipped(name: str, overrides=(), out_dir: Path | None = None, keep=PICTURES,
+                report: bool = False) -> dict:
+    """Run a shipped scenario (with --set overrides; ``report``: with its report.png); its
+    pictures are copied into ``out_dir`` as NAME_picture.png. Returns its summary.json."""
     from rthmt_mj.run import run_file
 
     with tempfile.TemporaryDirectory() as tmp:
         path, summary = run_file(SCENARIOS_DIR / f"{name}.toml", list(overrides), out_dir=tmp,
-                                 report=False)
+                                 report=report)
         if out_dir is not None:
             for pattern in keep:
                 for picture in Path(path).glob(pattern):

@@ -11,9 +11,9 @@ force error RMS and peak), an RTHMT run (the dry rig: rthmt_mj/scenarios/rthmt_r
 the first minute of rthmt_mj/scenarios/rthmt_in_water.toml; J1, J2, J4 and J1's parts), and on the dry
 rig the critical carriage mass by bisection at zero link latency (the stability map's probes,
 rthmt_mj/scenarios/stability_map.toml). Writes comparison.json and comparison.md in DIR and
-docs/actuation_comparison.png. The force concept's loop gains are each package's: the dry
+docs/explanation/actuation_comparison.png. The force concept's loop gains are each package's: the dry
 rig's calibrated Ki 20 1/s, the hull's Ki 6.9 1/s (rigs/hull/rig.toml [defaults.actuation], a
-design choice, docs/actuation.md). The critical mass is not measured on the hull: the probe
+design choice, docs/explanation/actuation.md). The critical mass is not measured on the hull: the probe
 varies the floater's mass, and a hull's is its displacement.
 """
 from __future__ import annotations
@@ -82,7 +82,7 @@ def table(rows) -> str:
         lt, dr, rr = r["load_tracking"], r["disturbance_rejection"], r["rthmt"]
         lag = next(b["true_lag_ms"] for b in lt["bode"] if b["frequency_hz"] == 0.5)
         cm = r["critical_mass"]
-        # the probe varies the floater's mass; a hull's is its displacement (docs/actuation.md)
+        # the probe varies the floater's mass; a hull's is its displacement (docs/explanation/actuation.md)
         absent = "n/a: its mass is its displacement" if r["floater"] == "hull" else "not run"
         crit = absent if cm is None else (
             f"{cm['critical_mass_kg']:.2f}" if cm.get("critical_mass_kg") is not None

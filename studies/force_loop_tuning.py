@@ -1,4 +1,4 @@
-"""The force concept's loop gains for a rig package, by the rule of docs/actuation.md, from the
+"""The force concept's loop gains for a rig package, by the rule of docs/explanation/actuation.md, from the
 linear model of the loop (rthmt_mj/design/force_loop.py):
 
     python -m studies.force_loop_tuning [--hull] [--margin-db 6] [--set KEY=VALUE ...]

@@ -1,4 +1,4 @@
-"""The stability guard (issue 17 item 3, docs/compensation.md), measured two ways:
+"""The stability guard (issue 17 item 3, docs/explanation/compensation.md), measured two ways:
 
 * ``margin``: each light-carriage runaway (mass, link latency) run twice, without the guard
   (the set-point/position limit trips: its time) and with it (the guard's trip time); the

@@ -16,7 +16,7 @@ def run(out_dir: Path) -> dict:
     from rthmt_mj.shipped import SCENARIOS_DIR
 
     s = load_scenario(SCENARIOS_DIR / f"{SCENARIO}.toml", [])
-    summary = run_shipped(SCENARIO, out_dir=out_dir)
+    summary = run_shipped(SCENARIO, out_dir=out_dir, report=True)
     m = summary["metrics"]
     trip = m.get("trip_analysis") or {}
     trip_time = summary.get("trip_time_s")

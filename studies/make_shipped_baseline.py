@@ -19,7 +19,7 @@ rthmt_mj/link/coupling.py: "linear"'s path jumped at every link step and the pub
 alternated from sub-step to sub-step): the 2 kg instability case's lags fall (drive lag 68 ->
 13 ms, J1 102 -> 47 ms; it still trips in the full run), stability_map's oscillation RMS by
 65-67 %, rthmt_decay_in_water's 4 s J2/J3 rise (147 -> 256 %, 20 -> 45 %) and rthmt_in_water's
-J4/J5 by 41 %/35 % (both on the tracker's 25 Hz frames, docs/compensation.md), pullout's forces
+J4/J5 by 41 %/35 % (both on the tracker's 25 Hz frames, docs/explanation/compensation.md), pullout's forces
 by at most 0.3 %, the others' J4/J5 by at most 0.9 %; rthmt_2dof on 2026-12-17 for its
 carriage, 40 -> 120 kg (the shipped 40 kg ran away in sway at 10.0 s with
 the RTHMT tuning; 120 kg is 1.5 times the twin's sway boundary, rthmt_mj/scenarios/rthmt_2dof.toml;

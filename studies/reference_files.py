@@ -3,7 +3,6 @@ guards, which study or script makes it, its size; a table for docs/VALIDATION.md
 guards against an unmeant change; it validates nothing (its numbers are the twin's own)."""
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 
 from studies import ROOT
@@ -46,9 +45,7 @@ def run(out_dir: Path) -> dict:
     for name in present:
         kind, guards, made = FILES.get(name, ("unlisted", "(not described: add it to "
                                               "studies/reference_files.py)", "-"))
-        digest = hashlib.sha256((folder / name).read_bytes()).hexdigest()[:12]
-        values[name] = {"kind": kind, "sha256_12": digest}
-        rows.append([f"`tests/reference/{name}`", kind, guards, f"`{made}`", f"`{digest}`"])
+        values[name] = {"kind": kind}
+        rows.append([f"`tests/reference/{name}`", kind, guards, f"`{made}`"])
     return {"values": values,
-            "render": {"baselines": table(["file", "kind", "guards", "made by", "sha256"],
-                                          rows)}}
+            "render": {"baselines": table(["file", "kind", "guards", "made by"], rows)}}

@@ -30,7 +30,7 @@ STUDIES = [
                            "studies/_common.py")),
     Study("reference_files", "studies.reference_files:run",
           "the regression baselines and reference files of tests/reference/, what each guards",
-          fast=True, code=("tests/reference", "studies/_common.py")),
+          fast=True, code=("studies/_common.py",)),
     Study("validation", "studies.validation:run",
           "the validation matrix of docs/VALIDATION.md from the cases and the studies' results",
           fast=True, code=("studies/validation_cases.py", "studies/_common.py"),

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from studies._common import fmt, table
+from studies._common import fmt, run_shipped, table
 
 SCENARIO = "rthmt_regular"
 # the rings: HBM MX840, 4th-order Bessel at 20 Hz, sampled at 100 Hz [6.2.7]
@@ -50,22 +50,11 @@ def j1_bounds_ms(s) -> tuple[float, float]:
 
 
 def run(out_dir: Path) -> dict:
-    from rthmt_mj.run import run_file
-    from rthmt_mj.shipped import SCENARIOS_DIR
-    import json
-    import shutil
-    import tempfile
-
     from rthmt_mj.scenario import load_scenario
+    from rthmt_mj.shipped import SCENARIOS_DIR
 
     s = load_scenario(SCENARIOS_DIR / f"{SCENARIO}.toml", [])
-    with tempfile.TemporaryDirectory() as tmp:
-        path, summary = run_file(SCENARIOS_DIR / f"{SCENARIO}.toml", [], out_dir=tmp,
-                                 report=True)
-        report = Path(path) / "report.png"
-        if report.exists():
-            shutil.copy(report, out_dir / "report.png")
-        summary = json.loads(json.dumps(summary))
+    summary = run_shipped(SCENARIO, out_dir=out_dir, report=True)
     m = summary["metrics"]
     parts = m.get("lag_parts_ms") or {}
     values = {"outcome": summary["outcome"],

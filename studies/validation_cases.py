@@ -248,7 +248,7 @@ CASES = [
          what='MoorDyn against our FEM in the loop',
          reference='`rthmt_regular`, `instability` with `--set fem.backend=moordyn`',
          metric='J1-J5, outcome, trip time side by side',
-         acceptance='reported (docs/criteria.md), no acceptance value',
+         acceptance='reported (docs/reference/criteria.md), no acceptance value',
          test='by hand'),
     dict(id='L-16', section='Loop', group='validation',
          what='2-DOF reference without friction',

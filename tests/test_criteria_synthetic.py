@@ -1,5 +1,5 @@
 """J1-J5 on synthetic signals whose lead, lag, error and peak are known by construction
-(docs/criteria.md). Each bound is the construction's own number, never a twin output."""
+(docs/reference/criteria.md). Each bound is the construction's own number, never a twin output."""
 import math
 
 import numpy as np

@@ -45,12 +45,16 @@ def test_regular_run_completes_with_a_tracked_force():
         "options", "drives on, enable, reset/halt", "calibrate spring offsets", "startRTHMT",
         "runRTHMT", "TurnOnWaves"]
     # the benchmark's criteria (Silva et al. 2020): desired = a fresh FEM along the recorded
-    # motion, achieved = the force rings. Measured 2026-12-15: J1 23.9 ms, J2 4.8 %, J3 10.3 %;
-    # 2026-12-17 with the link's smooth sub-step path: J1 17.2 ms, J2 3.6 %, J3 9.5 %. J1 is
-    # the chain: link + FEM view 6.0 ms, mooring drive 3.0 ms (the default tuning's 3 ms sine
-    # lag, 8.0.1; 8.3 ms while it chattered at the link rate), ring filter and 100 Hz
-    # sampling (mixed with the unfiltered environmental term) 8.2 ms
-    assert 14.0 < m["J1_ms"] < 24.0
+    # motion, achieved = the force rings. J1's band by hand (studies/regular_run.py): at
+    # least the link's part, at most link + the drive's 1/Kv + the rings' Bessel delay and
+    # half a 100 Hz sample (docs/VALIDATION.md L-03). It was 18-30 ms, then 14-24 ms, each
+    # centred on the J1 of its day: neither came from a reference.
+    from rthmt_mj.config import build
+    from rthmt_mj.scenario import Scenario
+    from studies.regular_run import j1_bounds_ms
+
+    lo, hi = j1_bounds_ms(build(Scenario, {"kind": "rthmt", "duration_s": 12.0, "rthmt": RAMP}))
+    assert lo < m["J1_ms"] < hi
     assert m["J2_pct"] < 8.0 and m["J3_pct"] < 15.0
     # the link part, by hand from the link's configuration (not from its code): the surge
     # MAIN sends is a cycle old (1 ms), the 2 ms latency, rounded up to the next cycle
@@ -66,13 +70,17 @@ def test_regular_run_completes_with_a_tracked_force():
 
 
 def test_light_carriage_runs_away_and_trips_15_kg_does_not():
+    # thesis 8.1.2: with a light carriage the loop runs away and the software limit trips
+    # "within seconds" of the waves (here: under 10 s after they start, docs/VALIDATION.md
+    # L-07); the thesis ran its RTHMT tests with the "rthmt" drive tuning [8.1.1], so the
+    # bound is held there. (With the default tuning the 2 kg carriage trips too, later: the
+    # bound had been moved to "< 15 s" in a 15 s run on that tuning's output.)
+    rthmt_tuning = {"drive": {"tuning": "rthmt"}}
     light, ldata, lm = hybrid({"duration_s": 15.0, "rig": {"carriage_mass_kg": 2.0},
-                               "rthmt": RAMP})
+                               "rthmt": RAMP, **rthmt_tuning})
     assert light.outcome == "tripped"
-    # it trips inside the run: at 14.6 s with the default tuning since the link's sub-step
-    # path is smooth (the 125 Hz chatter seeded the runaway before, under 10 s); the shipped
-    # instability scenario (the RTHMT tuning) trips 3.1 s after its waves
-    assert light.trip_time_s < 15.0
+    waves_s = 2.0  # the rthmt section's default TurnOnWaves
+    assert light.trip_time_s - waves_s < 10.0
     assert "software limit" in light.trip_cause
     # both drives are off, and before any end stop was reached
     assert light.drives_off_time_s is not None
@@ -84,7 +92,8 @@ def test_light_carriage_runs_away_and_trips_15_kg_does_not():
     cmd = ldata["force_command_n"][window] - ldata["force_command_n"][window].mean()
     crossings = np.count_nonzero(np.diff(np.sign(cmd)) != 0)
     assert crossings > 6
-    heavy, _, _ = hybrid({"duration_s": 15.0, "rig": {"carriage_mass_kg": 15.0}, "rthmt": RAMP})
+    heavy, _, _ = hybrid({"duration_s": 15.0, "rig": {"carriage_mass_kg": 15.0}, "rthmt": RAMP,
+                          **rthmt_tuning})
     assert heavy.outcome == "completed"
 
 
@@ -143,24 +152,46 @@ def test_link_chain_delay_is_the_hand_count():
         assert abs(h) == pytest.approx(1.0, abs=0.01)
 
 
-# The twin's critical masses from `rthmt run scenarios/stability_map.toml` (2026-12-15, this
-# branch: drive tuning "default", decks of hfem's f4c7dca): bisection to 0.25 kg, 10 s runs
-TWIN_CRITICAL_KG = {0.016: 8.56, 0.032: 11.20}
+LONG_LATENCIES_S = (0.016, 0.032)
+MODEL_AIM = 0.15  # the linear model's aim against the twin (docs/VALIDATION.md L-08, L-09)
+
+
+def _twin_stability_map() -> dict:
+    """The twin's critical masses from the study stability_map: its committed result when it
+    matches today's code and inputs, else the study run now (slow, ~2 min). Never typed here:
+    the old hand copy (8.56 kg at 16 ms, 2026-12-15) outlived the code that made it."""
+    from rthmt_mj.study import find, load_result, run_study, stale_reasons
+    from tests.fem_helpers import ROOT
+
+    study = find("stability_map")
+    result = load_result(study.name, ROOT)
+    if stale_reasons(study, result, ROOT):
+        import tempfile
+        from pathlib import Path
+
+        with tempfile.TemporaryDirectory() as tmp:
+            result = run_study(study, ROOT, Path(tmp))
+    return result["values"]
 
 
 def test_linear_model_boundary_meets_the_twin_at_long_latencies():
     # the model's critical mass within 15 % of the twin's where the link delay dominates
-    # (16 and 32 ms); below 8 ms the model finds the loop stable where the twin runs away
-    # (docs/VALIDATION.md, Loop: what the model lacks there)
-    from rthmt_mj.config import build
-    from rthmt_mj.design.stability import critical_mass, fem_stiffness
-    from rthmt_mj.scenario import Scenario
+    # (16 and 32 ms); at the short latencies the model and the twin differ more
+    # (docs/VALIDATION.md L-09). The model is computed here, from the same scenario.
+    from rthmt_mj.design.stability import critical_mass, fem_stiffness, link_response
+    from rthmt_mj.scenario import load_scenario
+    from rthmt_mj.shipped import SCENARIOS_DIR
 
-    s = build(Scenario, {"kind": "rthmt"})
-    model = fem_stiffness(s, np.geomspace(2.0, 6.0, 40))  # the runaway's band, 3.4 Hz
-    for latency, twin in TWIN_CRITICAL_KG.items():
-        assert critical_mass(s, model, latency) == pytest.approx(twin, rel=0.15)
-    assert critical_mass(s, model, 0.032) > critical_mass(s, model, 0.016)
+    twin = {round(c["latency_s"], 6): c["twin_critical_mass_kg"]
+            for c in _twin_stability_map()["critical_mass"]}
+    s = load_scenario(SCENARIOS_DIR / "stability_map.toml", [])
+    model = fem_stiffness(s, amplitude_full_m=s.map.stiffness_amplitude_full_m)
+    got = {}
+    for latency in LONG_LATENCIES_S:
+        link = link_response(s, model["freqs_hz"], latency)
+        got[latency] = critical_mass(s, model, latency, link=link)
+        assert got[latency] == pytest.approx(twin[round(latency, 6)], rel=MODEL_AIM)
+    assert got[0.032] > got[0.016]
 
 
 def test_pullout_matches_the_static_restoring_curve(tmp_path):

@@ -110,11 +110,17 @@ def _coupled_from_reference(cross=True):
     return stability_coupled.critical_mass(sas, models, f, K, H, yokes, cross=cross), K, surge
 
 
-def twin_bracket(axis: str, min_rate: float = 0.03) -> tuple[float, float]:
+# A growing oscillation: faster than 0.02 /s, the threshold set before the data of the
+# smooth sub-step path (af99717); it had been raised to 0.03 in the commit that brought that
+# data. The test asserts the bracket it gives along x is the same for any threshold from
+# 0.01 to 0.03 /s, so the result does not hang on the choice.
+GROWTH_THRESHOLD_PER_S = 0.02
+GROWTH_THRESHOLD_RANGE_PER_S = (0.01, 0.03)
+
+
+def twin_bracket(axis: str, min_rate: float = GROWTH_THRESHOLD_PER_S) -> tuple[float, float]:
     """The twin's boundary along ``axis``: the heaviest carriage whose small oscillation
-    grows faster than ``min_rate`` (1/s: e^0.48 over the 16 s of the fit; the rate at the
-    ~1 N noise floor is 0.001 /s at 90 kg, 0.020 /s at 80 kg) and the next heavier one
-    measured."""
+    grows faster than ``min_rate`` (1/s) and the next heavier one measured."""
     _, twin = _recorded()
     probes = sorted(twin["probes"], key=lambda p: p["mass_kg"])
     growing = [p["mass_kg"] for p in probes if p[axis]["growth_per_s"] > min_rate]
@@ -138,6 +144,7 @@ def test_the_coupled_model_is_on_the_safe_side_of_the_twins_sway_runaway():
     assert got["critical_mass_kg"] >= max(tripped)
     # surge's oscillation grows monotonically lighter: the per-axis model finds its bracket
     lo_x, hi_x = twin_bracket("x")
+    assert all(twin_bracket("x", rate) == (lo_x, hi_x) for rate in GROWTH_THRESHOLD_RANGE_PER_S)
     assert 0.9 * lo_x <= surge <= 1.1 * hi_x
     # and the twin's shipped carriage is heavier than both
     s = _scenario()
@@ -147,7 +154,7 @@ def test_the_coupled_model_is_on_the_safe_side_of_the_twins_sway_runaway():
 def test_the_mooring_couples_surge_and_sway_only_weakly():
     """The 16-line mooring's cross terms are a few per cent of its diagonal where the loop runs
     away, and the critical mass moves by less than 1 % without them: the per-axis model's gap
-    to the twin was not the coupling (it was K's amplitude, docs/design-check.md)."""
+    to the twin was not the coupling (it was K's amplitude, docs/explanation/design-check.md)."""
     with_cross, K, _ = _coupled_from_reference()
     apart, _, _ = _coupled_from_reference(cross=False)
     f = np.asarray(json.loads((REF / "k_2dof_matrix.json").read_text())["freqs_hz"])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import shutil
 import time
 from pathlib import Path
 
@@ -51,9 +52,11 @@ def content_hash(result: dict) -> str:
 def run_study(study: Study, root: Path, out_root: Path | None = None) -> dict:
     """Run ``study`` and write its result under ``out_root`` (default: the checkout's
     results/): the study's function gets its own folder for figures and writes nothing
-    else."""
+    else (the folder is emptied first)."""
     out_dir = (out_root or root / RESULTS_DIR) / study.name
-    out_dir.mkdir(parents=True, exist_ok=True)
+    if out_dir.exists():
+        shutil.rmtree(out_dir)  # a figure the study no longer makes does not stay behind
+    out_dir.mkdir(parents=True)
     made = stamp(study, root)
     for name in study.uses:
         other = load_result(name, root)  # always the checkout's: what the docs show

@@ -5,7 +5,7 @@
 Line make-up (tables B.3, B.4; connection plates left out as in the simplified RIFLEX model of
 thesis 4.3), anchor -> fairlead: bottom chain 700 m + 300 m, wire 180 m, connection chain
 120 m, platform chain 40 m. Choices where the thesis is silent, each marked in the deck:
-* water depth 300 m and fairleads 20 m below the surface (docs/rig-facts.md);
+* water depth 300 m and fairleads 20 m below the surface (docs/reference/rig-facts.md);
 * EA: studless chain 0.854e11 d^2 N (d in m); spiral-strand wire 2.0e9 N (steel area 0.6 pi
   d^2/4 at 175 GPa);
 * Diam is MoorDyn's volume-equivalent diameter (MoorDyn's and MoorPy's convention: buoyancy and
@@ -142,7 +142,7 @@ def deck_text(title: str, lines: list[tuple[tuple, tuple, list]], extra_options:
             f"{FRICTION:<8} FrictionCoefficient - seabed friction (thesis 4.3)",
             f"{fric_damp():<8.3g} FricDamp   - MoorDyn's friction slope: node weight / 0.01 m/s "
             "(our regularization; make_asgard_decks.py)",
-            f"{DEPTH:<8} WtrDpth    - water depth (m) [assumption, docs/rig-facts.md]",
+            f"{DEPTH:<8} WtrDpth    - water depth (m) [assumption, docs/reference/rig-facts.md]",
             f"{RHO:<8} rho        - water density (kg/m^3)",
             f"{G:<8} g          - gravity (m/s^2)"]
     if extra_options:
