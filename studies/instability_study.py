@@ -30,5 +30,5 @@ def run(out_dir: Path) -> dict:
                              "oscillation Hz", "growth 1/s"],
                             [[fmt(s.rig.carriage_mass_kg, 0), summary["outcome"],
                               fmt(after_waves), summary.get("trip_cause") or "-",
-                              fmt(trip.get("frequency_hz"), 2), fmt(trip.get("growth_per_s"), 2)]])}
+                              fmt(trip.get("frequency_hz"), 1), fmt(trip.get("growth_per_s"), 1)]])}
     return {"values": values, "render": render}
