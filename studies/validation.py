@@ -66,7 +66,7 @@ def whole_boundary(r):
     worst = max(rows, key=lambda c: abs(c["error_pct"] or 0))
     missed = [fmt(c["latency_s"] * 1e3, 0) for c in rows
               if c["error_pct"] is None or abs(c["error_pct"]) > ATTEMPT_PCT]
-    text = (f"largest {fmt(worst['error_pct'], 0)} % at {fmt(worst['latency_s'] * 1e3, 0)} ms"
+    text = (f"largest {fmt(worst['error_pct'], 1)} % at {fmt(worst['latency_s'] * 1e3, 0)} ms"
             + (f"; missed at {', '.join(missed)} ms" if missed else ""))
     return text, not missed
 
@@ -90,8 +90,10 @@ def _matrix(cases, results) -> tuple[str, dict]:
                       "runaway": "instability", "drive_lag_fig_8_7": "regular_run"}.get(
                 c["judge"], "stability_map")
             study = f"`{source}`"
-        else:
+        elif "test" in c["test"] and not c["test"].startswith(("checked by hand", "by hand")):
             text, verdict, study = "the suite", "suite", "-"
+        else:
+            text, verdict, study = "not re-run (no study, no test)", "-", "-"
         verdicts[c["id"]] = verdict.strip("*")
         rows.append([c["id"], c["what"], c["reference"], c["metric"], c["acceptance"], text,
                      verdict, study, c["test"]])

@@ -146,5 +146,4 @@ def test_study_check_exits_9_on_a_stale_result_and_0_when_clean(tmp_path):
     second = run()
     assert second.returncode == EXIT_STUDY_STALE
     line = next(x for x in second.stdout.splitlines() if x.startswith("regular_run: stale"))
-    assert "input rthmt_mj/scenarios/rthmt_regular.toml changed" in line or \
-        "no result" in line
+    assert "input rthmt_mj/scenarios/rthmt_regular.toml changed" in line

@@ -19,6 +19,18 @@ OPEN = re.compile(r"<!-- study:")
 DOC_GLOBS = ("README.md", "docs/**/*.md")
 
 
+FENCE = re.compile(r"^```.*?^```", re.S | re.M)
+
+
+def _fenced(text: str):
+    """The (start, end) spans of fenced code: a marker shown in an example is no block."""
+    return [m.span() for m in FENCE.finditer(text)]
+
+
+def _in(spans, pos: int) -> bool:
+    return any(a <= pos < b for a, b in spans)
+
+
 def doc_files(root: Path) -> list[Path]:
     out = []
     for pattern in DOC_GLOBS:
@@ -30,12 +42,16 @@ def blocks_in(path: Path) -> list[tuple[str, str, str, int]]:
     """(study, key, text, line) of every marked block in ``path``; an opening marker without
     its close is an error naming the file and line."""
     text = path.read_text(encoding="utf-8")
+    fenced = _fenced(text)
     found = []
     for m in BLOCK.finditer(text):
-        found.append((m.group(1), m.group(2), m.group(3), text.count("\n", 0, m.start()) + 1))
-    if len(found) != len(OPEN.findall(text)):
+        if not _in(fenced, m.start()):
+            found.append((m.group(1), m.group(2), m.group(3),
+                          text.count("\n", 0, m.start()) + 1))
+    opens = [m for m in OPEN.finditer(text) if not _in(fenced, m.start())]
+    if len(found) != len(opens):
         starts = {b[3] for b in found}
-        for m in OPEN.finditer(text):
+        for m in opens:
             line = text.count("\n", 0, m.start()) + 1
             if line not in starts:
                 raise RthmtError(f"{path}:{line}: a study block without its <!-- /study -->")
@@ -51,9 +67,12 @@ def render_file(path: Path, results_of, check: bool = False) -> list[str]:
     (a result dict or None). Returns (kind, message) per block that differs ("differs": with
     ``check`` unchanged, else rewritten) or cannot be made ("missing")."""
     text = path.read_text(encoding="utf-8")
+    fenced = _fenced(text)
     problems = []
 
     def one(m):
+        if _in(fenced, m.start()):
+            return m.group(0)
         name, key, old = m.group(1), m.group(2), m.group(3)
         line = text.count("\n", 0, m.start()) + 1
         result = results_of(name)
