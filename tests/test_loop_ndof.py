@@ -123,7 +123,14 @@ def test_a_3dof_package_runs_in_the_one_loop_with_its_dofs_channels(tmp_path):
     assert "heave_rms_m" in m3 and "J2_z_pct" not in m2
     for key in ("J1_x_ms", "J2_x_pct", "J3_x_pct", "J1_y_ms", "J2_y_pct", "J3_y_pct"):
         assert m3[key] == pytest.approx(m2[key], rel=1e-6), key
-    assert m3["lag_parts_x_ms"] == pytest.approx(m2["lag_parts_x_ms"], rel=1e-6)
+    # a lag is the peak of a cross-correlation, refined by a parabola: a perturbation eps of
+    # the signals (above: 1e-9 of their scale) moves it by ~eps / (2 pi f dt)^2 samples, at
+    # the 5 s sine and the 1 ms cycle ~6e-4 ms (rel=1e-6, 5e-6 ms, held with the one-sided
+    # window, not with the two-sided one: issue 30)
+    wave_hz, cycle_s = 1.0 / s3.rthmt.wave_period_s, s3.cycle_s
+    lag_tol_ms = 1e-9 / (2 * math.pi * wave_hz * cycle_s) ** 2 * cycle_s * 1e3
+    for part, value in m2["lag_parts_x_ms"].items():
+        assert m3["lag_parts_x_ms"][part] == pytest.approx(value, abs=lag_tol_ms), part
 
 
 def test_the_reference_per_dof_is_the_1dof_reference_along_a_dof_held_still():
