@@ -1,6 +1,6 @@
 """Exceptions that the CLI turns into one clear line and a non-zero exit, and the exit codes.
 
-Exit codes (docs/cli-exit-codes.md):
+Exit codes (docs/reference/exit-codes.md):
 
     0    completed: the run (every run of a campaign or comparison) ended as planned
     1    an internal error: a bug (the only case that may print a traceback)
@@ -21,6 +21,7 @@ EXIT_BAD_INPUT = 2
 EXIT_TRIPPED = 6
 EXIT_FAILED = 7
 EXIT_DESIGN_FAILED = 8
+EXIT_STUDY_STALE = 9  # `rthmt study check`: a result older than its code/inputs, or a doc block
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141  # stdout's reader closed the pipe (`| head`): 128 + SIGPIPE, quietly
 OUTCOME_EXIT = {"completed": EXIT_COMPLETED, "tripped": EXIT_TRIPPED, "failed": EXIT_FAILED,

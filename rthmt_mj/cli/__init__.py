@@ -39,7 +39,7 @@ def _cmd_run(args) -> int:
             print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
-    return outcome_exit_code(summary["outcome"])  # docs/cli-exit-codes.md
+    return outcome_exit_code(summary["outcome"])  # docs/reference/exit-codes.md
 
 
 def _csv(text: str | None) -> list[str] | None:
@@ -151,8 +151,11 @@ def _cmd_view(args) -> int:
 
 def _cmd_keys(args) -> int:
     from ..procedures import sections_by_kind
-    from ..scenario.keys import format_keys, keys
+    from ..scenario.keys import calibrated, format_calibrated, format_keys, keys
 
+    if args.calibrated:
+        print(format_calibrated(calibrated()), end="")
+        return 0
     print(format_keys(keys(args.section, args.kind, sections_by_kind())), end="")
     return 0
 
@@ -292,7 +295,7 @@ def _cmd_design(args) -> int:
     _preflight(scenario, str(args.scenario))  # the checks `rthmt run` makes: deck, rig, limits
     result = design_check(scenario)
     print(json.dumps(result, indent=2) if args.json else format_table(result), end="\n" if args.json else "")
-    return EXIT_DESIGN_FAILED if result["status"] == FAIL else 0  # docs/cli-exit-codes.md
+    return EXIT_DESIGN_FAILED if result["status"] == FAIL else 0  # docs/reference/exit-codes.md
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -325,6 +328,8 @@ def build_parser() -> argparse.ArgumentParser:
     keys.add_argument("section", nargs="?", default=None,
                       help="one section (rig, drive, link, rthmt, ...; top: the top-level keys)")
     keys.add_argument("--kind", default=None, help="the sections a kind of run reads")
+    keys.add_argument("--calibrated", action="store_true",
+                      help="the calibrated keys, each with the target it was calibrated on")
     keys.set_defaults(func=_cmd_keys)
 
     twin = sub.add_parser("twin", help="run the twin (rig + PLC) in real time, serving its "
@@ -416,7 +421,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     design = sub.add_parser("design", help="the design check before the first run: strokes, "
                             "forces, stiffness, friction, stability margins against the rig's "
-                            "limits (docs/design-check.md)")
+                            "limits (docs/explanation/design-check.md)")
     design.add_argument("scenario", type=example_file())
     design.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     design.add_argument("--json", action="store_true", help="the lines as JSON")
@@ -462,9 +467,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     from . import fem as fem_cli  # noqa: PLC0415 (sub-commands register themselves)
     from . import plc as plc_cli  # noqa: PLC0415
+    from . import study as study_cli  # noqa: PLC0415
 
     fem_cli.register(sub)
     plc_cli.register(sub)
+    study_cli.register(sub)
     return parser
 
 
