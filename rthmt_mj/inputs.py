@@ -18,7 +18,7 @@ parsed: an int or float; a deck reader converts its text with ``float(text)`` in
 
 Both return the value or raise InputError("bad.txt: line 12: key 'Diam': must be > 0, got -1").
 A NaN is never accepted; an infinity only with ``allow_inf=True``. InputError is a ConfigError,
-so the CLI prints it as one line with exit code 2 (docs/cli-exit-codes.md).
+so the CLI prints it as one line with exit code 2 (docs/reference/exit-codes.md).
 """
 from __future__ import annotations
 

@@ -48,12 +48,12 @@ def run(name: str, concept: str):
 
 def smooth(x: np.ndarray, n: int = 50) -> np.ndarray:
     """A 50 ms moving average: the force's content below ~10 Hz, without the load link's
-    46 Hz ringing of the force concept on the hull (docs/actuation.md)."""
+    46 Hz ringing of the force concept on the hull (docs/explanation/actuation.md)."""
     return np.convolve(x, np.ones(n) / n, mode="valid")
 
 
 # The force concept on the hull with its own gains (rigs/hull/rig.toml [defaults.actuation],
-# Ki 6.9 1/s for a 6 dB margin at the load link's resonance, docs/actuation.md) applies the
+# Ki 6.9 1/s for a 6 dB margin at the load link's resonance, docs/explanation/actuation.md) applies the
 # held offset's mean 32 % short in this short run: the forcer's 5 N rail friction, flipping
 # with the hull's surge in the waves, is rejected by a slower integral (Ki 10: 19 %, Ki 20: 7 %
 # but the link rings). Kept failing as a known limitation, not tolerated (issue 18).
@@ -74,7 +74,7 @@ def test_concept_runs_the_rthmt_scenario_and_applies_the_fem_force(name, concept
         # in water the FEM's force is mostly the hull's held offset: its mean is applied
         # (the force concept's loop rings at its load link's resonance on the hull and the
         # optical tracker's 25 Hz frames step the FEM's force, so the dynamics are in the
-        # comparison, docs/actuation.md, not asserted here)
+        # comparison, docs/explanation/actuation.md, not asserted here)
         assert abs(cmd.mean()) > 1.0
         shortfall = abs(got.mean() - cmd.mean()) / abs(cmd.mean())
         if (name, concept) == HULL_FORCE_SHORT:
@@ -83,7 +83,7 @@ def test_concept_runs_the_rthmt_scenario_and_applies_the_fem_force(name, concept
             assert 0.25 <= shortfall < 0.5, shortfall
             pytest.xfail(f"force concept on the hull: the held offset's mean {shortfall:.0%} "
                          "short of the FEM's (bound 25 %): the forcer's friction against "
-                         "Ki 6.9, docs/actuation.md")
+                         "Ki 6.9, docs/explanation/actuation.md")
         assert shortfall < 0.25, (cmd.mean(), got.mean())
         return
     assert np.ptp(cmd) > 2.0  # the FEM pulls: a force to follow

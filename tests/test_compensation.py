@@ -1,5 +1,5 @@
 """Issue 17: the PLC's delay compensators, friction estimator and stability guard (ST
-function blocks in rthmt_mj/rigs/dry/plc, docs/compensation.md), each tested against what it must
+function blocks in rthmt_mj/rigs/dry/plc, docs/explanation/compensation.md), each tested against what it must
 do and against the same loop without it."""
 import dataclasses
 import math

@@ -20,7 +20,7 @@ from tests.fem_helpers import ROOT
 
 REFERENCE = ROOT / "tests" / "reference" / "design_twin_regular.json"
 # The environmental drive of rthmt_regular: it follows the C.7 sine, outside the loop whose
-# held force's 3-5 ms steps drive the mooring drive (docs/design-check.md), so the quick model's
+# held force's 3-5 ms steps drive the mooring drive (docs/explanation/design-check.md), so the quick model's
 # force (the spring's tension with its pre-elongation, the wagon's inertia, its friction
 # against its motion) should hold there: its RMS is the preload's 20.3 N and the tension's
 # k (x_e - x_c), x_e exact, x_c within the floater stroke's +11 % (a peak; 3 % of the RMS).

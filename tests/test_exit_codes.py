@@ -1,4 +1,4 @@
-"""Exit codes say the outcome (issue 19 item 1, docs/cli-exit-codes.md): completed 0, bad
+"""Exit codes say the outcome (issue 19 item 1, docs/reference/exit-codes.md): completed 0, bad
 input 2, tripped 6, failed 7, interrupted 130; a campaign records every run's outcome and goes
 on; SIGINT stops `rthmt run` and `rthmt sweep` cleanly, keeping what is finished."""
 from __future__ import annotations

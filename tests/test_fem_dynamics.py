@@ -76,7 +76,7 @@ def test_cli_statics_and_restoring_json():
     assert code == 0, err
     data = json.loads(out)
     assert len(data["fairlead_tension_N"]) == 2 == len(data["anchor_tension_N"])
-    # about 2270 kN pretension (docs/rig-facts.md)
+    # about 2270 kN pretension (docs/reference/rig-facts.md)
     assert data["fairlead_tension_N"][0] == pytest.approx(2.27e6, rel=0.01)
     code, out, err = _cli("restoring", str(TWO_LINE), "--axis", "x", "--offsets=-40:40:10",
                           "--json")

@@ -1,5 +1,5 @@
 """The force concept on the hull in water (issue 18): with the hull package's force-loop gains
-(rigs/hull/rig.toml [defaults.actuation], a design choice, docs/actuation.md) the load link
+(rigs/hull/rig.toml [defaults.actuation], a design choice, docs/explanation/actuation.md) the load link
 stays quiet under the disturbance rejection test's large motion; with the dry rig's
 calibrated Ki 20 1/s it rings at the link's 46 Hz resonance (the regression). One period of
 the 0.15 m, 2 s motion after its ramp: about 6 s simulated each."""

@@ -1,7 +1,7 @@
 """The FEM's sub-steps inside a link step (rthmt_mj/link/coupling.py, link.substep_prediction)
 must not put a force of their own into the loop: the mooring drive chattered at 125 Hz
 (+-900 N, its I2t at 1.0 after 40 s of rthmt_regular) while the link's "linear" predictor
-made the coupled points' path jump at every link step (docs/design-check.md)."""
+made the coupled points' path jump at every link step (docs/explanation/design-check.md)."""
 import math
 from types import SimpleNamespace
 

@@ -145,7 +145,7 @@ def test_rthmt_decay_damping_in_water_and_on_the_dry_rig():
     dry = hybrid_file(SCENARIOS / "rthmt_regular.toml", decay + ["duration_s=16",
                                                                   "rthmt.rampstep_cycles=200"])[2]
     # the hull's surge through the encoder, as this test was made: optical tracking's own
-    # effect on the decay is measured in docs/optical-tracking.md (tests/test_optical.py)
+    # effect on the decay is measured in docs/explanation/optical-tracking.md (tests/test_optical.py)
     water = hybrid_file(SCENARIOS / "rthmt_in_water.toml",
                         decay + ["water.waves=\"none\"", "duration_s=100",
                                  "tracking.sensor=\"encoder\""])[2]
@@ -157,7 +157,7 @@ def test_rthmt_decay_damping_in_water_and_on_the_dry_rig():
 
 
 def test_rthmt_in_water_runs_in_waves_and_follows_the_reference():
-    # the encoder, as this test was made (tracking: docs/optical-tracking.md)
+    # the encoder, as this test was made (tracking: docs/explanation/optical-tracking.md)
     result, data, m = hybrid_file(SCENARIOS / "rthmt_in_water.toml", ["tracking.sensor=\"encoder\""])
     assert m["outcome"] == "completed", m["trip_cause"]
     assert np.abs(data["water_surge_n"]).max() > 50.0  # the sea pushes the hull

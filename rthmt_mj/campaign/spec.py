@@ -98,7 +98,7 @@ def _random_spec(key: str, spec, src: str) -> None:
 
 
 def load_campaign(path: str | Path) -> Campaign:
-    """Read and check a campaign file (docs/campaigns.md); every error names the file and
+    """Read and check a campaign file (docs/reference/campaign-files.md); every error names the file and
     key, and nothing runs before the whole file is checked."""
     path = Path(path)
     table = load_toml(path, "campaign file")

@@ -186,7 +186,7 @@ def _margin(r) -> str:
 
 
 def table(rows) -> str:
-    """The markdown table of docs/optical-tracking.md from the study's rows."""
+    """The markdown table of docs/explanation/optical-tracking.md from the study's rows."""
     lines = ["| case | surge sensor | outcome | J1 (ms) | J2 (%) | J4 (%) | damping ratio "
              "(reference) | loop delay (ms) | critical extra delay, twin (ms) | "
              "critical mass, linear model (kg) |", "|---|---|---|---|---|---|---|---|---|---|"]

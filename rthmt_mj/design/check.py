@@ -1,5 +1,5 @@
 """`rthmt design SCENARIO`: what a lab must know before it builds anything. Each line: the
-quantity, the number, the limit, pass / warn / fail (docs/design-check.md).
+quantity, the number, the limit, pass / warn / fail (docs/explanation/design-check.md).
 
 RTHMT kinds (rthmt, rthmt_2dof, stability_map, pullout): the springs against the mooring's
 stiffness (thesis 8.3), the strokes of the floater, of both drives and of both springs in the
@@ -361,10 +361,10 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
         if d.role == "mooring":
             # the twin's mooring drive also answers every step of the held FEM force (a new
             # value each 3-5 ms, thesis 8.2.3), which no smooth model here has
-            # (docs/design-check.md)
+            # (docs/explanation/design-check.md)
             rows[1] = dataclasses.replace(rows[1], note=rows[1].note + "; not in it: the "
                                           "drive's answer to the held force's 3-5 ms steps "
-                                          "(docs/design-check.md)")
+                                          "(docs/explanation/design-check.md)")
         drive_rows += rows
     return lines + drive_rows
 

@@ -27,7 +27,7 @@ link's damping. The model's parameters are the scenario's keys (``plant_of``).
 
 A closed loop is stable when every eigenvalue of its one-cycle map lies inside the unit
 circle; the least-damped eigenvalue's angle is the ringing frequency. ``critical_ki`` bisects
-Ki for the boundary; ``tuned_gains`` is the design rule of docs/actuation.md.
+Ki for the boundary; ``tuned_gains`` is the design rule of docs/explanation/actuation.md.
 """
 from __future__ import annotations
 
@@ -199,7 +199,7 @@ def gain_margin_db(p: ForceLoopPlant, kp: float, ki_per_s: float) -> float:
 
 def tuned_gains(p: ForceLoopPlant, gain_margin: float = 6.0, kp: float = 0.0,
                 ki_limit_per_s: float | None = None) -> float:
-    """The design rule (docs/actuation.md): the Ki (1/s, with ``kp``) that leaves the loop a
+    """The design rule (docs/explanation/actuation.md): the Ki (1/s, with ``kp``) that leaves the loop a
     gain margin of ``gain_margin`` dB at its link resonance, i.e. the critical Ki divided by
     10^(margin/20) (the loop's gain is proportional to Ki where Kp is 0); at most
     ``ki_limit_per_s`` (the dry rig's calibrated gain: more Ki than the load tracking test

@@ -9,7 +9,7 @@ staircase smoothed into a ripple at the frame rate and its harmonics. The lines 
 ripple with their high-frequency stiffness (their mass and drag: on the 2-line deck at
 lambda 60, |K| at 25 Hz on the rig is two orders above the static K), so the FEM's force
 carries a frame-rate component the floater's own motion does not explain
-(docs/design-check.md: rthmt_in_water's peak is 6.54 N tracked, 3.95 N from the encoder).
+(docs/explanation/design-check.md: rthmt_in_water's peak is 6.54 N tracked, 3.95 N from the encoder).
 
 Modelled: capture every 1 / frame_rate_hz, the frame's mean latency (half the exposure,
 processing, network, half the jitter; arrival rounded up to a PLC cycle), its position noise

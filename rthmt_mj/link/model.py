@@ -38,7 +38,7 @@ class LinkConfig:
     # the top chain element's EA / L (8.6e7 N/m) turns into a force alternating from sub-step
     # to sub-step (+-0.3 N model scale in rthmt_regular) and the mooring drive into +-900 N at
     # 125 Hz, where the full-scale RIFLEX output had no noise issues [5.2.11] and the restoring
-    # force used in RTHMT was smooth [6.2.6] (docs/compensation.md)
+    # force used in RTHMT was smooth [6.2.6] (docs/explanation/compensation.md)
     substep_prediction: str = field("smooth", check=one_of("smooth", "linear", "hold"),
                                     doc="smooth | linear | hold: the FEM's surge inside a "
                                         "link step")

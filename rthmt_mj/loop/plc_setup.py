@@ -114,7 +114,7 @@ def scenario_value(s, key: str):
     if key.startswith("derived."):
         heading = math.radians(r.wave_heading_deg)
         derived = {
-            # the compensators of docs/compensation.md (rigs/dry, rigs/hull [[start_up]]):
+            # the compensators of docs/explanation/compensation.md (rigs/dry, rigs/hull [[start_up]]):
             # a fixed horizon if rthmt.delay_compensation_s is set, else the PLC measures it
             "delay_compensation_s": lambda: r.delay_compensation_s or 0.004,
             "delay_compensation_measured": lambda: not r.delay_compensation_s,

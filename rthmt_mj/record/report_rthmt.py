@@ -24,7 +24,7 @@ SUMMARY_KEYS = ("J1_ms", "J2_pct", "J3_pct", "J4_pct", "J5_pct", "link_delay_ms"
                 "drives_off_time_s", "end_stop_time_s", "fem_error")
 CRITERIA_NOTE = ("J1 lag of the rings' force behind the desired (a fresh FEM along the "
                  "carriage's motion); J2/J3 std/peak force error, J4/J5 std/peak surge error "
-                 "against the reference, in % (docs/criteria.md)")
+                 "against the reference, in % (docs/reference/criteria.md)")
 
 
 def trip_explanation(summary: dict, table) -> list[str]:

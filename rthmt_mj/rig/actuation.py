@@ -38,7 +38,7 @@ class ActuationConfig:
     # the least phase at 2 Hz of (0, 5), (0, 10), (0, 20), (0.1, 10)]
     force_kp: float = field(0.0, check=non_negative, doc="[calibrated] force loop, N/N")
     # These are the dry rig's. On another floater the link's resonance may need less Ki: the
-    # hull package's are a design choice by the rule of docs/actuation.md (rigs/hull/rig.toml
+    # hull package's are a design choice by the rule of docs/explanation/actuation.md (rigs/hull/rig.toml
     # [defaults.actuation], studies/force_loop_tuning.py, rthmt_mj/design/force_loop.py).
     force_ki_per_s: float = field(20.0, check=non_negative, doc="[calibrated] force loop, 1/s")
     force_loop: bool = field(True, doc="false: set point straight to the actuator (open loop), "

@@ -1,6 +1,6 @@
 """Parameters of the dry rig and its drives, model scale, SI units.
 
-Each default cites the thesis (Moen 2014, section in brackets; docs/rig-facts.md) or is an
+Each default cites the thesis (Moen 2014, section in brackets; docs/reference/rig-facts.md) or is an
 assumption explained beside it; every one is a scenario key (``rig.*``, ``drive.*``).
 """
 from __future__ import annotations

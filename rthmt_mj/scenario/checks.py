@@ -11,7 +11,7 @@ from ..rig.springs import springs_of
 from .schema import QUALIFICATION_KINDS, Scenario
 
 # Bounds on values that no field check covers: each keeps a run finite in time and memory or
-# its physics meaningful; the reason stands beside each (docs/cli-exit-codes.md lists them).
+# its physics meaningful; the reason stands beside each (docs/reference/exit-codes.md lists them).
 MAX_DURATION_S = 86_400.0  # a day of model time: days of computing at the twin's speed
 MAX_CYCLE_S = 0.1  # a PLC task cycle; TwinCAT's are 1-10 ms
 MIN_PHYSICS_STEP_S = 1e-6  # below it a run of seconds is billions of MuJoCo steps

@@ -1,6 +1,6 @@
 """The design check's limits (``design.*`` scenario keys): where a line turns from pass to
 warn to fail. The thesis gives none of them; each is a choice, stated beside it, that a lab
-sets to its own margins (docs/design-check.md)."""
+sets to its own margins (docs/explanation/design-check.md)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -32,7 +32,7 @@ class DesignConfig:
     stiffness_ratio_fail: float = field(5.0, check=_above_one, doc="[choice] springs/mooring")
     # An expected peak above this fraction of its limit (a stroke, a force, the I2t state)
     # warns, above the limit fails [choice: 80 %, the linear estimate's own scatter, see
-    # docs/design-check.md for its error against the twin].
+    # docs/explanation/design-check.md for its error against the twin].
     limit_warn_fraction: float = field(0.8, check=_fraction, doc="[choice]")
     # Carriage friction over the mooring force's amplitude: the PLC does not see it, so it is
     # an error in the force on the floater [choice: 10 % warns, 50 % fails; thesis 8.1 found

@@ -97,7 +97,7 @@ class RTHMTConfig:
                              ".TcPOU/.TcGVL/.TcDUT or .st files ('': the rig's .st files)")
     friction_compensation: bool = field(False, doc="PLC feed-forward of Coulomb friction")
     friction_compensation_n: float = field(3.40, check=non_negative, doc="[table 8.1] kinetic")
-    # delay compensation (issue 17, docs/compensation.md), each an ST function block:
+    # delay compensation (issue 17, docs/explanation/compensation.md), each an ST function block:
     # (a) polynomial extrapolation of the surge sent to the FEM (MAIN.fbSurgePredictor)
     delay_compensation: bool = field(False, doc="(a) PLC extrapolation of the surge to the FEM")
     delay_compensation_order: int = field(2, doc="(a) polynomial order, 1 to 3")
@@ -109,13 +109,13 @@ class RTHMTConfig:
     drive_feedforward: bool = field(False, doc="(b) PLC phase lead for the mooring drive")
     drive_lag_s: float = field(0.0133, check=non_negative,
                                doc="(b) the drive's tau [identified: drive_sine with the RTHMT "
-                                   "tuning, 13.28 ms lag at 0.5 Hz; docs/compensation.md]")
+                                   "tuning, 13.28 ms lag at 0.5 Hz; docs/explanation/compensation.md]")
     # (c) adaptive: the drive's gain and delay identified online (Chae et al. 2013)
     adaptive_compensation: bool = field(False, doc="(c) PLC adaptive time-series compensator")
     # friction: an online estimate replaces friction_compensation_n (then its start value)
     friction_estimator: bool = field(False, doc="estimate the carriage friction online")
     # the online stability guard (MAIN.fbGuard, TripCause 10) [choice: thresholds calibrated
-    # on instability.toml and rthmt_regular.toml seed 0, docs/compensation.md]
+    # on instability.toml and rthmt_regular.toml seed 0, docs/explanation/compensation.md]
     stability_guard: bool = field(False, doc="energy-based stability guard, trip cause 10")
     guard_window_s: float = field(1.0, check=positive, doc="the guard's leak time constant")
     guard_warn_j: float = field(0.015, check=non_negative, doc="warning threshold (J)")

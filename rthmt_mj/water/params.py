@@ -15,7 +15,7 @@ from ..config import field, non_negative, one_of, positive
 @dataclass(frozen=True)
 class WaterConfig:
     density_kg_per_m3: float = field(1000.0, check=positive, doc="basin: fresh water")
-    # 300 m [assumption, docs/rig-facts.md] / lambda 60
+    # 300 m [assumption, docs/reference/rig-facts.md] / lambda 60
     depth_m: float = field(5.0, check=positive, doc="[assumption] 300 m full scale at lambda 60")
     # Morison coefficients, per member, on the member's submerged volume (added mass) and its
     # projected area (drag). Circular column: Ca = 1.0 (potential flow), Cd = 1.0 [DNV-RP-C205

@@ -1,6 +1,6 @@
 // Added (issue 17, compensator b): model-based feed-forward of the mooring drive. The drive
 // follows its set point r as G(s) = 1 / (1 + tau s) (identified from a drive_sine run: its
-// lag; docs/compensation.md). SurgeForce's set point is r = x_d + (F_target - F) / S, which
+// lag; docs/explanation/compensation.md). SurgeForce's set point is r = x_d + (F_target - F) / S, which
 // with F's dependence on the drive (k1) is r = (1 - k1/S) x_d + (k1/S) x_d*, x_d* the drive
 // position at which the springs give F_target (fDesired_m). With the drive's inverse
 // 1/G = 1 + tau s, the set point r + tau dx_d*/dt makes x_d = x_d* in the model: fLead_m =
