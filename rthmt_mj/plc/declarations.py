@@ -7,7 +7,8 @@ from pathlib import Path
 import blark.transform as T
 
 from . import checks, oop
-from .errors import PLCCompileError
+from .errors import PLCCompileError, PLCWarning
+from .keywords import keyword_error, keyword_warning
 from .frontend import Unit, parse_file
 from .model import POU, ArrayT, FBT, PtrT, RefT, Var, _int_literal, _lower
 from .types import ELEMENTARY, Elementary
@@ -33,6 +34,26 @@ class Compiler:
         self._last_fb: dict[str, str] = {}  # file -> its last FUNCTION_BLOCK (for METHODs)
         self._last_pou: dict[str, str] = {}  # file -> its last POU (for ACTIONs)
         self._tmp = 0
+        self.warnings: list[PLCWarning] = []  # TwinCAT's warnings, in source order
+
+    def warn(self, code: str, message: str, file: str | None, line: int | None,
+             column: int | None = None) -> None:
+        w = PLCWarning(code, message, file, line, column)
+        if w not in self.warnings:
+            self.warnings.append(w)
+
+    def check_name(self, name, what: str, unit: Unit, line: int | None) -> None:
+        """A declared identifier that TwinCAT refuses (a keyword) or warns about (C0543)."""
+        column = getattr(name, "column", None)
+        if getattr(name, "line", None) is not None and unit is not None:
+            line = unit.file_line(name.line)
+        why = keyword_error(str(name), what)
+        if why:
+            raise PLCCompileError(why, unit.file, line, column)
+        note = keyword_warning(str(name))
+        if note:
+            code, _, message = note.partition(": ")
+            self.warn(code, message, unit.file, line, column)
 
     # ------------------------------------------------------------------ collection
     def add_files(self, paths) -> None:
@@ -125,6 +146,7 @@ class Compiler:
         line = unit.file_line(item.meta.line)
         name = str(decl.name)
         key = name.lower()
+        self.check_name(decl.name, "a type name", unit, line)
         if key in self.types or key in self.pous:
             raise PLCCompileError(f"type '{name}' is defined twice", unit.file, line)
         if isinstance(decl, T.StructureTypeDeclaration):
@@ -135,6 +157,8 @@ class Compiler:
             for el in decl.declarations:
                 typ, value = self._init_type(el.init, unit, unit.file_line(el.meta.line))
                 for dv in el.variables:
+                    self.check_name(dv.variable.name, "a member name", unit,
+                                    unit.file_line(el.meta.line))
                     var = Var(_lower(dv.variable.name), str(dv.variable.name), typ, value, "var",
                               None, unit.file_line(el.meta.line))
                     if var.name in pou.vars:
@@ -174,6 +198,8 @@ class Compiler:
                                   "(STRUCT, ENUM, ALIAS and subranges are)", unit.file, line)
 
     def _add_gvl(self, name: str, item, unit: Unit) -> None:
+        self.check_name(item.name if item.name else name, "a global list's name", unit,
+                        unit.file_line(item.meta.line))
         names = self.gvls.setdefault(name.lower(), set())
         self.gvl_display[name.lower()] = name
         if checks.qualified_only(item):
@@ -213,6 +239,8 @@ class Compiler:
         fb = self.pous[owner] if owner else None
         if (name in fb.methods) if fb else (name in self.pous):
             raise PLCCompileError(f"POU '{item.name}' is defined twice", unit.file, line)
+        if kind != "method" or owner is None or "__" not in name:  # not a PROPERTY accessor
+            self.check_name(item.name, f"a {kind.replace('_', ' ')} name", unit, line)
         pou = POU(kind, name, str(item.name), unit.file, unit, item, owner=owner)
         if kind == "function_block" and item.extends:
             pou.extends = str(item.extends.interfaces[0]).lower()
@@ -264,6 +292,7 @@ class Compiler:
             else:
                 typ, value = self._init_type(init, unit, line)
             loc = str(getattr(decl.location, "value", decl.location))
+            self.check_name(decl.name.name, "a variable name", unit, line)
             return [Var(_lower(decl.name.name), str(decl.name.name), typ, value, section, loc,
                         line)]
         if isinstance(decl, (T.VariableOneInitDeclaration, T.GlobalVariableDeclaration)):
@@ -281,14 +310,19 @@ class Compiler:
                 else:
                     name, loc = dv.variable.name, getattr(dv, "location", None)
                 loc = None if loc is None else str(getattr(loc, "value", loc))
+                self.check_name(name, "a variable name", unit, line)
                 out.append(Var(_lower(name), str(name), typ, value, section, loc, line))
             return out
         if isinstance(decl, T.ArrayVariableInitDeclaration):
             typ, value = self._init_type(decl.init, unit, line)
+            for dv in decl.variables:
+                self.check_name(dv.variable.name, "a variable name", unit, line)
             return [Var(_lower(dv.variable.name), str(dv.variable.name), typ, value, section,
                         None, line) for dv in decl.variables]
         if isinstance(decl, (T.FunctionBlockNameDeclaration,)):
             typ = FBT(_lower(decl.spec), str(decl.spec))
+            for v in decl.variables:
+                self.check_name(v, "a variable name", unit, line)
             return [Var(_lower(v), str(v), typ, None, section, None, line) for v in decl.variables]
         raise PLCCompileError(f"declaration form {type(decl).__name__} is not supported",
                               unit.file, line)

@@ -79,3 +79,31 @@ class PlcFault(PLCRuntimeError):
     watchdog overrun, a stack overflow, or any other error inside a scan. ``PLC.fault`` holds
     one of these (or a PLCRuntimeError); ``PLC.stopped`` is then True and the outputs are safe.
     """
+
+
+class PLCWarning:
+    """What TwinCAT reports as a warning (its static analysis SAnnnn, or a compiler warning
+    Cnnnn) for ST that builds: ``file:line:column: warning CODE: message``. ``rthmt plc run
+    --strict`` and ``rig check --strict`` refuse a project with any."""
+
+    __slots__ = ("code", "message", "file", "line", "column")
+
+    def __init__(self, code: str, message: str, file: str | None = None,
+                 line: int | None = None, column: int | None = None):
+        self.code, self.message = code, message
+        self.file, self.line, self.column = file, line, column
+
+    def __str__(self) -> str:
+        where = ":".join(str(p) for p in (self.file, self.line, self.column) if p is not None)
+        return f"{where}: warning {self.code}: {self.message}" if where else \
+            f"warning {self.code}: {self.message}"
+
+    def __eq__(self, other):
+        return isinstance(other, PLCWarning) and str(self) == str(other)
+
+    def __hash__(self):
+        return hash(str(self))
+
+    def as_error(self) -> PLCCompileError:
+        return PLCCompileError(f"{self.code}: {self.message} (an error with --strict)",
+                               self.file, self.line, self.column)

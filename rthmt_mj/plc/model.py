@@ -82,7 +82,7 @@ class POU:
 class ProjectSymbols:
     """What the runtime needs of a compiled project (the compile cache stores this, so a
     cache hit imports neither blark nor the compiler's modules)."""
-    KEEP = ("pous", "globals", "gvls", "global_file", "global_gvl", "gvl_display",
+    KEEP = ("pous", "globals", "gvls", "global_file", "global_gvl", "gvl_display", "warnings",
             "qualified_only", "files", "_tmp")
 
     def __init__(self, **attrs):

@@ -42,6 +42,7 @@ def add_property(compiler, item, unit) -> None:
         raise PLCCompileError(f"PROPERTY {name} follows no FUNCTION_BLOCK", unit.file, line)
     if item.return_type is None:
         raise PLCCompileError(f"PROPERTY {name} has no type", unit.file, line)
+    compiler.check_name(name, "a property name", unit, line)
     if name.lower() in fb.vars:
         raise PLCCompileError(f"PROPERTY {name}: '{name}' is a variable of {fb.display} "
                               "already", unit.file, line)

@@ -1,8 +1,9 @@
 // Added (issue 17, compensator a): polynomial extrapolation of the surge sent to the FEM
 // (Horiuchi et al., 1999): a polynomial of order nOrder (1 to 3) through the newest nOrder + 1
 // samples of fIn_m, nSpacing cycles apart, evaluated fHorizon_s ahead, in Newton's backward
-// form x0 + r D1 + r (r + 1) / 2 D2 + r (r + 1) (r + 2) / 6 D3 (r = horizon / spacing, Dk the
-// k-th backward difference; no loop, so the scan's time is fixed). The
+// form x0 + r D1 + r (r + 1) / 2 D2 + r (r + 1) (r + 2) / 6 D3 (r = horizon / spacing, the
+// variable fSteps: R is an IL keyword TwinCAT refuses as a name; Dk the k-th backward
+// difference; no loop, so the scan's time is fixed). The
 // horizon is the loop delay MEASURED by the PLC (bMeasured): every cycle the age of the force
 // it holds, fPlcTime_s - fStamp_s + fStampLead_s, low-passed over fAgeFilter_s. fStamp_s is
 // the time stamp the numerical side writes with each force (MAIN.HlATime, model time);
@@ -39,7 +40,7 @@ VAR
     nFilled : INT;
     nOrd : INT;
     nSp : INT;
-    r : LREAL;
+    fSteps : LREAL;
     x0, x1, x2, x3 : LREAL;
     fAgeNow : LREAL;
     bAgeStarted : BOOL;
@@ -70,17 +71,17 @@ END_IF
 fHorizon_s := MAX(0.0, MIN(fHorizonMax_s, fHorizon_s));
 bReady := nFilled > nOrd * nSp;
 IF bEnable AND bReady THEN
-    r := fHorizon_s / (INT_TO_LREAL(nSp) * fCycle_s);
+    fSteps := fHorizon_s / (INT_TO_LREAL(nSp) * fCycle_s);
     x0 := hist[iNew];
     x1 := hist[(iNew - nSp + 128) MOD 128];
-    fOut_m := x0 + r * (x0 - x1);
+    fOut_m := x0 + fSteps * (x0 - x1);
     IF nOrd >= 2 THEN
         x2 := hist[(iNew - 2 * nSp + 256) MOD 128];
-        fOut_m := fOut_m + r * (r + 1.0) / 2.0 * (x0 - 2.0 * x1 + x2);
+        fOut_m := fOut_m + fSteps * (fSteps + 1.0) / 2.0 * (x0 - 2.0 * x1 + x2);
     END_IF
     IF nOrd >= 3 THEN
         x3 := hist[(iNew - 3 * nSp + 256) MOD 128];
-        fOut_m := fOut_m + r * (r + 1.0) * (r + 2.0) / 6.0 * (x0 - 3.0 * x1 + 3.0 * x2 - x3);
+        fOut_m := fOut_m + fSteps * (fSteps + 1.0) * (fSteps + 2.0) / 6.0 * (x0 - 3.0 * x1 + 3.0 * x2 - x3);
     END_IF
 ELSE
     fOut_m := fIn_m;
