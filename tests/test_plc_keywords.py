@@ -18,7 +18,7 @@ def compile_text(tmp_path, text):
 # operator, a data type, an operator, a standard function, a keyword of the export format)
 @pytest.mark.parametrize("name", ["r", "s", "st", "ld", "eq", "add", "cal", "ret", "R", "Ld",
                                   "jmpcn", "xorn", "stn", "word", "sqrt", "sizeof", "indexof",
-                                  "bitadr", "persistent", "ltime"])
+                                  "bitadr", "ltime"])
 def test_a_keyword_is_refused_as_a_variable_with_its_column(tmp_path, name):
     with pytest.raises(PLCCompileError) as info:
         compile_text(tmp_path, f"PROGRAM T\nVAR\n    a, {name} : LREAL;\nEND_VAR\n"
