@@ -11,6 +11,7 @@ passes.
 from __future__ import annotations
 
 import math
+import sys
 
 from .errors import RthmtError
 from .rig.package import load_package
@@ -128,6 +129,8 @@ class Checker:
         except (PLCCompileError, RthmtError) as exc:
             self.problem("plc.sources", f"the PLC does not compile: {' '.join(str(exc).split())}")
             return None, None
+        for w in plc.warnings:  # TwinCAT's static-analysis warnings: shown, not problems
+            print(f"rthmt: {w}", file=sys.stderr)
         try:
             iomap = package_iomap(p)
         except (PLCCompileError, RthmtError) as exc:

@@ -60,6 +60,14 @@ def _shown(value, name: str):
                      "array of them; watch its members or elements")
 
 
+def _print_warnings(warnings) -> None:
+    """TwinCAT's warnings on stderr, one a line (stdout stays the values, or the JSON)."""
+    import sys
+
+    for w in warnings:
+        print(f"rthmt: {w}", file=sys.stderr)
+
+
 def _run(args) -> int:
     from ..plc.runtime import PLC
 
@@ -74,11 +82,12 @@ def _run(args) -> int:
         plc = PLC.from_files(args.files, [args.program] if args.program else None,
                              cycle_s=args.cycle_ms / 1e3,
                              watchdog_s=None if args.watchdog_ms is None else args.watchdog_ms / 1e3,
-                             fp_exceptions=args.fp_exceptions == "on")
+                             fp_exceptions=args.fp_exceptions == "on", strict=args.strict)
     except RthmtError as exc:
         if args.program and str(exc).startswith("no PROGRAM named"):
             raise RthmtError(f"--program {args.program}: {exc}") from None
         raise
+    _print_warnings(plc.warnings)
     watched = []
     for name in args.watch:  # unknown names fail first
         try:
@@ -170,6 +179,9 @@ def register(sub) -> None:
                    help="TwinCAT's task option Floating Point Exceptions: on (TwinCAT's "
                         "default) stops the PLC at a divide-by-zero or invalid operation, off "
                         "gives IEEE NaN/inf")
+    p.add_argument("--strict", action="store_true",
+                   help="TwinCAT's warnings (static analysis SA0102, SA0052, SA0131, SA0132; "
+                        "C0543) are errors")
     p.add_argument("--set", action="append", default=[], metavar="VAR=VALUE")
     p.add_argument("--watch", action="append", default=[], metavar="VAR")
     p.add_argument("--trace", type=Path, default=None, metavar="FILE",

@@ -11,6 +11,9 @@ from .model import DINT, FBT, LREAL, REAL, BOOL, PtrT, RefT, _lower
 from .types import ANY_INT, ELEMENTARY, Elementary
 
 
+_UNSIGNED = {"SINT": "BYTE", "INT": "WORD", "DINT": "DWORD", "LINT": "LWORD"}
+
+
 class Calls:
     # -------------------------------------------------------------- calls
     def _args(self, node):
@@ -200,6 +203,14 @@ class Calls:
             if not (isinstance(t, Elementary) and t.is_integer):
                 raise self.error(f"{up} needs an integer or bit string", node)
             bits = t.bits if t != ANY_INT else 32
+            if t.signed and t != ANY_INT:
+                # Infosys documents SHL/SHR/ROL/ROR for bit strings only (BYTE..LWORD: "filled
+                # with zeros"); of a signed operand the target's result is not documented. The
+                # twin shifts the bit pattern as for the bit string of its width (SHR fills
+                # with zeros) and warns; --strict refuses it.
+                self.warn("SA0052", f"unusual shift operation: {up} of the signed {t.name} "
+                          f"operand (TwinCAT documents {up} for BYTE, WORD, DWORD and LWORD; "
+                          f"convert it, e.g. {t.name}_TO_{_UNSIGNED[t.name]}, first)", node)
             if not (checks.is_number(ts[1]) and ts[1].is_integer):
                 raise self.error(f"{up} needs an integer shift count, not {ts[1]}", node)
             code = f"STD.{up.lower()}({c[0]}, {c[1]}, {bits})"

@@ -45,6 +45,25 @@ def conversion_error(src, dst) -> str | None:
     return None
 
 
+def conversion_warning(src, dst) -> tuple[str, str] | None:
+    """TwinCAT's static-analysis warning for an implicit conversion it accepts (None: none):
+    SA0131 narrowing (LREAL to REAL, REAL/LREAL to an integer, an integer to a narrower one),
+    SA0132 signed <-> unsigned (of integers and bit strings of any width). Untyped literals
+    are not conversions (their range is checked as an error)."""
+    if not (isinstance(src, Elementary) and isinstance(dst, Elementary)) or src == dst or \
+            src.name in ("ANY_INT", "ANY_REAL") or "bool" in (src.kind, dst.kind) or \
+            "string" in (src.kind, dst.kind) or "time" in (src.kind, dst.kind):
+        return None
+    if src.is_real and (dst.is_integer or dst.bits < src.bits):
+        return "SA0131", f"implicit narrowing conversion from {src} to {dst}"
+    if src.is_integer and dst.is_integer:
+        if dst.bits < src.bits:
+            return "SA0131", f"implicit narrowing conversion from {src} to {dst}"
+        if src.signed != dst.signed:
+            return "SA0132", f"implicit signed/unsigned conversion from {src} to {dst}"
+    return None
+
+
 def integer_range(t: Elementary) -> tuple[int, int]:
     if t.signed:
         return -(1 << (t.bits - 1)), (1 << (t.bits - 1)) - 1

@@ -288,6 +288,9 @@ class Expressions(Calls):
                 why = checks.literal_error(float(code), dst)
                 if why:
                     raise self.error(why, node)
+            note = checks.conversion_warning(src, dst)
+            if note:
+                self.warn(*note, node)
         if dst.kind == "bool":
             return code if src == BOOL else f"({code} != 0)"
         if dst.kind == "string":

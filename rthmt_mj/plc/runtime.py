@@ -167,11 +167,22 @@ def _image_copiers(inputs, outputs):
     return env["copy_in"], env["copy_out"]
 
 
+def check_strict(warnings) -> None:
+    """--strict: the first of TwinCAT's warnings as the error (all of them listed after it)."""
+    if warnings:
+        err = warnings[0].as_error()
+        if len(warnings) > 1:
+            err.args = (str(err) + "\n" + "\n".join(str(w) for w in warnings[1:]),)
+        raise err
+
+
 class PLC:
     def __init__(self, project: CompiledProject, task_programs: list[str] | None = None,
                  cycle_s: float = 0.001, iomap: IOMap | None = None,
                  watchdog_s: float | None = None):
         self.project = project
+        # TwinCAT's warnings for these sources (static analysis, C0543), in source order
+        self.warnings = list(getattr(project.compiler, "warnings", ()))
         comp = project.compiler
         programs = [n for n, p in comp.pous.items() if p.kind == "program"]
         if not programs:
@@ -218,14 +229,18 @@ class PLC:
     @classmethod
     def from_files(cls, paths, programs: list[str] | None = None, cycle_s: float = 0.001,
                    iomap: IOMap | None = None, watchdog_s: float | None = None,
-                   fp_exceptions: bool = True) -> "PLC":
+                   fp_exceptions: bool = True, strict: bool = False) -> "PLC":
         """``paths``: .st, .TcPOU, .TcGVL, .TcDUT files, a .plcproj or a folder of them;
         ``fp_exceptions``: TwinCAT's task option (on: a divide-by-zero or invalid operation
-        stops the PLC with file:line; off: IEEE NaN/inf), on by default as TwinCAT's."""
+        stops the PLC with file:line; off: IEEE NaN/inf), on by default as TwinCAT's;
+        ``strict``: TwinCAT's warnings (``PLC.warnings``: static analysis SA0102, SA0052,
+        SA0131/SA0132, C0543) are errors."""
         from .project import expand_sources
 
         sources = expand_sources(paths)
         project = compile_files(sources, fp_exceptions)
+        if strict:
+            check_strict(project.compiler.warnings)
         if not any(p.kind == "program" for p in project.compiler.pous.values()):
             names = ", ".join(Path(s).name for s in sources)
             raise PLCCompileError(f"no PROGRAM in the sources ({names})")

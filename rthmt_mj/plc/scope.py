@@ -43,6 +43,12 @@ class Scope(Expressions, Statements):
             line, column = self.line(node), getattr(getattr(node, "meta", None), "column", None)
         return PLCCompileError(message, self.file, line, column)
 
+    def warn(self, code: str, message: str, node=None) -> None:
+        """One of TwinCAT's warnings at the node (the compiler collects them; --strict makes
+        them errors)."""
+        err = self.error(message, node)
+        self.c.warn(code, message, err.file, err.line, err.column)
+
     def tmp(self) -> str:
         self.c._tmp += 1
         return f"_t{self.c._tmp}"
@@ -190,6 +196,10 @@ class Scope(Expressions, Statements):
                     f"{checks.SECTION_NAMES[var.section]} of PROGRAM {prog.display}, and only "
                     "its VAR_INPUT can be written from another POU (move shared state to a "
                     "global list or an input)", node)
+            if not write and not own and var.section not in ("input", "output"):
+                self.warn("SA0102", f"access from outside to the local variable '{shown}' "
+                          f"({checks.SECTION_NAMES[var.section]} of PROGRAM {prog.display}) in "
+                          f"{self._who()}: move it to a global list or a VAR_OUTPUT", node)
             self._check_constant(var, shown, node, write)
             return f"P_{typ}.v_{key}", var.type
         if code == "this":

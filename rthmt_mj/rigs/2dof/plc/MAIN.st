@@ -12,7 +12,7 @@ VAR
     WatchdogCycles : INT := 50;
     wdCount : INT;
     lastFEMTime : LREAL;
-    Surge, Sway, ForceX, ForceY : LREAL; // model scale
+    ForceX, ForceY : LREAL; // model scale
     bCalibrate : BOOL := FALSE;
     // start ramp of the mooring drives (thesis 6.3, C.5), restarted by runRTHMT
     rampstep : UDINT := 2000;
@@ -36,6 +36,12 @@ VAR
     fbSurgeEnc, fbSwayEnc : FB_Encoder;
     fbSurge, fbSway : FB_Axis;
     cw1, cw2, cw3, cw4 : FB_ControlWord;
+END_VAR
+VAR_OUTPUT
+    // what the concepts' programs (after MAIN in the task) read of MAIN, as outputs (a read of
+    // another program's VAR is TwinCAT's static-analysis warning SA0102)
+    Surge, Sway : LREAL; // m, model scale
+    SurgeMooringPull, SwayMooringPull : LREAL; // N, each axis' FB_Axis.MooringPull
 END_VAR
 
 PlcTime := PlcTime + 0.001;
@@ -89,6 +95,8 @@ GVL.diTarget1 := fbSurge.TargetMooring;
 GVL.diTarget2 := fbSurge.TargetEnv;
 GVL.diTarget3 := fbSway.TargetMooring;
 GVL.diTarget4 := fbSway.TargetEnv;
+SurgeMooringPull := fbSurge.MooringPull;
+SwayMooringPull := fbSway.MooringPull;
 
 IF bLinkFault AND GVL.startRTHMT AND NOT GVL.bTrip THEN
     GVL.bTrip := TRUE;

@@ -20,7 +20,7 @@ VAR
     fbPair : FB_CablePair;
 END_VAR
 
-fbPair(bEnable := DriveCommandsLeft.wStatusWord1.3 AND NOT GVL.bTrip,
+fbPair(bEnable := DriveCommandsLeft.bFollowing1 AND NOT GVL.bTrip,
        bForceLoop := bForceLoop, bVelocityFF := bVelocityFF,
        fNet := SurgeForce.Fx2Base - GVL.rampfactor * SurgeForce.ForceTarget,
        fCellLeft := REAL_TO_LREAL(fCellLeft), fCellRight := REAL_TO_LREAL(fCellRight),

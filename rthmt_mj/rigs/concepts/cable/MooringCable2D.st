@@ -29,13 +29,13 @@ END_VAR
 
 GVL.bMooringForceMode := TRUE;
 fbSurge(bEnable := GVL.wStatus1.3 AND NOT GVL.bTrip, bForceLoop := bForceLoop,
-        bVelocityFF := bVelocityFF, fNet := MAIN.fbSurge.MooringPull,
+        bVelocityFF := bVelocityFF, fNet := MAIN.SurgeMooringPull,
         fCellLeft := REAL_TO_LREAL(fCellLeft), fCellRight := REAL_TO_LREAL(fCellRight),
         fPos := MAIN.Surge, fPretension := fPretension, fMinTension := fMinTension,
         fCableStiffness := fCableStiffness, fAdmittance := fAdmittance,
         fDrumRadius := fDrumRadius, fRateMax := fRateMax);
 fbSway(bEnable := GVL.wStatus3.3 AND NOT GVL.bTrip, bForceLoop := bForceLoop,
-       bVelocityFF := bVelocityFF, fNet := MAIN.fbSway.MooringPull,
+       bVelocityFF := bVelocityFF, fNet := MAIN.SwayMooringPull,
        fCellLeft := REAL_TO_LREAL(fCellFront), fCellRight := REAL_TO_LREAL(fCellBack),
        fPos := MAIN.Sway, fPretension := fPretension, fMinTension := fMinTension,
        fCableStiffness := fCableStiffness, fAdmittance := fAdmittance,

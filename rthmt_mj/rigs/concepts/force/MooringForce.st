@@ -21,7 +21,7 @@ VAR
 END_VAR
 
 fTensionSet := SurgeForce.Fx2Base - GVL.rampfactor * SurgeForce.ForceTarget;
-fbDrive(bEnable := DriveCommandsLeft.wStatusWord1.3 AND NOT GVL.bTrip, bClosed := bForceLoop,
+fbDrive(bEnable := DriveCommandsLeft.bFollowing1 AND NOT GVL.bTrip, bClosed := bForceLoop,
         fTensionSet := fTensionSet, fLoadCell := REAL_TO_LREAL(fLoadCell), fKp := fKp,
         fKi := fKi, fForceMax := fForceMax, fForceBit := fForceBit);
 diForceCmd := fbDrive.diForceCmd;

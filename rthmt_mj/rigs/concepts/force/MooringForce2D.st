@@ -20,10 +20,10 @@ END_VAR
 
 GVL.bMooringForceMode := TRUE;
 fbSurge(bEnable := GVL.wStatus1.3 AND NOT GVL.bTrip, bClosed := bForceLoop,
-        fTensionSet := MAIN.fbSurge.MooringPull, fLoadCell := REAL_TO_LREAL(GVL.Ring1),
+        fTensionSet := MAIN.SurgeMooringPull, fLoadCell := REAL_TO_LREAL(GVL.Ring1),
         fKp := fKp, fKi := fKi, fForceMax := fForceMax, fForceBit := fForceBit);
 fbSway(bEnable := GVL.wStatus3.3 AND NOT GVL.bTrip, bClosed := bForceLoop,
-       fTensionSet := MAIN.fbSway.MooringPull, fLoadCell := REAL_TO_LREAL(GVL.Ring3),
+       fTensionSet := MAIN.SwayMooringPull, fLoadCell := REAL_TO_LREAL(GVL.Ring3),
        fKp := fKp, fKi := fKi, fForceMax := fForceMax, fForceBit := fForceBit);
 diForceSurge := fbSurge.diForceCmd;
 diForceSway := fbSway.diForceCmd;

@@ -34,9 +34,16 @@ VAR
     // listing: runRHTMT, startRHTMT and PosDrive1 were declared here, PosDrive1 also in the
     // GVL (C.8); they are global now (GVL), as is the control word wCtrlWord1
 END_VAR
+VAR_OUTPUT
+    // Added: status word bit 3 (the drive follows its target position) for the concepts'
+    // programs, which run after MAIN in the same cycle (a read of another program's VAR is
+    // TwinCAT's static-analysis warning SA0102)
+    bFollowing1 : BOOL;
+END_VAR
 
 //Drive1 commands left drive
 GVL.PosDrive1 := diPosActualValue1;
+bFollowing1 := wStatusWord1.3;
 
 wCtrlValue1 := 0;
 IF bDrive2RstHalt1 THEN
@@ -55,7 +62,9 @@ IF diTime > 1000000 THEN
     diTime := 0;
 END_IF
 
-diCorrVelocity1 := SHR(diVelActualValue1, 12);
+// listing: SHR(diVelActualValue1, 12); TwinCAT documents SHR for bit strings only (SA0052 on a
+// DINT): the bit pattern shifted as a DWORD, as the twin always did
+diCorrVelocity1 := DWORD_TO_DINT(SHR(DINT_TO_DWORD(diVelActualValue1), 12));
 // Modify velocity to 20 bits
 
 fVal := fAmp * SIN(6.28 * 0.001 * DINT_TO_REAL(diTime) / fPeriod);

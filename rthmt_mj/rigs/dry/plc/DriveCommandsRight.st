@@ -7,7 +7,8 @@ VAR
     wStatusWord2 AT %I* : UINT;
     diVelActualValue2 AT %I* : DINT;
     diGotoPosition2, diCorrVelocity2 : DINT;
-    diPosActualValue2 AT %I* : DINT;
+    // listing: diPosActualValue2 AT %I* : DINT; now GVL.diPosActualValue2 (SurgeForce, which
+    // runs before this program, reads the same cycle's position)
 
     wCtrlValue2 : UINT;
     w2Bit13 : UINT := 2#0010_0000_0000_0000;
@@ -25,7 +26,7 @@ END_VAR
 
 //Drive1 commands left drive
 // Added: the listing never read the right drive's position (SurgeForce needs it, thesis 6.2)
-GVL.PosDrive2 := diPosActualValue2;
+GVL.PosDrive2 := GVL.diPosActualValue2;
 
 wCtrlValue2 := 0;
 IF bDrive2RstHalt2 THEN
@@ -44,7 +45,8 @@ IF wStatusWord2.3 THEN //Bit 3 : Drive is following target pos
     diPosControlValue2 := diGotoPosition2;
 // Send Target position command
 END_IF
-diCorrVelocity2 := SHR(diVelActualValue2, 12);
+// listing: SHR(diVelActualValue2, 12); SHR of a DINT is TwinCAT's SA0052 (see the left drive)
+diCorrVelocity2 := DWORD_TO_DINT(SHR(DINT_TO_DWORD(diVelActualValue2), 12));
 // Modify velocity to 20 bits
 
 //Emergency check Turn off position controll

@@ -26,6 +26,10 @@ VAR_GLOBAL
     // both drives off in the same cycle; TwinCAT refuses writes to another program's locals.
     wCtrlWord1 AT %Q* : UINT;
     wCtrlWord2 AT %Q* : UINT;
+    // Added: the right drive's actual position (the listing's DriveCommandsRight local, C.4):
+    // global because SurgeForce reads it before DriveCommandsRight runs (a read of another
+    // program's local is TwinCAT's static-analysis warning SA0102)
+    diPosActualValue2 AT %I* : DINT;
     // Added: monitor of the drive correction, GL.scopeDx in appendix E
     scopeDx : LREAL;
     // Added: the floater's surge from optical tracking (ReadTracking, thesis ch. 10), used

@@ -2,13 +2,12 @@
 PROGRAM SurgeForce
 VAR
 //[m]
-Force, x1, x2, Fx1, Fx2, SumForce, temp, dx, SumKraft, dF, scopeDiff,
+Force, x1, x2, Fx1, Fx2, SumForce, temp, dx, dF, scopeDiff,
 motorpoScaled : LREAL;
 springstiff : LREAL := 95.8;
 // the twin writes springstiff1/2, springOffset1/2 and FrictionComp from the scenario at
 // start-up, as the operator sets them in TwinCAT (rthmt_mj/loop/plc_constants.py)
 springstiff1 : LREAL := 60.9; // listing: 60 (nominal); 60.9 N/m measured (thesis 6)
-springstiff2 : LREAL := 60.9; // listing: 60
 springOffset1 : LREAL := 0.312;
 springOffset2 : LREAL := 0.355;
 
@@ -21,15 +20,14 @@ bCalibrate : BOOL := FALSE;
 // Added: the environmental drive's rest position (m), taken when RTHMT starts, and the
 // right spring's force with that drive at rest: the mooring drive balances this, not the
 // wave force the environmental drive adds
-EnvDrivePos0 : LREAL;
-Fx2Base, SumMooring : LREAL;
+SumMooring : LREAL;
 startEdge : R_TRIG;
 // Added: friction compensation, a feed-forward of the carriage's measured Coulomb friction
 // (thesis 8.1 and 9 ask for a damping model); the springs pull along the motion by it
 bFrictionComp : BOOL := FALSE;
 FrictionComp : LREAL := 3.40; // N, kinetic friction at 15 kg (thesis table 8.1)
 vDeadband : LREAL := 0.005; // m/s: below this the carriage counts as still
-vSurge, surgePrev, FricFF, ForceTarget : LREAL;
+vSurge, surgePrev : LREAL;
 // Added (issue 17): an online estimate of the friction (FB_FrictionEstimator) used instead of
 // FrictionComp, which is then only its start value; CarriageMass_kg: the weighed carriage
 bFrictionEst : BOOL := FALSE;
@@ -46,13 +44,24 @@ fbDriveFF : FB_DriveFeedForward;
 fbAdaptive : FB_AdaptiveComp;
 DriveDesired_m, DriveLead_m : LREAL;
 // Added: the drives' actual positions in metres (20 000 bit per mm, C.6 line 16)
-PosDrive1_m, PosDrive2_m : LREAL;
+PosDrive1_m : LREAL;
+END_VAR
+VAR_OUTPUT
+// Added: what MAIN (the stability guard) and the concepts' programs read of this program, as
+// outputs (a read of another program's VAR is TwinCAT's static-analysis warning SA0102);
+// the listing declared SumKraft and springstiff2 in the VAR block above
+SumKraft : LREAL;
+springstiff2 : LREAL := 60.9; // listing: 60
+EnvDrivePos0 : LREAL;
+Fx2Base : LREAL;
+FricFF, ForceTarget : LREAL;
+PosDrive2_m : LREAL;
 END_VAR
 
 //Force and spring calculations
 // Added: DriveCommandsRight runs after this program in MAIN, so the right drive's position
 // is taken from its process image here, not from last cycle's PosDrive2
-GVL.PosDrive2 := DriveCommandsRight.diPosActualValue2;
+GVL.PosDrive2 := GVL.diPosActualValue2;
 // Added: a NaN force from the numerical side or a NaN surge trips the rig (cause 8) and the
 // set point holds where it was (a NaN would reach LREAL_TO_DINT and the drive)
 IF GVL.FromJava <> GVL.FromJava OR GVL.Surgepos <> GVL.Surgepos THEN

@@ -6,8 +6,12 @@ VAR
     fAmp : LREAL := 500000; // counts: 5 cm
     fPeriod : LREAL := 2; // s, the 2 s sine of thesis 8.0.1
     diTime : DINT;
-    fSinePos : LREAL;
     runEdge : R_TRIG;
+END_VAR
+VAR_OUTPUT
+    // Added: an output, as DriveCommandsLeft reads it (a read of another program's VAR is
+    // TwinCAT's static-analysis warning SA0102)
+    fSinePos : LREAL;
 END_VAR
 runEdge(CLK := bRun);
 IF runEdge.Q THEN
