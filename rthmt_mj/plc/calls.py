@@ -8,10 +8,17 @@ import blark.transform as T
 
 from . import checks
 from .model import DINT, FBT, LREAL, REAL, BOOL, PtrT, RefT, _lower
-from .types import ANY_INT, ELEMENTARY, Elementary
+from .types import (ANY_INT, ANY_REAL, ELEMENTARY, STRING_FUNCTION_LENGTH, Elementary,
+                    string_type)
 
 
 _UNSIGNED = {"SINT": "BYTE", "INT": "WORD", "DINT": "DWORD", "LINT": "LWORD"}
+
+
+# Tc2_Standard's string functions: (argument kinds: s a STRING, i an integer), result type
+STRING_FUNCTIONS = {"LEN": ("s", "INT"), "LEFT": ("si", "S"), "RIGHT": ("si", "S"),
+                    "MID": ("sii", "S"), "CONCAT": ("ss", "S"), "INSERT": ("ssi", "S"),
+                    "DELETE": ("sii", "S"), "REPLACE": ("ssii", "S"), "FIND": ("ss", "INT")}
 
 
 class Calls:
@@ -105,6 +112,22 @@ class Calls:
                 raise self.error(f"'{fn.display}' has no input '{next(iter(named))}'", node)
             return args
 
+    def _string_call(self, up: str, codes, node):
+        """LEN, LEFT, RIGHT, MID, CONCAT, INSERT, DELETE, REPLACE, FIND (plc/strings.py)."""
+        kinds, result = STRING_FUNCTIONS[up]
+        if len(codes) != len(kinds):
+            raise self.error(f"{up} takes {len(kinds)} arguments", node)
+        args = []
+        for k, ((code, t), kind) in enumerate(zip(codes, kinds)):
+            if kind == "s" and not (isinstance(t, Elementary) and t.kind == "string"):
+                raise self.error(f"{up} needs a STRING as argument {k + 1}, not {t}", node)
+            if kind == "i" and not (isinstance(t, Elementary) and t.is_integer
+                                    and t.kind != "time"):
+                raise self.error(f"{up} needs an integer as argument {k + 1}, not {t}", node)
+            args.append(code)
+        rtype = ELEMENTARY["INT"] if result == "INT" else string_type(STRING_FUNCTION_LENGTH)
+        return f"STD.s_{up.lower()}({', '.join(args)})", rtype
+
     def _ref_call(self, up: str, args, node):
         if up in ("ADR", "REF"):  # a safe pointer: to a whole variable or an array element
             if len(args) != 1 or not isinstance(args[0], (T.SimpleVariable,
@@ -148,9 +171,18 @@ class Calls:
             if src and src not in ELEMENTARY:
                 raise self.error(f"unknown conversion {up}", node)
             ttype = ELEMENTARY[target]
+            if isinstance(ts[0], Elementary) and ts[0].kind == "string" and \
+                    ttype.kind != "string":  # STRING_TO_<type>: the text as a literal
+                code = f"STD.string_to({c[0]}, {ttype.name!r})"
+                if ttype.kind == "bool":
+                    return code, BOOL
+                return self.coerce(code, ANY_REAL if ttype.is_real else ANY_INT, ttype,
+                                   explicit=True), ttype
             if ttype.kind == "bool":
                 return f"({c[0]} != 0)", BOOL
             return self.coerce(c[0], ts[0], ttype, explicit=True), ttype
+        if up in STRING_FUNCTIONS:
+            return self._string_call(up, codes, node)
         if up in ("TRUNC", "TRUNC_INT"):
             need(1)
             t = DINT if up == "TRUNC" else ELEMENTARY["INT"]

@@ -11,7 +11,7 @@ from .errors import PLCCompileError, PLCWarning
 from .keywords import keyword_error, keyword_warning
 from .frontend import Unit, parse_file
 from .model import POU, ArrayT, FBT, PtrT, RefT, Var, _int_literal, _lower
-from .types import ELEMENTARY, Elementary
+from .types import ELEMENTARY, Elementary, string_type
 
 # The twin keeps arrays as Python lists (~8 bytes an element and its initial value made at
 # start-up): 1 000 000 elements is ~10 MB and ~50 ms to create. A PLC of this rig uses 17.
@@ -333,7 +333,7 @@ class Compiler:
         if isinstance(init, T.ArrayTypeInitialization):
             return self._type_of_spec(init.spec, unit, line), init.value
         if isinstance(init, T.StringTypeInitialization):
-            return ELEMENTARY["STRING"], getattr(init, "value", None)
+            return self._string_spec(init.spec, unit, line), getattr(init, "value", None)
         raise PLCCompileError(f"initialization form {type(init).__name__} is not supported",
                               unit.file, line)
 
@@ -348,6 +348,8 @@ class Compiler:
             raise PLCCompileError("pointers to pointers and references to pointers are not "
                                   "supported", unit.file, line)
         if isinstance(spec, T.SimpleSpecification):
+            if isinstance(spec.type, T.StringTypeSpecification):
+                return self._string_spec(spec.type, unit, line)
             return self._type_name(spec.type, unit, line)
         if isinstance(spec, T.ArraySpecification):
             typ = self._type_name(spec.type.type_name, unit, line)
@@ -370,11 +372,27 @@ class Compiler:
                 typ = ArrayT(typ, lo, hi)
             return typ
         if isinstance(spec, T.StringTypeSpecification):
-            return ELEMENTARY["STRING"]
+            return self._string_spec(spec, unit, line)
         if isinstance(spec, (str, )) or hasattr(spec, "type"):
             return self._type_name(getattr(spec, "type", spec), unit, line)
         raise PLCCompileError(f"type specification {type(spec).__name__} is not supported",
                               unit.file, line)
+
+    def _string_spec(self, spec, unit, line):
+        """STRING, STRING(n) or STRING[n] (n an integer literal, at least 1)."""
+        if str(getattr(spec, "type_name", "STRING")).upper() != "STRING":
+            raise PLCCompileError(f"{spec.type_name} is not supported (STRING is)", unit.file,
+                                  line)
+        size = getattr(spec, "length", None)
+        if size is None:
+            return ELEMENTARY["STRING"]
+        node = size.length
+        node = getattr(node, "expr", None) or getattr(node, "expression", None) or node
+        n = self._const_int(node, unit, line)
+        if n < 1:
+            raise PLCCompileError(f"STRING({n}): a STRING holds at least 1 character",
+                                  unit.file, line)
+        return string_type(n)
 
     def _type_name(self, name, unit, line):
         text = str(getattr(name, "type_name", name))

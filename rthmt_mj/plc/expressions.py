@@ -10,7 +10,8 @@ import blark.transform as T
 from . import checks, oop
 from .calls import Calls
 from .model import BOOL, LREAL, REAL, TIME, ArrayT, FBT, PtrT, RefT, _int_literal
-from .types import ANY_INT, ANY_REAL, ELEMENTARY, Elementary, to_real32, wrap_signed, wrap_unsigned
+from .types import (ANY_INT, ANY_REAL, ELEMENTARY, Elementary, string_type, to_real32,
+                    wrap_signed, wrap_unsigned)
 
 # deepest nesting of an expression: Python's parser refuses more than 200 nested parentheses
 # and the generated code adds its own; TwinCAT has no such limit, so this is the twin's own
@@ -95,8 +96,8 @@ class Expressions(Calls):
                 ms = -ms
             return str(int(round(ms))), TIME
         if isinstance(node, T.String):
-            return repr(string_literal(str(node.value), lambda m: self.error(m, node))), \
-                ELEMENTARY["STRING"]
+            value = string_literal(str(node.value), lambda m: self.error(m, node))
+            return repr(value), string_type(len(value))
         if isinstance(node, T.ParenthesizedExpression):
             code, typ = self.expr(node.expr)
             return f"({code})", typ
@@ -294,7 +295,11 @@ class Expressions(Calls):
         if dst.kind == "bool":
             return code if src == BOOL else f"({code} != 0)"
         if dst.kind == "string":
-            return code if src.kind == "string" else f"str({code})"
+            if src.kind != "string":  # BOOL_TO_STRING, INT_TO_STRING, REAL_TO_STRING, ...
+                return f"STD.to_string({code}, {src.name!r})[:{dst.length}]"
+            if src.length and src.length <= dst.length:
+                return code
+            return f"({code})[:{dst.length}]"  # TwinCAT copies at most the declared size
         if dst.is_real:
             if src == dst or (src == ANY_REAL and dst == LREAL) or (src == REAL and dst == LREAL):
                 return code  # a REAL is a Python float already

@@ -265,6 +265,10 @@ def clone(value):
     return copy.deepcopy(value)
 
 
+# Tc2_Standard's string functions and the STRING conversions (strings.py)
+from .strings import (s_concat, s_delete, s_find, s_insert, s_left, s_len,  # noqa: E402,F401
+                      s_mid, s_replace, s_right, string_to, to_string)
+
 # the standard function blocks, as STD.FB_TON etc. for the generated code
 from .stdfbs import (FB_CTD, FB_CTU, FB_F_TRIG, FB_R_TRIG, FB_TOF, FB_TON, FB_TP,  # noqa: E402,F401
                      STANDARD_FBS)

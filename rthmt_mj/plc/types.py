@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .errors import PLCRuntimeError
 
@@ -14,8 +14,13 @@ class Elementary:
     kind: str  # 'bool', 'int', 'bits', 'real', 'time', 'string'
     bits: int = 0
     signed: bool = False
+    # a STRING's size in characters (Infosys "STRING": 80 unless declared STRING(n)); not
+    # part of the type's identity: STRING(20) and STRING(80) convert into each other
+    length: int = field(default=0, compare=False)
 
     def __str__(self) -> str:
+        if self.kind == "string" and self.length != STRING_DEFAULT_LENGTH:
+            return f"STRING({self.length})"
         return {"ANY_INT": "an integer literal", "ANY_REAL": "a REAL literal"}.get(self.name,
                                                                                 self.name)
 
@@ -39,8 +44,19 @@ ELEMENTARY = {t.name: t for t in [
     Elementary("REAL", "real", 32), Elementary("LREAL", "real", 64),
     # TIME counts milliseconds in a 32-bit unsigned value, as in TwinCAT
     Elementary("TIME", "time", 32),
-    Elementary("STRING", "string"),
+    Elementary("STRING", "string", length=80),
 ]}
+
+
+def string_type(length: int) -> Elementary:
+    """STRING(length): a variable holds at most ``length`` characters (an assignment of a
+    longer one keeps its first ``length``, as TwinCAT copies at most the declared size)."""
+    return Elementary("STRING", "string", length=length)
+# Infosys tc3_plc_intro "STRING" (2529410443): "If no size is specified, 80 bytes are
+# reserved"; "the string functions only process lengths between 1 and 255" (Tc2_Standard's
+# STRING(255) inputs and results; CONCAT's result "silently truncated", CODESYS Standard)
+STRING_DEFAULT_LENGTH = 80
+STRING_FUNCTION_LENGTH = 255
 # untyped literals adapt to where they go
 ANY_INT = Elementary("ANY_INT", "int", 64, True)
 ANY_REAL = Elementary("ANY_REAL", "real", 64)
@@ -82,7 +98,7 @@ def coerce(value, t: Elementary):
     if t.kind == "real":
         return to_real32(float(value)) if t.bits == 32 else float(value)
     if t.kind == "string":
-        return str(value)
+        return str(value)[:t.length or None]
     if isinstance(value, float):
         value = round_half_away(value)
     value = int(value)
