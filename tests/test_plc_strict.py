@@ -9,7 +9,7 @@ from rthmt_mj.plc.runtime import PLC
 
 DECLS = """PROGRAM T
 VAR
-    i : INT; d : DINT; u : UINT; b : BOOL; x : REAL; l : LREAL; s : STRING;
+    i : INT; d : DINT; u : UINT; b : BOOL; x : REAL; l : LREAL; str1 : STRING;
     arr : ARRAY[0..3] OF REAL; t1 : TIME;
 END_VAR
 VAR CONSTANT
@@ -36,12 +36,12 @@ def compile_error(tmp_path, body, extra="") -> PLCCompileError:
     ("i := TRUE;", "cannot convert BOOL to INT"),
     ("d := b;", "cannot convert BOOL to DINT"),
     ("b := x;", "cannot convert REAL to BOOL"),
-    ("s := i;", "cannot convert INT to STRING"),
-    ("i := s;", "cannot convert STRING to INT"),
+    ("str1 := i;", "cannot convert INT to STRING"),
+    ("i := str1;", "cannot convert STRING to INT"),
     ("t1 := x;", "cannot convert REAL to TIME"),
-    ("x := SIN(s);", "SIN needs a number as argument 1, not STRING"),
-    ("x := s + 1;", "'+' needs numbers"),
-    ("b := s = 1;", "cannot compare STRING with an integer literal"),
+    ("x := SIN(str1);", "SIN needs a number as argument 1, not STRING"),
+    ("x := str1 + 1;", "'+' needs numbers"),
+    ("b := str1 = 1;", "cannot compare STRING with an integer literal"),
     ("IF i THEN x := 1; END_IF", "the condition must be BOOL, not INT"),
     ("WHILE x DO x := 1; END_WHILE", "the condition must be BOOL, not REAL"),
     ("REPEAT x := 1; UNTIL d END_REPEAT", "the condition must be BOOL, not DINT"),
@@ -63,14 +63,14 @@ def test_twincat_compile_errors(tmp_path, body, needle):
 
 
 def test_the_caret_points_at_the_column(tmp_path):
-    err = compile_error(tmp_path, "x := SIN(s);")
+    err = compile_error(tmp_path, "x := SIN(str1);")
     assert (err.line, err.column) == (9, 6)
     lines = str(err).split("\n")
     assert lines[2].index("^") == lines[1].index("SIN")
 
 
 def test_no_internal_names_in_errors(tmp_path):
-    for body in ("b := i;", "x := arr[x];", "i := s;"):
+    for body in ("b := i;", "x := arr[x];", "i := str1;"):
         text = str(compile_error(tmp_path, body))
         for internal in ("Elementary", "v_", "self.", "PB_", "FBT", "ArrayT"):
             assert internal not in text, text
@@ -136,9 +136,9 @@ VAR_INPUT
     cmd : INT;
 END_VAR
 VAR
-    word AT %Q* : UINT;
+    wOut AT %Q* : UINT;
 END_VAR
-word := INT_TO_UINT(cmd);
+wOut := INT_TO_UINT(cmd);
 END_PROGRAM
 PROGRAM B
 {body}
@@ -148,15 +148,15 @@ END_PROGRAM
 
 def test_a_write_to_another_programs_local_is_refused(tmp_path):
     path = tmp_path / "p.st"
-    path.write_text(TWO_PROGRAMS.format(body="A.word := 0;"))
+    path.write_text(TWO_PROGRAMS.format(body="A.wOut := 0;"))
     with pytest.raises(PLCCompileError) as info:
         PLC.from_files([path], ["B"])
     first = str(info.value).split("\n")[0]
-    assert f"{path}:11:1: cannot write 'A.word' from PROGRAM B: it is a VAR of PROGRAM A" in first
+    assert f"{path}:11:1: cannot write 'A.wOut' from PROGRAM B: it is a VAR of PROGRAM A" in first
     path.write_text(TWO_PROGRAMS.format(body="A.cmd := 3; A();"))  # inputs may be written
     plc = PLC.from_files([path], ["B"])
     plc.scan()
-    assert plc.read("A.word") == 3
+    assert plc.read("A.wOut") == 3
 
 
 GVL_Q = """{attribute 'qualified_only'}
