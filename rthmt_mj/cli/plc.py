@@ -149,16 +149,31 @@ def _export(args) -> int:
     from ..plc.twincat_xml import export_project
 
     files = list(args.files)
+    programs, iomap = list(args.program) or None, None
     if args.rig is not None:  # a rig package's ST (and its concept's programs), by name or folder
         from pathlib import Path
 
+        from ..loop.plc_setup import package_iomap
         from ..rig.package import find_package, load_package
 
         pkg = load_package(find_package(args.rig, Path.cwd(), "--rig", key="--rig"))
+        if args.actuation is not None:  # a concept put on, as rig.actuation does
+            from ..rig.concept_package import with_actuation
+
+            pkg = with_actuation(pkg, args.actuation, key="--actuation")
         files += [pkg.plc_sources, *pkg.extra_sources]
+        programs = programs or list(pkg.plc_tasks)  # every program the package's task runs
+        iomap = package_iomap(pkg)
+    elif args.io_map is not None:
+        from ..plc.iomap import load_iomap
+
+        iomap = load_iomap(args.io_map)
     if not files:
         raise RthmtError("plc export: name the ST sources (files or folders) or --rig PACKAGE")
-    written = export_project(files, args.to, name=args.name)
+    if not (math.isfinite(args.cycle_ms) and args.cycle_ms > 0):
+        raise RthmtError(f"--cycle-ms must be a positive number, not {args.cycle_ms}")
+    written = export_project(files, args.to, name=args.name, programs=programs,
+                             cycle_s=args.cycle_ms / 1e3, iomap=iomap)
     for path in written:
         print(path)
     return 0
@@ -196,6 +211,15 @@ def register(sub) -> None:
     e.add_argument("--rig", default=None, metavar="PACKAGE",
                    help="export a rig package's PLC: a shipped name (dry, 2dof, force...) or "
                         "a package folder")
+    e.add_argument("--actuation", default=None, metavar="CONCEPT",
+                   help="with --rig: the actuation concept put on (force, cable), as the "
+                        "scenario key rig.actuation")
     e.add_argument("--to", type=Path, required=True, help="folder to write the project into")
     e.add_argument("--name", default="RigPLC", help="the PLC project's name")
+    e.add_argument("--program", action="append", default=[], metavar="PROGRAM",
+                   help="a PROGRAM the task calls, in order (repeat it; default: the rig "
+                        "package's [plc] tasks with --rig, else MAIN)")
+    e.add_argument("--cycle-ms", type=float, default=1.0, help="the task's cycle time")
+    e.add_argument("--io-map", type=Path, default=None, metavar="TOML",
+                   help="an I/O map to export as NAME_io_links.csv (--rig: the package's)")
     e.set_defaults(func=_export)

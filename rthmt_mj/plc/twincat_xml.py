@@ -6,13 +6,22 @@
     GVLs/NAME.TcGVL   <GVL Name=..><Declaration> CDATA (pragmas such as
                       {attribute 'qualified_only'} kept in front of VAR_GLOBAL)
     DUTs/NAME.TcDUT   <DUT Name=..><Declaration> CDATA (TYPE ... END_TYPE)
-    PlcTask.TcTTO     the task: cycle time and the PROGRAM it calls
+    PlcTask.TcTTO     the task: cycle time, the PROGRAMs it calls in order (a rig package's
+                      [plc] tasks), its implicit objects' Ids (TaskFBGuid, Fb_init, ...)
     NAME.plcproj      the MSBuild project listing them (<Compile Include=...>) with the
                       standard library placeholders (Tc2_Standard, Tc2_System, Tc3_Module)
+                      and the PropertyGroup's Ids (Implicit_Task_Info, ..., LibraryReferences)
+    NAME_io_links.csv with an I/O map: each %I*/%Q* variable as the task's process image
+                      names it (PlcTask Inputs^GVL.x) and the twin signal it carries, for the
+                      link step in XAE (docs/twincat-import.md)
+tests/reference/twincat_xae_structure.toml describes the elements and attributes of real XAE
+files (public projects, cited there); tests/test_plc_twincat_structure.py holds every export
+of the shipped rigs to it.
 The ST text is copied verbatim, split where TwinCAT splits it: the declaration part (header
 and VAR blocks, with the comments before them) and the implementation (the statements, without
 the END_PROGRAM / END_FUNCTION_BLOCK / END_FUNCTION line, which TwinCAT does not store).
-Ids are name-based UUIDs, so an export of the same sources is the same bytes.
+Ids are name-based UUIDs of the project's name, the sources' digest and the object, so an
+export of the same sources is the same bytes and two projects share no Id.
 
 Reading them back is the front end's job (blark reads .TcPOU/.TcGVL/.TcDUT; project.py reads
 a .plcproj); the round trip compiles to the same program (tests/test_plc_twincat.py).
@@ -34,8 +43,17 @@ _END = re.compile(r"END_(PROGRAM|FUNCTION_BLOCK|FUNCTION|METHOD|PROPERTY|ACTION)
                   re.IGNORECASE)
 
 
-def _guid(*parts: str) -> str:
-    return "{" + str(uuid.uuid5(_NS, "/".join(parts))) + "}"
+class _Ids:
+    """Object Ids unique per project: name-based UUIDs of the project's name and the digest of
+    its sources, so that two projects (another name or other sources) never share an Id, and
+    an export of the same sources under the same name is the same bytes."""
+
+    def __init__(self, project: str, digest: str):
+        self.seed = f"{project}/{digest}"
+
+    def __call__(self, *parts: str) -> str:
+        return "{" + str(uuid.uuid5(_NS, "/".join((self.seed, *parts)))) + "}"
+
 
 
 def _cdata(text: str) -> str:
@@ -118,10 +136,10 @@ def _parts_of(path: Path) -> list[Part]:
     return parts
 
 
-def _pou_xml(part: Part) -> str:
+def _pou_xml(part: Part, ids: _Ids) -> str:
     rows = ['<?xml version="1.0" encoding="utf-8"?>',
             f'<TcPlcObject Version="1.1.0.1" ProductVersion="{PRODUCT_VERSION}">',
-            f'  <POU Name={quoteattr(part.name)} Id="{_guid("pou", part.name)}" '
+            f'  <POU Name={quoteattr(part.name)} Id="{ids("pou", part.name)}" '
             'SpecialFunc="None">',
             f"    <Declaration>{_cdata(part.declaration)}</Declaration>",
             "    <Implementation>",
@@ -134,36 +152,37 @@ def _pou_xml(part: Part) -> str:
             continue
         if child.kind == "action":  # an implementation only
             rows += [f'    <Action Name={quoteattr(child.name)} '
-                     f'Id="{_guid("Action", part.name, child.name)}">',
+                     f'Id="{ids("Action", part.name, child.name)}">',
                      "      <Implementation>",
                      f"        <ST>{_cdata(child.implementation or '')}</ST>",
                      "      </Implementation>",
                      "    </Action>"]
             continue
         rows += [f'    <Method Name={quoteattr(child.name)} '
-                 f'Id="{_guid("Method", part.name, child.name)}">',
+                 f'Id="{ids("Method", part.name, child.name)}">',
                  f"      <Declaration>{_cdata(child.declaration)}</Declaration>",
                  "      <Implementation>",
                  f"        <ST>{_cdata(child.implementation or '')}</ST>",
                  "      </Implementation>",
                  "    </Method>"]
     for name, accessors in props.items():
-        rows += _property_xml(part.name, name, accessors)
+        rows += _property_xml(part.name, name, accessors, ids)
     rows += ["  </POU>", "</TcPlcObject>", ""]
     return "\n".join(rows)
 
 
-def _property_xml(fb: str, name: str, accessors: list[Part]) -> list[str]:
+def _property_xml(fb: str, name: str, accessors: list[Part], ids: _Ids) -> list[str]:
     """A PROPERTY as TwinCAT stores it: its header `PROPERTY Name : type` as the Declaration,
     then a <Get> and/or <Set> with their own variable blocks and implementation."""
-    first, _, _ = accessors[0].declaration.partition("\n")
-    header = re.sub(r"(?i)(PROPERTY\s+(?:\w+\s+)?\w+)\.(GET|SET)\b", r"\1", first.strip())
-    rows = [f'    <Property Name={quoteattr(name)} Id="{_guid("Property", fb, name)}">',
-            f"      <Declaration>{_cdata(header + chr(10))}</Declaration>"]
-    for acc in accessors:
+    header, _ = _property_header(accessors[0].declaration)
+    rows = [f'    <Property Name={quoteattr(name)} Id="{ids("Property", fb, name)}">',
+            f"      <Declaration>{_cdata(header)}</Declaration>"]
+    for k, acc in enumerate(accessors):
         tag = acc.name.split(".")[-1].capitalize()
-        rest = acc.declaration.partition("\n")[2]
-        rows += [f'      <{tag} Name="{tag}" Id="{_guid(tag, fb, name)}">',
+        lead, rest = _property_header(acc.declaration, lead_apart=True)[1:]
+        if k:  # a later accessor's own comments stay with it, before its VAR blocks
+            rest = lead + rest
+        rows += [f'      <{tag} Name="{tag}" Id="{ids(tag, fb, name)}">',
                  f"        <Declaration>{_cdata(rest)}</Declaration>",
                  "        <Implementation>",
                  f"          <ST>{_cdata(acc.implementation or '')}</ST>",
@@ -172,32 +191,61 @@ def _property_xml(fb: str, name: str, accessors: list[Part]) -> list[str]:
     return rows + ["    </Property>"]
 
 
-def _decl_xml(tag: str, part: Part) -> str:
+_PROPERTY_LINE = re.compile(r"(?im)^[ \t]*PROPERTY\s+(?:\w+\s+)?\w+\.(?:GET|SET)\b.*$")
+
+
+def _property_header(declaration: str, lead_apart: bool = False):
+    """(the Property's own Declaration, the accessor's): the comments and pragmas in front of
+    `PROPERTY Name.GET : T` and that line without `.GET` go to the Property (as XAE keeps
+    `{attribute 'monitoring' := 'call'}` there: XTS_Base Zone.TcPOU), the VAR blocks after it
+    to the Get/Set."""
+    m = _PROPERTY_LINE.search(declaration)
+    if m is None:
+        raise PLCCompileError("a PROPERTY accessor without its 'PROPERTY Name.GET : type' "
+                              "line")
+    line = re.sub(r"(?i)(PROPERTY\s+(?:\w+\s+)?\w+)\.(GET|SET)\b", r"\1", m.group(0))
+    lead = declaration[:m.start()]
+    rest = declaration[m.end():].lstrip("\n")
+    if lead_apart:
+        return line.strip() + "\n", lead, rest
+    return lead + line.strip() + "\n", rest
+
+
+def _decl_xml(tag: str, part: Part, ids: _Ids) -> str:
     return "\n".join([
         '<?xml version="1.0" encoding="utf-8"?>',
         f'<TcPlcObject Version="1.1.0.1" ProductVersion="{PRODUCT_VERSION}">',
-        f'  <{tag} Name={quoteattr(part.name)} Id="{_guid(tag, part.name)}">',
+        f'  <{tag} Name={quoteattr(part.name)} Id="{ids(tag, part.name)}">',
         f"    <Declaration>{_cdata(part.declaration)}</Declaration>",
         f"  </{tag}>", "</TcPlcObject>", ""])
 
 
-def _task_xml(programs: list[str], cycle_us: int) -> str:
+def _task_xml(programs: list[str], cycle_us: int, ids: _Ids) -> str:
     calls = "\n".join(f"    <PouCall>\n      <Name>{p}</Name>\n    </PouCall>" for p in programs)
     return "\n".join([
         '<?xml version="1.0" encoding="utf-8"?>',
         f'<TcPlcObject Version="1.1.0.1" ProductVersion="{PRODUCT_VERSION}">',
-        f'  <Task Name="PlcTask" Id="{_guid("task", "PlcTask")}">',
+        f'  <Task Name="PlcTask" Id="{ids("task", "PlcTask")}">',
         "    <!--CycleTime in micro seconds.-->",
         f"    <CycleTime>{cycle_us}</CycleTime>",
         "    <!--Priority 0..31-->",
         "    <Priority>20</Priority>",
-        calls, "  </Task>", "</TcPlcObject>", ""])
+        calls,
+        # the task's implicit objects, as every XAE task file carries them (TcUnit,
+        # XTS_Base PlcTask.TcTTO): their Ids, unique per project
+        *[f"    <{tag}>{ids('task', 'PlcTask', tag)}</{tag}>" for tag in TASK_IDS],
+        "  </Task>", "</TcPlcObject>", ""])
 
 
 _LIBRARIES = ("Tc2_Standard", "Tc2_System", "Tc3_Module")
+TASK_IDS = ("TaskFBGuid", "Fb_init", "Fb_exit", "CycleUpdate", "PostCycleUpdate")
+# the PropertyGroup's Ids after TypeSystem, in XAE's order (XTS_Base PLC1.plcproj, TcUnit
+# TcUnitVerifier.plcproj)
+PROJECT_IDS = ("Implicit_Task_Info", "Implicit_KindOfTask", "Implicit_Jitter_Distribution",
+               "LibraryReferences")
 
 
-def _plcproj_xml(name: str, items: list[str]) -> str:
+def _plcproj_xml(name: str, items: list[str], ids: _Ids) -> str:
     compile_items = "\n".join(
         f'    <Compile Include="{i}">\n      <SubType>Code</SubType>\n    </Compile>'
         for i in items)
@@ -213,15 +261,16 @@ def _plcproj_xml(name: str, items: list[str]) -> str:
         "  <PropertyGroup>",
         "    <FileVersion>1.0.0.0</FileVersion>",
         "    <SchemaVersion>2.0</SchemaVersion>",
-        f"    <ProjectGuid>{_guid('project', name)}</ProjectGuid>",
+        f"    <ProjectGuid>{ids('project', name)}</ProjectGuid>",
         "    <SubObjectsSortedByName>True</SubObjectsSortedByName>",
         "    <DownloadApplicationInfo>true</DownloadApplicationInfo>",
         "    <WriteProductVersion>true</WriteProductVersion>",
         "    <GenerateTpy>false</GenerateTpy>",
         f"    <Name>{name}</Name>",
         f"    <ProgramVersion>{PRODUCT_VERSION}</ProgramVersion>",
-        f"    <Application>{_guid('application', name)}</Application>",
-        f"    <TypeSystem>{_guid('typesystem', name)}</TypeSystem>",
+        f"    <Application>{ids('application', name)}</Application>",
+        f"    <TypeSystem>{ids('typesystem', name)}</TypeSystem>",
+        *[f"    <{tag}>{ids('project', name, tag)}</{tag}>" for tag in PROJECT_IDS],
         "  </PropertyGroup>",
         "  <ItemGroup>", compile_items, "  </ItemGroup>",
         "  <ItemGroup>",
@@ -231,14 +280,44 @@ def _plcproj_xml(name: str, items: list[str]) -> str:
         "</Project>", ""])
 
 
+def _digest(parts: list[Part]) -> str:
+    import hashlib
+
+    h = hashlib.sha256()
+    for p in parts:
+        for text in (p.kind, p.name, p.declaration, p.implementation or ""):
+            h.update(text.encode() + b"\0")
+        for c in p.children:
+            h.update((c.name + c.declaration + (c.implementation or "")).encode() + b"\0")
+    return h.hexdigest()
+
+
+def _io_links_csv(project: str, iomap, symbols) -> str:
+    """The I/O mapping as XAE names the PLC side of each link: the task's process image
+    ('PlcTask Inputs^GVL.x', as the .tsproj <Link VarA=...> and XAE's "Export Variable
+    Mapping" write it), its type, and the twin signal (what the terminal channel carries);
+    docs/twincat-import.md: linking them in XAE."""
+    rows = ["direction,plc_variable,type,twin_signal"]
+    for direction, table, group in (("input", iomap.inputs, "PlcTask Inputs"),
+                                    ("output", iomap.outputs, "PlcTask Outputs")):
+        for symbol, signal in table.items():
+            rows.append(f"{direction},{group}^{symbol},{symbols(symbol)},{signal}")
+    return "\n".join(rows) + "\n"
+
+
 def export_project(sources, folder, name: str = "RigPLC", programs: list[str] | None = None,
-                   cycle_s: float = 0.001) -> list[Path]:
+                   cycle_s: float = 0.001, iomap=None) -> list[Path]:
     """Write the sources as a TwinCAT 3 PLC project in ``folder``; returns the files written.
-    ``programs``: those the task calls (default: MAIN if there is one, else the first)."""
+    ``programs``: those the task calls, in order (default: MAIN if there is one, else the
+    first); ``iomap``: the I/O mapping (plc/iomap.py), written as NAME_io_links.csv beside
+    the project."""
     if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]{0,63}", name):
         raise PLCCompileError(f"'{name}' is not a TwinCAT project name (letters, digits, _)")
+    if not (cycle_s > 0 and round(cycle_s * 1e6) >= 1):
+        raise PLCCompileError(f"the task's cycle time must be at least 1 us, not {cycle_s} s")
     parts: list[Part] = []
-    for path in expand_sources(sources):
+    paths = expand_sources(sources)
+    for path in paths:
         if path.suffix.lower() != ".st":
             raise PLCCompileError("export reads .st sources (TwinCAT files are a project "
                                   "already)", str(path))
@@ -252,20 +331,34 @@ def export_project(sources, folder, name: str = "RigPLC", programs: list[str] | 
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise PLCCompileError("not a folder", str(folder))
+    ids = _Ids(name, _digest(parts))
     files: dict[str, str] = {}
     for p in parts:
         if p.kind in ("program", "function_block", "function"):
-            files[f"POUs\\{p.name}.TcPOU"] = _pou_xml(p)
+            files[f"POUs\\{p.name}.TcPOU"] = _pou_xml(p, ids)
         elif p.kind == "gvl":
-            files[f"GVLs\\{p.name}.TcGVL"] = _decl_xml("GVL", p)
+            files[f"GVLs\\{p.name}.TcGVL"] = _decl_xml("GVL", p, ids)
         elif p.kind == "dut":
-            files[f"DUTs\\{p.name}.TcDUT"] = _decl_xml("DUT", p)
-    progs = programs or [next((p.name for p in parts if p.kind == "program"
-                               and p.name.upper() == "MAIN"),
-                              next((p.name for p in parts if p.kind == "program"), None))]
+            files[f"DUTs\\{p.name}.TcDUT"] = _decl_xml("DUT", p, ids)
+    names = {p.name.lower(): p.name for p in parts if p.kind == "program"}
+    if programs:
+        missing = [q for q in programs if q.lower() not in names]
+        if missing:
+            raise PLCCompileError(f"the task calls '{missing[0]}', which is no PROGRAM of the "
+                                  f"sources ({', '.join(names.values()) or 'none'})")
+        progs = [names[q.lower()] for q in programs]
+    else:
+        progs = [names.get("main", next(iter(names.values()), None))]
     if progs != [None]:  # a library of blocks alone has no task
-        files["PlcTask.TcTTO"] = _task_xml(progs, int(round(cycle_s * 1e6)))
-    files[f"{name}.plcproj"] = _plcproj_xml(name, [k for k in files if not k.endswith(".plcproj")])
+        files["PlcTask.TcTTO"] = _task_xml(progs, int(round(cycle_s * 1e6)), ids)
+    files[f"{name}.plcproj"] = _plcproj_xml(name, [k for k in files if not k.endswith(".plcproj")],
+                                            ids)
+    if iomap is not None:
+        from .runtime import PLC
+
+        plc = PLC.from_files(paths, progs if progs != [None] else None)
+        files[f"{name}_io_links.csv"] = _io_links_csv(name, iomap,
+                                                      lambda sym: plc.symbol(sym).type)
     written = []
     for rel, text in files.items():
         out = folder / rel.replace("\\", "/")
