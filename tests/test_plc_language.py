@@ -25,7 +25,7 @@ PROG = TYPES + """PROGRAM T
 VAR
     a, b : ST_Axis;
     axes : ARRAY[1..2] OF ST_Axis;
-    st : E_State := E_State.Running;
+    eSt : E_State := E_State.Running;
     p : E_Plain := On;
     c : T_Counts := 2147483647;
     pc : T_Percent := 50;
@@ -39,8 +39,8 @@ a.flags[1] := TRUE;
 axes[2].count := a.count + 1;
 m[1, 2] := 7;
 m[2][3] := m[1, 2] + 1;
-IF st = E_State.Running THEN
-    st := Tripped;
+IF eSt = E_State.Running THEN
+    eSt := Tripped;
 END_IF
 c := c + 1;
 tons[1](IN := TRUE, PT := T#2MS);
@@ -74,7 +74,7 @@ def test_types_arrays_and_structs(tmp_path):
     assert plc.read("T.a.flags[1]") is True and plc.read("T.b.flags[1]") is True
     assert plc.read("T.axes[2].count") == 4 and plc.read("T.axes[1].count") == 3
     assert plc.read("T.m[1, 2]") == 7 and plc.read("T.m[2, 3]") == 8
-    assert plc.read("T.st") == 6 and plc.read("T.p") == 1  # Tripped follows Running := 5
+    assert plc.read("T.eSt") == 6 and plc.read("T.p") == 1  # Tripped follows Running := 5
     assert plc.read("T.c") == 2147483647 + 3 - 2**32  # an ALIAS of DINT wraps as a DINT
     assert plc.read("T.tons[1].Q") is True and plc.read("T.tons[0].Q") is False
     assert plc.read("T.n") == 6
@@ -132,10 +132,10 @@ END_METHOD
 MAIN_METHOD = """PROGRAM MAIN
 VAR
     g : FB_Gain;
-    r : LREAL;
+    rOut : LREAL;
 END_VAR
 g(k := 1.5);
-r := g.Scale(2.0);
+rOut := g.Scale(2.0);
 g.Bump();
 END_PROGRAM
 """
@@ -152,7 +152,7 @@ def test_methods_of_function_blocks_in_st_and_in_tcpou(tmp_path):
         plc = PLC.from_files(src, ["MAIN"])
         plc.scan()
         plc.scan()
-        assert plc.read("MAIN.r") == 3.0 and plc.read("MAIN.g.y") == 3.0
+        assert plc.read("MAIN.rOut") == 3.0 and plc.read("MAIN.g.y") == 3.0
         assert plc.read("MAIN.g.calls") == 4  # Bump from the body and from MAIN, each scan
 
 
@@ -215,18 +215,18 @@ REFS = """PROGRAM T
 VAR
     x : INT;
     arr : ARRAY[0..2] OF INT;
-    r : REFERENCE TO INT;
+    rRef : REFERENCE TO INT;
     p : POINTER TO INT;
     y : INT;
     ok, was_valid : BOOL;
 END_VAR
-was_valid := __ISVALIDREF(r);
-r REF= x;
-r := 5;
+was_valid := __ISVALIDREF(rRef);
+rRef REF= x;
+rRef := 5;
 p := ADR(arr[1]);
 p^ := 7;
-y := p^ + r;
-ok := __ISVALIDREF(r);
+y := p^ + rRef;
+ok := __ISVALIDREF(rRef);
 {extra}
 END_PROGRAM
 """

@@ -84,14 +84,14 @@ END_FUNCTION_BLOCK
     main = """PROGRAM MAIN
 VAR
     b : FB_Big;
-    r : INT;
+    rLevel : INT;
 END_VAR
 b();
-r := b.Level;
+rLevel := b.Level;
 END_PROGRAM
 """
     plc = _run(_files(tmp_path, FB=fb, MAIN=main))
-    assert plc.read("MAIN.b.seen") == 101 and plc.read("MAIN.r") == 101
+    assert plc.read("MAIN.b.seen") == 101 and plc.read("MAIN.rLevel") == 101
 
 
 def test_property_round_trip_through_a_twincat_project(tmp_path):
@@ -200,7 +200,7 @@ END_METHOD
 """
 MAIN_ITF = """PROGRAM MAIN
 VAR
-    s : FB_S;
+    sens : FB_S;
     t : FB_T;
     u : FB_U;
     itf : I_Sensor;
@@ -210,8 +210,8 @@ VAR
     b1 : BOOL;
     b2 : BOOL;
 END_VAR
-s();
-itf := s;
+sens();
+itf := sens;
 r1 := itf.Read(3);
 b1 := itf.Ok;
 itf := t;
@@ -262,7 +262,7 @@ def test_a_missing_or_different_implementation_is_a_compile_error(tmp_path, chan
 
 @pytest.mark.parametrize("main_change, needle", [
     (("itf := s;", "itf := 5;"), "cannot assign an integer literal to I_Sensor"),
-    (("s : FB_S;", "s : TON;"), "cannot assign TON to I_Sensor"),
+    (("sens : FB_S;", "sens : TON;"), "cannot assign TON to I_Sensor"),
     (("r1 := itf.Read(3);", "r1 := itf.n;"), "'I_Sensor' has no member 'n'"),
 ])
 def test_interface_misuse_is_refused(tmp_path, main_change, needle):
@@ -273,7 +273,7 @@ def test_interface_misuse_is_refused(tmp_path, main_change, needle):
 
 
 def test_a_null_interface_call_stops_the_plc(tmp_path):
-    main = MAIN_ITF.replace("itf := s;\n", "")
+    main = MAIN_ITF.replace("itf := sens;\n", "")
     plc = _run(_files(tmp_path, ITF=ITF, MAIN=main))
     assert plc.stopped
 
@@ -291,17 +291,17 @@ END_FUNCTION_BLOCK
 
 PROGRAM P2
 VAR
-    s : FB_S;
+    sens : FB_S;
     u : FB_User;
-    r : INT;
+    rOut : INT;
 END_VAR
-s();
-u(src := s);
-r := u.y;
+sens();
+u(src := sens);
+rOut := u.y;
 END_PROGRAM
 """
     plc = _run(_files(tmp_path, ITF=ITF, USER=user), scans=3, program="P2")
-    assert plc.read("P2.r") == 6  # n = 3 after three scans, times 2
+    assert plc.read("P2.rOut") == 6  # n = 3 after three scans, times 2
 
 
 def test_interface_comparisons_are_refused(tmp_path):

@@ -61,14 +61,16 @@ def test_bit_access_read_and_write(tmp_path):
     ("b XOR 16#FF", 0x52), ("NOT b", 0x52),
 ])
 def test_bit_string_operators_on_a_byte(tmp_path, expr, expected):
-    plc = run(plc_from(tmp_path, f"r := {expr};", "b : BYTE := 2#1010_1101; r : BYTE;"))
-    assert plc.read("T.r") == expected
+    plc = run(plc_from(tmp_path, f"nRes := {expr};", "b : BYTE := 2#1010_1101; nRes : BYTE;"))
+    assert plc.read("T.nRes") == expected
 
 
 def test_shr_of_a_negative_dint_is_logical(tmp_path):
-    # Beckhoff: SHR fills the left bits with zeros
-    plc = run(plc_from(tmp_path, "r := SHR(v, 12);", "v : DINT := -4096; r : DINT;"))
-    assert plc.read("T.r") == (2**32 - 4096) >> 12
+    # Beckhoff documents SHR of bit strings ("filled with zeros on the left"); of a DINT the
+    # twin shifts its bit pattern the same way and warns (SA0052, test_plc_static_analysis)
+    plc = run(plc_from(tmp_path, "nRes := SHR(v, 12);", "v : DINT := -4096; nRes : DINT;"))
+    assert plc.read("T.nRes") == (2**32 - 4096) >> 12
+    assert [w.code for w in plc.warnings] == ["SA0052"]
 
 
 @pytest.mark.parametrize("expr, expected", [
@@ -87,12 +89,12 @@ def test_control_flow(tmp_path):
     n := 0;
     FOR i := 1 TO 10 BY 2 DO n := n + i; END_FOR
     WHILE w < 5 DO w := w + 1; IF w = 3 THEN EXIT; END_IF END_WHILE
-    REPEAT r := r + 1; UNTIL r >= 4 END_REPEAT
+    REPEAT q := q + 1; UNTIL q >= 4 END_REPEAT
     CASE n OF 1..9: c := 1; 25, 26: c := 2; ELSE c := 3; END_CASE
     IF n > 100 THEN e := 1; ELSIF n > 20 THEN e := 2; ELSE e := 3; END_IF
     """
-    plc = run(plc_from(tmp_path, body, "i, n, w, r, c, e : INT;"))
-    values = [plc.read(f"T.{k}") for k in "nwrce"]
+    plc = run(plc_from(tmp_path, body, "i, n, w, q, c, e : INT;"))
+    values = [plc.read(f"T.{k}") for k in "nwqce"]
     assert values == [25, 3, 4, 2, 2]
 
 
@@ -174,7 +176,7 @@ def test_timers_and_edges_across_cycles(tmp_path):
 
 
 def test_division_by_zero_stops_the_plc_and_names_the_line(tmp_path):
-    plc = plc_from(tmp_path, "k := k + 1;\nIF k > 2 THEN\n  r := 10 / z;\nEND_IF", "k, z, r : INT;")
+    plc = plc_from(tmp_path, "k := k + 1;\nIF k > 2 THEN\n  q := 10 / z;\nEND_IF", "k, z, q : INT;")
     run(plc, 5)
     assert plc.stopped and plc.cycles == 2
     assert "division by zero" in str(plc.fault)

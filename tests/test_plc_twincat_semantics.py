@@ -6,10 +6,10 @@ from tests.plc_helpers import plc_from, run
 
 
 def test_real_arithmetic_is_rounded_after_every_operation(tmp_path):
-    plc = run(plc_from(tmp_path, "r := (a + b) - a; l := (la + lb) - la;",
-                       "a : REAL := 16777216.0; b : REAL := 1.0; r : REAL; "
+    plc = run(plc_from(tmp_path, "fR := (a + b) - a; l := (la + lb) - la;",
+                       "a : REAL := 16777216.0; b : REAL := 1.0; fR : REAL; "
                        "la : LREAL := 16777216.0; lb : LREAL := 1.0; l : LREAL;"))
-    assert plc.read("T.r") == 0.0  # 2^24 + 1 is not a single: rounded back to 2^24
+    assert plc.read("T.fR") == 0.0  # 2^24 + 1 is not a single: rounded back to 2^24
     assert plc.read("T.l") == 1.0  # LREAL keeps it
 
 
@@ -38,10 +38,10 @@ def test_lreal_to_dint_rounds_exactly_half_away_from_zero(tmp_path, x, expected)
 
 
 def test_bit_writes_on_signed_types_stay_in_range(tmp_path):
-    plc = run(plc_from(tmp_path, "d.31 := TRUE; i.15 := TRUE; s.7 := TRUE; neg := d < 0; "
-                       "m.31 := FALSE;", "d : DINT; i : INT; s : SINT; neg : BOOL; m : DINT := -1;"))
+    plc = run(plc_from(tmp_path, "d.31 := TRUE; i.15 := TRUE; si.7 := TRUE; neg := d < 0; "
+                       "m.31 := FALSE;", "d : DINT; i : INT; si : SINT; neg : BOOL; m : DINT := -1;"))
     assert plc.read("T.d") == -2147483648 and plc.read("T.i") == -32768
-    assert plc.read("T.s") == -128 and plc.read("T.neg") is True
+    assert plc.read("T.si") == -128 and plc.read("T.neg") is True
     assert plc.read("T.m") == 2147483647
 
 
@@ -76,12 +76,12 @@ VAR_GLOBAL
 END_VAR
 PROGRAM T
 VAR
-    add : FB_Add;
+    fbAdd : FB_Add;
     arr : ARRAY[1..3] OF DINT;
     seen : DINT;
 END_VAR
-add(Step := 5, Total := GVL_R.Mirror, SeenOther => seen);
-add(Step := 1, Total := arr[2]);
+fbAdd(Step := 5, Total := GVL_R.Mirror, SeenOther => seen);
+fbAdd(Step := 1, Total := arr[2]);
 END_PROGRAM
 """
 
@@ -100,5 +100,5 @@ def test_var_in_out_is_a_reference(tmp_path):
     ("'$41$42'", "AB"), ("'$R$L'", "\r\n"), ("'plain'", "plain"),
 ])
 def test_string_literals_with_dollar_escapes(tmp_path, literal, expected):
-    plc = run(plc_from(tmp_path, f"s := {literal};", "s : STRING;"))
-    assert plc.read("T.s") == expected
+    plc = run(plc_from(tmp_path, f"sText := {literal};", "sText : STRING;"))
+    assert plc.read("T.sText") == expected

@@ -223,4 +223,5 @@ def test_a_property_with_a_pragma_and_comments_round_trips(tmp_path):
         a.scan()
         b.scan()
         values.append((a.read("MAIN.y"), b.read("MAIN.y")))
-    assert values == [(2.0, 2.0), (4.0, 4.0), (0.0, 0.0), (2.0, 2.0), (4.0, 4.0)]
+    # by hand: _x counts 1, 2 -> Value 2, 4; at 4 (> 3) the SET writes _x := 0, Value reads 0
+    assert values == [(2.0, 2.0), (0.0, 0.0), (2.0, 2.0), (0.0, 0.0), (2.0, 2.0)]
