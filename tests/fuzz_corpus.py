@@ -366,11 +366,16 @@ ST_FAULT = "fault: "  # a mutant that compiles, as TwinCAT would, and stops the 
 
 
 def _st_insert(text: str, decls: str = "", body: str = "") -> str:
-    """``decls`` into the program's first VAR block, ``body`` before its first statement."""
+    """``decls`` into the program's first VAR block, ``body`` before its first statement
+    (after its last END_VAR: TestRunSine has a VAR and a VAR_OUTPUT block)."""
     head, sep, rest = text.partition("END_VAR\n")
     if decls:
         head = head + decls + "\n"
-    return head + sep + body + ("\n" if body else "") + rest
+    text = head + sep + rest
+    if body:
+        decl_part, sep, stmts = text.rpartition("END_VAR\n")
+        text = decl_part + sep + body + "\n" + stmts
+    return text
 
 
 def st_mutants(seed: int = 20, n: int = 90) -> list[Mutant]:
