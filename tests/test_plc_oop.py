@@ -229,11 +229,11 @@ def test_an_interface_variable_calls_the_instance_it_holds(tmp_path):
     assert plc.read("MAIN.b1") is True
     assert plc.read("MAIN.r2") == -3  # FB_T's Read
     assert plc.read("MAIN.r3") == 103 and plc.read("MAIN.b2") is True  # FB_U overrides Read
-    # the interface holds a reference, not a copy: a later call of s shows through it
+    # the interface holds a reference, not a copy: a later call of sens shows through it
     main = MAIN_ITF.replace("b2 : BOOL;", "b2 : BOOL;\n    r4 : INT;").replace(
-        "itf := t;", "s();\nr4 := itf.Read(1);\nitf := t;")
+        "itf := t;", "sens();\nr4 := itf.Read(1);\nitf := t;")
     plc = _run(_files(tmp_path, ITF=ITF, MAIN=main))
-    assert plc.read("MAIN.r4") == 2  # s called twice in this scan (a copy would give 1)
+    assert plc.read("MAIN.r4") == 2  # sens called twice in this scan (a copy would give 1)
 
 
 @pytest.mark.parametrize("change, needle, where", [
@@ -261,7 +261,7 @@ def test_a_missing_or_different_implementation_is_a_compile_error(tmp_path, chan
 
 
 @pytest.mark.parametrize("main_change, needle", [
-    (("itf := s;", "itf := 5;"), "cannot assign an integer literal to I_Sensor"),
+    (("itf := sens;", "itf := 5;"), "cannot assign an integer literal to I_Sensor"),
     (("sens : FB_S;", "sens : TON;"), "cannot assign TON to I_Sensor"),
     (("r1 := itf.Read(3);", "r1 := itf.n;"), "'I_Sensor' has no member 'n'"),
 ])

@@ -21,10 +21,10 @@ def test_integer_overflow_wraps(tmp_path, typ, start, step, expected):
 
 
 def test_real_is_single_precision_and_lreal_double(tmp_path):
-    plc = run(plc_from(tmp_path, "r := 1.0 / 3.0; l := 1.0 / 3.0; big := 16777216.0 + 1.0;",
-                       "r : REAL; l : LREAL; big : REAL;"))
+    plc = run(plc_from(tmp_path, "fR := 1.0 / 3.0; l := 1.0 / 3.0; big := 16777216.0 + 1.0;",
+                       "fR : REAL; l : LREAL; big : REAL;"))
     single = struct.unpack("f", struct.pack("f", 1 / 3))[0]
-    assert plc.read("T.r") == single != 1 / 3
+    assert plc.read("T.fR") == single != 1 / 3
     assert plc.read("T.l") == 1 / 3
     assert plc.read("T.big") == 16777216.0  # 2^24 + 1 is not a single
 
@@ -193,7 +193,7 @@ def test_array_bound_violation_stops_the_plc(tmp_path):
 
 
 def test_real_division_by_zero_stops_the_plc(tmp_path):
-    plc = run(plc_from(tmp_path, "r := 1.0 / x;", "r, x : LREAL;"))
+    plc = run(plc_from(tmp_path, "fR := 1.0 / x;", "fR, x : LREAL;"))
     assert plc.stopped and "division by zero" in str(plc.fault)
 
 
