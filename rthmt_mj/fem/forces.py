@@ -208,3 +208,45 @@ class Evaluator:
         Kloc = np.zeros((nn, 3, 3))
         Kloc[:, 2, 2] = Kz
         return F, T, (Ke, Ce, Kloc, Cloc, Mloc)
+
+
+def force_components(ev: Evaluator, X: np.ndarray, V: np.ndarray) -> dict[str, np.ndarray]:
+    """The nodal forces of ``Evaluator.evaluate`` split by kind, for a comparison with
+    MoorDyn's node by node (studies/fem_node_compare.py): ``weight`` (submerged, with point
+    masses and volumes), ``axial`` (tension and internal damping), ``drag`` (Morison drag of
+    the element halves and point drag), ``seabed`` (contact and friction), each (nn, 3) N, and
+    ``mass`` (nn, 3, 3) kg, structural plus added, with the present element directions. Their
+    sum is evaluate's force (no lagged directions, no Rayleigh damping)."""
+    m, env = ev.mesh, ev.env
+    F, _, blocks = ev.evaluate(X, V, jacobian=True)
+    a, b = m.a, m.b
+    dX = X[b] - X[a]
+    length = np.sqrt(np.einsum("ij,ij->i", dX, dX))
+    t = dX / length[:, None]
+    ldot = np.einsum("ij,ij->i", V[b] - V[a], t)
+    elastic, _ = soft_ramp(length / m.L0 - 1.0, SLACK_STRAIN)
+    T = np.where(ev.broken, 0.0, m.EA) * elastic + np.where(ev.broken, 0.0, ev.ba) * ldot / m.L0
+    axial = np.zeros_like(X)
+    np.add.at(axial, a, T[:, None] * t)
+    np.add.at(axial, b, -T[:, None] * t)
+    zeros = np.zeros_like(V)
+    # drag: what the velocities add beyond axial damping and the seabed's damper and friction
+    seabed = np.zeros_like(X)
+    raw = -env.depth_m - X[:, 2]
+    pen, dpen = soft_ramp(raw, SEABED_BLEND_M)
+    fz = (env.kbot_pa_per_m * pen - env.cbot_pa_s_per_m * dpen * V[:, 2]) * ev.contact_area
+    contact = raw > -SEABED_BLEND_M
+    seabed[:, 2] = np.where(contact, fz, 0.0)
+    if env.friction_coefficient > 0:
+        vh = V[:, :2]
+        speed = np.sqrt(np.einsum("ij,ij->i", vh, vh))
+        cf = env.friction_coefficient * np.maximum(seabed[:, 2], 0.0) / np.maximum(
+            speed, env.friction_velocity_m_per_s)
+        seabed[:, :2] = -cf[:, None] * vh
+    weight = ev.node_weight.copy()
+    drag = F - weight - axial - seabed
+    if env.rayleigh_mass_per_s:
+        drag += (env.rayleigh_mass_per_s * ev.node_mass_iso)[:, None] * V
+    del zeros
+    return {"weight": weight, "axial": axial, "drag": drag, "seabed": seabed,
+            "mass": blocks[4], "force": F}

@@ -156,6 +156,58 @@ def _stiffness_child(task: dict) -> dict:
     return out
 
 
+def _node_state_child(task: dict) -> dict:
+    """MoorDyn's state and its nodal forces and masses at one instant of the ramped sine of
+    ``rthmt fem stiffness`` (period ``period_s``, stopped after ``stop_periods`` periods):
+    per MoorDyn line (deck order) and node, position, velocity, net force, weight, drag
+    (transverse + tangential), seabed force and the 3x3 mass matrix (structural + added)."""
+    import math
+
+    import numpy as np
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    try:
+        import moordyn
+    except ImportError:
+        raise SystemExit("moordyn is not installed (pip install moordyn)") from None
+    from rthmt_mj.fem.stiffness import path_step, schedule
+
+    x0 = np.array(task["x0"], float).reshape(-1, 3)
+    k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
+    amp, period = float(task["amplitude_m"]), float(task["period_s"])
+    omega = 2 * math.pi / period
+    s = moordyn.Create(task["deck"])
+    moordyn.Init(s, x0.ravel(), np.zeros(x0.size))
+    dt, _, _ = schedule(period, task.get("dt_s"), 3, 1, 3)
+    ramp_s = 3 * period
+    n = int(round(task["stop_periods"] * period / dt))
+    for i in range(n):
+        t = i * dt
+        xs, vs = path_step(t + dt, dt, amp, omega, ramp_s)
+        x = x0.copy()
+        x[:, k] += xs
+        v = np.zeros_like(x0)
+        v[:, k] = vs
+        moordyn.Step(s, x.ravel(), v.ravel(), t, dt)
+    names = {"pos": "GetLineNodePos", "vel": "GetLineNodeVel", "force": "GetLineNodeForce",
+             "weight": "GetLineNodeWeight", "drag": "GetLineNodeDrag",
+             "seabed": "GetLineNodeSeabedForce", "mass": "GetLineNodeM"}
+    lines = []
+    for j in range(moordyn.GetNumberLines(s)):
+        line = moordyn.GetLine(s, j + 1)
+        nodes = moordyn.GetLineNumberNodes(line)
+        lines.append({key: [np.array(getattr(moordyn, f)(line, i), float).tolist()
+                            for i in range(nodes)] for key, f in names.items()})
+    moordyn.Close(s)
+    return {"time_s": n * dt, "dt_s": dt, "lines": lines}
+
+
+def node_state(task: dict, timeout_s: float = 600.0) -> dict:
+    """MoorDyn's nodal state and forces (see _node_state_child) in a child process."""
+    return run(dict(task, mode="node_state"), timeout_s)
+
+
 def stiffness(task: dict, timeout_s: float = 3600.0) -> dict:
     """MoorDyn's dynamic stiffness (see _stiffness_child) in a child process."""
     return run(dict(task, mode="stiffness"), timeout_s)
@@ -163,6 +215,7 @@ def stiffness(task: dict, timeout_s: float = 3600.0) -> dict:
 
 if __name__ == "__main__":
     task = json.loads(sys.stdin.read())
-    result = _stiffness_child(task) if task.get("mode") == "stiffness" else _child(task)
+    child = {"stiffness": _stiffness_child, "node_state": _node_state_child}
+    result = child.get(task.get("mode"), _child)(task)
     with open(task["out"], "w") as fh:
         json.dump(result, fh)
