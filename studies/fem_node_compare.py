@@ -41,7 +41,7 @@ def node_map(ms: MooringSystem) -> list[list[int]]:
 
 def compare(deck: str, period_s: float, amplitude_m: float, stop_periods: float) -> dict:
     ms = MooringSystem.from_moordyn(deck)
-    ms.initialize()
+    statics = ms.initialize().reshape(-1, 3)
     md = moordyn_ref.node_state({"deck": deck, "x0": ms.coupled_x0.tolist(), "axis": "x",
                                  "amplitude_m": amplitude_m, "period_s": period_s,
                                  "stop_periods": stop_periods})
@@ -83,6 +83,9 @@ def compare(deck: str, period_s: float, amplitude_m: float, stop_periods: float)
     rows["coupled_force_diff_N"] = (ours["force"][cp] - theirs["force"][cp]).sum(axis=0).tolist()
     rows["coupled_force_moordyn_N"] = theirs["force"][cp].sum(axis=0).tolist()
     rows["time_s"] = md["time_s"]
+    rows["ic_residual_m_s2"] = md["ic_residual_m_s2"]
+    rows["statics_rel_diff"] = max(float(np.linalg.norm(np.subtract(a, b)) / np.linalg.norm(b))
+                                   for a, b in zip(md["force0_N"], statics))
     return rows
 
 
@@ -104,6 +107,8 @@ def main() -> None:
         big = r.get("max_abs_diff_N", r.get("max_abs_diff_kg"))
         print(f"  {k:7s} max |ours - MoorDyn| {big:10.4g} ({100 * r['rel']:6.3f} % of MoorDyn's "
               f"largest) at node {r['node']}")
+    print(f"  t = 0: MoorDyn's IC residual {rows['ic_residual_m_s2']} m/s2, its coupled forces "
+          f"{100 * rows['statics_rel_diff']:.3f} % from our statics")
     print("  coupled points, summed force: ours - MoorDyn =",
           np.round(rows["coupled_force_diff_N"], 1), "of", np.round(rows["coupled_force_moordyn_N"], 1))
 

@@ -8,14 +8,63 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
 
 from ..errors import RthmtError
 
-
 MAX_COUPLING_DT_S = 0.05  # s, largest step MoorDyn's coupled points are driven with
+# MoorDyn's initial-condition solve ends with "Remaining error after N s = X m/s2" on stdout
+# and goes on whatever X is (issue 33: on a 600 m chain-wire-chain deck with the free points
+# on the straight line it stopped at 5.7 m/s2, the fairlead force 72 kN / -120 kN against the
+# equilibrium's 156 kN / -526 kN, and K(5 s) came out 5 % / 7 deg off). Refused above this:
+# an unbalanced acceleration of 0.5 % of g [converged decks measured 0.005-0.02 m/s2].
+MAX_IC_RESIDUAL_M_S2 = 0.05
+_IC_LINE = re.compile(r"Remaining error after\s+([-+0-9.eE]+)\s*s\s*=\s*([-+0-9.eE]+)\s*(m/s2|%)")
+
+
+def ic_residual(log_text: str) -> tuple[float, str] | None:
+    """(value, unit) of MoorDyn's last "Remaining error ... = X m/s2" (static IC solve) or
+    "... = X% on line" (dynamic IC solve) in its stdout, or None when it printed none."""
+    hits = _IC_LINE.findall(log_text)
+    if not hits:
+        return None
+    _, value, unit = hits[-1]
+    return float(value), unit
+
+
+def init_checked(moordyn, deck: str, x0, max_residual_m_s2: float | None = None):
+    """moordyn.Create + Init with MoorDyn's stdout captured, its IC residual read and a failed
+    IC refused (SystemExit naming the deck and the residual); fd 1 is left on /dev/null.
+    Returns (system, residual m/s2 or None)."""
+    import numpy as np
+
+    limit = MAX_IC_RESIDUAL_M_S2 if max_residual_m_s2 is None else max_residual_m_s2
+    with tempfile.TemporaryFile(mode="w+b") as log:
+        os.dup2(log.fileno(), 1)
+        try:
+            s = moordyn.Create(deck)
+            moordyn.Init(s, np.asarray(x0, float).ravel(), np.zeros(np.size(x0)))
+        finally:
+            sys.stdout.flush()
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.close(devnull)
+        log.seek(0)
+        text = log.read().decode("utf-8", "replace")
+    found = ic_residual(text)
+    residual = None
+    if found is not None:
+        value, unit = found
+        if unit == "m/s2":
+            residual = value
+            if not value <= limit:
+                raise SystemExit(f"{deck}: MoorDyn's initial condition failed (remaining error "
+                                 f"{value:g} m/s2 > {limit:g}); give the free points nearer "
+                                 "their equilibrium (studies/decks/make_family_decks.py)")
+    return s, residual
 
 
 def run(task: dict, timeout_s: float = 600.0) -> dict:
@@ -48,9 +97,8 @@ def _child(task: dict) -> dict:
     from rthmt_mj.fem.analysis import prescribed_motion
     from rthmt_mj.fem.system import translate
 
-    s = moordyn.Create(task["deck"])
     x0 = np.array(task["x0"], float).reshape(-1, 3)
-    moordyn.Init(s, x0.ravel(), np.zeros(x0.size))
+    s, _ = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"))
     dt = task["dt_s"]
     n = int(round(task["duration_s"] / dt))
     k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
@@ -116,8 +164,8 @@ def _stiffness_child(task: dict) -> dict:
            "force0_N": [], "wall_s": []}
     for period in task["periods_s"]:
         wall0 = time.perf_counter()
-        s = moordyn.Create(task["deck"])
-        moordyn.Init(s, x0.ravel(), np.zeros(x0.size))
+        s, residual = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"))
+        out["ic_residual_m_s2"] = residual
         if not out["force0_N"]:
             pts = [moordyn.GetPoint(s, i + 1) for i in range(moordyn.GetNumberPoints(s))]
             coupled = [p for p in pts if moordyn.GetPointType(p) == moordyn.POINT_TYPE_COUPLED]
@@ -177,8 +225,10 @@ def _node_state_child(task: dict) -> dict:
     k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
     amp, period = float(task["amplitude_m"]), float(task["period_s"])
     omega = 2 * math.pi / period
-    s = moordyn.Create(task["deck"])
-    moordyn.Init(s, x0.ravel(), np.zeros(x0.size))
+    s, residual = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"))
+    pts = [moordyn.GetPoint(s, i + 1) for i in range(moordyn.GetNumberPoints(s))]
+    force0 = [list(moordyn.GetPointForce(p)) for p in pts
+              if moordyn.GetPointType(p) == moordyn.POINT_TYPE_COUPLED]
     dt, _, _ = schedule(period, task.get("dt_s"), 3, 1, 3)
     ramp_s = 3 * period
     n = int(round(task["stop_periods"] * period / dt))
@@ -200,7 +250,8 @@ def _node_state_child(task: dict) -> dict:
         lines.append({key: [np.array(getattr(moordyn, f)(line, i), float).tolist()
                             for i in range(nodes)] for key, f in names.items()})
     moordyn.Close(s)
-    return {"time_s": n * dt, "dt_s": dt, "lines": lines}
+    return {"time_s": n * dt, "dt_s": dt, "lines": lines, "ic_residual_m_s2": residual,
+            "force0_N": force0}
 
 
 def node_state(task: dict, timeout_s: float = 600.0) -> dict:
