@@ -2,7 +2,6 @@
 nodal forces and masses equal MoorDyn's for the same state on the deep chain-wire-chain deck."""
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from rthmt_mj.errors import RthmtError

@@ -229,8 +229,6 @@ def force_components(ev: Evaluator, X: np.ndarray, V: np.ndarray) -> dict[str, n
     axial = np.zeros_like(X)
     np.add.at(axial, a, T[:, None] * t)
     np.add.at(axial, b, -T[:, None] * t)
-    zeros = np.zeros_like(V)
-    # drag: what the velocities add beyond axial damping and the seabed's damper and friction
     seabed = np.zeros_like(X)
     raw = -env.depth_m - X[:, 2]
     pen, dpen = soft_ramp(raw, SEABED_BLEND_M)
@@ -244,9 +242,9 @@ def force_components(ev: Evaluator, X: np.ndarray, V: np.ndarray) -> dict[str, n
             speed, env.friction_velocity_m_per_s)
         seabed[:, :2] = -cf[:, None] * vh
     weight = ev.node_weight.copy()
+    # drag (the element halves' Morison drag and the points'): the rest of evaluate's force
     drag = F - weight - axial - seabed
     if env.rayleigh_mass_per_s:
         drag += (env.rayleigh_mass_per_s * ev.node_mass_iso)[:, None] * V
-    del zeros
     return {"weight": weight, "axial": axial, "drag": drag, "seabed": seabed,
             "mass": blocks[4], "force": F}

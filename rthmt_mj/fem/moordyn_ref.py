@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -35,7 +36,8 @@ def ic_residual(log_text: str) -> tuple[float, str] | None:
     return float(value), unit
 
 
-def init_checked(moordyn, deck: str, x0, max_residual_m_s2: float | None = None):
+def init_checked(moordyn, deck: str, x0, max_residual_m_s2: float | None = None,
+                 label: str | None = None):
     """moordyn.Create + Init with MoorDyn's stdout captured, its IC residual read and a failed
     IC refused (SystemExit naming the deck and the residual); fd 1 is left on /dev/null.
     Returns (system, residual m/s2 or None)."""
@@ -61,7 +63,7 @@ def init_checked(moordyn, deck: str, x0, max_residual_m_s2: float | None = None)
         if unit == "m/s2":
             residual = value
             if not value <= limit:
-                raise SystemExit(f"{deck}: MoorDyn's initial condition failed (remaining error "
+                raise SystemExit(f"{label or deck}: MoorDyn's initial condition failed (remaining error "
                                  f"{value:g} m/s2 > {limit:g}); give the free points nearer "
                                  "their equilibrium (studies/decks/make_family_decks.py)")
     return s, residual
@@ -71,6 +73,11 @@ def run(task: dict, timeout_s: float = 600.0) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out.json")
         task = dict(task, out=out)
+        if "deck" in task:
+            # MoorDyn writes its .out files beside the deck: a copy in the temporary folder
+            copy = os.path.join(tmp, os.path.basename(task["deck"]))
+            shutil.copyfile(task["deck"], copy)
+            task.update(deck=copy, deck_label=str(task["deck"]))
         proc = subprocess.run([sys.executable, "-m", "rthmt_mj.fem.moordyn_ref"],
                               input=json.dumps(task), text=True, capture_output=True,
                               timeout=timeout_s)
@@ -98,7 +105,8 @@ def _child(task: dict) -> dict:
     from rthmt_mj.fem.system import translate
 
     x0 = np.array(task["x0"], float).reshape(-1, 3)
-    s, _ = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"))
+    s, _ = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"),
+                        task.get("deck_label"))
     dt = task["dt_s"]
     n = int(round(task["duration_s"] / dt))
     k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
@@ -164,7 +172,8 @@ def _stiffness_child(task: dict) -> dict:
            "force0_N": [], "wall_s": []}
     for period in task["periods_s"]:
         wall0 = time.perf_counter()
-        s, residual = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"))
+        s, residual = init_checked(moordyn, task["deck"], x0,
+                                   task.get("max_ic_residual_m_s2"), task.get("deck_label"))
         out["ic_residual_m_s2"] = residual
         if not out["force0_N"]:
             pts = [moordyn.GetPoint(s, i + 1) for i in range(moordyn.GetNumberPoints(s))]
@@ -225,7 +234,8 @@ def _node_state_child(task: dict) -> dict:
     k = {"x": 0, "y": 1, "z": 2}[task.get("axis", "x")]
     amp, period = float(task["amplitude_m"]), float(task["period_s"])
     omega = 2 * math.pi / period
-    s, residual = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"))
+    s, residual = init_checked(moordyn, task["deck"], x0, task.get("max_ic_residual_m_s2"),
+                        task.get("deck_label"))
     pts = [moordyn.GetPoint(s, i + 1) for i in range(moordyn.GetNumberPoints(s))]
     force0 = [list(moordyn.GetPointForce(p)) for p in pts
               if moordyn.GetPointType(p) == moordyn.POINT_TYPE_COUPLED]

@@ -15,7 +15,8 @@ centre, 20 m below the surface):
 Line properties [assumption: typical offshore catalogue values, MoorPy's conventions]:
 studless chain of nominal d: Diam 1.8 d (volume-equivalent), Mass/m 19.9e3 d^2 kg/m,
 EA 0.854e11 d^2 N; six-strand wire: Diam 0.8 d, Mass/m 4.0e3 d^2, EA 4.0e10 d^2;
-polyester: Diam 0.86 d, Mass/m 0.797e3 d^2, EA 1.09e9 d^2 (static). Cd / CdAx / Ca / CaAx:
+polyester: Diam 0.86 d, Mass/m 0.797e3 d^2, EA 2.5e9 d^2 (about 15 times MoorPy's
+minimum breaking load 170.5e6 d^2, a static-to-quasi-static stiffness). Cd / CdAx / Ca / CaAx:
 chain 2.4 / 1.15 / 1.0 / 0.5, wire 1.2 / 0.008 / 1.0 / 0.0, polyester 2.1 / 0.4 / 1.0 / 0.15
 (MoorPy's line-property defaults on the volume-equivalent diameter).
 
@@ -43,26 +44,27 @@ def wire(d):
 
 
 def polyester(d):
-    return dict(diam=0.86 * d, mass=0.797e3 * d * d, ea=1.09e9 * d * d, cd=2.1, ca=1.0,
+    return dict(diam=0.86 * d, mass=0.797e3 * d * d, ea=2.5e9 * d * d, cd=2.1, ca=1.0,
                 cdax=0.4, caax=0.15)
 
 
-# name: depth, anchor radius, [(type name, props, length, segments)], buoy (index of the free
+# name: depth, anchor radius (or target_h_N: the anchor radius that gives this horizontal
+# fairlead pretension in our statics), [(type name, props, length, segments)], buoy (index of the free
 # point after that many segments, volume m^3, mass kg) or None, options
 FAMILY = {
     "cwc_deep_600": dict(depth=600.0, anchor_r=1500.0, lines=[
         ("bottom_chain", chain(0.12), 800.0, 20), ("wire", wire(0.10), 820.0, 20),
         ("top_chain", chain(0.12), 100.0, 4)]),
-    "cwc_300": dict(depth=300.0, anchor_r=1000.0, lines=[
+    "cwc_300": dict(depth=300.0, anchor_r=900.0, target_h_N=3.0e5, lines=[
         ("bottom_chain", chain(0.12), 500.0, 25), ("wire", wire(0.10), 410.0, 20),
         ("top_chain", chain(0.12), 60.0, 3)]),
     "cwc_1000": dict(depth=1000.0, anchor_r=2200.0, lines=[
         ("bottom_chain", chain(0.14), 1000.0, 20), ("wire", wire(0.12), 1400.0, 28),
         ("top_chain", chain(0.14), 150.0, 5)]),
-    "taut_poly_200": dict(depth=200.0, anchor_r=450.0, lines=[
+    "taut_poly_200": dict(depth=200.0, anchor_r=450.0, target_h_N=5.0e5, lines=[
         ("bottom_chain", chain(0.10), 40.0, 4), ("polyester", polyester(0.16), 400.0, 20),
         ("top_chain", chain(0.10), 20.0, 2)]),
-    "chain_shallow_50": dict(depth=50.0, anchor_r=500.0, lines=[
+    "chain_shallow_50": dict(depth=50.0, anchor_r=500.0, target_h_N=1.0e5, lines=[
         ("chain", chain(0.10), 480.0, 24)]),
     "buoyed_300": dict(depth=300.0, anchor_r=900.0, lines=[
         ("bottom_chain", chain(0.12), 400.0, 20), ("wire", wire(0.10), 250.0, 10),
@@ -162,11 +164,37 @@ def _point_nodes(ms) -> dict:
     return out
 
 
+def _horizontal_pretension(path: Path) -> float:
+    from rthmt_mj.fem.system import MooringSystem
+
+    ms = MooringSystem.from_moordyn(path)
+    return float(abs(ms.initialize().reshape(-1, 3)[0, 0]))
+
+
+def _anchor_for(name: str, spec: dict, path: Path) -> float:
+    """Bisection on the anchor radius for the target horizontal pretension, from the deck's
+    anchor_r (slack: below the target) to the lines' whole length."""
+    lo, hi = spec["anchor_r"], FAIRLEAD_R + sum(L for _, _, L, _ in spec["lines"])
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        path.write_text(deck_text(name, dict(spec, anchor_r=mid)))
+        try:
+            h = _horizontal_pretension(path)
+        except Exception:  # too taut to solve: shorter span
+            h = float("inf")
+        lo, hi = (mid, hi) if h < spec["target_h_N"] else (lo, mid)
+        if hi - lo < 0.05:
+            break
+    return round(0.5 * (lo + hi), 1)
+
+
 def write_all(out_dir: Path = OUT) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
     for name, spec in FAMILY.items():
         path = out_dir / f"{name}.txt"
+        if "target_h_N" in spec:
+            spec = dict(spec, anchor_r=_anchor_for(name, spec, path))
         path.write_text(deck_text(name, spec))
         path.write_text(deck_text(name, spec, _equilibrium_points(path, spec)))
         paths.append(path)
