@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import RthmtError
 from .bodies import BodyCoupling
 from .banded import DIAG, BandedAssembler, SolverError, factor, solve
-from .kernels import gather_coupled, lagged_state, newmark_newton
+from .kernels import gather_coupled, lagged_state, newmark_newton, residual_jacobian
 from .catenary import solve_catenary
 from .deck import Deck, read_deck
 from .forces import Environment, Evaluator
@@ -270,23 +270,39 @@ class MooringSystem(BodyCoupling):
             below = self.X[nodes, 2] < -depth
             self.X[nodes[below], 2] = -depth
 
+    def _static_evaluate(self, X: np.ndarray):
+        """Forces (nn, 3), tensions and the stiffness (banded, free DOFs) at rest at ``X``, by
+        the compiled kernel (rthmt_mj.fem.kernels.residual_jacobian with V = A = 0, cK = 1,
+        cC = cM = 0: the numpy Evaluator's force and its stiffness blocks, K_e and the seabed's,
+        assembled; tests/test_fem_kernel.py holds the two together) [issue 33: the numpy
+        evaluation and assembly were 0.5-0.9 s of the 16-line deck's start statics]."""
+        nn, ne = len(X), len(self.mesh.L0)
+        th, engage = np.empty((ne, 3)), np.empty(nn)
+        lagged_state(X, self.mesh.a, self.mesh.b, self.env.depth_m, self._seabed_blend, th,
+                     engage)
+        zeros = np.zeros((nn, 3))
+        F, T = np.empty((nn, 3)), np.empty(ne)
+        R = np.zeros((len(self.free), 3))
+        ab = np.zeros_like(self._work[3])
+        residual_jacobian(X, zeros, zeros, th, engage, self._current(X), *self._kernel_args,
+                          True, 1.0, 0.0, 0.0, F, T, R, ab)
+        return F, T, ab
+
     def solve_statics(self, tolerance_n: float = 1.0, max_iterations: int = 600) -> None:
         """Newton iterations with a Levenberg shift (lambda * nodal mass) on the free nodes,
         from the present positions; accepted when the residual's 2-norm falls. Converged
         when that norm is below ``tolerance_n`` (N)."""
-        ev, asm = self.evaluator, self.assembler
+        ev = self.evaluator
         free = self.free
-        zeros = np.zeros_like(self.V)
         self.V[:] = 0.0
         mass = ev.node_mass_iso[free].repeat(3)
         lam = 1.0
-        F, T, blocks = ev.evaluate(self.X, zeros)
+        F, T, K = self._static_evaluate(self.X)
         res = float(np.linalg.norm(F[free]))
         for _ in range(max_iterations):
             if res < tolerance_n:
                 break
-            Ke, Ce, Kloc, Cloc, Mloc = blocks
-            ab = asm.assemble(Ke, Kloc)
+            ab = K.copy(order="F")
             ab[DIAG] += lam * mass
             try:
                 dx = solve(factor(ab), F[free].ravel())
@@ -295,10 +311,10 @@ class MooringSystem(BodyCoupling):
                 continue
             trial = self.X.copy()
             trial[free] += dx.reshape(-1, 3)
-            F2, T2, blocks2 = ev.evaluate(trial, zeros)
+            F2, T2, K2 = self._static_evaluate(trial)
             res2 = float(np.linalg.norm(F2[free]))
             if np.isfinite(res2) and res2 < res:
-                self.X, F, T, blocks, res = trial, F2, T2, blocks2, res2
+                self.X, F, T, K, res = trial, F2, T2, K2, res2
                 lam = max(lam * 0.2, 1e-12)
             else:
                 lam *= 4.0
