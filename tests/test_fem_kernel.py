@@ -89,3 +89,25 @@ def test_band_lu_is_lapacks_to_round_off():
     ab_singular = ab.copy(order="F")
     ab_singular[:, 7] = 0.0
     assert band_factor(ab_singular, 5, 5, piv) == 8  # the first zero pivot, 1-based
+
+
+@pytest.mark.parametrize("current", [(), CURRENT])
+def test_statics_evaluation_is_the_numpy_evaluators(current):
+    """Start statics runs on the compiled kernel at rest (MooringSystem._static_evaluate):
+    its force and stiffness are the numpy Evaluator's evaluate(X, 0) and assembled K_e, K_loc
+    (what solve_statics used before issue 33), with a current's drag on the resting line."""
+    ms = MooringSystem.from_moordyn(TWO_LINE)
+    env = dataclasses.replace(ms.env, current_profile=current, current_heading_deg=30.0)
+    ms.env = ms.evaluator.env = env
+    ms._setup_kernel()
+    ms.initialize()
+    rng = np.random.default_rng(2)
+    X = ms.X + rng.normal(0, 0.05, ms.X.shape) * (ms.mesh.kind == 1)[:, None]
+    F_ref, T_ref, (Ke, _, Kloc, _, _) = ms.evaluator.evaluate(X, np.zeros_like(X))
+    ab_ref = ms.assembler.assemble(Ke, Kloc)
+    F, T, ab = ms._static_evaluate(X)
+    np.testing.assert_allclose(F, F_ref, rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(T, T_ref, rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(ab, ab_ref, rtol=1e-9, atol=1e-9 * np.abs(ab_ref[DIAG]).max())
+    # off the equilibrium the force is not small (the comparison is not of zeros)
+    assert np.abs(F[ms.free]).max() > 1e3
