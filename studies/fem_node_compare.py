@@ -9,6 +9,15 @@ and stops after ``--stop`` periods; its node positions and velocities are put in
 the nodes, relative to the largest MoorDyn value of that kind, and where it is; and the
 difference of the summed force on the coupled points. MoorDyn's two line ends at a free point
 are summed, as our node is one.
+
+What it found (issue 33, MoorDyn 2.7.2): on the deep chain-wire-chain deck (studies/decks/
+family/cwc_deep_600.txt) every kind agrees node by node (weight exactly, axial and seabed to
+round-off and our C1 blends, drag and mass to the node-direction convention: MoorDyn takes a
+node's direction from its two neighbours, ours each element half's own). The issue's
+difference was not in the physics but in the reference: with the free points on the straight
+anchor-fairlead line, as a user writes them, MoorDyn's static IC solve stopped far from the
+equilibrium and said so only on the stdout the reference threw away; moordyn_ref now reads it
+and refuses such a start (MAX_IC_RESIDUAL_M_S2).
 """
 from __future__ import annotations
 
