@@ -92,6 +92,14 @@ def _highpass_rms(y: np.ndarray, fs_hz: float, f_hz: float) -> float:
     return float(np.sqrt(np.mean(sosfiltfilt(sos, y) ** 2)))
 
 
+def stiffness_damping(force_n, x_m, v_m_per_s) -> tuple[float, float]:
+    """(k, c) of a force on the hull against its true motion, least squares of
+    F = F0 - k x - c v over the window: c > 0 takes energy out of the motion."""
+    a = np.column_stack([np.ones_like(x_m), x_m, v_m_per_s])
+    coef, *_ = np.linalg.lstsq(a, force_n, rcond=None)
+    return -float(coef[1]), -float(coef[2])
+
+
 def chain_measures(run_dir: Path, s) -> dict:
     """The run's own series: what reaches the FEM beyond the hull's slow motion (module
     docstring), after the release (or the start of RTHMT) up to the end."""
@@ -99,8 +107,10 @@ def chain_measures(run_dir: Path, s) -> dict:
     from rthmt_mj.scaling import for_scenario
 
     tab = read_timeseries(run_dir)
-    d = {k: tab.column(k).to_numpy() for k in ("t_s", "surge_sent_full_m",
-                                               "carriage_velocity_m_per_s", "link_new")}
+    d = {k: tab.column(k).to_numpy() for k in ("t_s", "surge_sent_full_m", "surge_true_m",
+                                               "carriage_velocity_m_per_s", "fem_force_full_n",
+                                               "force_command_n", "ring_mooring_n",
+                                               "water_surge_n")}
     sc = for_scenario(s)
     summary = json.loads((run_dir / "summary.json").read_text())
     t = d["t_s"]
@@ -115,7 +125,22 @@ def chain_measures(run_dir: Path, s) -> dict:
     idx = np.arange(0, len(sent), ratio)
     v_fem = np.diff(sent[idx]) / sc.time_to_full(s.link.step_s)
     v_true = sc.velocity_to_full(1.0) * d["carriage_velocity_m_per_s"][keep]
-    return {"sent_hf_mm": 1e3 * _highpass_rms(sent, 1.0 / cycle, HF_HZ),
+    x, v = d["surge_true_m"][keep], d["carriage_velocity_m_per_s"][keep]
+    budget = {}
+    for name, y in (("fem", sc.force_to_model(1.0) * d["fem_force_full_n"][keep]),
+                    ("command", d["force_command_n"][keep]), ("ring", d["ring_mooring_n"][keep]),
+                    ("water", d["water_surge_n"][keep])):
+        k, c = stiffness_damping(y, x, v)
+        budget[name] = {"k_n_per_m": k, "c_n_s_per_m": c}
+    # the sensing chain's delay: sent - true = offset - tau v (model scale)
+    a = np.column_stack([np.ones_like(v), -v])
+    tau = float(np.linalg.lstsq(a, sc.length_to_model(1.0) * sent - x, rcond=None)[0][1])
+    springs = 2 * s.rig.spring_stiffness_n_per_m
+    return {"budget": budget, "sensing_delay_s": tau,
+            "rig_damping_n_s_per_m": budget["ring"]["c_n_s_per_m"]
+            - budget["command"]["c_n_s_per_m"],
+            "springs_times_delay_n_s_per_m": springs * tau,
+            "sent_hf_mm": 1e3 * _highpass_rms(sent, 1.0 / cycle, HF_HZ),
             "fem_v_hf_m_per_s": _highpass_rms(v_fem, 1.0 / s.link.step_s, HF_HZ),
             "true_v_m_per_s": float(np.sqrt(np.mean(v_true ** 2))),
             "window_from_s": float(start)}
@@ -181,15 +206,21 @@ def _f(v, fmt):
 
 def table(rows) -> str:
     head = ("| variant | outcome | damping ratio loop / reference | excess % | J2 % | J4 % | "
-            "sent surge > 1 Hz, mm full | FEM fairlead velocity > 1 Hz, m/s full | "
-            "hull velocity RMS, m/s full |\n|---|---|---|---|---|---|---|---|---|")
+            "sensing delay ms | c FEM / command / springs on hull / water, N s/m | "
+            "rig adds, N s/m | 2 k_spring x delay, N s/m | sent surge > 1 Hz, mm full | "
+            "FEM fairlead velocity > 1 Hz, m/s full |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|")
     lines = [head]
     for r in rows:
         lines.append(f"| {r['variant']} | {r['outcome']} | {_f(r['damping_ratio'], '.4f')} / "
                      f"{_f(r['reference_damping_ratio'], '.4f')} | "
                      f"{_f(r['damping_excess_pct'], '+.0f')} | {_f(r['J2_pct'], '.1f')} | "
-                     f"{_f(r['J4_pct'], '.1f')} | {r['sent_hf_mm']:.1f} | "
-                     f"{r['fem_v_hf_m_per_s']:.3f} | {r['true_v_m_per_s']:.3f} |")
+                     f"{_f(r['J4_pct'], '.1f')} | {1e3 * r['sensing_delay_s']:.1f} | "
+                     + " / ".join(f"{r['budget'][n]['c_n_s_per_m']:.1f}"
+                                  for n in ("fem", "command", "ring", "water"))
+                     + f" | {r['rig_damping_n_s_per_m']:.1f} | "
+                     f"{r['springs_times_delay_n_s_per_m']:.1f} | {r['sent_hf_mm']:.1f} | "
+                     f"{r['fem_v_hf_m_per_s']:.3f} |")
     return "\n".join(lines)
 
 
