@@ -36,6 +36,12 @@ def frame_latency_s(tracking: TrackingConfig, cycle_s: float) -> float:
             + 0.5 * tracking.jitter_s + 0.5 * cycle_s)
 
 
+def imu_delay_s(imu: ImuConfig, cycle_s: float) -> float:
+    """The IMU's mean delay in the PLC: its latency, half a sample (the process image holds
+    a sample until the next) and half a cycle (arrival rounded up to a cycle)."""
+    return imu.latency_s + 0.5 / imu.rate_hz + 0.5 * cycle_s
+
+
 def fusion_settings(cfg: FusionConfig, tracking: TrackingConfig, imu: ImuConfig,
                     cycle_s: float, program: str = "ReadMotion") -> dict:
     """ReadMotion's settings (PLC symbol -> value)."""
@@ -46,7 +52,7 @@ def fusion_settings(cfg: FusionConfig, tracking: TrackingConfig, imu: ImuConfig,
         f"{program}.fBandwidth_Hz": cfg.bandwidth_hz,
         f"{program}.fPitchCrossover_Hz": cfg.pitch_crossover_hz,
         f"{program}.fFrameLatency_s": frame_latency_s(tracking, cycle_s),
-        f"{program}.fImuLatency_s": imu.latency_s + 0.5 * cycle_s,
+        f"{program}.fImuLatency_s": imu_delay_s(imu, cycle_s),
         f"{program}.fMaxResidual_mm": cfg.max_residual_mm,
         f"{program}.fGate_m": cfg.gate_m,
         f"{program}.nHoldCycles": int(math.ceil(cfg.hold_frames * frame_cycles)),

@@ -24,7 +24,7 @@ VAR_INPUT
     fBandwidth_Hz : LREAL := 0.5;
     fPitchCrossover_Hz : LREAL := 0.2;
     fFrameLatency_s : LREAL := 0.007;
-    fImuLatency_s : LREAL := 0.002;
+    fImuLatency_s : LREAL := 0.0035; // sample to use: latency, half a sample held, half a cycle
     fMaxResidual_mm : LREAL := 2.0;
     fGate_m : LREAL := 0.01;
     nHoldCycles : UDINT := 60;
@@ -97,7 +97,9 @@ IF nFrame <> nLastFrame THEN
         nSince := 0;
         nAccepted := nAccepted + 1;
     ELSE
-        nLatCycles := LREAL_TO_INT(fFrameLatency_s / fCycle_s);
+        // the observer runs fImuLatency_s behind (its IMU samples are that old): the frame's
+        // capture instant is fFrameLatency_s - fImuLatency_s back in its history
+        nLatCycles := LREAL_TO_INT((fFrameLatency_s - fImuLatency_s) / fCycle_s);
         IF nLatCycles > 255 THEN
             nLatCycles := 255;
         ELSIF nLatCycles < 0 THEN
@@ -129,7 +131,7 @@ IF nFrame <> nLastFrame THEN
 END_IF
 bHold := nSince > nHoldCycles;
 IF bEnable THEN
-    fSurge_m := fX + fV * fImuLatency_s; // the IMU's samples are fImuLatency_s old
+    fSurge_m := fX + fV * fImuLatency_s; // brought from the observer's time to the present
 ELSE
     fSurge_m := fX;
 END_IF

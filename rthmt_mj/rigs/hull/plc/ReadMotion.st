@@ -17,7 +17,7 @@ VAR
     fBandwidth_Hz : LREAL := 0.5;
     fPitchCrossover_Hz : LREAL := 0.2;
     fFrameLatency_s : LREAL := 0.007;
-    fImuLatency_s : LREAL := 0.002;
+    fImuLatency_s : LREAL := 0.0035;
     fMaxResidual_mm : LREAL := 2.0;
     fGate_m : LREAL := 0.01;
     nHoldCycles : UDINT := 60;
