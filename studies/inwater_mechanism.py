@@ -15,7 +15,12 @@ the numerical reference then runs on the same copy). For each run, from its own 
 - ``ref_v_m_per_s``: the RMS of the hull's true surge velocity (full scale) over the same
   window, the slow motion the jitter rides on.
 
-    python -m studies.inwater_mechanism --out DIR [--duration 100] [--only TEXT] [--table]
+    python -m studies.inwater_mechanism --out DIR [--case decay|waves] [--duration S]
+        [--only TEXT] [--table]
+
+``--case waves``: rthmt_in_water.toml (JONSWAP, 120 s) with the encoder, the 25 Hz tracker
+and the fusion; its damping columns are empty (no decay). The fusion variants run the loop on
+studies.inwater_chain.fused_sources: the dry rig's ST with the hull's motion chain put in.
 
 The same command resumes (a finished run's summary.json is kept); ``--table`` prints the
 markdown table from DIR/rows.json.
@@ -30,8 +35,9 @@ from pathlib import Path
 import numpy as np
 
 HF_HZ = 1.0  # model scale: 4x the hull's surge frequency (period ~3-4 s model) [choice]
-CASE = "rthmt_decay_in_water.toml"
-BASE_SETS = ["rthmt.decay_release_m=0.12"]  # the issue's table: pulled 0.12 m, 100 s
+CASES = {  # the issue's table: the decay pulled 0.12 m, 100 s; the sea 120 s
+    "decay": ("rthmt_decay_in_water.toml", ["rthmt.decay_release_m=0.12"], 100.0),
+    "waves": ("rthmt_in_water.toml", [], 120.0)}
 
 QUIET = ["tracking.noise_mm=0.0", "tracking.noise_deg=0.0", "tracking.outlier_rate_per_s=0.0",
          "tracking.dropout_rate_per_s=0.0"]
@@ -39,9 +45,17 @@ ENC = ['tracking.sensor="encoder"']
 TRK = ['tracking.sensor="tracking"']
 
 
-def variants(drag_off_deck: str):
+def variants(drag_off_deck: str, fused_st: str, case: str = "decay"):
     """(name, --set list); one change at a time from the default (25 Hz, filter on)."""
     nodrag = [f'fem.deck="{drag_off_deck}"']
+    fused = TRK + [f'rthmt.plc_sources="{fused_st}"']
+    if case == "waves":
+        yield "encoder", ENC
+        yield "tracking 25 Hz, filter 5 Hz (default)", TRK
+        yield "tracking 25 Hz + IMU fusion", fused
+        return
+    yield "tracking 25 Hz + IMU fusion", fused
+    yield "tracking 25 Hz + IMU fusion, sub-steps hold", fused + ['link.substep_prediction="hold"']
     yield "encoder", ENC
     yield "tracking 25 Hz, filter 5 Hz (default)", TRK
     yield "tracking 25 Hz, filter off", TRK + ["tracking.filter=false"]
@@ -153,7 +167,8 @@ def main(argv=None) -> None:
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True)
-    ap.add_argument("--duration", type=float, default=100.0)
+    ap.add_argument("--case", choices=sorted(CASES), default="decay")
+    ap.add_argument("--duration", type=float, default=None)
     ap.add_argument("--only", default=None)
     ap.add_argument("--table", action="store_true")
     args = ap.parse_args(argv)
@@ -162,18 +177,22 @@ def main(argv=None) -> None:
     if args.table:
         print(table(json.loads((out / "rows.json").read_text())))
         return
-    path = SCENARIOS_DIR / CASE
-    base = load_scenario(path, BASE_SETS)
     from rthmt_mj.loop.hybrid import deck_path
+    from studies.inwater_chain import fused_sources
 
+    case, base_sets, duration = CASES[args.case]
+    duration = args.duration or duration
+    path = SCENARIOS_DIR / case
+    base = load_scenario(path, base_sets)
     nodrag = drag_off_deck(Path(deck_path(base)), out / "asgard_b_2line_no_drag.txt").resolve()
+    fused = fused_sources(out / "fused_st").resolve()
     rows_path = out / "rows.json"
     rows = json.loads(rows_path.read_text()) if rows_path.exists() else []
     done = {r["variant"] for r in rows}
-    for name, sets in variants(str(nodrag)):
+    for name, sets in variants(str(nodrag), str(fused), args.case):
         if args.only and args.only not in name:
             continue
-        sets = BASE_SETS + [f"duration_s={args.duration}"] + list(sets)
+        sets = base_sets + [f"duration_s={duration}"] + list(sets)
         folder = out / _slug(name)
         found = folder / "summary.json"
         if not found.exists():

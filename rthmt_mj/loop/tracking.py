@@ -64,6 +64,8 @@ class TrackingInLoop:
         plc.write("GVL.bUseQTM", True)
         self.image = process_image(None)
         self.on_frame = None  # f(frame) as each frame arrives, e.g. QTMServer.publish
+        self.motion = MotionInLoop(s, plc, model, data, self.body) if has_program(
+            plc, "ReadMotion") else None
 
     def cycle(self, t_s: float) -> float:
         """Capture if a frame is due, deliver what has arrived; returns the newest arrived
@@ -78,4 +80,62 @@ class TrackingInLoop:
             if self.on_frame is not None:
                 self.on_frame(frame)
         self.plc.write_inputs(self.image)
+        if self.motion is not None:
+            self.motion.cycle(t_s, self.image)
         return self.image["qtm_x_mm"] * 1e-3
+
+
+def has_program(plc, name: str) -> bool:
+    try:
+        plc.symbol(f"{name}.fSurge_m")
+    except Exception:  # noqa: BLE001 - the compiled PLC names unknown symbols its own way
+        return False
+    return True
+
+
+# the IMU's own stream, apart from the tracker's (TRACKER_STREAM)
+IMU_STREAM = 22
+
+
+class MotionInLoop:
+    """The hull's motion chain (rigs/hull/plc/ReadMotion.st, issue 32) when the PLC has it:
+    the IMU (rig/imu.py) on the floater body, sampled from MuJoCo's velocity of the body's
+    origin (its change over a cycle), and the tracker's frame, written into ReadMotion's
+    inputs every cycle; its settings (rig/fusion.py) at start-up."""
+
+    QTM = {"qtm_frame": "nFrame", "qtm_x_mm": "fX_mm", "qtm_pitch_deg": "fPitch_deg",
+           "qtm_residual_mm": "fResidual_mm"}
+    IMU = {"imu_sample": "nImuSample", "imu_accel_x_m_per_s2": "fAccX",
+           "imu_gyro_y_rad_per_s": "fGyroY"}
+
+    def __init__(self, s, plc, model, data, body: int):
+        from ..rig.fusion import FusionConfig, fusion_settings
+        from ..rig.imu import Imu, ImuConfig
+
+        imu_cfg = ImuConfig()
+        self.imu = Imu(imu_cfg, s.cycle_s, np.random.default_rng([s.seed, IMU_STREAM]))
+        self.plc, self.model, self.data, self.body = plc, model, data, body
+        self.cycle_s = s.cycle_s
+        for name, value in fusion_settings(FusionConfig(), s.tracking, imu_cfg,
+                                           s.cycle_s).items():
+            plc.write(name, value)
+        self.vel = np.zeros(6)
+        self.prev = None
+        self.syms = {k: plc.symbol(f"ReadMotion.{v}") for k, v in {**self.QTM,
+                                                                   **self.IMU}.items()}
+
+    def cycle(self, t_s: float, image: dict) -> None:
+        import mujoco
+
+        from ..rig.imu import process_image as imu_image
+
+        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self.body,
+                                 self.vel, 0)  # world frame: rotation, then translation
+        lin = self.vel[3:].copy()
+        accel = np.zeros(3) if self.prev is None else (lin - self.prev) / self.cycle_s
+        self.prev = lin
+        if self.imu.due(t_s):
+            self.imu.sample(t_s, accel, self.data.xmat[self.body], float(self.vel[1]))
+        im = imu_image(self.imu.cycle(t_s))
+        for key, sym in self.syms.items():
+            sym.set(image[key] if key in image else im[key])

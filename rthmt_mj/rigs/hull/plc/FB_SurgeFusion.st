@@ -41,10 +41,10 @@ VAR_OUTPUT
     nLost : UDINT;
 END_VAR
 VAR
-    aHist : ARRAY[0..255] OF LREAL; // the surge estimate of the last 256 cycles
+    aHist : ARRAY[0..255] OF LREAL; // the last 256 cycles' estimate less fCorrSum then
+    fCorrSum : LREAL; // the sum of the frames' corrections so far
     iNew : INT;
     iThen : INT;
-    i : INT;
     nLatCycles : INT;
     nLastFrame : UDINT;
     nLastImu : UDINT;
@@ -78,7 +78,7 @@ IF bValid AND bEnable THEN
     fV := fV + fAccWorld * fCycle_s;
 END_IF
 iNew := (iNew + 1) MOD 256;
-aHist[iNew] := fX;
+aHist[iNew] := fX - fCorrSum;
 
 IF nFrame <> nLastFrame THEN
     nLastFrame := nFrame;
@@ -87,12 +87,11 @@ IF nFrame <> nLastFrame THEN
     IF NOT bGood THEN
         nLost := nLost + 1;
     ELSIF NOT bValid OR NOT bEnable THEN
+        // the history held 0 - 0 until now: with fCorrSum it reads the first frame's surge
         fX := fOptX_m;
+        fCorrSum := fOptX_m;
         fV := 0.0;
         fPitch_rad := fOptPitch_rad;
-        FOR i := 0 TO 255 DO
-            aHist[i] := fX;
-        END_FOR
         bValid := TRUE;
         nSince := 0;
         nAccepted := nAccepted + 1;
@@ -106,7 +105,7 @@ IF nFrame <> nLastFrame THEN
             nLatCycles := 0;
         END_IF
         iThen := (iNew - nLatCycles + 256) MOD 256;
-        fErr := fOptX_m - aHist[iThen];
+        fErr := fOptX_m - (aHist[iThen] + fCorrSum);
         IF fResidual_mm > fMaxResidual_mm OR ABS(fErr) > fGate_m THEN
             nRejected := nRejected + 1;
         ELSE
@@ -119,10 +118,9 @@ IF nFrame <> nLastFrame THEN
             fX := fX + fDx;
             fV := fV + 3.0 * fW * fW * fFrameGap_s * fErr;
             fBias_m_per_s2 := fBias_m_per_s2 - fW * fW * fW * fFrameGap_s * fErr;
-            // the estimates after the capture instant move with it
-            FOR i := 0 TO nLatCycles DO
-                aHist[(iNew - i + 256) MOD 256] := aHist[(iNew - i + 256) MOD 256] + fDx;
-            END_FOR
+            // the estimates after the capture instant move with it: the history is read
+            // with every correction made since (fCorrSum), no loop over it
+            fCorrSum := fCorrSum + fDx;
             fPitch_rad := fPitch_rad + (1.0 - EXP(-2.0 * 3.141592653589793 * fPitchCrossover_Hz * fFrameGap_s)) * (fOptPitch_rad - fPitch_rad);
             nSince := 0;
             nAccepted := nAccepted + 1;
