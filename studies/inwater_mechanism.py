@@ -56,6 +56,11 @@ def variants(drag_off_deck: str, fused_st: str, case: str = "decay"):
         return
     yield "tracking 25 Hz + IMU fusion", fused
     yield "tracking 25 Hz + IMU fusion, sub-steps hold", fused + ['link.substep_prediction="hold"']
+    # the mooring drive's own lag is the same mechanism (the springs move with the hull before
+    # the drive follows): the PLC's feed-forward of the drive (SurgeForce: bDriveFF) takes it
+    yield "encoder, drive feed-forward", ENC + ["rthmt.drive_feedforward=true"]
+    yield "tracking 25 Hz + IMU fusion, drive feed-forward", fused + [
+        "rthmt.drive_feedforward=true"]
     yield "encoder", ENC
     yield "tracking 25 Hz, filter 5 Hz (default)", TRK
     yield "tracking 25 Hz, filter off", TRK + ["tracking.filter=false"]
