@@ -226,3 +226,28 @@ def test_drag_off_deck_zeroes_the_lines_drag_and_nothing_else(tmp_path):
         assert (lb.diameter_m, lb.mass_per_m_kg, lb.ea_n, lb.can, lb.cat) == \
             (lt.diameter_m, lt.mass_per_m_kg, lt.ea_n, lt.can, lt.cat)
     assert len(a.lines) == len(b.lines) and len(a.points) == len(b.points)
+
+
+# the pull-out moves the hull at 0.04 m/s (0.12 m in 3 s): FB_PoseFilter's 58 ms would put
+# the PLC's surge 2.3 mm behind; the fusion's few ms, a tenth of a millimetre
+LOOP_SURGE_ERROR_BOUND_M = 5e-4
+
+
+def test_the_loop_runs_on_the_fused_surge(tmp_path):
+    """The hull's RTHMT decay on the study's copy of the dry ST with ReadMotion in it
+    (studies.inwater_chain.fused_sources): loop/tracking.py feeds ReadMotion, and the surge
+    the PLC uses follows the hull's true surge without the tracking chain's lag."""
+    from rthmt_mj.record.timeseries import read_timeseries
+    from rthmt_mj.run import run_file
+    from rthmt_mj.shipped import SCENARIOS_DIR
+    from studies.inwater_chain import fused_sources
+
+    st = fused_sources(tmp_path / "st")
+    run_file(SCENARIOS_DIR / "rthmt_decay_in_water.toml",
+             ["duration_s=4.0", "reference.enabled=false", "rthmt.decay_release_m=0.12",
+              f'rthmt.plc_sources="{st}"'], out_dir=tmp_path / "run", report=False)
+    tab = read_timeseries(tmp_path / "run")
+    t, plc, true = (tab.column(k).to_numpy() for k in ("t_s", "surge_m", "surge_true_m"))
+    pulling = (t > 1.5) & (t < 3.5)
+    assert np.ptp(true[pulling]) > 0.05  # the hull moves
+    assert np.abs(plc[pulling] - true[pulling]).max() < LOOP_SURGE_ERROR_BOUND_M
