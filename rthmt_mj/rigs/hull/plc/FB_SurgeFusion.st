@@ -106,7 +106,9 @@ IF nFrame <> nLastFrame THEN
         END_IF
         iThen := (iNew - nLatCycles + 256) MOD 256;
         fErr := fOptX_m - (aHist[iThen] + fCorrSum);
-        IF fResidual_mm > fMaxResidual_mm OR ABS(fErr) > fGate_m THEN
+        // the innovation gate holds while frames come; after nHoldCycles without one (the
+        // IMU alone may have drifted) the next good-residual frame is taken
+        IF fResidual_mm > fMaxResidual_mm OR (ABS(fErr) > fGate_m AND nSince <= nHoldCycles) THEN
             nRejected := nRejected + 1;
         ELSE
             fFrameGap_s := UDINT_TO_LREAL(nSince) * fCycle_s;
