@@ -53,6 +53,9 @@ def variants(drag_off_deck: str, fused_st: str, case: str = "decay"):
         yield "encoder", ENC
         yield "tracking 25 Hz, filter 5 Hz (default)", TRK
         yield "tracking 25 Hz + IMU fusion", fused
+        yield "encoder, drive feed-forward", ENC + ["rthmt.drive_feedforward=true"]
+        yield "tracking 25 Hz + IMU fusion, drive feed-forward", fused + [
+            "rthmt.drive_feedforward=true"]
         return
     yield "tracking 25 Hz + IMU fusion", fused
     yield "tracking 25 Hz + IMU fusion, sub-steps hold", fused + ['link.substep_prediction="hold"']
