@@ -1,7 +1,11 @@
 """The ADS server process: the twin's symbols, served from the shared image.
 
     python -m rthmt_mj.bridge.ads_process [--cpu N] [--pyads-testserver] [--net-id ID]
-        [--allow IP,IP] [--allow-net-ids ID,ID] SHM IP PORT CLOCK SURGE FORCE TIME FAULT END
+        [--allow IP,IP] [--allow-net-ids ID,ID] [--dof TO_FEM,FROM_FEM ...]
+        SHM IP PORT CLOCK SURGE FORCE TIME FAULT END
+
+``--dof``, once per coupled DOF after the first (rig.toml [[coupled]] order): its displacement
+and force symbols, served from the image's surge_1 / force_1, ...
 
 rthmt_mj.bridge.ams_server answers the requests (``--pyads-testserver`` serves them with
 pyads' test server instead, for comparison: ``rthmt bench ads``). ``--net-id``: the AMS net
@@ -16,7 +20,7 @@ import struct
 import sys
 import time
 
-from .server import SharedImage
+from .server import SAMPLE, SharedImage
 
 _LREAL = struct.Struct("<d")
 _BOOL = struct.Struct("<?")
@@ -50,7 +54,7 @@ def _pyads_testserver(image, ip, port, names, stop):
 
     class _Handler(AdvancedHandler):
         def handle_request(self, request):
-            snapshot["clock"], snapshot["surge"] = image.sample()
+            snapshot.update(zip(SAMPLE, image.sample()))
             return super().handle_request(request)
 
     handler = _Handler()
@@ -70,6 +74,8 @@ def main(argv: list[str]) -> int:
         flag = argv.pop(0)
         if flag == "--pyads-testserver":
             options[flag] = True
+        elif flag == "--dof":
+            options.setdefault(flag, []).append(argv.pop(0).split(","))
         else:
             options[flag] = argv.pop(0)
     if "--cpu" in options:
@@ -79,7 +85,9 @@ def main(argv: list[str]) -> int:
     shm, ip, port, clock, surge, force, tim, fault, end = argv
     image = SharedImage(shm)
     names = ((clock, "clock", False), (surge, "surge", False), (force, "force", False),
-             (tim, "time", False), (fault, "fault", True), (end, "end", True))
+             (tim, "time", False), (fault, "fault", True), (end, "end", True),
+             *((name, f"{kind}_{i}", False) for i, pair in enumerate(options.get("--dof", []), 1)
+               for name, kind in zip(pair, ("surge", "force"))))
     stop: list = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     if options.get("--pyads-testserver"):

@@ -30,6 +30,10 @@ import socket
 import struct
 from dataclasses import dataclass
 
+from .server import SAMPLE
+
+SAMPLE_INDEX = {slot: k for k, slot in enumerate(SAMPLE)}
+
 # ADS commands and index groups (Beckhoff TcAdsDef.h, as pyads.constants names them)
 CMD_READ_DEVICE_INFO, CMD_READ, CMD_WRITE, CMD_READ_STATE, CMD_READ_WRITE = 1, 2, 3, 4, 9
 IG_SYM_HNDBYNAME = 0xF003
@@ -127,12 +131,8 @@ class AmsServer:
     # -------------------------------------------------------------- variable access
     def _get(self, i: int, snap: tuple) -> bytes:
         v = self.vars[i]
-        if v.slot == "clock":
-            value = snap[0]
-        elif v.slot == "surge":
-            value = snap[1]
-        else:
-            value = self.image.get(v.slot)
+        k = SAMPLE_INDEX.get(v.slot)  # the clock and the displacements: from one sample
+        value = self.image.get(v.slot) if k is None else snap[k]
         return _B.pack(bool(value)) if v.boolean else _D.pack(value)
 
     def _set(self, i: int, data: bytes) -> None:

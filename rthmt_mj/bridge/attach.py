@@ -10,7 +10,8 @@ from ..errors import ConfigError
 
 class AdsServing:
     """``ads``: (ip, port, Symbols[, engine, cpu]) to serve the PLC over ADS and run in real
-    time, the FEM being an external `rthmt bridge`."""
+    time, the FEM being an external `rthmt bridge`. Symbols None: the run's rig package's
+    (bridge/symbols.py symbols_of: every coupled DOF, its [link])."""
 
     def __init__(self, ip, port, symbols, *options):
         self.args = (ip, port, symbols, *options)
@@ -20,6 +21,10 @@ class AdsServing:
         from .server import TwinADSServer
 
         ip, port, symbols, *options = self.args  # options: engine, server CPU
+        if symbols is None:
+            from .symbols import symbols_of
+
+            symbols = symbols_of(hybrid.package)
         self.server = TwinADSServer(hybrid.plc, symbols, ip, port, *options)
         hybrid.external = self.server
         hybrid.realtime = True

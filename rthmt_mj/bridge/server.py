@@ -7,7 +7,9 @@ small shared-memory block — so that answering a request never waits for the tw
 block into the PLC before each scan and out of it after, as TwinCAT serves a running PLC's
 memory between cycles. A sequence counter makes the clock and the surge one consistent pair.
 
-Layout (little-endian doubles): seq, clock, surge, force, time, fault, end.
+Layout (little-endian doubles): seq, clock, surge, force, time, fault, end, then the second
+to sixth coupled DOFs' displacement and force (surge_1, force_1, ...; rig.toml [[coupled]]),
+so that a 1-DOF client and server see the layout they always had.
 """
 from __future__ import annotations
 
@@ -18,9 +20,12 @@ import time
 from multiprocessing import shared_memory
 
 from ..errors import ConfigError, RthmtError
-from .symbols import Symbols, check_types
+from .symbols import MAX_DOFS, Symbols, check_types, slots
 
-SLOTS = ("seq", "clock", "surge", "force", "time", "fault", "end")
+SLOTS = ("seq", "clock", "surge", "force", "time", "fault", "end",
+         *(f"{kind}_{i}" for i in range(1, MAX_DOFS) for kind in ("surge", "force")))
+# what one consistent sample holds: the PLC's clock and every DOF's displacement
+SAMPLE = ("clock", "surge", *(f"surge_{i}" for i in range(1, MAX_DOFS)))
 _D = struct.Struct("<d")
 SIZE = 8 * len(SLOTS)
 
@@ -58,21 +63,24 @@ class SharedImage:
     def set(self, slot: str, value: float) -> None:
         _D.pack_into(self.buf, _off(slot), float(value))
 
-    def publish(self, clock: float, surge: float) -> None:
-        """Seqlock write of the (clock, surge) pair."""
+    def publish(self, clock: float, surge: float, *more: float) -> None:
+        """Seqlock write of the clock and the DOFs' displacements (the first, then ``more``)."""
         seq = self.get("seq") + 1.0
         self.set("seq", seq)  # odd: writing
         self.set("clock", clock)
         self.set("surge", surge)
+        for i, x in enumerate(more, start=1):
+            self.set(f"surge_{i}", x)
         self.set("seq", seq + 1.0)
 
-    def sample(self) -> tuple[float, float]:
+    def sample(self) -> tuple:
+        """(clock, surge, surge_1, ...): one consistent sample, in SAMPLE's order."""
         while True:
             seq = self.get("seq")
             if int(seq) % 2 == 0:
-                clock, surge = self.get("clock"), self.get("surge")
+                values = tuple(self.get(slot) for slot in SAMPLE)
                 if self.get("seq") == seq:
-                    return clock, surge
+                    return values
 
     def close(self) -> None:
         self.buf = None
@@ -99,22 +107,28 @@ class TwinADSServer:
         s = self.symbols
         if engine not in ("rthmt", "pyads"):
             raise ValueError(f"unknown ADS server engine {engine!r} (rthmt or pyads)")
+        self.slots = slots(s)  # slot -> symbol, the other DOFs' as surge_1, force_1, ...
         self._sym = {}
-        for slot in ("clock", "surge", "force", "time", "fault", "end"):
+        for slot, name in self.slots.items():
             try:
-                self._sym[slot] = plc.symbol(getattr(s, slot))
+                self._sym[slot] = plc.symbol(name)
             except RthmtError as exc:
                 raise ConfigError(str(exc), "--symbols", slot) from None
         check_types(s, {slot: getattr(sym.type, "name", str(sym.type))
                         for slot, sym in self._sym.items()})
+        self._to_fem = [self._sym["surge"], *(self._sym[f"surge_{i}"]
+                                               for i in range(1, len(s.more) + 1))]
+        self._from_fem = [(f"force_{i}" if i else "force", self._sym[f"force_{i}" if i else "force"])
+                          for i in range(len(s.more) + 1)]
         # the shared image only once every symbol is checked: a refused symbol file leaves
         # no shared-memory segment behind (issue 36)
         self.image = SharedImage()
         self.died = ""  # why the server process ended, if it did (the twin trips on it)
         self._polls = 0
-        for slot in ("force", "time", "fault", "end"):
-            self.image.set(slot, float(self._sym[slot].get()))
-        self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
+        for slot, sym in self._sym.items():
+            if slot not in SAMPLE:
+                self.image.set(slot, float(sym.get()))
+        self.sync_out()
         self.ip, self.port = ip, port
         self.engine = engine
         self.cpu = cpu  # pin the server process to this CPU (rthmt_mj.pacing.pin_cpu)
@@ -133,6 +147,7 @@ class TwinADSServer:
                 [sys.executable, "-m", "rthmt_mj.bridge.ads_process"]
                 + (["--cpu", str(self.cpu)] if self.cpu is not None else [])
                 + (["--pyads-testserver"] if self.engine == "pyads" else self.options)
+                + [arg for a, b in s.more for arg in ("--dof", f"{a},{b}")]
                 + [self.image.name, self.ip, str(self.port), s.clock, s.surge, s.force, s.time,
                    s.fault, s.end],
                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -180,13 +195,14 @@ class TwinADSServer:
             sym["fault"].set(True)
             return False
         new = img.get("time") != sym["time"].get()
-        sym["force"].set(img.get("force"))
+        for slot, force in self._from_fem:
+            force.set(img.get(slot))
         sym["time"].set(img.get("time"))
         sym["fault"].set(bool(img.get("fault")))
         return new
 
     def sync_out(self) -> None:
-        self.image.publish(self._sym["clock"].get(), self._sym["surge"].get())
+        self.image.publish(self._sym["clock"].get(), *(x.get() for x in self._to_fem))
 
     def end_run(self, linger_s: float = 1.0) -> None:
         """Tell the numerical side the test is over; keep serving a moment so it reads it."""

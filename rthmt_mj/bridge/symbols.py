@@ -8,9 +8,14 @@ three), configurable by a TOML file:
     end = "MAIN.bRunEnded"           # read: the test is over, stop cleanly
     clock = "MAIN.PlcTime"           # read: the PLC's clock (s) with the surge
     safe_force_n = 0.0               # what the bridge writes before it gives up
+
+A rig package gives them all (``symbols_of``): its [[coupled]] to_fem / from_fem per DOF, its
+[link] fem_time, fault, run_ended and clock; a symbol file then renames single ones (surge and
+force are the first DOF's; the others' names are the package's own).
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,6 +35,10 @@ REAL_SLOTS = ("surge", "force", "time", "clock")
 BOOL_SLOTS = ("fault", "end")
 
 
+# the most coupled DOFs a package has (rig/package.py: 1 to 6)
+MAX_DOFS = 6
+
+
 @dataclass(frozen=True)
 class Symbols:
     surge: str = "MAIN.LRealFromPLC"
@@ -39,15 +48,52 @@ class Symbols:
     end: str = "MAIN.bRunEnded"
     clock: str = "MAIN.PlcTime"
     safe_force_n: float = 0.0
+    # the second to sixth coupled DOFs: (to_fem, from_fem) each, in [[coupled]] order
+    more: tuple = ()
+
+    @property
+    def to_fem(self) -> tuple:
+        """Each coupled DOF's displacement the PLC sends (full scale), in [[coupled]] order."""
+        return (self.surge, *(a for a, _ in self.more))
+
+    @property
+    def from_fem(self) -> tuple:
+        """Each coupled DOF's force the PLC receives (full scale)."""
+        return (self.force, *(b for _, b in self.more))
+
+    def names(self) -> list:
+        """Every symbol, once: what a duplicate check and a server need."""
+        return [self.clock, *self.to_fem, *self.from_fem, self.time, self.fault, self.end]
 
 
-def load_symbols(path: str | Path | None) -> Symbols:
-    """Read a symbol file (rthmt_mj.inputs front door); every error names the file and key."""
+def symbols_of(package, source: str | None = None) -> Symbols:
+    """The ADS symbols of a rig package (rig/package.py): its [[coupled]] DOFs' to_fem and
+    from_fem, its [link] fem_time, fault, clock and run_ended. A package without the clock or
+    the end flag cannot be served over ADS: the error names its file and key."""
+    src = source or str(package.source)
+    for key in ("clock", "run_ended"):
+        if key not in package.link:
+            what = "clock (s)" if key == "clock" else "end-of-test flag"
+            raise ConfigError(f"the ADS bridge needs the PLC's {what}: add link.{key} (a PLC "
+                              "symbol) to the package", src, f"link.{key}")
+    if len(package.coupled) > MAX_DOFS:
+        raise ConfigError(f"at most {MAX_DOFS} coupled DOFs over ADS", src, "coupled")
+    c = package.coupled
+    return Symbols(surge=c[0].link["to_fem"], force=c[0].link["from_fem"],
+                   time=package.link["fem_time"], fault=package.link["fault"],
+                   end=package.link["run_ended"], clock=package.link["clock"],
+                   more=tuple((d.link["to_fem"], d.link["from_fem"]) for d in c[1:]))
+
+
+def load_symbols(path: str | Path | None, base: Symbols | None = None) -> Symbols:
+    """Read a symbol file (rthmt_mj.inputs front door) over ``base`` (a package's
+    ``symbols_of``; the defaults above without one); every error names the file and key."""
+    base = base if base is not None else Symbols()
     if path is None:
-        return Symbols()
+        return base
     src = str(path)
     table = read_toml(path, "symbol file")
-    known = Symbols.__dataclass_fields__
+    known = [k for k in Symbols.__dataclass_fields__ if k != "more"]
     for key, value in table.items():
         if key not in known:
             raise ConfigError(f"unknown key (known: {', '.join(known)})", src, key)
@@ -58,19 +104,31 @@ def load_symbols(path: str | Path | None) -> Symbols:
         elif len(value) > MAX_SYMBOL or not SYMBOL_PATTERN.fullmatch(value):
             raise ConfigError(f"{value[:60]!r} is not an ADS symbol name (dotted identifiers, "
                               f"at most {MAX_SYMBOL} characters)", src, key)
-    symbols = Symbols(**{k: (float(v) if k == "safe_force_n" else v) for k, v in table.items()})
-    names = [getattr(symbols, k).lower() for k in REAL_SLOTS + BOOL_SLOTS]
+    symbols = dataclasses.replace(base, **{k: (float(v) if k == "safe_force_n" else v)
+                                          for k, v in table.items()})
+    names = [n.lower() for n in symbols.names()]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise ConfigError(f"one symbol for two slots: {', '.join(dup)}", src)
     return symbols
 
 
+def slots(symbols: Symbols) -> dict:
+    """slot -> symbol: the shared image's slots (bridge/server.py), the other DOFs' as
+    surge_1 / force_1, ... in [[coupled]] order."""
+    out = {"clock": symbols.clock, "surge": symbols.surge, "force": symbols.force,
+           "time": symbols.time, "fault": symbols.fault, "end": symbols.end}
+    for i, (to_fem, from_fem) in enumerate(symbols.more, start=1):
+        out[f"surge_{i}"], out[f"force_{i}"] = to_fem, from_fem
+    return out
+
+
 def check_types(symbols: Symbols, types: dict[str, str], source: str = "--symbols") -> None:
     """``types``: slot -> the PLC type name of its symbol. REAL/LREAL for the numbers, BOOL for
     the flags, or a ConfigError naming the slot (a force written into a BOOL is lost)."""
+    names = slots(symbols)
     for slot, name in types.items():
-        want = ("REAL", "LREAL") if slot in REAL_SLOTS else ("BOOL",)
+        want = ("BOOL",) if slot in BOOL_SLOTS else ("REAL", "LREAL")
         if name.upper() not in want:
-            raise ConfigError(f"{getattr(symbols, slot)} is a {name}, the {slot} needs "
+            raise ConfigError(f"{names[slot]} is a {name}, the {slot} needs "
                               f"{' or '.join(want)}", source, slot)

@@ -68,10 +68,15 @@ def _cmd_twin(args) -> int:
     if not loopback and not args.ads_allow:
         raise ConfigError(f"binding ADS to {args.ip} (not loopback) needs --ads-allow "
                           "IP[,IP...]: ADS has no authentication", "<command line>", "--ip")
-    symbols = load_symbols(args.symbols)
+    load_symbols(args.symbols)  # a symbol file's own errors first
     scenario = load_scenario(args.scenario, args.set, args.seed)
     if scenario.kind != "rthmt":
         raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
+    from ..bridge.symbols import symbols_of
+    from ..rig.package import package_of
+
+    # the rig package's symbols (every coupled DOF, its [link]), renamed by --symbols
+    symbols = load_symbols(args.symbols, symbols_of(package_of(scenario.rig)))
     qtm = None
     if args.qtm_port is not None:
         from ..rig.optical import uses_tracking
@@ -103,25 +108,51 @@ def _cmd_twin(args) -> int:
     return outcome_exit_code(summary["outcome"])
 
 
+def _bridge_scenario(args):
+    """The scenario the bridge couples: the one named, or, with --package alone, the default
+    RTHMT scenario on that rig package; --deck, --backend, --step-s, --substeps and
+    --length-scale are --set's of fem.deck, fem.backend, link.step_s, link.substeps and
+    scale.length. Without either, the default scenario (the dry rig)."""
+    import tempfile
+
+    from ..scenario import load_scenario
+
+    sets = list(args.set)
+    for value, key in ((args.deck, "fem.deck"), (args.backend, "fem.backend"),
+                       (args.step_s, "link.step_s"), (args.substeps, "link.substeps"),
+                       (args.length_scale, "scale.length"), (args.package, "rig.package")):
+        if value is not None:
+            sets.append(f"{key}={json.dumps(str(value) if isinstance(value, Path) else value)}")
+    if args.scenario is not None:
+        if args.package is not None:
+            raise ConfigError("give a scenario or --package, not both (the scenario names its "
+                              "rig package)", "<command line>", "--package")
+        return load_scenario(args.scenario, sets, args.seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "bridge.toml"
+        path.write_text('kind = "rthmt"\n')
+        return load_scenario(path, sets, args.seed)
+
+
 def _cmd_bridge(args) -> int:
     from ..bridge.client import BridgeConfig, BridgeFault, roundtrip_bench, run_bridge, write_json
-    from ..bridge.symbols import load_symbols
+    from ..bridge.symbols import load_symbols, symbols_of
     from ..pacing import pin_cpu
+    from ..rig.package import package_of
 
     pin_cpu(args.cpu)  # before pyads starts its receive thread, which inherits it
-    if not args.length_scale > 0:
+    if args.length_scale is not None and not args.length_scale > 0:
         raise ConfigError("must be > 0", "<command line>", "--length-scale")
-    cfg = BridgeConfig(args.ams_net_id, args.ip, args.port, str(args.deck) if args.deck else "",
-                       args.steps, args.step_s, args.substeps, args.max_late_steps,
-                       args.inject_nan_at, args.inject_late_at,
-                       symbols=load_symbols(args.symbols), length_scale=args.length_scale,
-                       backend=args.backend)
+    load_symbols(args.symbols)  # a symbol file's own errors first
+    scenario = _bridge_scenario(args)
+    symbols = load_symbols(args.symbols, symbols_of(package_of(scenario.rig)))
+    cfg = BridgeConfig(args.ams_net_id, scenario, args.ip, args.port, args.steps,
+                       args.max_late_steps, args.inject_nan_at, args.inject_late_at,
+                       symbols=symbols)
     try:
         if args.roundtrip_bench:
             result = roundtrip_bench(cfg, args.steps)
         else:
-            if not args.deck:
-                raise RthmtError("--deck is required")
             result = run_bridge(cfg)
     except BridgeFault as exc:
         print(f"rthmt bridge: fault: {exc}", file=sys.stderr)
@@ -355,27 +386,41 @@ def build_parser() -> argparse.ArgumentParser:
     twin.add_argument("--no-report", action="store_true")
     twin.set_defaults(func=_cmd_twin)
 
-    bridge = sub.add_parser("bridge", help="the FEM as the numerical side of a PLC over ADS")
+    bridge = sub.add_parser("bridge", help="the FEM as the numerical side of a PLC over ADS: "
+                            "the loop's FEM coupling of a scenario or a rig package")
+    bridge.add_argument("scenario", nargs="?", type=example_file(), default=None,
+                        help="the scenario the twin or the rig runs (its rig package, deck, "
+                             "link and scales)")
+    bridge.add_argument("--package", default=None, metavar="DIR",
+                        help="a rig package (folder or shipped name) instead of a scenario: "
+                             "its [[coupled]] DOFs and [link], the default RTHMT scenario's "
+                             "deck and link unless --deck/--set say otherwise")
+    bridge.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    bridge.add_argument("--seed", type=int, default=None)
     bridge.add_argument("--ams-net-id", required=True)
     bridge.add_argument("--ip", default="127.0.0.1")
     bridge.add_argument("--port", type=int, default=851, help="AMS port of the PLC runtime")
     bridge.add_argument("--deck", type=deck_file, default=None,
                         help="a MoorDyn deck file, or a shipped deck by name")
-    bridge.add_argument("--backend", choices=("rthmt", "moordyn"), default="rthmt",
+    bridge.add_argument("--backend", choices=("rthmt", "moordyn"), default=None,
                         help="the numerical substructure: our FEM or MoorDyn (worker process)")
-    bridge.add_argument("--symbols", type=Path, default=None)
-    bridge.add_argument("--steps", type=int, default=0, help="0: until the PLC ends the run")
-    bridge.add_argument("--step-s", type=float, default=0.008, help="link step, model time")
-    bridge.add_argument("--substeps", type=int, default=2)
+    bridge.add_argument("--symbols", type=Path, default=None,
+                        help="rename the package's symbols (a TOML file: bridge/symbols.py)")
+    bridge.add_argument("--steps", type=int, default=0,
+                        help="link steps (0: until the PLC ends the run)")
+    bridge.add_argument("--step-s", type=float, default=None,
+                        help="link step, model time (link.step_s)")
+    bridge.add_argument("--substeps", type=int, default=None, help="link.substeps")
     bridge.add_argument("--max-late-steps", type=int, default=25)
-    bridge.add_argument("--inject-nan-at", type=int, default=None, help="fault test: NaN from step N")
+    bridge.add_argument("--inject-nan-at", type=int, default=None,
+                        help="fault test: NaN from link step N")
     bridge.add_argument("--inject-late-at", type=int, default=None,
                         help="fault test: every step from N misses the link step")
     bridge.add_argument("--roundtrip-bench", action="store_true",
                         help="measure the read/write round trip over --steps steps, no FEM")
     bridge.add_argument("--json-out", type=Path, default=None)
-    bridge.add_argument("--length-scale", type=float, default=30.0,
-                        help="the PLC's scaleDisp (lambda): 30 for the dry rig, 60 in water")
+    bridge.add_argument("--length-scale", type=float, default=None,
+                        help="the PLC's scaleDisp (lambda, scale.length): the scenario's")
     bridge.add_argument("--cpu", type=int, default=None,
                         help="run the bridge on this CPU (on loopback: the twin's --ads-cpu)")
     bridge.set_defaults(func=_cmd_bridge)

@@ -88,6 +88,14 @@ class FemCoupling:
         published into the link (it arrives after the link's delay)."""
         x = self.positions()
         v = tuple((xi - pi) / self.step_full for xi, pi in zip(x, self.prev))
+        self.advance(t_s, x, v, result)
+
+    def advance(self, t_s: float, x: tuple, v: tuple, result) -> None:
+        """One link step from the displacements ``x`` (full scale) at the velocities ``v``
+        (full scale), the sub-steps' forces published as sent at ``t_s`` + (j + 1) h (model
+        time). ``exchange`` gives it the PLC's displacements and their backward difference;
+        the ADS bridge (bridge/client.py) the same, or, catching up a late read, the link
+        steps it missed along the line between the two reads."""
         self.prev = x
         h = self.h_full
         path = self._smooth_path(x, v) if self.smooth else None

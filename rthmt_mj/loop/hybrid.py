@@ -40,7 +40,8 @@ from .plc_setup import package_plc, start_up
 from .rows import CHANNELS, channels_of, dof_row, one_dof_row, one_dof_scene
 from .tracking import TrackingInLoop
 
-__all__ = ["CHANNELS", "HybridResult", "HybridRun", "deck_path", "fem_system", "mooring_state"]
+__all__ = ["CHANNELS", "HybridResult", "HybridRun", "coupled_start", "deck_path", "fem_system",
+           "mooring_state"]
 
 
 
@@ -60,6 +61,23 @@ def fem_system(scenario: Scenario):
     return MooringSystem.from_moordyn(deck_path(scenario),
                                       elements_per_line=scenario.fem.elements_per_line or None,
                                       friction=scenario.fem.seabed_friction)
+
+
+def coupled_start(scenario: Scenario, package, fem):
+    """Where the FEM's coupled points start (full scale, (n, 3)): the deck's fairleads, or
+    the lines' horizontal equilibrium for a package with ``fem_start = "equilibrium"``. The
+    loop's and the ADS bridge's (bridge/client.py) FEM start here alike."""
+    x0 = fem.coupled_x0.reshape(-1, 3).copy()
+    if package.fem_start == "equilibrium":
+        # the floater at rest on its springs is the platform at rest on its mooring: the
+        # coupled points start from the lines' horizontal equilibrium (our statics)
+        if scenario.fem.backend != "rthmt":
+            raise ConfigError(f"the rig package {package.source} starts the FEM at the lines' "
+                              "horizontal equilibrium: our FEM only", None, "fem.backend")
+        from ..fem.analysis import horizontal_equilibrium
+
+        x0, _ = translate(fem.coupled_x0, horizontal_equilibrium(fem))
+    return x0
 
 
 def mooring_state(fem: MooringSystem):
@@ -159,16 +177,7 @@ class HybridRun:
                          if uses_tracking(s.tracking, s.rig.model) else None)
         self.fem = fem_system(s)
         self.fem.warm_up()  # the kernel's first call must not land inside the 1 ms loop
-        self.x0_coupled = self.fem.coupled_x0.reshape(-1, 3).copy()
-        if pkg.fem_start == "equilibrium":
-            # the floater at rest on its springs is the platform at rest on its mooring: the
-            # coupled points start from the lines' horizontal equilibrium (our statics)
-            if s.fem.backend != "rthmt":
-                raise ConfigError(f"the rig package {pkg.source} starts the FEM at the lines' "
-                                  "horizontal equilibrium: our FEM only", None, "fem.backend")
-            from ..fem.analysis import horizontal_equilibrium
-
-            self.x0_coupled, _ = translate(self.fem.coupled_x0, horizontal_equilibrium(self.fem))
+        self.x0_coupled = coupled_start(s, pkg, self.fem)
         self.link = Link(s.link, s.cycle_s, self.rng)
         self.writer = writer
         self.sequence = start_up(pkg, s)

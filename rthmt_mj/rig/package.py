@@ -9,7 +9,8 @@ this module reads and checks the file (every problem one line naming the file an
                  fp_exceptions (TwinCAT's task option, default true)
     [scales]     the PLC symbols the length and force scales are written into
     [link]       the PLC symbols of the link: fem_time, fault, trip, trip_cause, and
-                 optionally wave_series, env_drive_zero
+                 optionally wave_series, env_drive_zero, clock and run_ended (the PLC's
+                 clock and end flag: `rthmt bridge` and `rthmt twin` need them)
     [[drives]]   one per drive: model (DRIVE_MODELS, default "position"), MJCF joint,
                  actuator, spring tendon, axis, side, role, and
                  the twin's signal names of its control word, set point, status word,
@@ -62,7 +63,9 @@ DRIVE_MODELS = ("position", "force", "winch")  # force, winch: rthmt_mj/rig/actu
 DRIVE_SIGNALS = ("ctrl_word", "target", "status_word", "position", "velocity", "ring")
 COUPLED_LINK = ("to_fem", "from_fem", "position", "command")
 LINK_SYMBOLS = ("fem_time", "fault", "trip", "trip_cause")
-OPTIONAL_LINK = ("wave_series", "env_drive_zero")
+# clock, run_ended: the PLC's clock (s) and its end-of-test flag, what `rthmt bridge` reads
+# besides the coupled DOFs (a package served over ADS needs them: bridge/symbols.py)
+OPTIONAL_LINK = ("wave_series", "env_drive_zero", "clock", "run_ended")
 
 
 @dataclass(frozen=True)
