@@ -216,12 +216,9 @@ def _execute(scenario: Scenario, run: RunDir, summary: dict, viewer: Viewer, ads
     else:
         procedure = PROCEDURES[scenario.kind]
         try:
-            if scenario.kind == "rthmt":
+            if scenario.kind in ("rthmt", "rthmt_2dof"):  # the one loop, any N coupled DOFs
                 metrics = procedure.run(scenario, run, observer=logger, progress=progress,
                                         watch=watch, attachments=_attachments(scenario, ads, qtm))
-            elif scenario.kind == "rthmt_2dof":  # the same loop, N = 2 (no ADS, no tracker)
-                metrics = procedure.run(scenario, run, observer=logger, progress=progress,
-                                        watch=watch)
             else:
                 metrics = procedure.run(scenario, run)
             summary["metrics"] = metrics

@@ -46,10 +46,11 @@ class _Result:
     fem_steps, fem_error = 0, None
 
 
-def _loop_publications(scenario, k0, n, shift=0):
+def _loop_publications(scenario, k0, n, x_of=None):
     """What the in-process loop's coupling publishes from startRTHMT at cycle k0 over n
     cycles: the PLC's displacements set, exchange on every k % link_cycles == 0 (hybrid.py);
-    ``shift``: the displacements exchanged at scan k are those of scan k + shift."""
+    ``x_of(k)``: the displacements exchanged at scan k (``_x`` itself by default)."""
+    x_of = x_of or _x
     run = HybridRun(scenario)
     rec = _Recorder()
     run.coupling.link = rec
@@ -58,7 +59,7 @@ def _loop_publications(scenario, k0, n, shift=0):
     run.coupling.start(k0 * CYCLE_S)
     for k in range(k0, k0 + n):
         if k % run.link_cycles == 0:
-            for sym, xi in zip(run.sym_to_fem, _x(k + shift)):
+            for sym, xi in zip(run.sym_to_fem, x_of(k)):
                 sym.set(xi)
             run.coupling.exchange(k * CYCLE_S, _Result())
     return np.array(rec.pubs)
@@ -98,23 +99,42 @@ def test_the_bridge_publishes_what_the_loop_publishes_on_the_2dof_rig(two_dof):
     assert bc.result.fem_steps == 500 and bc.result.fem_error is None
 
 
+def _read_every(every, k0):
+    """The displacements a bridge reading every ``every`` scans from k0 gives a grid scan k:
+    interpolated between the reads around it (bridge/client.py follow)."""
+    step_s = 0.008  # the scenario's link step (8 scans)
+
+    def x_of(k):
+        before = k0 + (k - k0) // every * every
+        if before == k:
+            return _x(k)
+        # the times as the bridge has them (its PLC clock after the scan, less a cycle), so
+        # that the weights are the same floats: the FEM carries a difference of one ulp in
+        # its input into 5e-4 of the force in 250 link steps
+        t0, t1 = (before + 1) * CYCLE_S - CYCLE_S, (before + every + 1) * CYCLE_S - CYCLE_S
+        w = (k // 8 * step_s - t0) / (t1 - t0)
+        return tuple(a + w * (b - a) for a, b in zip(_x(before), _x(before + every)))
+    return x_of
+
+
 def test_a_late_read_keeps_the_fem_on_the_plc_clock(two_dof):
-    """Reads 3 ms after each link step (every 8th scan from k0 = 1003): every link step is
-    still stepped once, at the loop's times, in the same sub-steps, from the displacements
-    read; the loop exchanging the displacements of 3 ms later publishes the same forces.
-    Reads every 3rd scan (two link steps caught up at times): the same count and times."""
+    """Reads 3 ms after each link step (every 8th scan from k0 = 1003) or every 3rd scan (two
+    link steps caught up at times): every link step is still stepped once, at the loop's
+    times, in the same sub-steps, from the displacements at the grid's time interpolated
+    between the reads; the loop exchanging those publishes the same forces. A bridge that
+    used a late read's displacement as the grid's (held 3 ms) differs by 40 % of the force
+    range here: the last assert."""
     k0, n = 1003, 2000
-    loop_late = _loop_publications(two_dof, k0, n, shift=3)
-    bridge, bc = _bridge_publications(two_dof, k0, n + 8, 8)
-    assert bc.result.fem_steps >= 500 and bc.result.fem_error is None
-    np.testing.assert_allclose(bridge[:500, 0], loop_late[:, 0], rtol=0, atol=1e-12)
-    scale = np.abs(loop_late[:, 1:]).max()
-    np.testing.assert_allclose(bridge[:500, 1:], loop_late[:, 1:], rtol=0,
-                               atol=SAME_REL * scale)
-    bridge3, bc3 = _bridge_publications(two_dof, k0, n + 8, 3)
-    assert bc3.result.fem_steps >= 500 and bc3.result.fem_error is None
-    np.testing.assert_allclose(bridge3[:500, 0], loop_late[:, 0], rtol=0, atol=1e-12)
-    assert np.isfinite(bridge3[:, 1:]).all()
+    for every in (8, 3):
+        loop = _loop_publications(two_dof, k0, n, _read_every(every, k0))
+        bridge, bc = _bridge_publications(two_dof, k0, n + every, every)
+        assert bc.result.fem_steps >= 500 and bc.result.fem_error is None
+        np.testing.assert_allclose(bridge[:500, 0], loop[:, 0], rtol=0, atol=1e-12)
+        scale = np.abs(loop[:, 1:]).max()
+        np.testing.assert_allclose(bridge[:500, 1:], loop[:, 1:], rtol=0,
+                                   atol=SAME_REL * scale)
+    held = _loop_publications(two_dof, k0, n, lambda k: _x(k + 3))
+    assert np.abs(held[:, 1:] - loop[:, 1:]).max() > 0.1 * np.ptp(loop[:, 1:])
 
 
 def test_the_bridge_takes_the_scenarios_sub_step_path(two_dof):

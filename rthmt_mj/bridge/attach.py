@@ -26,6 +26,10 @@ class AdsServing:
 
             symbols = symbols_of(hybrid.package)
         self.server = TwinADSServer(hybrid.plc, symbols, ip, port, *options)
+        # the FEM's forces the run records (fem_force_*_full_n: the coupling's newest, which
+        # the in-process FEM sets) are, in the twin, those the bridge's last write brought
+        coupling = hybrid.coupling
+        self.server.on_forces = lambda forces: setattr(coupling, "last", forces)
         hybrid.external = self.server
         hybrid.realtime = True
         self.server.start()

@@ -245,24 +245,37 @@ class BridgeCoupling:
         self.coupling.start(t)
         # the loop exchanges on the scans k with k % link_cycles == 0, from startRTHMT's on
         self.done = math.ceil(t / self.step_s - 1e-6) - 1
+        self.sample = (t, tuple(x))
         return self.coupling.last, self.fem_time.get()
 
     def follow(self, clock_s: float, x: tuple) -> int:
         """Step the FEM to the PLC's clock: every link step of the grid the clock has passed,
-        one FemCoupling link step each. One due: the loop's exchange (the displacements and
-        their backward difference). More (a late read): the missed ones along the line
-        between the two reads, at its velocity, each in the same sub-steps. Returns how
-        many link steps it took; ``result.fem_error`` says if the FEM faulted."""
+        one FemCoupling link step each, as the loop's exchange: the displacements at the
+        grid's time and their backward difference over the link step. The bridge's reads
+        fall anywhere between two grid times (its poll's phase, a late read): the
+        displacements at a grid time are interpolated between the two reads around it (the
+        PLC's clock of each), so a read 3 ms late moves nothing but the FEM's wall-clock
+        moment (a read's own displacement, held, would put 3 ms of motion into one link
+        step's velocity, and the lines' stiffness into the force: the chatter the smooth path
+        removed). Returns how many link steps it took; ``result.fem_error`` says if the FEM
+        faulted."""
         c = self.coupling
-        last = math.floor(self.scan_time(clock_s) / self.step_s + 1e-6)
+        t = self.scan_time(clock_s)
+        t0, x0 = self.sample
+        self.sample = (t, tuple(x))
+        last = math.floor(t / self.step_s + 1e-6)
         due = last - self.done
         if due <= 0:
             return 0
-        prev = c.prev
-        v = tuple((xi - pi) / (due * c.step_full) for xi, pi in zip(x, prev))
-        for i in range(1, due + 1):
-            xi = x if i == due else tuple(p + vi * i * c.step_full for p, vi in zip(prev, v))
-            c.advance((self.done + 1) * self.step_s, xi, v, self.result)
+        span = t - t0
+        for _ in range(due):
+            t_m = (self.done + 1) * self.step_s
+            # a read on the grid's scan is that scan's displacement (the PLC's clock is a sum
+            # of cycles: within a microsecond of the grid is on it)
+            w = 1.0 if span <= 0 or t - t_m < 1e-6 else min(max((t_m - t0) / span, 0.0), 1.0)
+            x_m = tuple(a + w * (b - a) for a, b in zip(x0, x))
+            v = tuple((xi - pi) / c.step_full for xi, pi in zip(x_m, c.prev))
+            c.advance(t_m, x_m, v, self.result)
             self.done += 1
             self.steps += 1
             if self.result.fem_error:

@@ -136,6 +136,7 @@ class TwinADSServer:
                         + (["--allow", ",".join(allow)] if allow else [])
                         + (["--allow-net-ids", ",".join(allow_net_ids)] if allow_net_ids else []))
         self.proc = None
+        self.on_forces = None  # f(forces per DOF) when new ones arrived (bridge/attach.py)
 
     def start(self, timeout_s: float = 15.0) -> None:
         """Start the server process; retry while the port is still held by a server that is
@@ -195,8 +196,11 @@ class TwinADSServer:
             sym["fault"].set(True)
             return False
         new = img.get("time") != sym["time"].get()
-        for slot, force in self._from_fem:
-            force.set(img.get(slot))
+        forces = tuple(img.get(slot) for slot, _ in self._from_fem)
+        for (_, force), f in zip(self._from_fem, forces):
+            force.set(f)
+        if new and self.on_forces is not None:
+            self.on_forces(forces)
         sym["time"].set(img.get("time"))
         sym["fault"].set(bool(img.get("fault")))
         return new

@@ -70,8 +70,9 @@ def _cmd_twin(args) -> int:
                           "IP[,IP...]: ADS has no authentication", "<command line>", "--ip")
     load_symbols(args.symbols)  # a symbol file's own errors first
     scenario = load_scenario(args.scenario, args.set, args.seed)
-    if scenario.kind != "rthmt":
-        raise RthmtError(f"{args.scenario}: the twin serves ADS for kind = \"rthmt\" only")
+    if scenario.kind not in ("rthmt", "rthmt_2dof"):
+        raise RthmtError(f"{args.scenario}: the twin serves ADS for an RTHMT run only (kind = "
+                         f"\"rthmt\"), not {scenario.kind}")
     from ..bridge.symbols import symbols_of
     from ..rig.package import package_of
 
