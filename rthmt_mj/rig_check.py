@@ -25,7 +25,8 @@ TRACKER_IN = {"qtm_frame": "int", "qtm_x_mm": "real", "qtm_y_mm": "real", "qtm_z
               "qtm_residual_mm": "real"}
 LINK_KINDS = {"fem_time": "real", "fault": "bool", "trip": "bool", "trip_cause": "int",
               "wave_series": "real", "env_drive_zero": "real", "to_fem": "real",
-              "from_fem": "real", "position": "real", "command": "real"}
+              "from_fem": "real", "position": "real", "command": "real",
+              "clock": "real", "run_ended": "bool"}  # the ADS bridge's (bridge/symbols.py)
 
 
 def _kind(t) -> str:
