@@ -320,8 +320,8 @@ def bench_ads_hold(args) -> dict:
                        "--out", f"{tmp}/twin", "--no-report", "--cpu", "0", "--ads-cpu", "1"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             bridge = subprocess.run(
-                exe + ["bridge", "--ams-net-id", "127.0.0.1.1.1", "--deck", "asgard_b_2line",
-                       "--cpu", "1", "--json-out", f"{tmp}/bridge.json"],
+                exe + ["bridge", str(SCENARIOS_DIR / "rthmt_regular.toml"), "--ams-net-id",
+                       "127.0.0.1.1.1", "--cpu", "1", "--json-out", f"{tmp}/bridge.json"],
                 capture_output=True, text=True)
             twin.wait()
         finally:

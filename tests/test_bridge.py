@@ -326,7 +326,8 @@ def test_bridge_with_the_moordyn_backend_follows_our_fem(ours_and_moordyn):
     "default smooth); through it MoorDyn lags our FEM by 1.4 deg at 2 Hz (11 deg with "
     "'linear', 4.6 deg with 'hold'), the in-process loop with fem.backend = moordyn alike. "
     "The 1 deg bound held for the old bridge's own path (the sample extrapolated to each "
-    "sub-step's end); no independent reason to move it: open"))
+    "sub-step's end); the loop's lag with MoorDyn is docs/criteria.md's open item; no "
+    "independent reason to move the bound: open"))
 def test_bridge_with_the_moordyn_backend_does_not_lag_our_fem(ours_and_moordyn):
     """No lag between the two: the first harmonics at the surge's 2 Hz (model scale) over
     the last 3 periods differ by less than 1 deg (one 4 ms FEM sub-step is 2.9 deg)."""
