@@ -132,7 +132,12 @@ def _bridge_scenario(args):
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bridge.toml"
         path.write_text('kind = "rthmt"\n')
-        return load_scenario(path, sets, args.seed)
+        try:
+            return load_scenario(path, sets, args.seed)
+        except ConfigError as exc:
+            # the scenario is the command line's (--package, --deck, --set): say so
+            text = str(exc).replace(f"{path} (with --set)", "<command line>")
+            raise RthmtError(text.replace(str(path), "<command line>")) from None
 
 
 def _cmd_bridge(args) -> int:
