@@ -118,8 +118,8 @@ class TwinADSServer:
                         for slot, sym in self._sym.items()})
         self._to_fem = [self._sym["surge"], *(self._sym[f"surge_{i}"]
                                                for i in range(1, len(s.more) + 1))]
-        self._from_fem = [(f"force_{i}" if i else "force", self._sym[f"force_{i}" if i else "force"])
-                          for i in range(len(s.more) + 1)]
+        force_slots = ["force", *(f"force_{i}" for i in range(1, len(s.more) + 1))]
+        self._from_fem = [(slot, self._sym[slot]) for slot in force_slots]
         # the shared image only once every symbol is checked: a refused symbol file leaves
         # no shared-memory segment behind (issue 36)
         self.image = SharedImage()
