@@ -10,7 +10,8 @@ from ..errors import ConfigError
 
 class AdsServing:
     """``ads``: (ip, port, Symbols[, engine, cpu]) to serve the PLC over ADS and run in real
-    time, the FEM being an external `rthmt bridge`."""
+    time, the FEM being an external `rthmt bridge`. Symbols None: the run's rig package's
+    (bridge/symbols.py symbols_of: every coupled DOF, its [link])."""
 
     def __init__(self, ip, port, symbols, *options):
         self.args = (ip, port, symbols, *options)
@@ -20,7 +21,15 @@ class AdsServing:
         from .server import TwinADSServer
 
         ip, port, symbols, *options = self.args  # options: engine, server CPU
+        if symbols is None:
+            from .symbols import symbols_of
+
+            symbols = symbols_of(hybrid.package)
         self.server = TwinADSServer(hybrid.plc, symbols, ip, port, *options)
+        # the FEM's forces the run records (fem_force_*_full_n: the coupling's newest, which
+        # the in-process FEM sets) are, in the twin, those the bridge's last write brought
+        coupling = hybrid.coupling
+        self.server.on_forces = lambda forces: setattr(coupling, "last", forces)
         hybrid.external = self.server
         hybrid.realtime = True
         self.server.start()

@@ -10,7 +10,8 @@ this module reads and checks the file (every problem one line naming the file an
     [scales]     the PLC symbols the length and force scales are written into
     [link]       the PLC symbols of the link: fem_time, fault, trip, trip_cause, and
                  optionally wave_series, env_drive_zero, pullout, pullout_step,
-                 pullout_encoder, pullout_surge (OPTIONAL_LINK)
+                 pullout_encoder, pullout_surge, clock and run_ended (OPTIONAL_LINK;
+                 the PLC's clock and end flag: `rthmt bridge` and `rthmt twin` need them)
     [[drives]]   one per drive: model (DRIVE_MODELS, default "position"), MJCF joint,
                  actuator, spring tendon, axis, side, role, and
                  the twin's signal names of its control word, set point, status word,
@@ -75,8 +76,10 @@ LINK_SYMBOLS = ("fem_time", "fault", "trip", "trip_cause")
 # optional: the surge the PLC sends while the rig is held (pullout: its command, step per
 # cycle, the encoder switch and the surge it sends, the thesis' ReadSurgePos.PULLOUT,
 # pulloutStep, EMT, GVL.FromPlc)
+# clock, run_ended: the PLC's clock (s) and its end-of-test flag, what `rthmt bridge` reads
+# besides the coupled DOFs (a package served over ADS needs them: bridge/symbols.py)
 OPTIONAL_LINK = ("wave_series", "env_drive_zero", "pullout", "pullout_step", "pullout_encoder",
-                 "pullout_surge")
+                 "pullout_surge", "clock", "run_ended")
 # what a [[drives]] entry may say of its spring (over the scenario's rig.spring_* keys, which
 # are the defaults of every spring): its stiffness, pre-elongation at home, and whether it
 # goes slack in compression (a tension spring or a cable: no push)
