@@ -8,7 +8,6 @@ independent reference), "model" (a linear model held to the twin's own output, r
 its study), "self" (the twin against itself or a calibration target: no validation).
 Converted from the hand-written tables; numbers that were typed as "measured ..." are
 removed where no study makes them."""
-import re
 
 CASES = [
     dict(id='F1', section='FEM', group='validation',

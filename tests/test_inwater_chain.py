@@ -81,12 +81,13 @@ def _filter_plc(tracking):
     return p
 
 
-def _run(motion, duration_s, tracking, imu_cfg, fusion=FusionConfig(), frames=None):
+def _run(motion, duration_s, tracking, imu_cfg, fusion=None, frames=None):
     """Both chains on x(t) (surge, m; no pitch): frames at the tracker's rate, noiseless,
     delivered after frame_latency_s rounded up to a cycle; the IMU's specific force from the
     second difference of x. ``frames(n, t, x) -> (x, residual)`` may spoil a frame."""
     from rthmt_mj.rig.imu import process_image
 
+    fusion = FusionConfig() if fusion is None else fusion
     fu, pf = _fusion_plc(tracking, imu_cfg, fusion), _filter_plc(tracking)
     imu = Imu(imu_cfg, CYCLE_S, np.random.default_rng(0))
     latency = math.ceil(frame_latency_s(tracking, CYCLE_S) / CYCLE_S - 1e-9)
