@@ -1,13 +1,13 @@
 """The PLC symbols the bridge reads and writes (appendix D's HlaToTwinCat used the first
-three), configurable by a TOML file:
+three), configurable by a TOML file (the defaults: the shipped dry rig's rig.toml):
 
-    surge = "MAIN.LRealFromPLC"      # read: surge, already full scale (the PLC scales it)
-    force = "MAIN.DoubleFromJava"    # write: summed horizontal FEM force, full scale
-    time = "MAIN.HlATime"            # write: FEM time, full scale; the PLC's watchdog watches it
-    fault = "MAIN.bLinkFault"        # write: TRUE on a fault of the numerical side
-    end = "MAIN.bRunEnded"           # read: the test is over, stop cleanly
-    clock = "MAIN.PlcTime"           # read: the PLC's clock (s) with the surge
-    safe_force_n = 0.0               # what the bridge writes before it gives up
+    surge = "..."        # read: surge, already full scale (the PLC scales it)
+    force = "..."        # write: summed horizontal FEM force, full scale
+    time = "..."         # write: FEM time, full scale; the PLC's watchdog watches it
+    fault = "..."        # write: TRUE on a fault of the numerical side
+    end = "..."          # read: the test is over, stop cleanly
+    clock = "..."        # read: the PLC's clock (s) with the surge
+    safe_force_n = 0.0   # what the bridge writes before it gives up
 
 A rig package gives them all (``symbols_of``): its [[coupled]] to_fem / from_fem per DOF, its
 [link] fem_time, fault, run_ended and clock; a symbol file then renames single ones (surge and
@@ -16,8 +16,9 @@ force are the first DOF's; the others' names are the package's own).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ConfigError
@@ -39,14 +40,31 @@ BOOL_SLOTS = ("fault", "end")
 MAX_DOFS = 6
 
 
+@functools.lru_cache(maxsize=1)
+def _dry_symbols() -> dict:
+    """The shipped dry rig's slots: what the bridge uses without a package (its rig.toml names
+    them; no module here spells a thesis symbol)."""
+    from ..rig.package import load_package, shipped
+
+    p = load_package(shipped("dry"))
+    return {"surge": p.coupled[0].link["to_fem"], "force": p.coupled[0].link["from_fem"],
+            "time": p.link["fem_time"], "fault": p.link["fault"], "end": p.link["run_ended"],
+            "clock": p.link["clock"]}
+
+
+def _dry(slot: str):
+    return field(default_factory=lambda: _dry_symbols()[slot])
+
+
 @dataclass(frozen=True)
 class Symbols:
-    surge: str = "MAIN.LRealFromPLC"
-    force: str = "MAIN.DoubleFromJava"
-    time: str = "MAIN.HlATime"
-    fault: str = "MAIN.bLinkFault"
-    end: str = "MAIN.bRunEnded"
-    clock: str = "MAIN.PlcTime"
+    """The bridge's symbols; by default the shipped dry rig's (its rig.toml)."""
+    surge: str = _dry("surge")
+    force: str = _dry("force")
+    time: str = _dry("time")
+    fault: str = _dry("fault")
+    end: str = _dry("end")
+    clock: str = _dry("clock")
     safe_force_n: float = 0.0
     # the second to sixth coupled DOFs: (to_fem, from_fem) each, in [[coupled]] order
     more: tuple = ()
