@@ -39,46 +39,67 @@ def _mooring(k: float, mass_kg: float, c: float) -> np.ndarray:
     return k - mass_kg * w ** 2 + 1j * w * c
 
 
+def _branches(s, H, K, yokes=(0.0, 0.0)):
+    """The coupled loop's two branch masses on FREQS, both axes with the scenario's actuation."""
+    A, B = stability.actuation(s, FREQS, 0)
+    terms = stability_coupled.loop_terms(A, B, H)
+    return stability_coupled.branch_masses(2 * math.pi * FREQS, [terms, terms], K, [0.0, 0.0],
+                                           yokes), (A, B)
+
+
+def _same_pairs(m, x, y):
+    """At every frequency the branches {m0, m1} are {x, y} (in either order)."""
+    direct = np.maximum(abs(m[:, 0] - x), abs(m[:, 1] - y))
+    swapped = np.maximum(abs(m[:, 0] - y), abs(m[:, 1] - x))
+    scale = np.maximum(abs(x), abs(y))
+    return np.all(np.minimum(direct, swapped) <= 1e-9 * scale)
+
+
 def test_without_cross_terms_the_coupled_loop_is_the_heavier_axis():
-    """K_xy = 0: the two branches are each axis' own stability.mass_at, so the coupled
-    critical mass is the larger per-axis one (friction off: its damping per axis is the
-    reference test's)."""
+    """K_xy = 0: the two branches are each axis' own stability.mass_at (less its yoke), so the
+    coupled critical mass is the larger per-axis one (friction off)."""
     s = _scenario()
     H = stability.link_response(s, FREQS, s.link.latency_s)
+    w = 2 * math.pi * FREQS
     Kx, Ky = _mooring(300.0, 1.0, 5.0), _mooring(1000.0, 10.0, 20.0)
     mx, my = _model(Kx, complex(300, 50)), _model(Ky, complex(700, 80))
     K = np.zeros((len(FREQS), 2, 2), complex)
     K[:, 0, 0], K[:, 1, 1] = Kx, Ky
     for yokes in ((0.0, 0.0), (0.0, 1.0)):
+        m, (A, B) = _branches(s, H, K, yokes)
+        assert _same_pairs(m, stability.mass_at(w, A, B, Kx, H) - yokes[0],
+                           stability.mass_at(w, A, B, Ky, H) - yokes[1])
         got = stability_coupled.critical_mass([s, s], [mx, my], FREQS, K, H, yokes,
                                               friction=False)
         each = [stability.critical_mass(s, mx, link=H, friction=False) - yokes[0],
                 stability.critical_mass(s, my, link=H, friction=False) - yokes[1]]
-        assert each[1] > 2 * each[0] > 0  # the heavier-lined axis runs away heavier
         assert got["critical_mass_kg"] == pytest.approx(max(each), rel=2e-3)
 
 
 def test_a_mooring_at_45_degrees_runs_away_along_its_stiff_principal_axis():
     """K = R diag(k_stiff, k_soft) R^T with R 45 degrees: neither rig axis sees the stiff
-    direction alone. The coupled loop, with equal axes, is the loop along the principal axis
-    (its critical mass the 1-DOF one at k_stiff); the cross terms removed it is the 1-DOF one at
-    K_xx = (k_stiff + k_soft) / 2, far lighter. Friction off: a damping along x and y alike."""
+    direction alone. The coupled loop, with equal axes, is the two loops along the principal
+    axes (its branches the 1-DOF masses at k_stiff and k_soft); the cross terms removed, both
+    branches are the 1-DOF one at K_xx = (k_stiff + k_soft) / 2. Friction off."""
     s = _scenario()
     H = stability.link_response(s, FREQS, s.link.latency_s)
+    w = 2 * math.pi * FREQS
     stiff, soft = _mooring(1000.0, 10.0, 20.0), _mooring(300.0, 1.0, 5.0)
     K = np.empty((len(FREQS), 2, 2), complex)
     K[:, 0, 0] = K[:, 1, 1] = 0.5 * (stiff + soft)
     K[:, 0, 1] = K[:, 1, 0] = 0.5 * (stiff - soft)
-    m = _model(K[:, 0, 0], complex(500, 50))
-    coupled = stability_coupled.critical_mass([s, s], [m, m], FREQS, K, H, friction=False)
-    apart = stability_coupled.critical_mass([s, s], [m, m], FREQS, K, H, cross=False,
-                                            friction=False)
-    principal = stability.critical_mass(s, _model(stiff, complex(500, 50)), link=H,
-                                        friction=False)
-    diagonal = stability.critical_mass(s, m, link=H, friction=False)
+    m, (A, B) = _branches(s, H, K)
+    assert _same_pairs(m, stability.mass_at(w, A, B, stiff, H), stability.mass_at(w, A, B, soft, H))
+    apart = K.copy()
+    apart[:, 0, 1] = apart[:, 1, 0] = 0.0
+    diagonal = stability.mass_at(w, A, B, K[:, 0, 0], H)
+    assert _same_pairs(_branches(s, H, apart)[0], diagonal, diagonal)
+    model = _model(K[:, 0, 0], complex(500, 50))
+    coupled = stability_coupled.critical_mass([s, s], [model, model], FREQS, K, H,
+                                              friction=False)
+    principal = max(stability.critical_mass(s, _model(k, complex(500, 50)), link=H,
+                                            friction=False) for k in (stiff, soft))
     assert coupled["critical_mass_kg"] == pytest.approx(principal, rel=5e-3)
-    assert apart["critical_mass_kg"] == pytest.approx(diagonal, rel=5e-3)
-    assert coupled["critical_mass_kg"] > 1.3 * apart["critical_mass_kg"] > 0
 
 
 # ----------------------------------------------------------------------- against the twin
