@@ -6,6 +6,7 @@ qualification tests (rthmt_mj/procedures/qualification.py) and the identificatio
 actuation's response (rthmt_mj/design/actuation.py) run on it."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -22,6 +23,10 @@ class QualificationRun:
     """The rig and its PLC, cycled with a force command and a grip on the floater."""
 
     def __init__(self, s):
+        # the floater held or moved by the grip, its surge read on the rail: the encoder,
+        # never the optical tracker (no frames are streamed to a held rig)
+        if s.tracking.sensor != "encoder":
+            s = dataclasses.replace(s, tracking=dataclasses.replace(s.tracking, sensor="encoder"))
         self.s = s
         self.scales = for_scenario(s)
         self.package = pkg = package_of(s.rig)
