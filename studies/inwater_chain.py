@@ -85,11 +85,26 @@ def _ry(theta: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
+def tracker_filter_writes(tracking, cycle_s: float) -> dict:
+    """ReadTracking's settings for ``tracking`` as the dry package's start-up writes them
+    (rigs/dry/rig.toml, its step "optical tracking"): PLC symbol -> value."""
+    import dataclasses
+
+    from rthmt_mj.loop.plc_setup import start_up
+    from rthmt_mj.rig.package import package_of
+    from rthmt_mj.scenario import load_scenario
+    from rthmt_mj.shipped import SCENARIOS_DIR
+
+    s = load_scenario(SCENARIOS_DIR / "rthmt_in_water.toml")
+    s = dataclasses.replace(s, tracking=tracking, cycle_s=cycle_s)
+    step = next(x for x in start_up(package_of(s.rig), s).steps if x.name == "optical tracking")
+    return {k: v for k, v in step.writes.items() if k.startswith("ReadTracking.")}
+
+
 def run_chains(m: dict, seed: int = 0, tracking=None, imu_cfg=None, fusion=None,
                cycle_s: float = 0.001, chains=("thesis filter", "tracker raw", "fusion",
                                               "encoder")) -> dict:
     """Each chain's output (m, per cycle) on the motion ``m``."""
-    from rthmt_mj.loop.tracking import filter_settings
     from rthmt_mj.plc.runtime import PLC
     from rthmt_mj.rig.fusion import FusionConfig, fusion_settings
     from rthmt_mj.rig.imu import Imu, ImuConfig, process_image as imu_image
@@ -111,7 +126,7 @@ def run_chains(m: dict, seed: int = 0, tracking=None, imu_cfg=None, fusion=None,
                 p = PLC.from_files([dry / "GVL.st", dry / "FB_PoseFilter.st",
                                     dry / "ReadTracking.st"], ["ReadTracking"], cycle_s=cycle_s,
                                   watchdog_s=WATCHDOG_S)
-                for sym, value in filter_settings(tracking, cycle_s).items():
+                for sym, value in tracker_filter_writes(tracking, cycle_s).items():
                     p.write(sym, value)
                 p.write("ReadTracking.bFilter", on)
                 plcs[name] = (p, "ReadTracking", "GVL.SurgePosQTM")

@@ -10,12 +10,12 @@ import re
 import numpy as np
 import pytest
 
-from rthmt_mj.loop.tracking import filter_settings
 from rthmt_mj.plc.runtime import PLC
 from rthmt_mj.rig.fusion import FusionConfig, frame_latency_s, fusion_settings
 from rthmt_mj.rig.imu import G_M_PER_S2, Imu, ImuConfig, specific_force_x
 from rthmt_mj.rig.optical import TrackingConfig
 from rthmt_mj.shipped import PACKAGE_DIR
+from studies.inwater_chain import tracker_filter_writes
 
 CYCLE_S = 0.001
 HULL_PLC = PACKAGE_DIR / "rigs" / "hull" / "plc"
@@ -76,7 +76,7 @@ def _filter_plc(tracking):
     p = PLC.from_files([DRY_PLC / "GVL.st", DRY_PLC / "FB_PoseFilter.st",
                         DRY_PLC / "ReadTracking.st"], ["ReadTracking"], cycle_s=CYCLE_S,
                        watchdog_s=WATCHDOG_S)
-    for sym, value in filter_settings(tracking, CYCLE_S).items():
+    for sym, value in tracker_filter_writes(tracking, CYCLE_S).items():
         p.write(sym, value)
     return p
 
