@@ -5,7 +5,8 @@ J5_y_pct, command_spring_rms_error_ratio_x, lag_parts_x_ms, surge_rms_m, sway_rm
 fem_force_x_rms_full_n.
 
 J1-J3 as rthmt_mj.procedures.criteria defines them (desired: a fresh FEM along the floater's
-recorded positions; achieved: the rings as the PLC combines them, ring_mooring_<a>_n), J4/J5
+recorded positions; achieved: the rings as the PLC combines them, ring_mooring_<a>_n, where
+the drives on that axis have rings, else the springs' true force, force_achieved_<a>_n), J4/J5
 against the numerical reference (rthmt_mj.loop.reference.simulate, a point mass per DOF with
 the mass that moves along it).
 """
@@ -18,11 +19,20 @@ from . import criteria
 from ..loop.hybrid import HybridResult, fem_system
 from ..loop.reference import PointMass, desired_force, simulate
 from ..loop.rows import AXIS_LETTERS, DOF_NAMES, axis_drives
+from ..rig.package import package_of
 
 
 def dofs(package) -> list[tuple[int, str, str]]:
     """(FEM axis, axis letter, DOF name) of each coupled DOF."""
     return [(c.axis, AXIS_LETTERS[c.axis], DOF_NAMES[c.axis]) for c in package.coupled]
+
+
+def achieved_channel(package, axis: int, letter: str) -> str:
+    """The achieved force the criteria judge along ``axis``: the force rings' reading where
+    the package's drives on that axis have rings, else the springs' true force (a rig
+    without load cells; as the 1-DOF procedures.rthmt.achieved_channel)."""
+    rings = any(d.signals.get("ring") for d in package.drives if d.axis == axis)
+    return f"ring_mooring_{letter}_n" if rings else f"force_achieved_{letter}_n"
 
 
 def dof_reference(s: Scenario, hybrid, result: HybridResult, data: dict) -> dict:
@@ -92,7 +102,8 @@ def dof_metrics(s: Scenario, result: HybridResult, data: dict, hybrid=None) -> d
                                     axes=tuple(axis for axis, _, _ in names))
             desired = desired.reshape(len(desired), -1)
         ww = w[:stop_i] & (np.isfinite(desired[:, 0]) if desired is not None else True)
-        for j, (_, a, name) in enumerate(names):
+        package = hybrid.package if hybrid is not None else package_of(s.rig)
+        for j, (axis, a, name) in enumerate(names):
             cmd = data[f"force_command_{a}_n"][:stop_i][ww]
             ach = data[f"force_achieved_{a}_n"][:stop_i][ww]
             m[f"{name}_rms_m"] = float(np.std(data[f"{name}_m"][w]))
@@ -100,7 +111,7 @@ def dof_metrics(s: Scenario, result: HybridResult, data: dict, hybrid=None) -> d
             for key, value in criteria.command_spring_diagnostics(cmd, ach, s.cycle_s).items():
                 m[f"{key}_{a}"] = value
             if desired is not None:
-                ring = data[f"ring_mooring_{a}_n"][:stop_i][ww]
+                ring = data[achieved_channel(package, axis, a)][:stop_i][ww]
                 for key, value in criteria.tracking(desired[ww, j], ring, s.cycle_s).items():
                     m[key.replace("_ms", f"_{a}_ms").replace("_pct", f"_{a}_pct")] = value
                 # J1's parts along the chain (diagnostics, as the 1-DOF lag_parts_ms)
