@@ -1,0 +1,259 @@
+"""A second lab's rig judged as the lab's (issue 37): tests/packages/gantry, written by hand
+(not a copy of a shipped package): a 40 kg raft on an x-y gantry, ONE coil spring and ONE
+position servo per axis, 150 N/m on x with the servo on the -x side, 90 N/m on y with the
+servo on the +y side, no wave maker, its own MJCF (the bridge carries the raft's y rail and
+the y servo), ST (GantryTask, FB_CoilServo, GVL_Gantry), I/O map and link names, at 1:16 on
+the shipped 2-line deck (no 3-line deck is shipped).
+
+One decay (a hand's pull on BOTH axes, rthmt.decay_release_dof_m) is run once for the module;
+its run, its recording and the design check of the same scenario are judged against what the
+package says, with bounds from independent reasons written beside them.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rthmt_mj.rig.package import load_package
+from rthmt_mj.rig_check import check_package
+from rthmt_mj.shipped import DECKS_DIR
+
+GANTRY = Path(__file__).parent / "packages" / "gantry"
+# the package's springs and drives, as written by hand in rig.toml and model/gantry.xml
+K_X, K_Y = 150.0, 90.0
+SIDE_X, SIDE_Y = -1.0, 1.0
+# the hand's pull per axis (m, rig scale): both axes excited
+PULL_X, PULL_Y = 0.05, 0.08
+
+
+def gantry_scenario(tmp_path: Path, extra: str = "", package: Path = GANTRY,
+                    rthmt: str = "") -> Path:
+    shutil.copy(DECKS_DIR / "asgard_b_2line.txt", tmp_path / "deck.txt")
+    path = tmp_path / "gantry_decay.toml"
+    path.write_text(f'kind = "rthmt_2dof"\nduration_s = 6.0\n[rig]\npackage = "{package}"\n'
+                    '[fem]\ndeck = "deck.txt"\n[rthmt]\nwaves = "none"\n'
+                    f'decay_release_dof_m = [{PULL_X}, {PULL_Y}]\ndecay_pull_s = 1.0\n'
+                    f'rampstep_cycles = 100\n{rthmt}' + extra)
+    return path
+
+
+@pytest.fixture(scope="module")
+def decay(tmp_path_factory):
+    """The decay run once: (scenario path, summary, recorded channels as arrays)."""
+    from rthmt_mj.record.timeseries import read_timeseries
+    from rthmt_mj.run import run_file
+
+    tmp = tmp_path_factory.mktemp("gantry")
+    path = gantry_scenario(tmp)
+    run, summary = run_file(path, out_dir=tmp / "runs", report=False)
+    data = {k: np.asarray(v) for k, v in read_timeseries(run).to_pydict().items()}
+    return path, summary, data
+
+
+def test_the_gantry_passes_rig_check():
+    assert check_package(GANTRY) == []
+    p = load_package(GANTRY)
+    assert [(d.name, d.axis, d.side, d.role) for d in p.drives] == [
+        ("xservo", 0, SIDE_X, "mooring"), ("yservo", 1, SIDE_Y, "mooring")]
+    assert [(c.axis, c.encoder_type, c.encoder_sign) for c in p.coupled] == [
+        (0, "DINT", 1), (1, "DINT", -1)]
+
+
+def test_the_gantrys_springs_are_its_own_in_the_mujoco_model(tmp_path):
+    """MuJoCo's own tendons hold 150 and 90 N/m (not one value for both), and its passive
+    force on the floater's joints is each coil's pull towards its servo's side: the x coil
+    stretched by the bridge moving +x pulls it back to -x, the y coil compressed by the raft
+    moving +y pushes it back to -y; the bridge's travel leaves the y coil's length alone."""
+    import mujoco
+
+    from rthmt_mj.rig.concepts import make_rig
+    from rthmt_mj.scenario import load_scenario
+
+    s = load_scenario(gantry_scenario(tmp_path))
+    rig = make_rig(s, load_package(GANTRY), s.cycle_s)
+    mdl = rig.model
+    assert [float(mdl.model.tendon_stiffness[t]) for t in mdl.ten_drive] == [K_X, K_Y]
+    assert [sp.stiffness_n_per_m for sp in mdl.springs] == [K_X, K_Y]
+    assert rig.force_on_carriage_n() == pytest.approx([0.0, 0.0], abs=1e-9)
+    dx, dy = 0.010, 0.012
+    home = mdl.spring_lengths_m()
+    mdl.set_positions([dx, dy], [0.0, 0.0])
+    mujoco.mj_forward(mdl.model, mdl.data)
+    passive = mdl.data.qfrc_passive
+    assert float(passive[mdl.dof_axis[0]]) == pytest.approx(-K_X * dx, rel=1e-6)
+    assert float(passive[mdl.dof_axis[1]]) == pytest.approx(-K_Y * dy, rel=1e-6)
+    lengths = mdl.spring_lengths_m()
+    assert lengths[0] - home[0] == pytest.approx(dx, abs=1e-9)  # x coil longer
+    assert lengths[1] - home[1] == pytest.approx(-dy, abs=1e-9)  # y coil shorter
+    mdl.set_positions([0.1, 0.0], [0.0, 0.0])
+    assert mdl.spring_lengths_m()[1] == pytest.approx(home[1], abs=1e-9)
+
+
+def test_the_constants_of_the_gantrys_st_follow_each_spring(tmp_path):
+    """The ST's coil constants are each drive's own spring (spring.<name>.*), not one
+    rig.spring_stiffness_n_per_m for both."""
+    from rthmt_mj.loop.plc_constants import package_constants
+    from rthmt_mj.scenario import load_scenario
+
+    s = load_scenario(gantry_scenario(tmp_path))
+    held = {c.symbol: c.value for c in package_constants(load_package(GANTRY), s)}
+    assert held["GantryTask.fKx"] == K_X and held["GantryTask.fKy"] == K_Y
+    # 0.3 m of 1 um counts, per drive
+    assert held["GantryTask.fLimitX"] == pytest.approx(3e5)
+    assert held["GantryTask.fLimitY"] == pytest.approx(3e5)
+
+
+def _rms(v) -> float:
+    return float(np.sqrt(np.mean(np.square(v))))
+
+
+def _servo_follows(set_point_m, kv, v_max, dt, delay_cycles=1):
+    """The servo's position as its tuning says (rthmt keys drive): the set point one PLC
+    cycle later (written at the cycle's end), limited to its velocity, through the position
+    loop's first-order lag 1 / (1 + s / Kv). Written here from the drive's specification,
+    not taken from the twin."""
+    sp = np.concatenate([np.zeros(delay_cycles), set_point_m[:len(set_point_m) - delay_cycles]])
+    a = 1.0 - math.exp(-kv * dt)
+    out = np.empty_like(sp)
+    ref = x = 0.0
+    for i, target in enumerate(sp):
+        ref += min(max(target - ref, -v_max * dt), v_max * dt)
+        x += a * (ref - x)
+        out[i] = x
+    return out
+
+
+# The servo's model above leaves out its 2 kg wagon, its 3 N friction and the PLC's read and
+# write within a cycle: its error against the command may be off from the twin's by a part of
+# itself; 1.5 times it holds these. A spring of the wrong stiffness (y at 150 N/m: the force
+# 150/90 of the command) misses by 67 %, a wrong sign by 200 %: far beyond either axis' bound
+# (x ~26 %, y ~2 %).
+LAG_BOUND_FACTOR = 1.5
+# a sign error puts the achieved force in anti-phase: J2 near 200 %; with the sign right J2
+# is the link's and the servo's lag (tests/test_lab_rig.py)
+J2_RIGHT_SIGN_MAX_PCT = 25.0
+
+
+def test_the_decay_completes_and_each_axis_force_has_the_right_sign_and_lag(decay):
+    from rthmt_mj.scenario import load_scenario
+
+    path, summary, t = decay
+    assert summary["outcome"] == "completed", summary
+    s = load_scenario(path)
+    kv, v_max = s.drive.resolved()
+    window = t["t_s"] > s.rthmt.run_s + 0.1  # coupled, the hand pulling, then free
+    m = summary["metrics"]
+    for a, name, side, k in (("x", "xservo", SIDE_X, K_X), ("y", "yservo", SIDE_Y, K_Y)):
+        cmd = t[f"force_command_{a}_n"][window]
+        got = t[f"force_achieved_{a}_n"][window]
+        assert np.corrcoef(cmd, got)[0, 1] > 0.9, a
+        # the force the servo's specification makes from the PLC's set point on the floater
+        # as it moved: side * k * side * (servo - floater)
+        servo = _servo_follows(t[f"target_{name}_m"], kv, v_max, s.cycle_s)
+        spec = k * (servo - t[f"carriage_{a}_m"])[window] * side * side
+        spec_error = _rms(cmd - spec) / _rms(cmd)
+        error = _rms(cmd - got) / _rms(cmd)
+        print(f"{a}: corr {np.corrcoef(cmd, got)[0, 1]:.4f}, force error {error:.4f} of the "
+              f"command's RMS, the servo's specification's {spec_error:.4f}")
+        assert error <= LAG_BOUND_FACTOR * spec_error, (a, error, spec_error)
+        assert m[f"J2_{a}_pct"] < J2_RIGHT_SIGN_MAX_PCT, (a, m)
+        assert m[f"J1_{a}_ms"] is not None and m[f"J1_{a}_ms"] >= 0.0
+
+
+def test_the_decay_excites_both_axes(decay):
+    """The hand pulls each axis to its own pull, then lets go: y moves (not only x)."""
+    path, summary, t = decay
+    release = t["t_s"] > 2.6 + 0.05  # the couple at 0.6 s, 1 s of pull, 1 s held
+    for a, pull in (("x", PULL_X), ("y", PULL_Y)):
+        x = t[f"carriage_{a}_m"]
+        # the grip (200 N/m per kg) holds the pull to well within 10 % against the mooring
+        assert np.max(x) == pytest.approx(pull, rel=0.1), a
+        # free after the release: moving by more than its encoder's counts (5-10 um) and the
+        # static friction's hold (2 N against the y lines' ~10 N/m: it slides once let go)
+        assert np.ptp(x[release]) > 0.1 * pull, a
+    assert summary["metrics"]["sway_rms_m"] > 0.1 * PULL_Y
+
+
+def test_the_recording_has_each_springs_tension_and_each_drives_set_point(decay):
+    """Per drive its set point, position and its spring's true tension; the tension is the
+    MJCF's geometry times the package's own stiffness (x coil: bridge - x servo, y coil:
+    y servo - raft, from home), each pulling towards its servo's side."""
+    _, _, t = decay
+    for name in ("xservo", "yservo"):
+        for ch in (f"target_{name}_m", f"drive_{name}_m", f"spring_{name}_n"):
+            assert ch in t, ch
+        # the servo follows its set point: within 10 % of its stroke (lag, velocity limit)
+        assert _rms(t[f"target_{name}_m"] - t[f"drive_{name}_m"]) < \
+            0.1 * np.max(np.abs(t[f"drive_{name}_m"]))
+    tx = K_X * (t["carriage_x_m"] - t["drive_xservo_m"])
+    ty = K_Y * (t["drive_yservo_m"] - t["carriage_y_m"])
+    # 1 % of the force: the recorder's tensions and positions of one cycle (a 1-2 m/s servo
+    # moves ~1 mm within a physics step)
+    assert _rms(t["spring_xservo_n"] - tx) < 0.01 * _rms(tx)
+    assert _rms(t["spring_yservo_n"] - ty) < 0.01 * _rms(ty)
+    assert _rms(t["force_achieved_x_n"] - SIDE_X * tx) < 0.01 * _rms(tx)
+    assert _rms(t["force_achieved_y_n"] - SIDE_Y * ty) < 0.01 * _rms(ty)
+
+
+# The design check's decay is the hand's pull and hold (its prescribed path) through the
+# linear K(i w) of the FEM taken at the pull's amplitude on the pull's band; the twin's lines
+# are nonlinear (drag, the chain's lift-off) and its force comes in 3-5 ms steps. Its peaks
+# may differ from the twin's by such a linearisation's error (a quadratic drag's describing
+# function against its peak: ~15 %; K over the band at one amplitude: tens of %): a factor 2
+# holds it; the wrong models of issue 37 (2k, the environmental lines, the floater's natural
+# frequency as the band) were off by 4-80 times.
+DESIGN_FACTOR = 2.0
+# the twin's speed over 10 FEM steps (40 ms): the servo's answer to each 3-5 ms step of the
+# held force runs it at its velocity limit for a few ms, which the design model has not
+# (its own note); 40 ms is still 1/25 of the pull's second
+SPEED_WINDOW_S = 0.04
+
+
+def test_the_design_check_describes_the_gantrys_drives_and_agrees_with_its_run(decay):
+    from rthmt_mj.design.check import design_check
+    from rthmt_mj.scenario import load_scenario
+
+    path, _, t = decay
+    s = load_scenario(path)
+    r = design_check(s)
+    lines = {ln["quantity"]: ln for ln in r["lines"]}
+    assert not any("environmental" in q for q in lines), list(lines)
+    assert "springs 150 N/m" in lines["springs / mooring stiffness (surge)"]["note"]
+    assert "springs 90 N/m" in lines["springs / mooring stiffness (sway)"]["note"]
+    held = (t["t_s"] > s.rthmt.run_s) & (t["t_s"] < s.rthmt.run_s + s.rthmt.decay_pull_s + 1.0)
+    n = int(round(SPEED_WINDOW_S / s.cycle_s))
+    for tag, name, a in (("surge", "xservo", "x"), ("sway", "yservo", "y")):
+        drive = t[f"drive_{name}_m"]
+        twin = {"stroke": float(np.max(np.abs(drive[held]))),
+                "peak force": float(np.max(np.abs(t[f"spring_{name}_n"][held]))),
+                "peak speed": float(np.max(np.abs((drive[n:] - drive[:-n])[held[n:]]))) /
+                SPEED_WINDOW_S}
+        lim = lines[f"mooring drive stroke ({tag})"]
+        assert lim["key"] == "drive.software_limit_left_m"  # the drive's own software_limit
+        for what, twin_value in twin.items():
+            design = lines[f"mooring drive {what} ({tag})"]["value"]
+            print(f"{tag} {what}: design {design:.4g}, twin {twin_value:.4g}")
+            assert 1 / DESIGN_FACTOR < design / twin_value < DESIGN_FACTOR, (tag, what)
+
+
+def test_limits_are_the_drives_own(tmp_path):
+    """A rig without an environmental drive needs no drive.software_limit_right_m: one beyond
+    the end switches is refused for the shipped 2-DOF rig (it has such drives), not here;
+    the gantry's own limit key still is checked."""
+    from rthmt_mj.config import ConfigError
+    from rthmt_mj.loop.plc_constants import check_rig_constants
+    from rthmt_mj.scenario import load_scenario
+
+    def check(extra, package=GANTRY):  # what a run checks before its run folder exists
+        check_rig_constants(load_scenario(gantry_scenario(tmp_path, extra, package)))
+
+    beyond = "[drive]\nsoftware_limit_right_m = 0.9\n"  # rig.end_switch_m 0.42
+    check(beyond)
+    with pytest.raises(ConfigError, match="software_limit_right_m"):
+        check(beyond, package=Path("rigs/2dof"))
+    with pytest.raises(ConfigError, match="software_limit_left_m"):
+        check("[drive]\nsoftware_limit_left_m = 0.9\n")
