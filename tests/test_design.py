@@ -152,7 +152,9 @@ def test_cli_exit_code_8_on_a_failed_line_and_json(capsys):
 
 
 def test_2dof_lines_per_axis_split_the_sine_by_its_heading():
+    # the 2-DOF package named as load_scenario names it for kind rthmt_2dof (build does not)
     s = build(Scenario, {"kind": "rthmt_2dof", "duration_s": 20.0,
+                         "rig": {"package": str(ROOT / "rthmt_mj" / "rigs" / "2dof")},
                          "rthmt": {"waves": "sine", "wave_heading_deg": 30.0},
                          "design": {"band_points": 8}})
     got = lines_of(s)

@@ -232,6 +232,11 @@ def test_the_design_check_describes_the_gantrys_drives_and_agrees_with_its_run(d
                 "peak force": float(np.max(np.abs(t[f"spring_{name}_n"][held]))),
                 "peak speed": float(np.max(np.abs((drive[n:] - drive[:-n])[held[n:]]))) /
                 SPEED_WINDOW_S}
+        # the FEM's force the design's friction line weighs (kinetic friction / its peak)
+        design_force = s.rig.friction_kinetic_n / lines[f"friction / mooring force ({tag})"]["value"]
+        twin_force = float(np.max(np.abs(t[f"force_command_{a}_n"][held])))
+        print(f"{tag} mooring force: design {design_force:.4g}, twin {twin_force:.4g}")
+        assert 1 / DESIGN_FACTOR < design_force / twin_force < DESIGN_FACTOR, tag
         lim = lines[f"mooring drive stroke ({tag})"]
         assert lim["key"] == "drive.software_limit_left_m"  # the drive's own software_limit
         for what, twin_value in twin.items():

@@ -128,7 +128,8 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
     if pull:
         start = r.run_s
         ramp = np.clip((t - start) / r.decay_pull_s, 0.0, 1.0)
-        path = pull * 0.5 * (1 - np.cos(math.pi * ramp))  # held from there on
+        # the twin's hand's smooth step (loop/hybrid.py _Hand), held from there on
+        path = pull * (3 * ramp ** 2 - 2 * ramp ** 3)
     return Forcing(t, env, set_point, force, path, kind)
 
 
@@ -174,8 +175,13 @@ class Response:
 
 def _band(fo: Forcing, fl: Floater, k_static: float, points: int, scales) -> np.ndarray:
     """Model-scale frequencies that carry the forcing (1-99 % of its energy), reaching down
-    to the floater's natural frequency, inside the FEM's 0.05-1000 s full scale."""
+    to the floater's natural frequency, inside the FEM's 0.05-1000 s full scale. A decay's
+    hand (a prescribed path, no other forcing) is carried by its velocity's frequencies: the
+    lines' drag and inertia answer the pull's speed, not the floater's natural frequency
+    (a soft spring's, far below the pull's)."""
     u = fo.env_m + fo.force_n
+    if fo.floater_m is not None and not np.any(u):
+        u = np.gradient(fo.floater_m, RESPONSE_STEP_S)
     spec = np.abs(np.fft.rfft(u - u.mean())) ** 2
     f = np.fft.rfftfreq(len(u), RESPONSE_STEP_S)
     lo_cap = 1.0 / scales.time_to_model(900.0)
@@ -322,20 +328,25 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
             continue
         x = np.fft.irfft(Xc * (act["Dx"][i] - act["Df"][i] * K * H), N)[:n]
         drives.append(x + fo.env_m if d.role == "environmental" else x)
-    force = mooring_force(s, fo.t_s, xc, w, grid, Kg, k_static, mooring, sc)
+    # a held path's spectrum is its held padding's (Xc), not its zero padding's: that steps
+    # back to the start, whose high-frequency answer (the lines' inertia) is not the pull's
+    force = mooring_force(s, fo.t_s, xc, w, grid, Kg, k_static, mooring, sc,
+                          Xc if prescribed else None)
     moor = next((x for x, d in zip(drives, pkg.drives) if x is not None and d.role == "mooring"),
                 np.zeros_like(xc))
     return Response(fo.t_s, xc, drives, fo.env_m, fo.env_set_m, force, grid, Kg, used, c, moor)
 
 
-def mooring_force(s, t_s, xc, w, grid, Kg, k_static, mooring, sc) -> np.ndarray:
+def mooring_force(s, t_s, xc, w, grid, Kg, k_static, mooring, sc, Xc=None) -> np.ndarray:
     """The FEM's force at rig scale: -K x_c for the floater's own motion (K on the forcing
     band) and, for a tracked floater, -K r for the tracker's ripple and noise r in the surge
     the PLC sends (design.sensing), K also at the frame rate's harmonics, taken at the
-    ripple's own amplitude."""
+    ripple's own amplitude. ``Xc``: x_c's spectrum on the FFT's N points (None: x_c padded
+    with zeros)."""
     N = 2 * (len(w) - 1)
     n = len(t_s)
-    force = np.fft.irfft(-np.fft.rfft(xc, N) * _on_grid(w, grid, Kg, k_static), N)[:n]
+    X = np.fft.rfft(xc, N) if Xc is None else Xc
+    force = np.fft.irfft(-X * _on_grid(w, grid, Kg, k_static), N)[:n]
     if not sensing.tracked(s):
         return force
     hf = sensing.ripple_freqs_hz(s, 1.0 / sc.time_to_model(0.06))
