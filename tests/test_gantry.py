@@ -26,6 +26,7 @@ GANTRY = Path(__file__).parent / "packages" / "gantry"
 # the package's springs and drives, as written by hand in rig.toml and model/gantry.xml
 K_X, K_Y = 150.0, 90.0
 SIDE_X, SIDE_Y = -1.0, 1.0
+PRE_X, PRE_Y = 0.0, 0.01  # the coils' extension at home (m): the y coil pre-tensioned
 # the hand's pull per axis (m, rig scale): both axes excited
 PULL_X, PULL_Y = 0.05, 0.08
 
@@ -67,7 +68,8 @@ def test_the_gantrys_springs_are_its_own_in_the_mujoco_model(tmp_path):
     """MuJoCo's own tendons hold 150 and 90 N/m (not one value for both), and its passive
     force on the floater's joints is each coil's pull towards its servo's side: the x coil
     stretched by the bridge moving +x pulls it back to -x, the y coil compressed by the raft
-    moving +y pushes it back to -y; the bridge's travel leaves the y coil's length alone."""
+    moving +y relaxes its 1 cm pre-tension and pushes it back to -y beyond; the bridge's
+    travel leaves the y coil's length alone."""
     import mujoco
 
     from rthmt_mj.rig.concepts import make_rig
@@ -78,14 +80,15 @@ def test_the_gantrys_springs_are_its_own_in_the_mujoco_model(tmp_path):
     mdl = rig.model
     assert [float(mdl.model.tendon_stiffness[t]) for t in mdl.ten_drive] == [K_X, K_Y]
     assert [sp.stiffness_n_per_m for sp in mdl.springs] == [K_X, K_Y]
-    assert rig.force_on_carriage_n() == pytest.approx([0.0, 0.0], abs=1e-9)
+    # at home: the y coil's pre-tension pulls the raft towards +y (its servo's side)
+    assert rig.force_on_carriage_n() == pytest.approx([0.0, K_Y * PRE_Y], abs=1e-9)
     dx, dy = 0.010, 0.012
     home = mdl.spring_lengths_m()
     mdl.set_positions([dx, dy], [0.0, 0.0])
     mujoco.mj_forward(mdl.model, mdl.data)
     passive = mdl.data.qfrc_passive
     assert float(passive[mdl.dof_axis[0]]) == pytest.approx(-K_X * dx, rel=1e-6)
-    assert float(passive[mdl.dof_axis[1]]) == pytest.approx(-K_Y * dy, rel=1e-6)
+    assert float(passive[mdl.dof_axis[1]]) == pytest.approx(K_Y * (PRE_Y - dy), rel=1e-6)
     lengths = mdl.spring_lengths_m()
     assert lengths[0] - home[0] == pytest.approx(dx, abs=1e-9)  # x coil longer
     assert lengths[1] - home[1] == pytest.approx(-dy, abs=1e-9)  # y coil shorter
@@ -102,6 +105,7 @@ def test_the_constants_of_the_gantrys_st_follow_each_spring(tmp_path):
     s = load_scenario(gantry_scenario(tmp_path))
     held = {c.symbol: c.value for c in package_constants(load_package(GANTRY), s)}
     assert held["GantryTask.fKx"] == K_X and held["GantryTask.fKy"] == K_Y
+    assert held["GantryTask.fPreX"] == PRE_X and held["GantryTask.fPreY"] == PRE_Y
     # 0.3 m of 1 um counts, per drive
     assert held["GantryTask.fLimitX"] == pytest.approx(3e5)
     assert held["GantryTask.fLimitY"] == pytest.approx(3e5)
@@ -147,14 +151,16 @@ def test_the_decay_completes_and_each_axis_force_has_the_right_sign_and_lag(deca
     kv, v_max = s.drive.resolved()
     window = t["t_s"] > s.rthmt.run_s + 0.1  # coupled, the hand pulling, then free
     m = summary["metrics"]
+    pre = {"xservo": PRE_X, "yservo": PRE_Y}
     for a, name, side, k in (("x", "xservo", SIDE_X, K_X), ("y", "yservo", SIDE_Y, K_Y)):
         cmd = t[f"force_command_{a}_n"][window]
         got = t[f"force_achieved_{a}_n"][window]
         assert np.corrcoef(cmd, got)[0, 1] > 0.9, a
         # the force the servo's specification makes from the PLC's set point on the floater
-        # as it moved: side * k * side * (servo - floater)
+        # as it moved: its coil pulls towards its side, side * k * (side * (servo - floater)
+        # + its pre-elongation)
         servo = _servo_follows(t[f"target_{name}_m"], kv, v_max, s.cycle_s)
-        spec = k * (servo - t[f"carriage_{a}_m"])[window] * side * side
+        spec = side * k * (side * (servo - t[f"carriage_{a}_m"]) + pre[name])[window]
         spec_error = _rms(cmd - spec) / _rms(cmd)
         error = _rms(cmd - got) / _rms(cmd)
         print(f"{a}: corr {np.corrcoef(cmd, got)[0, 1]:.4f}, force error {error:.4f} of the "
@@ -183,14 +189,15 @@ def test_the_recording_has_each_springs_tension_and_each_drives_set_point(decay)
     MJCF's geometry times the package's own stiffness (x coil: bridge - x servo, y coil:
     y servo - raft, from home), each pulling towards its servo's side."""
     _, _, t = decay
+    pre = {"xservo": PRE_X, "yservo": PRE_Y}
     for name in ("xservo", "yservo"):
         for ch in (f"target_{name}_m", f"drive_{name}_m", f"spring_{name}_n"):
             assert ch in t, ch
         # the servo follows its set point: within 10 % of its stroke (lag, velocity limit)
         assert _rms(t[f"target_{name}_m"] - t[f"drive_{name}_m"]) < \
             0.1 * np.max(np.abs(t[f"drive_{name}_m"]))
-    tx = K_X * (t["carriage_x_m"] - t["drive_xservo_m"])
-    ty = K_Y * (t["drive_yservo_m"] - t["carriage_y_m"])
+    tx = K_X * (t["carriage_x_m"] - t["drive_xservo_m"] + pre["xservo"])
+    ty = K_Y * (t["drive_yservo_m"] - t["carriage_y_m"] + pre["yservo"])
     # 1 % of the force: the recorder's tensions and positions of one cycle (a 1-2 m/s servo
     # moves ~1 mm within a physics step)
     assert _rms(t["spring_xservo_n"] - tx) < 0.01 * _rms(tx)

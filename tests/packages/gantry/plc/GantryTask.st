@@ -17,7 +17,7 @@ VAR
     fKx : LREAL := 150.0;            // x coil, N/m
     fKy : LREAL := 90.0;             // y coil, N/m
     fPreX : LREAL := 0.0;            // extensions at home, m
-    fPreY : LREAL := 0.0;
+    fPreY : LREAL := 0.01;
     fLimitX : LREAL := 300000.0;     // set point limits, counts
     fLimitY : LREAL := 300000.0;
     fTravel : LREAL := 0.3;          // trip: the raft beyond this on either axis, m
