@@ -56,7 +56,10 @@ def decay(tmp_path_factory):
 
 
 def test_the_gantry_passes_rig_check():
+    from rthmt_mj.cli import main
+
     assert check_package(GANTRY) == []
+    assert main(["rig", "check", str(GANTRY)]) == 0
     p = load_package(GANTRY)
     assert [(d.name, d.axis, d.side, d.role) for d in p.drives] == [
         ("xservo", 0, SIDE_X, "mooring"), ("yservo", 1, SIDE_Y, "mooring")]
@@ -168,6 +171,16 @@ def test_the_decay_completes_and_each_axis_force_has_the_right_sign_and_lag(deca
         assert error <= LAG_BOUND_FACTOR * spec_error, (a, error, spec_error)
         assert m[f"J2_{a}_pct"] < J2_RIGHT_SIGN_MAX_PCT, (a, m)
         assert m[f"J1_{a}_ms"] is not None and m[f"J1_{a}_ms"] >= 0.0
+    # The numerical reference (the FEM and a frictionless point mass of what moves on the
+    # axis) starts at the release from where the hand held the floater: on x the twin differs
+    # from it by its friction (1.5 N against the x mooring's ~20 N at the release) and its
+    # servo's lag; a reference that missed the pull (from rest at home) would be off by the
+    # whole motion, 100 %. (y is friction's: 1.5 N against its lines' ~3 N, it sticks where
+    # the reference swings; J4_y is not bounded here.)
+    assert m["J4_x_pct"] < 50.0, m
+    assert summary["rig_package"]["drives"] == [
+        {"name": "xservo", "role": "mooring", "axis": "x", "side": -1},
+        {"name": "yservo", "role": "mooring", "axis": "y", "side": 1}]
 
 
 def test_the_decay_excites_both_axes(decay):
@@ -220,14 +233,23 @@ DESIGN_FACTOR = 2.0
 SPEED_WINDOW_S = 0.04
 
 
-def test_the_design_check_describes_the_gantrys_drives_and_agrees_with_its_run(decay):
+def test_the_design_check_describes_the_gantrys_drives_and_agrees_with_its_run(decay, capsys):
+    from rthmt_mj.cli import main
     from rthmt_mj.design.check import design_check
+    from rthmt_mj.errors import EXIT_DESIGN_FAILED
     from rthmt_mj.scenario import load_scenario
 
     path, _, t = decay
+    # rthmt design: the sway coil (90 N/m) against the 2 lines' sway (~10 N/m) fails the
+    # springs / mooring ratio (1/5..5): the servo does the mooring's work (thesis 8.3)
+    assert main(["design", str(path)]) == EXIT_DESIGN_FAILED
+    out = capsys.readouterr().out
+    assert "mooring drive stroke (surge)" in out and "mooring drive stroke (sway)" in out
     s = load_scenario(path)
     r = design_check(s)
     lines = {ln["quantity"]: ln for ln in r["lines"]}
+    assert lines["springs / mooring stiffness (sway)"]["status"] == "fail"
+    assert lines["springs / mooring stiffness (surge)"]["status"] != "fail"
     assert not any("environmental" in q for q in lines), list(lines)
     assert "springs 150 N/m" in lines["springs / mooring stiffness (surge)"]["note"]
     assert "springs 90 N/m" in lines["springs / mooring stiffness (sway)"]["note"]
