@@ -27,6 +27,7 @@ GANTRY = Path(__file__).parent / "packages" / "gantry"
 K_X, K_Y = 150.0, 90.0
 SIDE_X, SIDE_Y = -1.0, 1.0
 PRE_X, PRE_Y = 0.0, 0.01  # the coils' extension at home (m): the y coil pre-tensioned
+WATCHED = ["GantryTask.fbY.nSetCounts", "GVL_Gantry.fWantY_N"]
 # the hand's pull per axis (m, rig scale): both axes excited
 PULL_X, PULL_Y = 0.05, 0.08
 
@@ -44,13 +45,14 @@ def gantry_scenario(tmp_path: Path, extra: str = "", package: Path = GANTRY,
 
 @pytest.fixture(scope="module")
 def decay(tmp_path_factory):
-    """The decay run once: (scenario path, summary, recorded channels as arrays)."""
+    """The decay run once, watching the y servo's function block (--watch on an N-DOF run):
+    (scenario path, summary, recorded channels as arrays)."""
     from rthmt_mj.record.timeseries import read_timeseries
     from rthmt_mj.run import run_file
 
     tmp = tmp_path_factory.mktemp("gantry")
     path = gantry_scenario(tmp)
-    run, summary = run_file(path, out_dir=tmp / "runs", report=False)
+    run, summary = run_file(path, out_dir=tmp / "runs", report=False, watch=WATCHED)
     data = {k: np.asarray(v) for k, v in read_timeseries(run).to_pydict().items()}
     return path, summary, data
 
@@ -209,6 +211,9 @@ def test_the_recording_has_each_springs_tension_and_each_drives_set_point(decay)
         # the servo follows its set point: within 10 % of its stroke (lag, velocity limit)
         assert _rms(t[f"target_{name}_m"] - t[f"drive_{name}_m"]) < \
             0.1 * np.max(np.abs(t[f"drive_{name}_m"]))
+    # what the PLC's own y block computed, watched, is the recorded set point and command
+    assert np.array_equal(t["GantryTask.fbY.nSetCounts"] * 1e-6, t["target_yservo_m"])
+    assert np.array_equal(t["GVL_Gantry.fWantY_N"], t["force_command_y_n"])
     tx = K_X * (t["carriage_x_m"] - t["drive_xservo_m"] + pre["xservo"])
     ty = K_Y * (t["drive_yservo_m"] - t["carriage_y_m"] + pre["yservo"])
     # 1 % of the force: the recorder's tensions and positions of one cycle (a 1-2 m/s servo
