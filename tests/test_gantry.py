@@ -85,6 +85,7 @@ def test_the_gantrys_springs_are_its_own_in_the_mujoco_model(tmp_path):
     mdl = rig.model
     assert [float(mdl.model.tendon_stiffness[t]) for t in mdl.ten_drive] == [K_X, K_Y]
     assert [sp.stiffness_n_per_m for sp in mdl.springs] == [K_X, K_Y]
+    assert (s.scale.length, s.scale.force) == (16.0, 16.0)  # the package's 1:16
     # at home: the y coil's pre-tension pulls the raft towards +y (its servo's side)
     assert rig.force_on_carriage_n() == pytest.approx([0.0, K_Y * PRE_Y], abs=1e-9)
     dx, dy = 0.010, 0.012
