@@ -112,7 +112,44 @@ class Checker:
                 need(obj.mjOBJ_JOINT, d.joint, f"drives[{i}].joint", "joint", slide)
             need(obj.mjOBJ_ACTUATOR, d.actuator, f"drives[{i}].actuator", "actuator")
             need(obj.mjOBJ_TENDON, d.spring, f"drives[{i}].spring", "tendon")
+        if not self.problems and not p.cable_edit:
+            self.sides(m)
         return m
+
+    def sides(self, m) -> None:
+        """Each drive's ``side`` is where its spring pulls the floater (the sign of every
+        force the twin records and judges, rthmt_mj/rig/springs.py): moving the floater's
+        coupled joint towards +axis from the keyframe shortens a spring whose drive sits on
+        +axis. A spring that does not change with that joint (hooked to a body that follows
+        it through a constraint) is not judged here."""
+        import mujoco
+
+        p, obj = self.p, mujoco.mjtObj
+        d = mujoco.MjData(m)
+        for i, dr in enumerate(p.drives):
+            c = next((c for c in p.coupled if c.axis == dr.axis), None)
+            if c is None or dr.model != "position":
+                continue
+            ten = mujoco.mj_name2id(m, obj.mjOBJ_TENDON, dr.spring)
+            q = m.jnt_qposadr[mujoco.mj_name2id(m, obj.mjOBJ_JOINT, c.joint)]
+            lengths = []
+            for dq in (0.0, 1e-4):
+                if m.nkey:
+                    mujoco.mj_resetDataKeyframe(m, d, 0)
+                else:
+                    mujoco.mj_resetData(m, d)
+                d.qpos[q] += dq
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_tendon(m, d)
+                lengths.append(float(d.ten_length[ten]))
+            slope = (lengths[1] - lengths[0]) / 1e-4
+            if abs(slope) > 0.5 and (slope < 0) != (dr.side > 0):
+                where = "+" if slope < 0 else "-"
+                self.problem(f"drives[{i}].side",
+                             f"side = {dr.side:g}, but its spring {dr.spring!r} pulls the floater "
+                             f"towards {where}{'xyz'[dr.axis]} in {p.model.name} (moving "
+                             f"{c.joint!r} towards +{'xyz'[dr.axis]} "
+                             f"{'shortens' if slope < 0 else 'lengthens'} it)")
 
     # ------------------------------------------------------------------ PLC
     def plc(self):

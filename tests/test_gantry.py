@@ -297,3 +297,17 @@ def test_limits_are_the_drives_own(tmp_path):
         check(beyond, package=Path("rigs/2dof"))
     with pytest.raises(ConfigError, match="software_limit_left_m"):
         check("[drive]\nsoftware_limit_left_m = 0.9\n")
+
+
+def test_rig_check_refuses_a_side_the_mjcf_contradicts(tmp_path):
+    """The y servo sits on +y in the MJCF; a rig.toml saying side = -1 would record and judge
+    the y force with the wrong sign (issue 37): rig check names the key."""
+    pkg = tmp_path / "flipped"
+    shutil.copytree(GANTRY, pkg)
+    toml = pkg / "rig.toml"
+    text = toml.read_text()
+    assert text.count("side = 1 ") == 1
+    toml.write_text(text.replace("side = 1 ", "side = -1 "))
+    problems = check_package(pkg, run=False)
+    assert len(problems) == 1 and "key 'drives[1].side'" in problems[0], problems
+    assert "pulls the floater towards +y" in problems[0]
