@@ -311,3 +311,32 @@ def test_rig_check_refuses_a_side_the_mjcf_contradicts(tmp_path):
     problems = check_package(pkg, run=False)
     assert len(problems) == 1 and "key 'drives[1].side'" in problems[0], problems
     assert "pulls the floater towards +y" in problems[0]
+
+
+def test_a_sign_error_in_the_gantrys_st_is_seen_on_both_axes(tmp_path):
+    """The servo's set point with the force's sign flipped in FB_CoilServo: the achieved force
+    is the command's opposite on both axes (correlation near -1 where it was > 0.9) until
+    the rig trips; a completed run would show it in J2 (near 200 %, tests/test_lab_rig.py)."""
+    from rthmt_mj.record.timeseries import read_timeseries
+    from rthmt_mj.run import run_file
+
+    pkg = tmp_path / "wrong"
+    shutil.copytree(GANTRY, pkg)
+    st = pkg / "plc" / "FB_CoilServo.st"
+    text = st.read_text()
+    assert text.count("fRaft_m + fForce_N / fK") == 1
+    st.write_text(text.replace("fRaft_m + fForce_N / fK", "fRaft_m - fForce_N / fK"))
+    run, summary = run_file(gantry_scenario(tmp_path, package=pkg), out_dir=tmp_path / "runs",
+                            report=False)
+    m = summary["metrics"]
+    if summary["outcome"] == "completed":
+        assert m["J2_x_pct"] > 100.0 and m["J2_y_pct"] > 100.0, m
+    t = {k: np.asarray(v) for k, v in read_timeseries(run).to_pydict().items()}
+    end = summary["trip_time_s"] if summary.get("trip_time_s") is not None else t["t_s"][-1]
+    w = (t["t_s"] > 0.65) & (t["t_s"] < end)  # coupled at 0.6 s, to the trip
+    assert w.sum() > 20, (summary["outcome"], end)
+    for a in "xy":
+        r = np.corrcoef(t[f"force_command_{a}_n"][w], t[f"force_achieved_{a}_n"][w])[0, 1]
+        print(a, summary["outcome"], summary.get("trip_cause"), f"corr {r:.3f} over "
+              f"{w.sum()} cycles")
+        assert r < -0.5, (a, r)
