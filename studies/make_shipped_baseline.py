@@ -34,6 +34,12 @@ a peak on the window's edge is None): drive_sine's lag 2.996 -> 3.001 ms, instab
 rthmt_decay_in_water's J1 29.85 ms -> None (its window is too short for a peak inside +-200 ms)
 and its command-spring lag 14.25 -> -185.2 ms (a decay's two short signals: no delay to read);
 every other scenario unchanged.
+Every entry re-recorded on 2026-12-22 for issues 29 and 33: rthmt_decay_in_water's and
+rthmt_in_water's start-up lists the dry package's step "optical tracking" (the tracker's
+settings moved from the loop into rigs/dry/rig.toml); stability_map's linear model is the
+actuation identified on the twin (design/actuation.py; was the thesis PLC's formulas): its
+friction damping 8.727 -> 8.888 N s/m, boundary and model masses by up to 3 %; every other move
+round-off (at most 1e-8 relative: the start statics on the compiled kernel, issue 33).
 
 Run from the repository root:
 
