@@ -45,6 +45,17 @@ def fmt(value, digits: int = 1) -> str:
     return str(value)
 
 
+def bracket(pair, digits: int = 1) -> str:
+    """A bisection's bracket (low, high): "a-b", "< b" (unstable down to the lowest mass), or
+    "> a" (stable up to the highest)."""
+    lo, hi = pair
+    if lo is None:
+        return f"< {fmt(hi, digits)}"
+    if hi is None:
+        return f"> {fmt(lo, digits)}"
+    return f"{fmt(lo, digits)}-{fmt(hi, digits)}"
+
+
 def table(header: list[str], rows: list[list]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]

@@ -9,7 +9,7 @@ import json
 import tempfile
 from pathlib import Path
 
-from studies._common import fmt, table
+from studies._common import bracket, fmt, table
 
 SCENARIO = Path(__file__).with_name("sled_map.toml")
 
@@ -25,8 +25,7 @@ def run(out_dir: Path) -> dict:
     for c in m["critical_mass"]:
         values.append({k: c[k] for k in ("latency_s", "twin_critical_mass_kg", "twin_bracket_kg",
                                          "model_critical_mass_kg", "error_pct")})
-        lo, hi = c["twin_bracket_kg"]
-        rows.append([fmt(c["latency_s"] * 1e3, 0), f"{fmt(lo, 1)}-{fmt(hi, 1)}",
+        rows.append([fmt(c["latency_s"] * 1e3, 0), bracket(c["twin_bracket_kg"]),
                      fmt(c["model_critical_mass_kg"], 1), fmt(c["error_pct"], 0)])
     render = {
         "critical_masses": table(["link latency ms", "twin: critical mass kg (bracket)",

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from studies._common import fmt, run_shipped, table
+from studies._common import bracket, fmt, run_shipped, table
 
 SCENARIO = "stability_map"
 
@@ -23,8 +23,7 @@ def run(out_dir: Path) -> dict:
                        "model_critical_mass_kg": c["model_critical_mass_kg"],
                        "model_no_friction_kg": c["model_no_friction_kg"],
                        "error_pct": c["error_pct"]})
-        lo, hi = c["twin_bracket_kg"]
-        rows.append([fmt(c["latency_s"] * 1e3, 0), f"{fmt(lo, 1)}-{fmt(hi, 1)}",
+        rows.append([fmt(c["latency_s"] * 1e3, 0), bracket(c["twin_bracket_kg"]),
                      fmt(c["model_critical_mass_kg"], 1), fmt(c["model_no_friction_kg"], 1),
                      fmt(c["error_pct"], 0)])
     render = {
