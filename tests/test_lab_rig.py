@@ -152,3 +152,27 @@ def test_a_broken_io_map_is_refused_before_a_run_folder_exists(tmp_path):
     assert "sled_io.toml: key 'inputs.SledMain.nSledCount'" in r.stderr
     assert "Traceback" not in r.stderr
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_wave_force_on_a_rig_without_a_wave_maker_is_refused_by_key(tmp_path):
+    """rthmt.wave_force_amplitude_n becomes the environmental drive's stroke through its own
+    spring; the sled has no such drive: refused, naming the key (not the thesis' spring)."""
+    from rthmt_mj.scenario import load_scenario
+
+    path = sled_scenario(tmp_path, "wave_force_amplitude_n = 5.0\n")
+    with pytest.raises(ConfigError) as err:
+        load_scenario(path)
+    assert "no environmental drive" in str(err.value)
+    assert "rthmt.wave_force_amplitude_n" in str(err.value)
+
+
+def test_the_wave_force_goes_through_the_environmental_spring_of_the_package(tmp_path):
+    """On the dry rig the environmental spring's own stiffness (from the package's spring
+    values over rig.spring_*) turns the force into counts: F / (k_env x bit)."""
+    from rthmt_mj.scenario import load_scenario
+
+    path = tmp_path / "dry.toml"
+    path.write_text('kind = "rthmt"\n[rig]\nspring_stiffness_n_per_m = 50.0\n'
+                    '[rthmt]\nwave_force_amplitude_n = 10.0\n')
+    s = load_scenario(path)
+    assert s.rthmt.wave_amplitude_counts == pytest.approx(10.0 / (50.0 * s.drive.position_bit_m))

@@ -30,6 +30,7 @@ from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.optical import uses_tracking
 from ..rig.concepts import make_rig
 from ..rig.package import in_water, package_of
+from ..rig.springs import environmental_stiffness_n_per_m
 from ..scaling import check_plc_scales, for_scenario
 from ..scenario import Scenario
 from ..link.coupling import FemCoupling
@@ -233,7 +234,12 @@ class HybridRun:
                                               s.rthmt.env_force_amplitude_n, s.seed,
                                               scales=self.scales)
             # the environmental drive's position (counts) that puts that force on its spring
-            self.series = force / s.rig.spring_stiffness_n_per_m / s.drive.position_bit_m
+            # (the package's environmental spring along the first coupled DOF)
+            k_env = environmental_stiffness_n_per_m(pkg, mdl.springs, pkg.coupled[0].axis)
+            if not k_env:
+                raise ConfigError(f"the rig package {pkg.source} has no environmental drive "
+                                  "for the irregular sea", None, "rthmt.waves")
+            self.series = force / k_env / s.drive.position_bit_m
         self.external = external
         self.realtime = realtime
         self.external_ready = False

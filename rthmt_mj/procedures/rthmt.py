@@ -11,6 +11,7 @@ import pyarrow.parquet as pq
 from .dry_metrics import lag_ms
 from ..record.timeseries import TimeSeriesWriter, read_timeseries
 from ..rig.package import package_of
+from ..rig.springs import environmental_stiffness_n_per_m, springs_of
 from ..plc.watch import watch_channels
 from ..scaling import for_scenario
 from ..scenario import Scenario
@@ -92,7 +93,10 @@ def rthmt_metrics(s: Scenario, result, data: dict, x0_coupled=None) -> tuple[dic
     i0 = int(np.searchsorted(t, start + 0.5 * dt))
     if s.reference.enabled and i0 < len(t) - 10:
         fem = fem_system(s)
-        k = s.rig.spring_stiffness_n_per_m
+        # the wave maker's share: its spring's stiffness times its set point's travel (the
+        # 1-DOF layout's target_right_m is the environmental drive's; 0 without one)
+        pkg = package_of(s.rig)
+        k = environmental_stiffness_n_per_m(pkg, springs_of(pkg, s.rig), pkg.coupled[0].axis)
         env0 = data["target_right_m"][i0]
         env = k * (data["target_right_m"] - env0)
         surge0 = float(data["surge_true_m"][i0])

@@ -68,3 +68,17 @@ def axis_force(package, springs, axis: int) -> AxisForce:
 def net_stiffness_n_per_m(package, springs, axis: int) -> float:
     """The springs' stiffness on the floater along ``axis`` with the drives held: their sum."""
     return sum(s.stiffness_n_per_m for s, d in zip(springs, package.drives) if d.axis == axis)
+
+
+def environmental_drive(package, axis: int = 0):
+    """(index, DriveSpec) of the first environmental drive along ``axis`` (None: the rig has no
+    wave maker on it)."""
+    return next(((i, d) for i, d in enumerate(package.drives)
+                 if d.axis == axis and d.role == "environmental"), None)
+
+
+def environmental_stiffness_n_per_m(package, springs, axis: int = 0) -> float:
+    """The stiffness of the environmental drive's spring along ``axis`` (0: none)."""
+    found = environmental_drive(package, axis)
+    return springs[found[0]].stiffness_n_per_m if found else 0.0
+

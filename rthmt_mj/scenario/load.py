@@ -62,11 +62,27 @@ def _wave_force(s: Scenario, table: dict, source: str) -> Scenario:
     key = "rthmt.wave_force_amplitude_" + ("n" if r.wave_force_amplitude_n is not None
                                             else "full_n")
     _range(force, source, key, low=0, low_open=True)
-    k = s.rig.spring_stiffness_n_per_m
-    if force > k * s.drive.software_limit_right_m:
+    # the package's environmental drive: its spring's stiffness and its software limit
+    from ..rig.package import package_of
+    from ..rig.springs import environmental_drive, springs_of
+
+    pkg = package_of(s.rig)
+    found = environmental_drive(pkg, pkg.coupled[0].axis)
+    if found is None:
+        raise ConfigError(f"the rig package {pkg.source} has no environmental drive to make "
+                          "the wave force", source, key)
+    k = springs_of(pkg, s.rig)[found[0]].stiffness_n_per_m
+    limit_key = found[1].limit_key
+    section, _, name = limit_key.partition(".")
+    try:
+        limit = float(getattr(getattr(s, section), name))
+    except (AttributeError, TypeError, ValueError):
+        raise ConfigError(f"the environmental drive's software_limit {limit_key!r} is not a "
+                          "scenario key", str(pkg.source), "drives.software_limit") from None
+    if force > k * limit:
         raise ConfigError(f"{force:.4g} N on the rig needs the environmental drive beyond its "
-                          f"software limit ({k:g} N/m x {s.drive.software_limit_right_m:g} m = "
-                          f"{k * s.drive.software_limit_right_m:.4g} N)", source, key)
+                          f"software limit ({k:g} N/m x {limit:g} m = {k * limit:.4g} N, "
+                          f"{limit_key})", source, key)
     counts = force / (k * s.drive.position_bit_m)
     return dataclasses.replace(s, rthmt=dataclasses.replace(r, wave_amplitude_counts=counts))
 
