@@ -78,6 +78,11 @@ def _coerce(value: Any, tp, key: str, source: str | None, allow_inf: bool = Fals
             raise ConfigError(f"expected a list, got {type(value).__name__} {value!r}", source, key)
         items = [_coerce(v, item_tp, f"{key}[{i}]", source) for i, v in enumerate(value)]
         return tuple(items) if origin is tuple else items
+    if origin is dict:
+        (_, item_tp) = typing.get_args(tp) or (str, Any)
+        if not isinstance(value, dict):
+            raise ConfigError(f"expected a table, got {type(value).__name__} {value!r}", source, key)
+        return {str(k): _coerce(v, item_tp, f"{key}.{k}", source) for k, v in value.items()}
     if dataclasses.is_dataclass(tp):
         if not isinstance(value, dict):
             raise ConfigError(f"expected a table, got {type(value).__name__} {value!r}", source, key)

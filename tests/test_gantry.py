@@ -340,3 +340,33 @@ def test_a_sign_error_in_the_gantrys_st_is_seen_on_both_axes(tmp_path):
         print(a, summary["outcome"], summary.get("trip_cause"), f"corr {r:.3f} over "
               f"{w.sum()} cycles")
         assert r < -0.5, (a, r)
+
+
+def test_a_scenario_gives_one_drive_its_own_spring_and_limit(tmp_path):
+    """[rig.drives.NAME] (or --set rig.drives.NAME.KEY=...) over the package's values: the y
+    coil softened to 60 N/m and the y servo's limit to 0.2 m reach MuJoCo, the ST's constants
+    (spring.yservo.*, limit.yservo) and the checks, the x drive keeps its own; a name the
+    package lacks is refused by key."""
+    from rthmt_mj.config import ConfigError
+    from rthmt_mj.loop.plc_constants import check_rig_constants, package_constants
+    from rthmt_mj.rig.concepts import make_rig
+    from rthmt_mj.scenario import load_scenario
+
+    own = "[rig.drives.yservo]\nspring_stiffness_n_per_m = 60.0\nsoftware_limit_m = 0.2\n"
+    s = load_scenario(gantry_scenario(tmp_path, own))
+    mdl = make_rig(s, load_package(GANTRY), s.cycle_s).model
+    assert [float(mdl.model.tendon_stiffness[t]) for t in mdl.ten_drive] == [K_X, 60.0]
+    held = {c.symbol: c.value for c in package_constants(load_package(GANTRY), s)}
+    assert (held["GantryTask.fKx"], held["GantryTask.fKy"]) == (K_X, 60.0)
+    assert held["GantryTask.fLimitX"] == pytest.approx(3e5)  # the package's key: 0.3 m
+    assert held["GantryTask.fLimitY"] == pytest.approx(2e5)  # its own 0.2 m of 1 um counts
+    s = load_scenario(gantry_scenario(tmp_path), ["rig.drives.xservo.spring_stiffness_n_per_m=100"])
+    assert [sp.stiffness_n_per_m for sp in make_rig(s, load_package(GANTRY), s.cycle_s)
+            .model.springs] == [100.0, K_Y]
+    with pytest.raises(ConfigError, match="rig.drives.yservo.software_limit_m"):
+        check_rig_constants(load_scenario(gantry_scenario(
+            tmp_path, "[rig.drives.yservo]\nsoftware_limit_m = 0.9\n")))
+    with pytest.raises(ConfigError, match="rig.drives.zservo"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.drives.zservo]\nsoftware_limit_m = 0.2\n"))
+    with pytest.raises(ConfigError, match="rig.drives.yservo.spring_stiffness_n_per_m"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.drives.yservo]\nspring_stiffness_n_per_m = -1\n"))

@@ -22,7 +22,7 @@ from ..scaling import for_scenario
 from .mooring import FemMooring
 from .response import Floater, floater, forcing, respond
 from ..rig.package import package_of
-from ..rig.springs import net_stiffness_n_per_m, springs_of
+from ..rig.springs import drive_limit, net_stiffness_n_per_m, springs_of
 
 PASS, WARN, FAIL = "pass", "warn", "fail"
 ORDER = {PASS: 0, WARN: 1, FAIL: 2}
@@ -325,7 +325,6 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
 def motion_lines(s, rsp, tag: str) -> list[Line]:
     """The floater's stroke and, per drive of the package on this axis (by name and role),
     its stroke, its spring's length and its peak force, I2t and speed."""
-    from .stability import scenario_value
 
     r = s.rig
     pkg = package_of(r)
@@ -346,9 +345,9 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
         spring = f"{d.role} spring" if alone else f"spring {d.spring}"
         # the stroke of its set point (an environmental drive's: the sine it is given)
         stroke = rsp.env_set_m if d.role == "environmental" else xd
-        limit = scenario_value(s, d.limit_key)
+        limit, limit_key = drive_limit(s, d)
         lines.append(stroke_line(s, f"{name} stroke{tag}", float(np.max(np.abs(stroke))),
-                                 min(limit, r.end_switch_m), d.limit_key))
+                                 min(limit, r.end_switch_m), limit_key))
         # its spring: stretched by side (x_d - x_c) from home; it pulls the drive towards the
         # floater, so the drive holds side * tension besides its wagon's inertia
         stretch = d.side * (xd - xc)

@@ -48,12 +48,12 @@ def package_constants(package, s) -> list[PlcConstant]:
 def check_rig_constants(s, source: str | None = None) -> None:
     """Refuse a scenario whose quantities the rig's code cannot hold together."""
     from ..rig.package import package_of
-    from .plc_setup import scenario_value
+    from ..rig.springs import drive_limit
 
     rig, drive = s.rig, s.drive
     # the software limits of the drives the rig has (a one-drive rig has one)
-    keys = dict.fromkeys(d.limit_key for d in package_of(rig).drives)
-    for key, limit in ((k, scenario_value(s, k)) for k in keys):
+    limits = {key: limit for limit, key in (drive_limit(s, d) for d in package_of(rig).drives)}
+    for key, limit in limits.items():
         if limit >= rig.end_switch_m:
             raise ConfigError(f"{limit} m is not inside the end switches at rig.end_switch_m = "
                               f"{rig.end_switch_m} m: the switch would cut the drive first",

@@ -10,7 +10,7 @@ from ..plc.iomap import load_iomap
 from ..plc.runtime import PLC
 from ..rig.optical import uses_tracking
 from ..rig.package import in_water, load_package, package_of, shipped
-from ..rig.springs import springs_of
+from ..rig.springs import drive_limit, springs_of
 from .tracking import hold_cycles, trip_cycles
 
 # the dry rig's trip causes (rigs/dry/rig.toml [trip_causes]): one name per drive, as in the
@@ -140,6 +140,14 @@ def scenario_value(s, key: str):
         if name not in names or what not in ("stiffness_n_per_m", "preelongation_m"):
             raise KeyError(key)
         return getattr(springs_of(pkg, s.rig)[names.index(name)], what)
+    if key.startswith("limit."):
+        # a drive's software limit by its name (m): limit.NAME (rig.drives.NAME.software_limit_m,
+        # else the key its package names; rthmt_mj/rig/springs.py: drive_limit)
+        name = key[6:]
+        drives = {d.name: d for d in package_of(s.rig).drives}
+        if name not in drives:
+            raise KeyError(key)
+        return drive_limit(s, drives[name])[0]
     value = s
     for part in key.split("."):
         value = getattr(value, part)

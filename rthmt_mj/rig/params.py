@@ -10,6 +10,27 @@ from dataclasses import dataclass
 from ..config import field, non_negative, one_of, positive
 
 
+def _optional_positive(value) -> str | None:
+    return None if value is None or value > 0 else "must be > 0"
+
+
+def _optional_non_negative(value) -> str | None:
+    return None if value is None or value >= 0 else "must be >= 0"
+
+
+@dataclass(frozen=True)
+class DriveKeys:
+    """One drive's own values in a scenario, by the drive's name in its package
+    (``[rig.drives.NAME]``; issue 37): over the package's [[drives]] values, which are over
+    the rig.spring_* defaults. Unset: the package's."""
+    spring_stiffness_n_per_m: float | None = field(None, check=_optional_positive,
+                                                   doc="this drive's spring [choice]")
+    spring_preelongation_m: float | None = field(None, check=_optional_non_negative,
+                                                 doc="this drive's spring at home [choice]")
+    software_limit_m: float | None = field(None, check=_optional_positive,
+                                           doc="this drive's software limit [choice]")
+
+
 @dataclass(frozen=True)
 class RigConfig:
     # The rig package (rigs/NAME/rig.toml, rthmt_mj/rig/package.py): its MJCF, PLC, I/O map,
@@ -28,6 +49,8 @@ class RigConfig:
     # package's own (rigs/force and rigs/cable are rigs/dry with it put on)
     actuation: str = field("", check=one_of("", "springs", "force", "cable"),
                            doc="'' the package's own mooring actuation, or force, cable")
+    # each drive's own values by its name (DriveKeys): --set rig.drives.NAME.KEY=VALUE
+    drives: dict[str, DriveKeys] = field({}, doc="per drive by name: its spring, its limit")
     carriage_mass_kg: float = field(15.0, check=positive, doc="[8.1.2] the most it could carry; "
                                     "the floater's mass (the hull's: 406 kg, table 5.1)")
     spring_stiffness_n_per_m: float = field(60.9, check=positive, doc="both springs [6]")

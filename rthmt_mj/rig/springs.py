@@ -26,14 +26,35 @@ class Spring:
     slack: bool  # no force in compression
 
 
+def _first(*values):
+    return next(v for v in values if v is not None)
+
+
 def springs_of(package, rig_config) -> tuple:
-    """One Spring per [[drives]] entry of ``package``, in its order."""
+    """One Spring per [[drives]] entry of ``package``, in its order: the scenario's
+    ``rig.drives.NAME`` values over the package's over ``rig.spring_*``."""
     c = rig_config
-    return tuple(Spring(d.spring_stiffness_n_per_m if d.spring_stiffness_n_per_m is not None
-                        else c.spring_stiffness_n_per_m,
-                        d.spring_preelongation_m if d.spring_preelongation_m is not None
-                        else c.spring_preelongation_m, d.spring_slack)
-                 for d in package.drives)
+    own = getattr(c, "drives", {}) or {}
+    out = []
+    for d in package.drives:
+        o = own.get(d.name)
+        out.append(Spring(
+            _first(o and o.spring_stiffness_n_per_m, d.spring_stiffness_n_per_m,
+                   c.spring_stiffness_n_per_m),
+            _first(o and o.spring_preelongation_m, d.spring_preelongation_m,
+                   c.spring_preelongation_m), d.spring_slack))
+    return tuple(out)
+
+
+def drive_limit(s, drive) -> tuple[float, str]:
+    """(metres, the key it comes from) of ``drive``'s software limit: the scenario's
+    ``rig.drives.NAME.software_limit_m``, else the scenario key its package names
+    (``software_limit``; by role: drive.software_limit_left_m / _right_m)."""
+    o = (getattr(s.rig, "drives", {}) or {}).get(drive.name)
+    if o is not None and o.software_limit_m is not None:
+        return o.software_limit_m, f"rig.drives.{drive.name}.software_limit_m"
+    section, _, name = drive.limit_key.partition(".")
+    return float(getattr(getattr(s, section), name)), drive.limit_key
 
 
 def tension_n(spring: Spring, length_m: float, rest_m: float) -> float:

@@ -128,8 +128,20 @@ def _check_values(s: Scenario, source: str) -> None:
         raise ConfigError(f"must be 1-1000, got {k.substeps}", source, "link.substeps")
     rig = s.rig
     pkg = package_of(rig)
+    names = [d.name for d in pkg.drives]
+    for name in rig.drives:
+        if name not in names:
+            raise ConfigError(f"the rig package {pkg.name} has no drive {name!r} (its drives: "
+                              f"{', '.join(names)})", source, f"rig.drives.{name}")
     for d, sp in zip(pkg.drives, springs_of(pkg, rig)):
         if sp.preelongation_m >= rig.spring_length_home_m:
+            scenario_own = (rig.drives.get(d.name) is not None
+                            and rig.drives[d.name].spring_preelongation_m is not None)
+            if scenario_own:
+                raise ConfigError(f"{sp.preelongation_m:g} m of pre-elongation at a home length "
+                                  f"of {rig.spring_length_home_m:g} m: it must be shorter than "
+                                  "rig.spring_length_home_m", source,
+                                  f"rig.drives.{d.name}.spring_preelongation_m")
             own = d.spring_preelongation_m is not None
             raise ConfigError(f"{sp.preelongation_m:g} m of pre-elongation of {d.spring} at a "
                               f"home length of {rig.spring_length_home_m:g} m leaves it a natural "

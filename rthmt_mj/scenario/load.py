@@ -64,7 +64,7 @@ def _wave_force(s: Scenario, table: dict, source: str) -> Scenario:
     _range(force, source, key, low=0, low_open=True)
     # the package's environmental drive: its spring's stiffness and its software limit
     from ..rig.package import package_of
-    from ..rig.springs import environmental_drive, springs_of
+    from ..rig.springs import drive_limit, environmental_drive, springs_of
 
     pkg = package_of(s.rig)
     found = environmental_drive(pkg, pkg.coupled[0].axis)
@@ -72,13 +72,11 @@ def _wave_force(s: Scenario, table: dict, source: str) -> Scenario:
         raise ConfigError(f"the rig package {pkg.source} has no environmental drive to make "
                           "the wave force", source, key)
     k = springs_of(pkg, s.rig)[found[0]].stiffness_n_per_m
-    limit_key = found[1].limit_key
-    section, _, name = limit_key.partition(".")
     try:
-        limit = float(getattr(getattr(s, section), name))
+        limit, limit_key = drive_limit(s, found[1])
     except (AttributeError, TypeError, ValueError):
-        raise ConfigError(f"the environmental drive's software_limit {limit_key!r} is not a "
-                          "scenario key", str(pkg.source), "drives.software_limit") from None
+        raise ConfigError(f"the environmental drive's software_limit {found[1].limit_key!r} is "
+                          "not a scenario key", str(pkg.source), "drives.software_limit") from None
     if force > k * limit:
         raise ConfigError(f"{force:.4g} N on the rig needs the environmental drive beyond its "
                           f"software limit ({k:g} N/m x {limit:g} m = {k * limit:.4g} N, "
