@@ -5,7 +5,6 @@ typed), at each link latency of the map, `rthmt design`'s floater-mass line is n
 unstable on the twin by a margin the bisection resolves at every latency."""
 from __future__ import annotations
 
-import pytest
 
 from rthmt_mj.design.check import PASS, design_check
 from rthmt_mj.scenario import load_scenario
