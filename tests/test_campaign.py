@@ -134,3 +134,31 @@ def test_every_run_is_checked_before_the_first_starts(tmp_path, bad):
     out = tmp_path / "out"
     assert main(["sweep", str(path), "--out", str(out)]) == 2
     assert not out.exists() or not any(out.rglob("summary.json"))
+
+
+def test_a_ctrl_c_python_swallowed_still_stops_the_campaign(tmp_path, monkeypatch):
+    """A KeyboardInterrupt raised while a weakref callback or a __del__ runs (a figure freed in
+    a run's report) is printed as "Exception ignored" and lost: the campaign must stop after
+    the run in hand all the same, interrupted (found by the suite: a sweep ran to its end)."""
+    from rthmt_mj.campaign import runner
+
+    started = []
+
+    def run_one(scenario, spec, run_dir, metrics):
+        started.append(spec.run_id)
+        try:  # the interrupt arrives where it is swallowed
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+        except KeyboardInterrupt:
+            pass
+        return {"run_id": spec.run_id, "status": "done", "error": None, "reused": False,
+                "outcome": "completed", "trip_time_s": None, "metric:outcome": "completed"}
+
+    monkeypatch.setattr(runner, "run_one", run_one)
+    monkeypatch.setattr(runner, "write_table", lambda rows, path: path)
+    monkeypatch.setattr("rthmt_mj.campaign.plots.campaign_plots", lambda *a: None)
+    campaign = load_campaign(_campaign(tmp_path))
+    assert len(campaign.runs) > 1
+    _, rows, interrupted = run_campaign(campaign, tmp_path / "c")
+    assert interrupted
+    assert started == [campaign.runs[0].run_id] and len(rows) == 1

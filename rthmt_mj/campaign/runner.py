@@ -94,6 +94,33 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+class _Sigint:
+    """Ctrl-C seen even where Python swallows its KeyboardInterrupt: one raised while a weakref
+    callback or a __del__ runs (a figure freed during a report) is printed as "Exception
+    ignored" and lost. The flag stops the campaign after the run in hand."""
+
+    def __enter__(self):
+        import signal
+
+        self.seen, self.old = False, None
+        try:
+            self.old = signal.signal(signal.SIGINT, self._handler)
+        except ValueError:  # not the main thread: the caller's handling stands
+            pass
+        return self
+
+    def _handler(self, signum, frame):
+        self.seen = True
+        raise KeyboardInterrupt
+
+    def __exit__(self, *exc):
+        import signal
+
+        if self.old is not None:
+            signal.signal(signal.SIGINT, self.old)
+        return False
+
+
 def run_campaign(campaign: Campaign, out_dir: Path, workers: int = 1,
                  scheduler: str | None = None, progress=None) -> tuple[Path, list[dict], bool]:
     """(table path, rows of the finished runs, interrupted). SIGINT stops the campaign:
@@ -119,38 +146,13 @@ def run_campaign(campaign: Campaign, out_dir: Path, workers: int = 1,
         if progress:
             progress(len(rows), len(jobs), time.perf_counter() - t0)
 
+    sigint = _Sigint()
     try:
-        if scheduler:
-            from distributed import Client
-
-            with Client(scheduler) as client:
-                futures = [client.submit(run_one, *job, pure=False) for job in jobs]
-                try:
-                    for future in futures:
-                        done(future.result())
-                except KeyboardInterrupt:
-                    client.cancel(futures)
-                    raise
-        elif workers <= 1:
-            for job in jobs:
-                done(run_one(*job))
-                if interrupted:
-                    break
-        else:
-            with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
-                futures = [pool.submit(run_one, *job) for job in jobs]
-                try:
-                    for future in as_completed(futures):
-                        done(future.result())
-                except KeyboardInterrupt:
-                    for future in futures:
-                        future.cancel()
-                    for future in futures:  # the started runs finish and are kept
-                        if not future.cancelled():
-                            done(future.result())
-                    raise
+        with sigint:
+            _run_jobs(jobs, scheduler, workers, done, sigint, lambda: interrupted)
     except KeyboardInterrupt:
         interrupted = True
+    interrupted = interrupted or sigint.seen
     order = {spec.run_id: i for i, spec in enumerate(campaign.runs)}
     rows.sort(key=lambda r: order[r["run_id"]])
     if not rows:
@@ -160,6 +162,44 @@ def run_campaign(campaign: Campaign, out_dir: Path, workers: int = 1,
 
     campaign_plots(campaign, rows, out_dir)
     return table_path, rows, interrupted
+
+
+def _run_jobs(jobs, scheduler, workers, done, sigint, interrupted) -> None:
+    """Run ``jobs``, each finished row to ``done``; stop at Ctrl-C (``sigint.seen``, or
+    ``interrupted()``: a run that came back interrupted)."""
+    if scheduler:
+        from distributed import Client
+
+        with Client(scheduler) as client:
+            futures = [client.submit(run_one, *job, pure=False) for job in jobs]
+            try:
+                for future in futures:
+                    done(future.result())
+                    if sigint.seen:
+                        raise KeyboardInterrupt
+            except KeyboardInterrupt:
+                client.cancel(futures)
+                raise
+    elif workers <= 1:
+        for job in jobs:
+            done(run_one(*job))
+            if interrupted() or sigint.seen:
+                break
+    else:
+        with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
+            futures = [pool.submit(run_one, *job) for job in jobs]
+            try:
+                for future in as_completed(futures):
+                    done(future.result())
+                    if sigint.seen:
+                        raise KeyboardInterrupt
+            except KeyboardInterrupt:
+                for future in futures:
+                    future.cancel()
+                for future in futures:  # the started runs finish and are kept
+                    if not future.cancelled():
+                        done(future.result())
+                raise
 
 
 def unknown_metrics(campaign: Campaign, out_dir: Path, rows: list[dict]) -> tuple[list, list]:
