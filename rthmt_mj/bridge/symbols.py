@@ -46,10 +46,9 @@ def _dry_symbols() -> dict:
     them; no module here spells a thesis symbol)."""
     from ..rig.package import load_package, shipped
 
-    p = load_package(shipped("dry"))
-    return {"surge": p.coupled[0].link["to_fem"], "force": p.coupled[0].link["from_fem"],
-            "time": p.link["fem_time"], "fault": p.link["fault"], "end": p.link["run_ended"],
-            "clock": p.link["clock"]}
+    dry = symbols_of(load_package(shipped("dry")))
+    return {slot: getattr(dry, slot) for slot in ("surge", "force", "time", "fault", "end",
+                                                  "clock")}
 
 
 def _dry(slot: str):

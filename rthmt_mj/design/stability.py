@@ -217,14 +217,10 @@ def environmental_spring_n_per_m(s, dof: int = 0) -> float:
     """The stiffness of the environmental drive's spring along coupled DOF ``dof`` (the first
     such drive's; 0: the rig has none on that axis)."""
     from ..rig.package import package_of
-    from ..rig.springs import springs_of
+    from ..rig.springs import environmental_stiffness_n_per_m, springs_of
 
     pkg = package_of(s.rig)
-    springs = springs_of(pkg, s.rig)
-    axis = pkg.coupled[dof].axis
-    k = [sp.stiffness_n_per_m for sp, d in zip(springs, pkg.drives)
-         if d.axis == axis and d.role == "environmental"]
-    return k[0] if k else 0.0
+    return environmental_stiffness_n_per_m(pkg, springs_of(pkg, s.rig), pkg.coupled[dof].axis)
 
 
 def environmental_force_n(s, dof: int = 0) -> float:
