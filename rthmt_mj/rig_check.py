@@ -112,7 +112,13 @@ class Checker:
                                  "winch's drum)")
             else:
                 need(obj.mjOBJ_JOINT, d.joint, f"drives[{i}].joint", "joint", slide)
-            need(obj.mjOBJ_ACTUATOR, d.actuator, f"drives[{i}].actuator", "actuator")
+            a = need(obj.mjOBJ_ACTUATOR, d.actuator, f"drives[{i}].actuator", "actuator")
+            # a position drive's actuator carries its velocity-limited reference as MuJoCo's
+            # activation (rthmt_mj/rig/rig.py drive_to_actuator)
+            if a >= 0 and d.model == "position" and m.actuator_actadr[a] < 0:
+                self.problem(f"drives[{i}].actuator", f"actuator {d.actuator!r} has no "
+                             "activation: a position drive's needs dyntype=\"integrator\" "
+                             "(its reference is the actuator's state)")
             need(obj.mjOBJ_TENDON, d.spring, f"drives[{i}].spring", "tendon")
         if not self.problems and not p.cable_edit:
             self.sides(m)
@@ -130,7 +136,7 @@ class Checker:
         d = mujoco.MjData(m)
         for i, dr in enumerate(p.drives):
             c = next((c for c in p.coupled if c.axis == dr.axis), None)
-            if c is None or dr.model != "position":
+            if c is None or dr.model == "winch":  # a winch's line wraps its drum
                 continue
             ten = mujoco.mj_name2id(m, obj.mjOBJ_TENDON, dr.spring)
             q = m.jnt_qposadr[mujoco.mj_name2id(m, obj.mjOBJ_JOINT, c.joint)]

@@ -55,10 +55,16 @@ def worst(lines) -> str:
 
 
 # ---------------------------------------------------------------------------- lines
-def stiffness_line(s, k_static: float, k_wave: complex | None, axis: str) -> Line:
+def stiffness_line(s, k_static: float, k_wave: complex | None, axis: str) -> Line | None:
+    """The springs a position drive acts through against the mooring (thesis 8.3); None on an
+    axis without such springs (a forcer on a load link: the force is asked, not made by a
+    spring's stretch)."""
     d = s.design
     pkg = package_of(s.rig)
-    ks = net_stiffness_n_per_m(pkg, springs_of(pkg, s.rig), "xyz".index(axis_letter(axis)))
+    ks = net_stiffness_n_per_m(pkg, springs_of(pkg, s.rig), "xyz".index(axis_letter(axis)),
+                               springs_only=True)
+    if ks == 0:
+        return None
     ratio = ks / k_static if k_static > 0 else math.inf
     spread = max(ratio, 1 / ratio) if ratio > 0 else math.inf
     status = FAIL if spread > d.stiffness_ratio_fail else WARN if spread > d.stiffness_ratio_warn else PASS
@@ -93,7 +99,17 @@ def spring_line(s, name: str, length: np.ndarray) -> Line:
                 f"{lo:.3f}-{hi:.3f} m about {home:g} m", "rig.spring_linear_max_m")
 
 
-def drive_lines(s, name: str, force: np.ndarray, speed: np.ndarray, axis: str) -> list[Line]:
+def _tension(spring, elongation_m):
+    """A spring's tension at ``elongation_m`` from its rest length (none in compression for a
+    slack one)."""
+    tension = spring.stiffness_n_per_m * elongation_m
+    return np.maximum(tension, 0.0) if spring.slack else tension
+
+
+def drive_lines(s, name: str, force: np.ndarray, speed: np.ndarray, axis: str,
+                held: str | None = None) -> list[Line]:
+    """Its peak force, I2t and peak speed; ``held``: what it holds (default its spring's
+    tension with its pre-elongation)."""
     d, dr = s.design, s.drive
     # the wagon's kinetic friction against its motion (none while it holds: the spring's
     # tension is then the whole force)
@@ -108,7 +124,8 @@ def drive_lines(s, name: str, force: np.ndarray, speed: np.ndarray, axis: str) -
     return [
         Line(f"{name} peak force{axis}", peak, "N", f"{dr.peak_force_n:g} N (drive.peak_force_n)",
              upper(peak, dr.peak_force_n, d.limit_warn_fraction),
-             "spring tension with its pre-elongation, wagon inertia, its friction against its motion",
+             f"{held or 'spring tension with its pre-elongation'}, wagon inertia, its friction "
+             "against its motion",
              "drive.peak_force_n"),
         Line(f"{name} I2t{axis}", theta, "", "1 (drive.continuous_force_n)",
              upper(theta, 1.0, d.limit_warn_fraction),
@@ -304,11 +321,11 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
         k_static = fem.static(rsp.amplitude_full_m)
         forced = fo.kind != "none" or fo.floater_m is not None
         k_wave = complex(rsp.k_n_per_m[0]) if fo.kind == "sine" else None
-        lines.append(stiffness_line(s, k_static, k_wave, tag))
         if s.kind == "pullout":  # the stiffness over the offsets it pulls to
             amp = for_scenario(s).length_to_full(s.pullout.max_offset_m)
-            lines[-1] = stiffness_line(s, fem.static(amp), None, tag)
+            lines += [ln for ln in [stiffness_line(s, fem.static(amp), None, tag)] if ln]
             continue
+        lines += [ln for ln in [stiffness_line(s, k_static, k_wave, tag)] if ln]
         if forced:
             lines += motion_lines(s, rsp, tag)
             lines.append(friction_line(s, rsp, k_static, tag))
@@ -336,6 +353,11 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
                     "rig.surge_limit_m", f"K taken at {rsp.amplitude_full_m:.3g} m full scale")]
     drive_rows = []
     on_axis = [d for d, xd in zip(pkg.drives, rsp.drives_m) if xd is not None]
+    # what the axis' springs (every drive's but a forcer's load link) pull the floater with
+    spring_pull = 0.0
+    for d, sp, xd in zip(pkg.drives, springs, rsp.drives_m):
+        if xd is not None and d.model == "position":
+            spring_pull = spring_pull + d.side * _tension(sp, sp.preelongation_m + d.side * (xd - xc))
     for d, sp, xd in zip(pkg.drives, springs, rsp.drives_m):
         if xd is None:  # on another axis
             continue
@@ -348,16 +370,21 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
         limit, limit_key = drive_limit(s, d)
         lines.append(stroke_line(s, f"{name} stroke{tag}", float(np.max(np.abs(stroke))),
                                  min(limit, r.end_switch_m), limit_key))
-        # its spring: stretched by side (x_d - x_c) from home; it pulls the drive towards the
-        # floater, so the drive holds side * tension besides its wagon's inertia
-        stretch = d.side * (xd - xc)
-        lines.append(spring_line(s, f"{spring}{tag}", r.spring_length_home_m + stretch))
-        tension = sp.stiffness_n_per_m * (sp.preelongation_m + stretch)
-        if sp.slack:
-            tension = np.maximum(tension, 0.0)
+        if d.model == "force":
+            # a forcer in torque mode on a stiff load link (no spring, no linear range): the
+            # link holds what the mooring asks of the floater beside the axis' springs,
+            # side * T = F_mooring - their pull
+            tension = d.side * (rsp.mooring_force_n - spring_pull)
+        else:
+            # its spring: stretched by side (x_d - x_c) from home; it pulls the drive towards
+            # the floater, so the drive holds side * tension besides its wagon's inertia
+            stretch = d.side * (xd - xc)
+            lines.append(spring_line(s, f"{spring}{tag}", r.spring_length_home_m + stretch))
+            tension = _tension(sp, sp.preelongation_m + stretch)
         force = md * rsp.derivative(xd, 2) + d.side * tension
-        rows = drive_lines(s, name, force, rsp.derivative(xd, 1), tag)
-        if d.role == "mooring":
+        rows = drive_lines(s, name, force, rsp.derivative(xd, 1), tag,
+                           "load link tension" if d.model == "force" else None)
+        if d.role == "mooring" and d.model == "position":
             # the twin's mooring drive also answers every step of the held FEM force (a new
             # value each 3-5 ms, thesis 8.2.3), which no smooth model here has
             # (docs/explanation/design-check.md)

@@ -34,16 +34,16 @@ class ForceRig(Rig):
         m, d = mdl.model, mdl.data
         self.i_forces = [j for j, dr in enumerate(self.package.drives) if dr.model == "force"]
         self.i_force = self.i_forces[0]
-        # each link holds its axis' environmental spring's pull with the carriage where it
-        # stands, so that switching on asks for no jump
-        pull = rig.spring_stiffness_n_per_m * rig.spring_preelongation_m
+        # each link holds the pull of its axis' other springs (the thesis rig's environmental
+        # spring's pre-tension; none on a rig whose only actuator is the forcer) with the
+        # carriage where it stands, so that switching on asks for no jump
         k = list(self._spring_k)
         for i in self.i_forces:
             ten = mdl.ten_drive[i]
             m.tendon_stiffness[ten] = act.link_stiffness_n_per_m
             m.tendon_damping[ten] = act.link_damping_n_s_per_m
             m.tendon_lengthspring[ten] = (float(d.ten_length[ten])
-                                          - pull / act.link_stiffness_n_per_m)
+                                          - self._held_pull_n(i) / act.link_stiffness_n_per_m)
         mujoco.mj_forward(m, d)  # (no mj_setConst: it would reset the state to qpos0)
         for i in self.i_forces:
             ten = mdl.ten_drive[i]
@@ -60,6 +60,16 @@ class ForceRig(Rig):
         self._others = tuple(c for j, c in enumerate(self._drive_cmd) if j not in self.i_forces)
         self._update_inputs()
 
+    def _held_pull_n(self, i: int) -> float:
+        """The tension force drive ``i``'s link holds at home: what balances the other springs
+        on its axis at their pre-elongation (side_i T_i + sum_j side_j k_j e_j = 0)."""
+        drives, springs = self.package.drives, self.model.springs
+        axis = drives[i].axis
+        others = sum(dr.side * sp.stiffness_n_per_m * sp.preelongation_m
+                     for j, (dr, sp) in enumerate(zip(drives, springs))
+                     if j not in self.i_forces and dr.axis == axis)
+        return -others / drives[i].side
+
     def cycle(self, cmd) -> ProcessImage:
         if not isinstance(cmd, dict):
             cmd = vars(cmd)
@@ -69,12 +79,15 @@ class ForceRig(Rig):
         force = self._act_force.tolist()
         act, ctrl, gain = self._act, self._ctrl, self._gain
         bias, limit = self._bias, self._forcerange
+        m_actadr = self.model.model.actuator_actadr
         for fd, k_ctrl, k_target, _, a in self._force:
             f = fd.cycle(cmd[k_ctrl], cmd[k_target], dt)
             # the actuator as a pure force: gain and position/velocity bias zero
             gain[a, 0] = 0.0
             bias[a, 0], bias[a, 1], bias[a, 2] = f, 0.0, 0.0
-            act[a] = ctrl[a] = 0.0
+            ctrl[a] = 0.0
+            if m_actadr[a] >= 0:  # the thesis' forcer keeps its position drive's integrator
+                act[m_actadr[a]] = 0.0
             limit[a, 0], limit[a, 1] = -fd.force_limit_n, fd.force_limit_n
         self._drive_positions(self._others, cmd, qp, qv, force)
         return self._step_physics(qp, qv)
@@ -155,6 +168,16 @@ class CableRig(Rig):
         f = self._act_force
         n = self._pair_keys[pair][0]
         return -float(f[self._lines[n]]), -float(f[self._lines[n + 1]])
+
+    def _held_pull_n(self, i: int) -> float:
+        """The tension force drive ``i``'s link holds at home: what balances the other springs
+        on its axis at their pre-elongation (side_i T_i + sum_j side_j k_j e_j = 0)."""
+        drives, springs = self.package.drives, self.model.springs
+        axis = drives[i].axis
+        others = sum(dr.side * sp.stiffness_n_per_m * sp.preelongation_m
+                     for j, (dr, sp) in enumerate(zip(drives, springs))
+                     if j not in self.i_forces and dr.axis == axis)
+        return -others / drives[i].side
 
     def cycle(self, cmd) -> ProcessImage:
         if not isinstance(cmd, dict):

@@ -287,6 +287,27 @@ def _drive(t: dict, i: int, src: str) -> DriveSpec:
                      slack, _str(t, "software_limit", src, w, default=""))
 
 
+def _check_drive_models(drives, actuation: str, src: str) -> None:
+    """A package's own drives and its actuation agree: forcers (model "force") make a force
+    rig (``actuation = "force"``, its rig class rthmt_mj/rig/concepts.py ForceRig) and a force
+    rig has one; a lab's own winches are not run yet (the shipped cable concept goes onto the
+    thesis' PLC: rig.actuation = "cable")."""
+    if actuation == "cable" or any(d.model == "winch" for d in drives):
+        where = "actuation" if actuation == "cable" else \
+            f"drives[{next(i for i, d in enumerate(drives) if d.model == 'winch')}].model"
+        raise InputError("a package's own cable winches are not supported yet: the cable "
+                         "concept goes onto a package with the thesis' PLC "
+                         "(rig.actuation = \"cable\", rigs/cable)", src, where)
+    forcers = [i for i, d in enumerate(drives) if d.model == "force"]
+    if actuation == "force" and not forcers:
+        raise InputError("a force rig needs a drive of model \"force\" (a forcer on a load "
+                         "link) in [[drives]]", src, "actuation")
+    if forcers and actuation != "force":
+        raise InputError("a drive of model \"force\" makes a force rig: say "
+                         "actuation = \"force\" at the top of rig.toml", src,
+                         f"drives[{forcers[0]}].model")
+
+
 def _coupled(t: dict, i: int, src: str) -> CoupledSpec:
     w = f"coupled[{i}]."
     _unknown(t, ("joint", "axis", "stiction", "encoder", "yoke", "start_scatter",
@@ -480,6 +501,7 @@ def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
     if actuation not in ACTUATIONS:
         raise InputError(f"expected one of {', '.join(ACTUATIONS)}, got {actuation!r}", src,
                          "actuation")
+    _check_drive_models(drives, actuation, src)
     fem_start = t.get("fem_start", "deck")
     if fem_start not in FEM_STARTS:
         raise InputError(f"expected one of {', '.join(FEM_STARTS)}, got {fem_start!r}", src,

@@ -44,14 +44,17 @@ class SpringRangeError(Exception):
     pass
 
 
-def drive_to_actuator(drive: Drive, a: int, dt: float, act, ctrl, gain, bias, forcerange) -> None:
+def drive_to_actuator(drive: Drive, a: int, dt: float, act, ctrl, gain, bias, forcerange,
+                      adr: int | None = None) -> None:
     """One cycle of a drive into its MuJoCo actuator ``a`` (rthmt_mj/rigs/dry/model/rig.xml: the reference
-    position as the actuator state, its rate as ctrl, the loop gains as gain and bias)."""
+    position as the actuator state, its rate as ctrl, the loop gains as gain and bias).
+    ``adr``: the actuator's activation address in ``act`` (``actuator_actadr``; default ``a``,
+    which is right only when every actuator before it has one)."""
     limit = drive.force_limit_n
     forcerange[a, 0] = -limit
     forcerange[a, 1] = limit
     ref, rate, K, C = drive.actuator(dt)
-    act[a] = ref
+    act[a if adr is None else adr] = ref
     ctrl[a] = rate
     gain[a, 0] = K
     bias[a, 1] = -K
@@ -111,9 +114,12 @@ class Rig:
         self._vbit = drive.velocity_raw_bit_m_per_s
         # per drive, made once (not per cycle): its command and sensor signals and indices
         sig = [dr.signals for dr in pkg.drives]
+        # (its activation's address in data.act: a position drive's actuator integrates its
+        # reference, dyntype "integrator"; rig check refuses one without)
         self._drive_cmd = tuple(zip(self.drives, [x["ctrl_word"] for x in sig],
                                     [x["target"] for x in sig], mdl.q_drive, mdl.dof_drive,
-                                    mdl.act_drive))
+                                    mdl.act_drive,
+                                    [int(m.actuator_actadr[a]) for a in mdl.act_drive]))
         self._drive_sense = tuple(zip(self.drives, [x["status_word"] for x in sig],
                                       [x["position"] for x in sig], [x["velocity"] for x in sig],
                                       mdl.q_drive, mdl.dof_drive))
@@ -197,9 +203,9 @@ class Rig:
         dt = self.cycle_s
         act, ctrl, gain = self._act, self._ctrl, self._gain
         bias, limit = self._bias, self._forcerange
-        for drive, k_ctrl, k_target, q, dof, a in drives:
+        for drive, k_ctrl, k_target, q, dof, a, adr in drives:
             drive.begin_cycle(cmd[k_ctrl], cmd[k_target], qp[q], qv[dof], force[a], dt)
-            drive_to_actuator(drive, a, dt, act, ctrl, gain, bias, limit)
+            drive_to_actuator(drive, a, dt, act, ctrl, gain, bias, limit, adr)
 
     def _step_physics(self, qp, qv) -> ProcessImage:
         """What ends every rig's cycle (and the actuation concepts', rig/concepts.py): the

@@ -86,9 +86,12 @@ def axis_force(package, springs, axis: int) -> AxisForce:
                             else 0.0) for i, d in enumerate(package.drives) if d.axis == axis))
 
 
-def net_stiffness_n_per_m(package, springs, axis: int) -> float:
-    """The springs' stiffness on the floater along ``axis`` with the drives held: their sum."""
-    return sum(s.stiffness_n_per_m for s, d in zip(springs, package.drives) if d.axis == axis)
+def net_stiffness_n_per_m(package, springs, axis: int, springs_only: bool = False) -> float:
+    """The springs' stiffness on the floater along ``axis`` with the drives held: their sum.
+    ``springs_only``: leave out a forcer's load link and a winch's line (drives of model
+    "force" or "winch"), which are not springs a position drive acts through."""
+    return sum(s.stiffness_n_per_m for s, d in zip(springs, package.drives)
+               if d.axis == axis and not (springs_only and d.model != "position"))
 
 
 def environmental_drive(package, axis: int = 0):
