@@ -6,6 +6,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+# no `rthmt warm` behind the suite's runs (an install's first run starts one: rthmt_mj/warm.py);
+# set here so that every run's subprocess inherits it
+os.environ.setdefault("RTHMT_NO_WARM", "1")
 SCENARIOS = ROOT / "rthmt_mj" / "scenarios"
 
 

@@ -39,7 +39,21 @@ def _cmd_run(args) -> int:
             print(f"  {key}: {value}")
     for warning in summary.get("warnings", []):
         print(f"  warning: {warning}")
+    from ..warm import warm_in_background
+
+    log = warm_in_background()  # an install's first run: the other caches, behind it
+    if log is not None:
+        print(f"filling the caches of the shipped rigs and scenarios in the background "
+              f"(rthmt warm; log: {log})")
     return outcome_exit_code(summary["outcome"])  # docs/reference/exit-codes.md
+
+
+def _cmd_warm(args) -> int:
+    from ..warm import warm
+
+    rows = warm(progress=None if args.quiet else print)
+    print(f"rthmt warm: {len(rows)} steps, {sum(r['cpu_s'] for r in rows):.1f} s CPU")
+    return 0
 
 
 def _csv(text: str | None) -> list[str] | None:
@@ -495,6 +509,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--profile", action="store_true",
                        help="loop: also a run with the per-cycle cost table")
     bench.set_defaults(func=_cmd_bench)
+
+    warm = sub.add_parser("warm", help="fill the on-disk caches (compiled PLCs, numba "
+                          "kernels, filters, statics) of every shipped rig and scenario, so "
+                          "that a run starts warm; an install's first run calls it")
+    warm.add_argument("--quiet", action="store_true", help="only the summary line")
+    warm.set_defaults(func=_cmd_warm)
 
     examples = sub.add_parser("examples", help="list the shipped scenarios, campaigns and "
                               "comparisons, or copy them (with their decks) into DIR to edit")
