@@ -1,10 +1,13 @@
 """The deck family's K table (issue 33): our FEM against the cached MoorDyn references.
 
+    rthmt study run fem_family_table        (the registered study, rendered into
+                                             docs/explanation/fem-accuracy.md)
     python -m studies.fem_family_table [--json]
 
 For each tests/reference/moordyn_family_<deck>.json (studies/decks/make_family_references.py):
 |K| and phase of MoorDyn and ours, and our difference, per amplitude and period; the target
-is 3 % / 3 deg (tests/test_fem_family.py)."""
+is 3 % / 3 deg (tests/test_fem_family.py). MoorDyn's side is the cached reference (the study's
+stamp hashes it and its deck); ours is recomputed."""
 from __future__ import annotations
 
 import argparse
@@ -12,14 +15,29 @@ import json
 from importlib.metadata import version
 from pathlib import Path
 
-from rthmt_mj.fem.stiffness import dynamic_stiffness, magnitude_phase
+from studies._common import fmt, table as md_table
 
 ROOT = Path(__file__).resolve().parents[1]
+REFERENCE_GLOB = "moordyn_family_*.json"
+ABS_K_PCT, PHASE_DEG = 3.0, 3.0  # the issue's target (tests/test_fem_family.py)
+
+
+def reference_files() -> list[Path]:
+    return sorted((ROOT / "tests" / "reference").glob(REFERENCE_GLOB))
+
+
+def inputs() -> tuple[str, ...]:
+    """The cached references and the decks they were made on (relative to the checkout)."""
+    refs = reference_files()
+    decks = sorted({json.loads(p.read_text())["deck"] for p in refs})
+    return (*(str(p.relative_to(ROOT)) for p in refs), *decks)
 
 
 def table() -> list[dict]:
+    from rthmt_mj.fem.stiffness import dynamic_stiffness, magnitude_phase
+
     rows = []
-    for path in sorted((ROOT / "tests" / "reference").glob("moordyn_family_*.json")):
+    for path in reference_files():
         ref = json.loads(path.read_text())
         for amp, md in ref["moordyn"].items():
             ours = dynamic_stiffness(ROOT / ref["deck"], md["period_s"], float(amp),
@@ -32,8 +50,55 @@ def table() -> list[dict]:
                              "ours_abs_K_N_per_m": float(m), "ours_phase_deg": float(p),
                              "abs_K_diff_pct": 100 * (float(m) / mr - 1),
                              "phase_diff_deg": (float(p) - pr + 180) % 360 - 180,
-                             "moordyn_version": ref.get("moordyn_version")})
+                             "moordyn_version": ref.get("moordyn_version"),
+                             "moordyn_dtM_s": ref.get("dtM_s")})
     return rows
+
+
+def within(r: dict) -> bool:
+    return abs(r["abs_K_diff_pct"]) < ABS_K_PCT and abs(r["phase_diff_deg"]) < PHASE_DEG
+
+
+def worst(rows: list[dict]) -> dict:
+    return max(rows, key=lambda r: max(abs(r["abs_K_diff_pct"]) / ABS_K_PCT,
+                                       abs(r["phase_diff_deg"]) / PHASE_DEG))
+
+
+def run(out_dir: Path) -> dict:
+    """The registered study: every row, the rows outside the target, both codes' versions."""
+    rows = table()
+    md_versions = sorted({str(r["moordyn_version"]) for r in rows})
+    ours_version = version("rthmt_mj")
+    body = [[r["deck"], fmt(r["amplitude_m"], 1), fmt(r["period_s"], 0),
+             fmt(r["moordyn_abs_K_N_per_m"] / 1e3, 2), fmt(r["moordyn_phase_deg"], 1),
+             fmt(r["ours_abs_K_N_per_m"] / 1e3, 2), fmt(r["ours_phase_deg"], 1),
+             f"{r['abs_K_diff_pct']:+.1f}", f"{r['phase_diff_deg']:+.1f}",
+             "yes" if within(r) else "**no**"] for r in rows]
+    outside = [r for r in rows if not within(r)]
+    w = worst(rows)
+    decks = sorted({r["deck"] for r in rows})
+    summary = (f"{len(rows)} cases on {len(decks)} decks; {len(rows) - len(outside)} within "
+               f"{ABS_K_PCT:g} % / {PHASE_DEG:g} deg of MoorDyn "
+               f"{', '.join(md_versions)} (rthmt_mj {ours_version}). Worst: {w['deck']}, "
+               f"A {fmt(w['amplitude_m'], 1)} m, T {fmt(w['period_s'], 0)} s: |K| "
+               f"{w['abs_K_diff_pct']:+.1f} %, phase {w['phase_diff_deg']:+.1f} deg.")
+    if outside:
+        summary += " Outside the target: " + "; ".join(
+            f"{r['deck']} A {fmt(r['amplitude_m'], 1)} m T {fmt(r['period_s'], 0)} s "
+            f"({r['abs_K_diff_pct']:+.1f} %, {r['phase_diff_deg']:+.1f} deg)" for r in outside)
+        summary += "."
+    render = {
+        "k_table": md_table(["deck", "A m", "T s", "MoorDyn \\|K\\| kN/m", "MoorDyn phase deg",
+                             "ours \\|K\\| kN/m", "ours phase deg", "\\|K\\| diff %",
+                             "phase diff deg", f"within {ABS_K_PCT:g} % / {PHASE_DEG:g} deg"],
+                            body),
+        "summary": summary + "\n",
+        "versions": f"MoorDyn {', '.join(md_versions)}, rthmt_mj {ours_version}\n",
+    }
+    return {"values": {"rows": rows, "moordyn_versions": md_versions,
+                       "rthmt_mj_version": ours_version, "outside_target": len(outside),
+                       "worst": w},
+            "render": render}
 
 
 def main() -> None:
@@ -52,10 +117,10 @@ def main() -> None:
               f"{r['moordyn_abs_K_N_per_m']:12.5g} {r['moordyn_phase_deg']:7.2f} "
               f"{r['ours_abs_K_N_per_m']:12.5g} {r['ours_phase_deg']:7.2f} "
               f"{r['abs_K_diff_pct']:+7.2f} {r['phase_diff_deg']:+7.2f}")
-    worst = max(rows, key=lambda r: max(abs(r["abs_K_diff_pct"]) / 3, abs(r["phase_diff_deg"]) / 3))
-    print(f"worst against the 3 % / 3 deg target: {worst['deck']} A {worst['amplitude_m']:g} m "
-          f"T {worst['period_s']:g} s: {worst['abs_K_diff_pct']:+.2f} %, "
-          f"{worst['phase_diff_deg']:+.2f} deg")
+    w = worst(rows)
+    print(f"worst against the 3 % / 3 deg target: {w['deck']} A {w['amplitude_m']:g} m "
+          f"T {w['period_s']:g} s: {w['abs_K_diff_pct']:+.2f} %, "
+          f"{w['phase_diff_deg']:+.2f} deg")
 
 
 if __name__ == "__main__":

@@ -36,6 +36,13 @@ FILES = {
         "independent reference", "MoorDyn's dynamic stiffness of the 16-line deck (F11)",
         "python rthmt_mj/scenarios/decks/make_moordyn_references.py"),
 }
+# the FEM's deck family (issue 33): one MoorDyn reference per deck of studies/decks/family
+FILES.update({
+    f"moordyn_family_{deck.stem}.json": (
+        "independent reference", f"MoorDyn's dynamic stiffness of the family deck {deck.stem} "
+        "(tests/test_fem_family.py, study fem_family_table)",
+        "python -m studies.decks.make_family_references")
+    for deck in sorted((ROOT / "studies" / "decks" / "family").glob("*.txt"))})
 
 
 def run(out_dir: Path) -> dict:

@@ -3,6 +3,7 @@ and docs/ comes from one of these (rthmt_mj/study). ``fast``: the suite re-runs 
 its rendered blocks; ``code``: what its result depends on (a change there makes it stale,
 `rthmt study check`)."""
 from rthmt_mj.study import Study
+from studies.fem_family_table import inputs as fem_family_inputs
 
 # the rooms a twin run goes through (the CLI, the bridge, benchmarks, campaigns do not change
 # its numbers)
@@ -42,4 +43,9 @@ STUDIES = [
           "the validation matrix of docs/VALIDATION.md from the cases and the studies' results",
           fast=True, code=("studies/validation_cases.py", "studies/_common.py"),
           uses=("regular_run", "instability", "stability_map")),
+    Study("fem_family_table", "studies.fem_family_table:run",
+          "the FEM's K(iw) on the deck family against cached MoorDyn references (issue 33)",
+          fast=False, inputs=fem_family_inputs(),
+          code=("rthmt_mj/fem", "rthmt_mj/errors.py", "rthmt_mj/inputs.py",
+                "rthmt_mj/diskcache.py", "studies/_common.py")),
 ]
