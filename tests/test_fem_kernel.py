@@ -91,6 +91,88 @@ def test_band_lu_is_lapacks_to_round_off():
     assert band_factor(ab_singular, 5, 5, piv) == 8  # the first zero pivot, 1-based
 
 
+def _newmark_matrix(seed: int):
+    """The Newmark step's banded matrix cK K + cC C + cM M of the 2-line deck at a perturbed
+    state (nodes moved and moving, some pressed into the seabed)."""
+    ms = MooringSystem.from_moordyn(TWO_LINE)
+    ms.initialize()
+    rng = np.random.default_rng(seed)
+    free = (ms.mesh.kind == 1)[:, None]
+    X = ms.X + rng.normal(0, 0.05, ms.X.shape) * free
+    V = rng.normal(0, 0.3, ms.X.shape) * free
+    th, eng = ms.evaluator.tangents(ms.X), ms.evaluator.damper_engagement(ms.X)
+    F, T, R, ab = ms._work
+    residual_jacobian(X, V, V, th, eng, ms._current(X), *ms._kernel_args, True, 1.0, 300.0,
+                      4000.0, F, T, R, ab)
+    return ab.copy(order="F"), -R.ravel()
+
+
+def _dense(ab, kl=5, ku=5):
+    n = ab.shape[1]
+    out = np.zeros((n, n))
+    for j in range(n):
+        for i in range(max(0, j - ku), min(n, j + kl + 1)):
+            out[i, j] = ab[kl + ku + i - j, j]
+    return out
+
+
+def test_newmark_matrix_is_symmetric_positive_definite_and_cholesky_is_lapacks():
+    """The Newmark step factors its matrix by a banded Cholesky (kernels.band_cholesky, issue
+    33: a third of the LU's work), which needs it symmetric positive definite: checked on the
+    assembled matrix (dense, eigenvalues), and the factor and solve against scipy's
+    dpbtrf/dpbtrs to round-off; a matrix that is not positive definite is refused at its
+    first bad pivot."""
+    from scipy.linalg import cho_solve_banded, cholesky_banded
+
+    from rthmt_mj.fem.kernels import band_cholesky, band_cholesky_solve
+
+    for seed in (2, 5):
+        ab, rhs = _newmark_matrix(seed)
+        dense = _dense(ab)
+        # assembled symmetric to round-off (the blocks are added in element order)
+        np.testing.assert_allclose(dense, dense.T, rtol=0, atol=1e-14 * np.abs(dense).max())
+        assert np.linalg.eigvalsh(dense).min() > 0
+        lower = ab[10:16].copy()  # LAPACK's lower band storage: A[i, j] at [i - j, j]
+        c_ref = cholesky_banded(lower, lower=True)
+        x_ref = cho_solve_banded((c_ref, True), rhs)
+        fac, dinv = ab.copy(order="F"), np.zeros(ab.shape[1])
+        assert band_cholesky(fac, 5, dinv) == 0
+        np.testing.assert_allclose(dinv, 1 / c_ref[0], rtol=1e-12)
+        np.testing.assert_allclose(fac[10:16], c_ref, rtol=0.0,
+                                   atol=1e-12 * np.abs(c_ref).max())
+        x = rhs.copy()
+        band_cholesky_solve(fac, 5, dinv, x)
+        np.testing.assert_allclose(x, x_ref, rtol=1e-10, atol=1e-14 * np.abs(x_ref).max())
+        np.testing.assert_allclose(dense @ x, rhs, rtol=0, atol=1e-9 * np.abs(rhs).max())
+    bad = ab.copy(order="F")
+    bad[10, 7] = -1.0  # a negative diagonal entry
+    assert band_cholesky(bad, 5, dinv) == 8  # the first bad pivot, 1-based
+
+
+@pytest.mark.parametrize("n", [1, 4, 6, 7, 40])
+def test_cholesky_of_any_size_solves_a_random_band_system(n):
+    """band_cholesky and its solve at sizes where the unrolled rows (kd = 5) are all, some or
+    none of the matrix: the solution of a random SPD band matrix to round-off."""
+    from rthmt_mj.fem.kernels import band_cholesky, band_cholesky_solve
+
+    rng = np.random.default_rng(n)
+    dense = np.zeros((n, n))
+    for i in range(n):
+        for j in range(max(0, i - 5), i + 1):
+            dense[i, j] = dense[j, i] = rng.normal()
+    dense += np.eye(n) * (np.abs(dense).sum(axis=1).max() + 1.0)  # diagonally dominant
+    ab = np.zeros((16, n), order="F")
+    for j in range(n):
+        for i in range(j, min(n, j + 6)):
+            ab[10 + i - j, j] = dense[i, j]
+    rhs = rng.normal(size=n)
+    dinv = np.zeros(n)
+    assert band_cholesky(ab, 5, dinv) == 0
+    x = rhs.copy()
+    band_cholesky_solve(ab, 5, dinv, x)
+    np.testing.assert_allclose(x, np.linalg.solve(dense, rhs), rtol=1e-12, atol=1e-14)
+
+
 @pytest.mark.parametrize("current", [(), CURRENT])
 def test_statics_evaluation_is_the_numpy_evaluators(current):
     """Start statics runs on the compiled kernel at rest (MooringSystem._static_evaluate):

@@ -157,30 +157,118 @@ def _bench(args) -> int:
         ours = analysis.bench(str(args.deck), args.duration, args.dt, args.amplitude,
                               args.period, **_mesh(args))
     bar.advance()
-    result = {"deck": str(args.deck), "dt_s": args.dt, "dt_from": dt_note, "fem": ours}
+    result = {"deck": str(args.deck), "dt_s": args.dt, "dt_from": dt_note,
+              "versions": _versions(), "load_1min": _load(), "fem": ours}
     if args.vs_moordyn:
         result["moordyn"] = _moordyn_bench(args, ours, bar)
-        stable = [r for r in result["moordyn"]["runs"] if r.get("stable")]
-        best = max(stable, key=lambda r: r["dtM_s"], default=None)
-        finest = min(stable, key=lambda r: r["dtM_s"], default=None)
-        if best:
-            # speed: MoorDyn at its largest stable dtM (its fastest), same deck, mesh, motion
-            result["moordyn"]["largest_stable_dtM_s"] = best["dtM_s"]
-            result["ratio_vs_moordyn_largest_stable_dtM"] = ours["real_time_factor"] / best["real_time_factor"]
-            # the same on each side's CPU time (the wall ratio also measures the load, the two
-            # sides running minutes apart on a shared machine)
-            result["ratio_vs_moordyn_largest_stable_dtM_cpu"] = (
-                ours["real_time_factor_cpu"] / best["real_time_factor_cpu"])
-            result["max_fairlead_tension_deviation"] = best["max_fairlead_tension_deviation"]
-        if finest:
-            # accuracy: against MoorDyn at its finest dtM given (the converged reference)
-            result["accuracy_vs_moordyn_finest_dtM_s"] = finest["dtM_s"]
-            result["peak_fairlead_tension_deviation_vs_finest"] = finest["peak_fairlead_tension_deviation"]
-            result["max_fairlead_tension_deviation_vs_finest"] = finest["max_fairlead_tension_deviation"]
+        result.update(compare_with_moordyn(ours, result["moordyn"]["runs"]))
+        result["load_1min_after"] = _load()
     bar.close()
     ours.pop("fairlead_tension_N", None)
-    _print(result, True if args.json else False)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        _print_bench(result)
     return 0
+
+
+# the issue's equal accuracy: each line's peak fairlead tension within 0.5 % of converged
+# MoorDyn (issue 33)
+PEAK_TENSION_TARGET = 0.005
+
+
+def _peak_deviation(a: list[float], b: list[float]) -> float:
+    return max(abs(x - y) / y for x, y in zip(a, b))
+
+
+def compare_with_moordyn(ours: dict, runs: list[dict]) -> dict:
+    """Accuracy against MoorDyn at its finest stable dtM (the converged reference; how much the
+    two finest differ says how converged it is) and speed against MoorDyn at its largest
+    stable dtM that is as accurate as the target (equal accuracy), both from the runs of one
+    bench: our FEM and every MoorDyn run measured minutes apart on the same machine."""
+    stable = sorted((r for r in runs if r.get("stable")), key=lambda r: r["dtM_s"])
+    if not stable:
+        return {"accuracy_target": PEAK_TENSION_TARGET}
+    ref = stable[0]
+    out = {"accuracy_target": PEAK_TENSION_TARGET, "reference_dtM_s": ref["dtM_s"]}
+    for r in stable:
+        r["peak_deviation_vs_reference"] = _peak_deviation(r["fairlead_tension_max_N"],
+                                                           ref["fairlead_tension_max_N"])
+    if len(stable) > 1:
+        out["reference_convergence"] = {"dtM_s": stable[1]["dtM_s"],
+                                        "peak_deviation": stable[1]["peak_deviation_vs_reference"]}
+    mine = ours["fairlead_tension_max_N_dynamic"]
+    out["fem_peak_deviation_vs_reference"] = _peak_deviation(mine, ref["fairlead_tension_max_N"])
+    out["fem_within_target"] = out["fem_peak_deviation_vs_reference"] <= PEAK_TENSION_TARGET
+    # kept for the readers of earlier benches: against the finest and the largest stable dtM
+    out["accuracy_vs_moordyn_finest_dtM_s"] = ref["dtM_s"]
+    out["peak_fairlead_tension_deviation_vs_finest"] = out["fem_peak_deviation_vs_reference"]
+    largest = stable[-1]
+    out["largest_stable_dtM_s"] = largest["dtM_s"]
+    out["ratio_vs_moordyn_largest_stable_dtM"] = (ours["real_time_factor"]
+                                                  / largest["real_time_factor"])
+    out["ratio_vs_moordyn_largest_stable_dtM_cpu"] = (ours["real_time_factor_cpu"]
+                                                      / largest["real_time_factor_cpu"])
+    accurate = [r for r in stable if r["peak_deviation_vs_reference"] <= PEAK_TENSION_TARGET]
+    speed_ref = accurate[-1]
+    out["equal_accuracy_dtM_s"] = speed_ref["dtM_s"]
+    out["ratio_at_equal_accuracy_wall"] = ours["real_time_factor"] / speed_ref["real_time_factor"]
+    out["ratio_at_equal_accuracy_cpu"] = (ours["real_time_factor_cpu"]
+                                          / speed_ref["real_time_factor_cpu"])
+    return out
+
+
+def _versions() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for name in ("rthmt_mj", "moordyn", "numpy", "numba"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def _load() -> float | None:
+    import os
+
+    try:
+        return os.getloadavg()[0]
+    except OSError:
+        return None
+
+
+def _print_bench(result: dict) -> None:
+    v = result["versions"]
+    ours = result["fem"]
+    print(f"{result['deck']}: {ours['lines']} lines, {ours['elements']} elements, "
+          f"step {result['dt_s'] * 1e3:.1f} ms ({result['dt_from']})")
+    print(f"rthmt_mj {v['rthmt_mj']}, MoorDyn {v['moordyn']}; 1-min load "
+          f"{result['load_1min']:.1f}" + (f" -> {result['load_1min_after']:.1f}"
+                                          if result.get("load_1min_after") is not None else ""))
+    print(f"{'':24s} {'wall_s':>8s} {'cpu_s':>8s} {'RTF wall':>9s} {'RTF cpu':>9s} "
+          f"{'peak T vs ref':>14s}")
+
+    def row(name, r, dev):
+        dev_s = "-" if dev is None else f"{100 * dev:.3f} %"
+        print(f"{name:24s} {r['wall_s']:8.2f} {r['cpu_s']:8.2f} {r['real_time_factor']:9.2f} "
+              f"{r['real_time_factor_cpu']:9.2f} {dev_s:>14s}")
+
+    row("rthmt_mj FEM", ours, result.get("fem_peak_deviation_vs_reference"))
+    for r in result.get("moordyn", {}).get("runs", []):
+        name = f"MoorDyn dtM {r['dtM_s'] * 1e3:g} ms"
+        if r.get("stable"):
+            row(name, r, r.get("peak_deviation_vs_reference"))
+        else:
+            print(f"{name:24s} {r.get('error') or 'unstable'}")
+    if "ratio_at_equal_accuracy_cpu" in result:
+        print(f"accuracy reference: MoorDyn dtM {result['reference_dtM_s'] * 1e3:g} ms; target "
+              f"{100 * result['accuracy_target']:g} %: FEM "
+              f"{'within' if result['fem_within_target'] else 'NOT within'}")
+        print(f"ratio at equal accuracy (MoorDyn dtM {result['equal_accuracy_dtM_s'] * 1e3:g} "
+              f"ms): {result['ratio_at_equal_accuracy_wall']:.1f}x wall, "
+              f"{result['ratio_at_equal_accuracy_cpu']:.1f}x CPU")
 
 
 def _moordyn_bench(args, ours: dict, bar=None) -> dict:
@@ -229,18 +317,20 @@ def _moordyn_bench(args, ours: dict, bar=None) -> dict:
                 if bar is not None:
                     bar.advance()
             values = ref["fairlead_tension_max_N"] + ref["fairlead_tension_min_N"]
-            stable = all(np.isfinite(values)) and max(values) < 1e9
-            dev = max(abs(a - b) / b for a, b in zip(
-                mine["fairlead_tension_max_N"] + mine["fairlead_tension_min_N"], values)) if stable else None
-            # the peaks alone: each line's largest fairlead tension
-            peak = max(abs(a - b) / b for a, b in zip(
-                mine["fairlead_tension_max_N"], ref["fairlead_tension_max_N"])) if stable else None
-            runs.append({"dtM_s": dtm, "stable": bool(stable),
-                         "real_time_factor": ref["real_time_factor"],
-                         "real_time_factor_cpu": ref.get("real_time_factor_cpu"),
-                         "step_p50_ms": ref["step_p50_ms"], "step_p99_ms": ref["step_p99_ms"],
-                         "max_fairlead_tension_deviation": dev,
-                         "peak_fairlead_tension_deviation": peak})
+            stable = bool(all(np.isfinite(values)) and max(values) < 1e9)
+            run = {"dtM_s": dtm, "stable": stable}
+            if stable:
+                run.update({k: ref.get(k) for k in (
+                    "wall_s", "cpu_s", "real_time_factor", "real_time_factor_cpu",
+                    "step_p50_ms", "step_p99_ms", "moordyn_version",
+                    "fairlead_tension_max_N", "fairlead_tension_min_N")})
+                # ours against this run: the extremes max and min, and the peaks alone
+                run["max_fairlead_tension_deviation"] = _peak_deviation(
+                    mine["fairlead_tension_max_N"] + mine["fairlead_tension_min_N"], values)
+                run["peak_fairlead_tension_deviation"] = _peak_deviation(
+                    mine["fairlead_tension_max_N"], ref["fairlead_tension_max_N"])
+            runs.append(run)
+    ours["fairlead_tension_max_N_dynamic"] = mine["fairlead_tension_max_N"]
     return {"runs": runs, "segments_per_deck_line": counts.tolist()}
 
 

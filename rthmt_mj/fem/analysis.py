@@ -179,7 +179,8 @@ def bench(deck: str, duration_s: float = 60.0, dt_s: float = 0.1, amplitude_m: f
     wall = time.perf_counter() - wall0
     cpu = time.thread_time() - cpu0
     return {"elements": int(len(ms.mesh.L0)), "lines": ms.n_lines, "dt_s": dt_s,
-            "simulated_s": duration_s, "real_time_factor": duration_s / wall,
+            "simulated_s": duration_s, "wall_s": wall, "cpu_s": cpu,
+            "real_time_factor": duration_s / wall,
             # on this thread's CPU time: the same on a loaded machine (the wall holds waits)
             "real_time_factor_cpu": duration_s / cpu,
             "step_p50_ms": float(np.percentile(lat, 50) * 1e3),

@@ -207,10 +207,11 @@ def lagged_state(X, a, b, depth, seabed_blend, th, engage):
 # ---------------------------------------------------------------------------- one Newmark step
 # The whole Newton iteration of a Newmark step in one compiled call (issue 22: numpy's and
 # scipy's per-call overheads were most of a two-line step). Each expression is the one the
-# numpy code had, term by term and in its order (no fastmath: no reassociation), and the
-# banded LU and solve are LAPACK's dgbtf2/dgbtrs (what OpenBLAS's dgbtrf runs at this
-# bandwidth) operation for operation, with the fused multiply-adds OpenBLAS's kernels use:
-# the same floats, bit for bit, as scipy's dgbtrf/dgbtrs (tests/test_fem_kernel.py checks it).
+# numpy code had, term by term and in its order (no fastmath: no reassociation). The banded LU
+# and solve (band_factor, band_solve: the statics' solve, rthmt_mj/fem/banded.py) are LAPACK's
+# dgbtf2/dgbtrs operation for operation, with the fused multiply-adds OpenBLAS's kernels use;
+# the Newmark step's matrix, symmetric positive definite, is factored by band_cholesky
+# (dpbtf2's order). tests/test_fem_kernel.py holds both to scipy's LAPACK to round-off.
 
 @intrinsic
 def _fma(typingctx, x, y, z):
@@ -287,20 +288,141 @@ def band_solve(ab, kl, ku, piv, b):
 
 
 @njit(cache=True)
+def band_cholesky(ab, kd, dinv):
+    """Cholesky L L^T of a symmetric positive definite band matrix, in place on the lower band
+    of ``ab`` in band_factor's storage (A[i, j], i >= j, at ab[2 kd + i - j, j]; the rows above
+    are not read), as LAPACK's dpbtf2 (lower); ``dinv`` gets 1 / L[j, j] (the solve multiplies
+    instead of dividing). Returns 0, or j + 1 at the first pivot that is not positive (the
+    matrix is not positive definite, or not finite).
+
+    The Newmark step's matrix cK K + cC C + cM M is symmetric positive definite: the element
+    stiffness (elastic and geometric, tension >= 0), the drag, seabed and friction damping
+    blocks are symmetric positive semi-definite and the mass (structural and added) positive
+    definite (tests/test_fem_kernel.py checks it); the LU with pivoting (band_factor) does
+    three times the work (issue 33)."""
+    n = ab.shape[1]
+    d = 2 * kd
+    first = 0
+    if kd == 5:
+        # away from the end, the band's five rows written out (the general loop below, unrolled)
+        for j in range(n - 5):
+            ajj = ab[10, j]
+            if not ajj > 0.0:
+                return j + 1
+            ajj = np.sqrt(ajj)
+            ab[10, j] = ajj
+            r = 1.0 / ajj
+            dinv[j] = r
+            l1 = ab[11, j] * r
+            l2 = ab[12, j] * r
+            l3 = ab[13, j] * r
+            l4 = ab[14, j] * r
+            l5 = ab[15, j] * r
+            ab[11, j], ab[12, j], ab[13, j], ab[14, j], ab[15, j] = l1, l2, l3, l4, l5
+            ab[10, j + 1] -= l1 * l1
+            ab[11, j + 1] -= l2 * l1
+            ab[12, j + 1] -= l3 * l1
+            ab[13, j + 1] -= l4 * l1
+            ab[14, j + 1] -= l5 * l1
+            ab[10, j + 2] -= l2 * l2
+            ab[11, j + 2] -= l3 * l2
+            ab[12, j + 2] -= l4 * l2
+            ab[13, j + 2] -= l5 * l2
+            ab[10, j + 3] -= l3 * l3
+            ab[11, j + 3] -= l4 * l3
+            ab[12, j + 3] -= l5 * l3
+            ab[10, j + 4] -= l4 * l4
+            ab[11, j + 4] -= l5 * l4
+            ab[10, j + 5] -= l5 * l5
+        first = max(n - 5, 0)
+    for j in range(first, n):
+        ajj = ab[d, j]
+        if not ajj > 0.0:
+            return j + 1
+        ajj = np.sqrt(ajj)
+        ab[d, j] = ajj
+        r = 1.0 / ajj
+        dinv[j] = r
+        kn = min(kd, n - 1 - j)
+        for i in range(1, kn + 1):
+            ab[d + i, j] *= r
+        for c in range(1, kn + 1):
+            f = ab[d + c, j]
+            col = j + c
+            for i in range(c, kn + 1):
+                ab[d + i - c, col] -= ab[d + i, j] * f
+    return 0
+
+
+@njit(cache=True)
+def _cholesky_solve_rows(ab, kd, dinv, b, lo, hi, forward):
+    """Rows lo..hi-1 of band_cholesky_solve's forward (L y = b) or back (L^T x = y) pass, for
+    any kd (the ends of the band)."""
+    n = ab.shape[1]
+    d = 2 * kd
+    if forward:
+        for j in range(lo, hi):
+            bj = b[j] * dinv[j]
+            b[j] = bj
+            for i in range(1, min(kd, n - 1 - j) + 1):
+                b[j + i] -= ab[d + i, j] * bj
+    else:
+        for j in range(hi - 1, lo - 1, -1):
+            acc = b[j]
+            for i in range(min(kd, n - 1 - j), 0, -1):
+                acc -= ab[d + i, j] * b[j + i]
+            b[j] = acc * dinv[j]
+
+
+@njit(cache=True)
+def band_cholesky_solve(ab, kd, dinv, b):
+    """b <- A^-1 b with band_cholesky's factor (dpbtrs, lower: L y = b, then L^T x = y).
+    For kd = 5 (the FEM's band) the rows away from the matrix's end run with the five values
+    a row needs held in registers, and the back substitution takes x[j + 1], the one just
+    found, last: the solve is bound by that chain of dependent operations, not by its
+    arithmetic (issue 33)."""
+    n = ab.shape[1]
+    if kd != 5 or n < 6:
+        _cholesky_solve_rows(ab, kd, dinv, b, 0, n, True)
+        _cholesky_solve_rows(ab, kd, dinv, b, 0, n, False)
+        return
+    p0, p1, p2, p3, p4 = b[0], b[1], b[2], b[3], b[4]
+    for j in range(n - 5):
+        y = p0 * dinv[j]
+        b[j] = y
+        p0 = p1 - ab[11, j] * y
+        p1 = p2 - ab[12, j] * y
+        p2 = p3 - ab[13, j] * y
+        p3 = p4 - ab[14, j] * y
+        p4 = b[j + 5] - ab[15, j] * y
+    b[n - 5], b[n - 4], b[n - 3], b[n - 2], b[n - 1] = p0, p1, p2, p3, p4
+    _cholesky_solve_rows(ab, kd, dinv, b, n - 5, n, True)
+    _cholesky_solve_rows(ab, kd, dinv, b, n - 5, n, False)
+    q1, q2, q3, q4, q5 = b[n - 5], b[n - 4], b[n - 3], b[n - 2], b[n - 1]
+    for j in range(n - 6, -1, -1):
+        x = ((((b[j] - ab[15, j] * q5) - ab[14, j] * q4) - ab[13, j] * q3)
+             - ab[12, j] * q2) - ab[11, j] * q1
+        x *= dinv[j]
+        b[j] = x
+        q5, q4, q3, q2, q1 = q4, q3, q2, q1, x
+
+
+@njit(cache=True)
 def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance,
                    max_iterations, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n, madd_t,
                    node_weight, contact_area, mass_iso, node_cda, dof_node, broken, depth, rho,
-                   kbot, cbot, mu, vfric, ray_m, slack_strain, seabed_blend, F, T, R, ab, piv,
-                   rhs, Xn, Vn, An, Xf, reuse):
+                   kbot, cbot, mu, vfric, ray_m, slack_strain, seabed_blend, F, T, R, ab,
+                   dinv, rhs, Xn, Vn, An, Xf, reuse):
     """Newton iterations of one Newmark (beta, gamma) step of ``dt`` from the state in X, V,
     A (the coupled nodes already moved), predictor constant acceleration; modified Newton
     (the Jacobian factored on the first iteration and every fourth; with ``reuse``, ab and
-    piv already hold a previous step's factorization of the same step size, used until the
+    dinv already hold a previous step's factorization of the same step size, used until the
     fourth iteration or until it converges slowly: issue 22, the factorization and the
     Jacobian were 60 % of a step).
     Leaves the accepted
     iterate in X, V, A and its forces in F, T. Returns (status, iterations, last
-    correction): status 1 converged, 0 not (or non-finite), -j a zero pivot at j."""
+    correction): status 1 converged, 0 not (or non-finite), -j a pivot at j that is not
+    positive (band_cholesky: the matrix is symmetric positive definite by construction)."""
     c0 = 1.0 / (beta * dt * dt)
     cg = gamma / (beta * dt)
     bdt = beta * dt
@@ -336,7 +458,7 @@ def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance
                           depth, rho, kbot, cbot, mu, vfric, ray_m, slack_strain,
                           seabed_blend, refresh, 1.0, cg, c0, F, T, R, ab)
         if refresh:
-            info = band_factor(ab, 5, 5, piv)
+            info = band_cholesky(ab, 5, dinv)
             if info != 0:
                 return -info, k + 1, step_size
             factored = True
@@ -346,7 +468,7 @@ def newmark_newton(X, V, A, free, dt, beta, gamma, tolerance, velocity_tolerance
             for j in range(3):
                 rhs[m] = -R[i, j]
                 m += 1
-        band_solve(ab, 5, 5, piv, rhs)
+        band_cholesky_solve(ab, 5, dinv, rhs)
         previous = step_size
         step_size = 0.0
         for m in range(rhs.shape[0]):

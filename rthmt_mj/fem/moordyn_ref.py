@@ -69,6 +69,15 @@ def init_checked(moordyn, deck: str, x0, max_residual_m_s2: float | None = None,
     return s, residual
 
 
+def _version(package: str) -> str | None:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return None
+
+
 def run(task: dict, timeout_s: float = 600.0) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out.json")
@@ -141,6 +150,7 @@ def _child(task: dict) -> dict:
     moordyn.Close(s)
     return {"fairlead_tension_max_N": tmax, "fairlead_tension_min_N": tmin,
             "force_x_max_N": fmax, "force_x_min_N": fmin,
+            "wall_s": wall, "cpu_s": cpu, "moordyn_version": _version("moordyn"),
             "real_time_factor": task["duration_s"] / wall,
             "real_time_factor_cpu": task["duration_s"] / cpu,
             "step_p50_ms": float(np.percentile(lat, 50) * 1e3),

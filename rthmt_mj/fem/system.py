@@ -129,8 +129,9 @@ class MooringSystem(BodyCoupling):
         # the banded Jacobian in Fortran order (LAPACK's layout), factored in place
         self._work = (np.zeros((nn, 3)), np.zeros(ne), np.zeros((nfree, 3)),
                       np.zeros((16, 3 * nfree), order="F"))
-        # pivots, right-hand side, Xn, Vn, An, Xf of newmark_newton
-        self._newmark = (np.zeros(3 * nfree, dtype=np.int64), np.zeros(3 * nfree),
+        # the Cholesky factor's inverse diagonal, right-hand side, Xn, Vn, An, Xf of
+        # newmark_newton
+        self._newmark = (np.zeros(3 * nfree), np.zeros(3 * nfree),
                          *(np.zeros((nfree, 3)) for _ in range(4)))
         self._no_current = np.zeros((nn, 3))
         self._lag = (np.zeros((ne, 3)), np.zeros(nn))
@@ -437,8 +438,8 @@ class MooringSystem(BodyCoupling):
         if status == 1:
             self._lu_for = (dt, self._kernel_args)
         if status < 0:
-            raise FEMDivergence(f"singular banded matrix (dgbtrf info {-status}) at "
-                                f"t={t + dt:.3f} s")
+            raise FEMDivergence(f"banded matrix not positive definite (Cholesky pivot "
+                                f"{-status}) at t={t + dt:.3f} s")
         if status == 0:
             raise FEMDivergence(f"Newton did not converge at t={t + dt:.3f} s "
                                 f"(last correction {step_size:.3g} m)")
