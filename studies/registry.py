@@ -48,4 +48,10 @@ STUDIES = [
           fast=False, inputs=fem_family_inputs(),
           code=("rthmt_mj/fem", "rthmt_mj/errors.py", "rthmt_mj/inputs.py",
                 "rthmt_mj/diskcache.py", "studies/_common.py")),
+    Study("fem_speed", "studies.fem_speed:run",
+          "the FEM's speed against MoorDyn at equal accuracy, 16 lines x 70, the loop's step",
+          fast=False, inputs=("rthmt_mj/scenarios/decks/asgard_b_16line.txt",),
+          code=("rthmt_mj/fem", "rthmt_mj/errors.py", "rthmt_mj/inputs.py",
+                "rthmt_mj/diskcache.py", "rthmt_mj/cli/fem.py", "rthmt_mj/link/model.py",
+                "rthmt_mj/scaling.py", "studies/_common.py")),
 ]

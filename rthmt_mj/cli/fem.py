@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -133,7 +131,7 @@ def loop_fem_step_full_s() -> float:
 
 def _bench(args) -> int:
     from ..progress import Progress
-    from ..fem import analysis
+    from ..fem import analysis, versus_moordyn
 
     dt_note = "--dt"
     if args.dt is None:
@@ -158,11 +156,15 @@ def _bench(args) -> int:
                               args.period, **_mesh(args))
     bar.advance()
     result = {"deck": str(args.deck), "dt_s": args.dt, "dt_from": dt_note,
-              "versions": _versions(), "load_1min": _load(), "fem": ours}
+              "versions": versus_moordyn.versions(), "load_1min": versus_moordyn.load_1min(),
+              "fem": ours}
     if args.vs_moordyn:
-        result["moordyn"] = _moordyn_bench(args, ours, bar)
-        result.update(compare_with_moordyn(ours, result["moordyn"]["runs"]))
-        result["load_1min_after"] = _load()
+        runs, counts = versus_moordyn.moordyn_runs(
+            str(args.deck), args.duration, args.dt, args.amplitude, args.period,
+            args.moordyn_dtm, ours, progress=bar, **_mesh(args))
+        result["moordyn"] = {"runs": runs, "segments_per_deck_line": counts}
+        result.update(versus_moordyn.compare(ours, runs))
+        result["load_1min_after"] = versus_moordyn.load_1min()
     bar.close()
     ours.pop("fairlead_tension_N", None)
     if args.json:
@@ -170,73 +172,6 @@ def _bench(args) -> int:
     else:
         _print_bench(result)
     return 0
-
-
-# the issue's equal accuracy: each line's peak fairlead tension within 0.5 % of converged
-# MoorDyn (issue 33)
-PEAK_TENSION_TARGET = 0.005
-
-
-def _peak_deviation(a: list[float], b: list[float]) -> float:
-    return max(abs(x - y) / y for x, y in zip(a, b))
-
-
-def compare_with_moordyn(ours: dict, runs: list[dict]) -> dict:
-    """Accuracy against MoorDyn at its finest stable dtM (the converged reference; how much the
-    two finest differ says how converged it is) and speed against MoorDyn at its largest
-    stable dtM that is as accurate as the target (equal accuracy), both from the runs of one
-    bench: our FEM and every MoorDyn run measured minutes apart on the same machine."""
-    stable = sorted((r for r in runs if r.get("stable")), key=lambda r: r["dtM_s"])
-    if not stable:
-        return {"accuracy_target": PEAK_TENSION_TARGET}
-    ref = stable[0]
-    out = {"accuracy_target": PEAK_TENSION_TARGET, "reference_dtM_s": ref["dtM_s"]}
-    for r in stable:
-        r["peak_deviation_vs_reference"] = _peak_deviation(r["fairlead_tension_max_N"],
-                                                           ref["fairlead_tension_max_N"])
-    if len(stable) > 1:
-        out["reference_convergence"] = {"dtM_s": stable[1]["dtM_s"],
-                                        "peak_deviation": stable[1]["peak_deviation_vs_reference"]}
-    mine = ours["fairlead_tension_max_N_dynamic"]
-    out["fem_peak_deviation_vs_reference"] = _peak_deviation(mine, ref["fairlead_tension_max_N"])
-    out["fem_within_target"] = out["fem_peak_deviation_vs_reference"] <= PEAK_TENSION_TARGET
-    # kept for the readers of earlier benches: against the finest and the largest stable dtM
-    out["accuracy_vs_moordyn_finest_dtM_s"] = ref["dtM_s"]
-    out["peak_fairlead_tension_deviation_vs_finest"] = out["fem_peak_deviation_vs_reference"]
-    largest = stable[-1]
-    out["largest_stable_dtM_s"] = largest["dtM_s"]
-    out["ratio_vs_moordyn_largest_stable_dtM"] = (ours["real_time_factor"]
-                                                  / largest["real_time_factor"])
-    out["ratio_vs_moordyn_largest_stable_dtM_cpu"] = (ours["real_time_factor_cpu"]
-                                                      / largest["real_time_factor_cpu"])
-    accurate = [r for r in stable if r["peak_deviation_vs_reference"] <= PEAK_TENSION_TARGET]
-    speed_ref = accurate[-1]
-    out["equal_accuracy_dtM_s"] = speed_ref["dtM_s"]
-    out["ratio_at_equal_accuracy_wall"] = ours["real_time_factor"] / speed_ref["real_time_factor"]
-    out["ratio_at_equal_accuracy_cpu"] = (ours["real_time_factor_cpu"]
-                                          / speed_ref["real_time_factor_cpu"])
-    return out
-
-
-def _versions() -> dict:
-    from importlib.metadata import PackageNotFoundError, version
-
-    out = {}
-    for name in ("rthmt_mj", "moordyn", "numpy", "numba"):
-        try:
-            out[name] = version(name)
-        except PackageNotFoundError:
-            out[name] = None
-    return out
-
-
-def _load() -> float | None:
-    import os
-
-    try:
-        return os.getloadavg()[0]
-    except OSError:
-        return None
 
 
 def _print_bench(result: dict) -> None:
@@ -269,69 +204,6 @@ def _print_bench(result: dict) -> None:
         print(f"ratio at equal accuracy (MoorDyn dtM {result['equal_accuracy_dtM_s'] * 1e3:g} "
               f"ms): {result['ratio_at_equal_accuracy_wall']:.1f}x wall, "
               f"{result['ratio_at_equal_accuracy_cpu']:.1f}x CPU")
-
-
-def _moordyn_bench(args, ours: dict, bar=None) -> dict:
-    """MoorDyn on the same deck, mesh and motion, at several dtM, in child processes."""
-    from ..fem import moordyn_ref
-    from ..fem.system import MooringSystem
-    from ..fem.variants import write_variant
-
-    ms = MooringSystem.from_moordyn(str(args.deck), **_mesh(args))
-    counts = np.bincount(ms.mesh.deck_line_of_element, minlength=len(ms.deck.lines))
-    fairleads = []
-    for line in range(ms.n_lines):
-        node, _ = ms._end_nodes(line)
-        pid = int(ms.mesh.point_of_node[node])
-        fairleads.append([line, ms.mesh.coupled_points.index(pid)])
-    # our dynamic tension extremes for the comparison
-    from ..fem.analysis import dynamic
-
-    if bar is not None:
-        bar.stage("rthmt_mj FEM tensions")
-    mine = dynamic(str(args.deck), "x", args.amplitude, args.period, args.period,
-                   args.duration, args.dt, **_mesh(args))
-    if bar is not None:
-        bar.advance()
-    runs = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for dtm in args.moordyn_dtm:
-            if bar is not None:
-                bar.stage(f"MoorDyn at dtM = {dtm:g} s")
-            path = write_variant(args.deck, Path(tmp) / f"deck_{dtm}.txt", dtm_s=dtm,
-                                 segments={k: int(c) for k, c in enumerate(counts)})
-            task = {"deck": str(path), "x0": ms.coupled_x0.tolist(), "dt_s": args.dt,
-                    "duration_s": args.duration, "axis": "x", "amplitude_m": args.amplitude,
-                    "period_s": args.period, "ramp_s": args.period,
-                    "fairlead_lines": fairleads}
-            try:
-                ref = moordyn_ref.run(task)
-            except RthmtError as exc:
-                runs.append({"dtM_s": dtm, "stable": False, "error": str(exc)})
-                continue
-            except subprocess.TimeoutExpired as exc:  # a slow machine, not an unstable step
-                runs.append({"dtM_s": dtm, "stable": None,
-                             "error": f"MoorDyn's worker timed out after {exc.timeout:g} s"})
-                continue
-            finally:
-                if bar is not None:
-                    bar.advance()
-            values = ref["fairlead_tension_max_N"] + ref["fairlead_tension_min_N"]
-            stable = bool(all(np.isfinite(values)) and max(values) < 1e9)
-            run = {"dtM_s": dtm, "stable": stable}
-            if stable:
-                run.update({k: ref.get(k) for k in (
-                    "wall_s", "cpu_s", "real_time_factor", "real_time_factor_cpu",
-                    "step_p50_ms", "step_p99_ms", "moordyn_version",
-                    "fairlead_tension_max_N", "fairlead_tension_min_N")})
-                # ours against this run: the extremes max and min, and the peaks alone
-                run["max_fairlead_tension_deviation"] = _peak_deviation(
-                    mine["fairlead_tension_max_N"] + mine["fairlead_tension_min_N"], values)
-                run["peak_fairlead_tension_deviation"] = _peak_deviation(
-                    mine["fairlead_tension_max_N"], ref["fairlead_tension_max_N"])
-            runs.append(run)
-    ours["fairlead_tension_max_N_dynamic"] = mine["fairlead_tension_max_N"]
-    return {"runs": runs, "segments_per_deck_line": counts.tolist()}
 
 
 def _quiet(func):
@@ -407,7 +279,9 @@ def register(sub) -> None:
                         "(4 ms model time at lambda 30: 21.9 ms)")
     p.add_argument("--amplitude", type=float, default=5.0)
     p.add_argument("--period", type=float, default=20.0)
-    p.add_argument("--moordyn-dtm", type=float, nargs="+", default=[0.001, 0.002, 0.003, 0.004],
-                   help="MoorDyn steps (s): the finest is the accuracy reference, the largest "
-                        "stable one the speed reference")
+    p.add_argument("--moordyn-dtm", type=float, nargs="+",
+                   default=[0.001, 0.002, 0.003, 0.0035, 0.004],
+                   help="MoorDyn steps (s): the finest stable one is the accuracy reference, "
+                        "the largest stable one within the accuracy target (each line's peak "
+                        "fairlead tension within 0.5 %% of the reference) the speed reference")
     p.set_defaults(func=_quiet(_bench))

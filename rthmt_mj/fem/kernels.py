@@ -81,10 +81,11 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
         h0 = th[e, 0]
         h1 = th[e, 1]
         h2 = th[e, 2]
-        hv = (h0, h1, h2)
-        for r in range(3):
-            for c in range(3):
-                tth[r, c] = hv[r] * hv[c]
+        if want_jac:
+            hv = (h0, h1, h2)
+            for r in range(3):
+                for c in range(3):
+                    tth[r, c] = hv[r] * hv[c]
         for end in range(2):
             node = ia if end == 0 else ib
             vr0 = U[node, 0] - V[node, 0]
@@ -498,3 +499,15 @@ def gather_coupled(F, nodes, elements, point, broken, out):
         if not broken[elements[i]]:
             for j in range(3):
                 out[point[i], j] += F[nodes[i], j]
+
+
+@njit(cache=True)
+def move_coupled(X, V, x, v, dt, nodes, point):
+    """The coupled nodes at the end of a step: X[nodes[i]] = x + v dt, V[nodes[i]] = v of their
+    point (x, v flat, 3 per point), as MooringSystem._set_coupled(x + v dt, v)."""
+    for i in range(nodes.shape[0]):
+        n = nodes[i]
+        p = 3 * point[i]
+        for j in range(3):
+            X[n, j] = x[p + j] + v[p + j] * dt
+            V[n, j] = v[p + j]

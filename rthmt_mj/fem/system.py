@@ -20,7 +20,8 @@ import numpy as np
 from ..errors import RthmtError
 from .bodies import BodyCoupling
 from .banded import DIAG, BandedAssembler, SolverError, factor, solve
-from .kernels import gather_coupled, lagged_state, newmark_newton, residual_jacobian
+from .kernels import (gather_coupled, lagged_state, move_coupled, newmark_newton,
+                      residual_jacobian)
 from .catenary import solve_catenary
 from .deck import Deck, read_deck
 from .forces import Environment, Evaluator
@@ -416,7 +417,10 @@ class MooringSystem(BodyCoupling):
                 self._lu_for = None
                 self.evaluator.broken[self.mesh.chains[line].elements[
                     [0, -1][int(self._fairlead_is_last(line))]]] = True
-        self._set_coupled(x + v * dt, v)
+        if x.size != 3 * self.n_coupled or v.size != 3 * self.n_coupled:
+            raise ValueError(f"expected {3 * self.n_coupled} coupled coordinates and "
+                             f"velocities, got {x.size} and {v.size}")
+        move_coupled(self.X, self.V, x.ravel(), v.ravel(), dt, self._cp_nodes, self._cp_point)
         it = self.integration
         X = self.X
         # directions and seabed contact lagged over the step (see Evaluator.evaluate)
