@@ -42,7 +42,7 @@ def run(out_dir: Path) -> dict:
         return "-" if x is None else f"{100 * x:.2f} %"
 
     rows = [[f"rthmt_mj FEM, {dt * 1e3:.1f} ms step", fmt(ours["real_time_factor"], 1),
-             fmt(ours["real_time_factor_cpu"], 1), fmt(ours["step_cpu_p50_ms"] * 1e3, 0),
+             fmt(ours["real_time_factor_cpu"], 1), fmt(ours["step_p50_ms"] * 1e3, 0),
              pct(cmp.get("fem_peak_deviation_vs_reference"))]]
     for r in runs:
         name = f"MoorDyn dtM {r['dtM_s'] * 1e3:g} ms"
@@ -72,7 +72,7 @@ def run(out_dir: Path) -> dict:
         f"{fmt(cmp.get('ratio_at_equal_accuracy_wall'), 1)}x on the wall, 1-minute load "
         f"{fmt(load0, 1)} -> {fmt(load1, 1)} (two cores shared).\n")
     render = {
-        "speed_table": table(["", "real-time factor, wall", "on CPU time", "step p50 us",
+        "speed_table": table(["", "real-time factor, wall", "on CPU time", "step p50 us, wall",
                               "peak fairlead tension vs reference"], rows),
         "speed_summary": summary,
     }
