@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -133,7 +131,7 @@ def loop_fem_step_full_s() -> float:
 
 def _bench(args) -> int:
     from ..progress import Progress
-    from ..fem import analysis
+    from ..fem import analysis, versus_moordyn
 
     dt_note = "--dt"
     if args.dt is None:
@@ -157,91 +155,55 @@ def _bench(args) -> int:
         ours = analysis.bench(str(args.deck), args.duration, args.dt, args.amplitude,
                               args.period, **_mesh(args))
     bar.advance()
-    result = {"deck": str(args.deck), "dt_s": args.dt, "dt_from": dt_note, "fem": ours}
+    result = {"deck": str(args.deck), "dt_s": args.dt, "dt_from": dt_note,
+              "versions": versus_moordyn.versions(), "load_1min": versus_moordyn.load_1min(),
+              "fem": ours}
     if args.vs_moordyn:
-        result["moordyn"] = _moordyn_bench(args, ours, bar)
-        stable = [r for r in result["moordyn"]["runs"] if r.get("stable")]
-        best = max(stable, key=lambda r: r["dtM_s"], default=None)
-        finest = min(stable, key=lambda r: r["dtM_s"], default=None)
-        if best:
-            # speed: MoorDyn at its largest stable dtM (its fastest), same deck, mesh, motion
-            result["moordyn"]["largest_stable_dtM_s"] = best["dtM_s"]
-            result["ratio_vs_moordyn_largest_stable_dtM"] = ours["real_time_factor"] / best["real_time_factor"]
-            # the same on each side's CPU time (the wall ratio also measures the load, the two
-            # sides running minutes apart on a shared machine)
-            result["ratio_vs_moordyn_largest_stable_dtM_cpu"] = (
-                ours["real_time_factor_cpu"] / best["real_time_factor_cpu"])
-            result["max_fairlead_tension_deviation"] = best["max_fairlead_tension_deviation"]
-        if finest:
-            # accuracy: against MoorDyn at its finest dtM given (the converged reference)
-            result["accuracy_vs_moordyn_finest_dtM_s"] = finest["dtM_s"]
-            result["peak_fairlead_tension_deviation_vs_finest"] = finest["peak_fairlead_tension_deviation"]
-            result["max_fairlead_tension_deviation_vs_finest"] = finest["max_fairlead_tension_deviation"]
+        runs, counts = versus_moordyn.moordyn_runs(
+            str(args.deck), args.duration, args.dt, args.amplitude, args.period,
+            args.moordyn_dtm, ours, progress=bar, **_mesh(args))
+        result["moordyn"] = {"runs": runs, "segments_per_deck_line": counts}
+        result.update(versus_moordyn.compare(ours, runs))
+        result["load_1min_after"] = versus_moordyn.load_1min()
     bar.close()
     ours.pop("fairlead_tension_N", None)
-    _print(result, True if args.json else False)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        _print_bench(result)
     return 0
 
 
-def _moordyn_bench(args, ours: dict, bar=None) -> dict:
-    """MoorDyn on the same deck, mesh and motion, at several dtM, in child processes."""
-    from ..fem import moordyn_ref
-    from ..fem.system import MooringSystem
-    from ..fem.variants import write_variant
+def _print_bench(result: dict) -> None:
+    v = result["versions"]
+    ours = result["fem"]
+    print(f"{result['deck']}: {ours['lines']} lines, {ours['elements']} elements, "
+          f"step {result['dt_s'] * 1e3:.1f} ms ({result['dt_from']})")
+    print(f"rthmt_mj {v['rthmt_mj']}, MoorDyn {v['moordyn']}; 1-min load "
+          f"{result['load_1min']:.1f}" + (f" -> {result['load_1min_after']:.1f}"
+                                          if result.get("load_1min_after") is not None else ""))
+    print(f"{'':24s} {'wall_s':>8s} {'cpu_s':>8s} {'RTF wall':>9s} {'RTF cpu':>9s} "
+          f"{'peak T vs ref':>14s}")
 
-    ms = MooringSystem.from_moordyn(str(args.deck), **_mesh(args))
-    counts = np.bincount(ms.mesh.deck_line_of_element, minlength=len(ms.deck.lines))
-    fairleads = []
-    for line in range(ms.n_lines):
-        node, _ = ms._end_nodes(line)
-        pid = int(ms.mesh.point_of_node[node])
-        fairleads.append([line, ms.mesh.coupled_points.index(pid)])
-    # our dynamic tension extremes for the comparison
-    from ..fem.analysis import dynamic
+    def row(name, r, dev):
+        dev_s = "-" if dev is None else f"{100 * dev:.3f} %"
+        print(f"{name:24s} {r['wall_s']:8.2f} {r['cpu_s']:8.2f} {r['real_time_factor']:9.2f} "
+              f"{r['real_time_factor_cpu']:9.2f} {dev_s:>14s}")
 
-    if bar is not None:
-        bar.stage("rthmt_mj FEM tensions")
-    mine = dynamic(str(args.deck), "x", args.amplitude, args.period, args.period,
-                   args.duration, args.dt, **_mesh(args))
-    if bar is not None:
-        bar.advance()
-    runs = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for dtm in args.moordyn_dtm:
-            if bar is not None:
-                bar.stage(f"MoorDyn at dtM = {dtm:g} s")
-            path = write_variant(args.deck, Path(tmp) / f"deck_{dtm}.txt", dtm_s=dtm,
-                                 segments={k: int(c) for k, c in enumerate(counts)})
-            task = {"deck": str(path), "x0": ms.coupled_x0.tolist(), "dt_s": args.dt,
-                    "duration_s": args.duration, "axis": "x", "amplitude_m": args.amplitude,
-                    "period_s": args.period, "ramp_s": args.period,
-                    "fairlead_lines": fairleads}
-            try:
-                ref = moordyn_ref.run(task)
-            except RthmtError as exc:
-                runs.append({"dtM_s": dtm, "stable": False, "error": str(exc)})
-                continue
-            except subprocess.TimeoutExpired as exc:  # a slow machine, not an unstable step
-                runs.append({"dtM_s": dtm, "stable": None,
-                             "error": f"MoorDyn's worker timed out after {exc.timeout:g} s"})
-                continue
-            finally:
-                if bar is not None:
-                    bar.advance()
-            values = ref["fairlead_tension_max_N"] + ref["fairlead_tension_min_N"]
-            stable = all(np.isfinite(values)) and max(values) < 1e9
-            dev = max(abs(a - b) / b for a, b in zip(
-                mine["fairlead_tension_max_N"] + mine["fairlead_tension_min_N"], values)) if stable else None
-            # the peaks alone: each line's largest fairlead tension
-            peak = max(abs(a - b) / b for a, b in zip(
-                mine["fairlead_tension_max_N"], ref["fairlead_tension_max_N"])) if stable else None
-            runs.append({"dtM_s": dtm, "stable": bool(stable),
-                         "real_time_factor": ref["real_time_factor"],
-                         "real_time_factor_cpu": ref.get("real_time_factor_cpu"),
-                         "step_p50_ms": ref["step_p50_ms"], "step_p99_ms": ref["step_p99_ms"],
-                         "max_fairlead_tension_deviation": dev,
-                         "peak_fairlead_tension_deviation": peak})
-    return {"runs": runs, "segments_per_deck_line": counts.tolist()}
+    row("rthmt_mj FEM", ours, result.get("fem_peak_deviation_vs_reference"))
+    for r in result.get("moordyn", {}).get("runs", []):
+        name = f"MoorDyn dtM {r['dtM_s'] * 1e3:g} ms"
+        if r.get("stable"):
+            row(name, r, r.get("peak_deviation_vs_reference"))
+        else:
+            print(f"{name:24s} {r.get('error') or 'unstable'}")
+    if "ratio_at_equal_accuracy_cpu" in result:
+        print(f"accuracy reference: MoorDyn dtM {result['reference_dtM_s'] * 1e3:g} ms; target "
+              f"{100 * result['accuracy_target']:g} %: FEM "
+              f"{'within' if result['fem_within_target'] else 'NOT within'}")
+        print(f"ratio at equal accuracy (MoorDyn dtM {result['equal_accuracy_dtM_s'] * 1e3:g} "
+              f"ms): {result['ratio_at_equal_accuracy_wall']:.1f}x wall, "
+              f"{result['ratio_at_equal_accuracy_cpu']:.1f}x CPU")
 
 
 def _quiet(func):
@@ -317,7 +279,9 @@ def register(sub) -> None:
                         "(4 ms model time at lambda 30: 21.9 ms)")
     p.add_argument("--amplitude", type=float, default=5.0)
     p.add_argument("--period", type=float, default=20.0)
-    p.add_argument("--moordyn-dtm", type=float, nargs="+", default=[0.001, 0.002, 0.003, 0.004],
-                   help="MoorDyn steps (s): the finest is the accuracy reference, the largest "
-                        "stable one the speed reference")
+    p.add_argument("--moordyn-dtm", type=float, nargs="+",
+                   default=[0.001, 0.002, 0.003, 0.0035, 0.004],
+                   help="MoorDyn steps (s): the finest stable one is the accuracy reference, "
+                        "the largest stable one within the accuracy target (each line's peak "
+                        "fairlead tension within 0.5 %% of the reference) the speed reference")
     p.set_defaults(func=_quiet(_bench))

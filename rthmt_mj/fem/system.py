@@ -20,7 +20,8 @@ import numpy as np
 from ..errors import RthmtError
 from .bodies import BodyCoupling
 from .banded import DIAG, BandedAssembler, SolverError, factor, solve
-from .kernels import gather_coupled, lagged_state, newmark_newton, residual_jacobian
+from .kernels import (gather_coupled, lagged_state, move_coupled, newmark_newton,
+                      residual_jacobian)
 from .catenary import solve_catenary
 from .deck import Deck, read_deck
 from .forces import Environment, Evaluator
@@ -129,8 +130,9 @@ class MooringSystem(BodyCoupling):
         # the banded Jacobian in Fortran order (LAPACK's layout), factored in place
         self._work = (np.zeros((nn, 3)), np.zeros(ne), np.zeros((nfree, 3)),
                       np.zeros((16, 3 * nfree), order="F"))
-        # pivots, right-hand side, Xn, Vn, An, Xf of newmark_newton
-        self._newmark = (np.zeros(3 * nfree, dtype=np.int64), np.zeros(3 * nfree),
+        # the Cholesky factor's inverse diagonal, right-hand side, Xn, Vn, An, Xf of
+        # newmark_newton
+        self._newmark = (np.zeros(3 * nfree), np.zeros(3 * nfree),
                          *(np.zeros((nfree, 3)) for _ in range(4)))
         self._no_current = np.zeros((nn, 3))
         self._lag = (np.zeros((ne, 3)), np.zeros(nn))
@@ -415,7 +417,10 @@ class MooringSystem(BodyCoupling):
                 self._lu_for = None
                 self.evaluator.broken[self.mesh.chains[line].elements[
                     [0, -1][int(self._fairlead_is_last(line))]]] = True
-        self._set_coupled(x + v * dt, v)
+        if x.size != 3 * self.n_coupled or v.size != 3 * self.n_coupled:
+            raise ValueError(f"expected {3 * self.n_coupled} coupled coordinates and "
+                             f"velocities, got {x.size} and {v.size}")
+        move_coupled(self.X, self.V, x.ravel(), v.ravel(), dt, self._cp_nodes, self._cp_point)
         it = self.integration
         X = self.X
         # directions and seabed contact lagged over the step (see Evaluator.evaluate)
@@ -437,8 +442,8 @@ class MooringSystem(BodyCoupling):
         if status == 1:
             self._lu_for = (dt, self._kernel_args)
         if status < 0:
-            raise FEMDivergence(f"singular banded matrix (dgbtrf info {-status}) at "
-                                f"t={t + dt:.3f} s")
+            raise FEMDivergence(f"banded matrix not positive definite (Cholesky pivot "
+                                f"{-status}) at t={t + dt:.3f} s")
         if status == 0:
             raise FEMDivergence(f"Newton did not converge at t={t + dt:.3f} s "
                                 f"(last correction {step_size:.3g} m)")
