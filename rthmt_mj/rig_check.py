@@ -153,6 +153,27 @@ class Checker:
                              f"{c.joint!r} towards +{'xyz'[dr.axis]} "
                              f"{'shortens' if slope < 0 else 'lengthens'} it)")
 
+    def strokes(self, m, scenario) -> None:
+        """Each coupled DOF's stroke limit (rthmt_mj/rig/limits.py: the PLC's trip on the
+        floater along it) inside its joint's end stops (the MJCF's range less its margin):
+        beyond them the floater hits the stops before the PLC trips."""
+        import mujoco
+
+        from .rig.limits import stroke_limit
+
+        for j, c in enumerate(self.p.coupled):
+            q = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, c.joint)
+            if q < 0 or not m.jnt_limited[q]:
+                continue
+            lo, hi = (float(m.jnt_range[q, 0] + m.jnt_margin[q]),
+                      float(m.jnt_range[q, 1] - m.jnt_margin[q]))
+            limit, key = stroke_limit(scenario, self.p, j)
+            if not -limit > lo or not limit < hi:
+                self.problem(key, f"{limit:g} m is not inside the end stops of {c.joint!r} "
+                             f"({lo:g} to {hi:g} m in {self.p.model.name}): the floater would "
+                             "hit them before the PLC trips",
+                             None if key.startswith("coupled[") else "the scenario")
+
     # ------------------------------------------------------------------ PLC
     def plc(self):
         from .plc.errors import PLCCompileError
@@ -331,6 +352,8 @@ def check_package(folder, scenario=None, run: bool = True) -> list[str]:
     except RthmtError as exc:
         c.problems.append(" ".join(str(exc).split()))
     model = c.model()
+    if model is not None:
+        c.strokes(model, scenario)
     plc, iomap = c.plc()
     if plc is not None:
         if iomap is not None:

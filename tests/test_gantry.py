@@ -370,3 +370,85 @@ def test_a_scenario_gives_one_drive_its_own_spring_and_limit(tmp_path):
         load_scenario(gantry_scenario(tmp_path, "[rig.drives.zservo]\nsoftware_limit_m = 0.2\n"))
     with pytest.raises(ConfigError, match="rig.drives.yservo.spring_stiffness_n_per_m"):
         load_scenario(gantry_scenario(tmp_path, "[rig.drives.yservo]\nspring_stiffness_n_per_m = -1\n"))
+
+
+# the gantry's own stroke limits ([[coupled]] stroke_limit_m), x and y different
+STROKE_X, STROKE_Y = 0.3, 0.25
+
+
+def test_each_axis_has_its_own_stroke_limit(tmp_path):
+    """The floater's stroke limit per coupled DOF: the package's [[coupled]] stroke_limit_m
+    (x 0.3 m, y 0.25 m; not the rig-wide rig.surge_limit_m), a scenario's
+    [rig.coupled.NAME] over it, reaching the ST's travel constants, the design check's
+    floater stroke lines and rig check; bad values and unknown names refused by key."""
+    from rthmt_mj.config import ConfigError
+    from rthmt_mj.design.check import design_check
+    from rthmt_mj.loop.plc_constants import package_constants
+    from rthmt_mj.rig.limits import stroke_limit
+    from rthmt_mj.scenario import load_scenario
+
+    pkg = load_package(GANTRY)
+
+    def held(s):
+        c = {c.symbol: c.value for c in package_constants(pkg, s)}
+        return c["GantryTask.fTravelX"], c["GantryTask.fTravelY"]
+
+    def strokes(s):
+        lines = {ln["quantity"]: ln for ln in design_check(s)["lines"]}
+        return [(lines[f"floater stroke ({tag})"]["key"], lines[f"floater stroke ({tag})"]["limit"])
+                for tag in ("surge", "sway")]
+
+    s = load_scenario(gantry_scenario(tmp_path))
+    assert [stroke_limit(s, pkg, j) for j in (0, 1)] == [
+        (STROKE_X, "coupled[0].stroke_limit_m"), (STROKE_Y, "coupled[1].stroke_limit_m")]
+    assert held(s) == (STROKE_X, STROKE_Y)
+    assert strokes(s) == [("coupled[0].stroke_limit_m", "0.3 m (coupled[0].stroke_limit_m)"),
+                          ("coupled[1].stroke_limit_m", "0.25 m (coupled[1].stroke_limit_m)")]
+    # the scenario's own, by the DOF's name, over the package's; the other axis keeps its own
+    s = load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = 0.2\n"))
+    assert held(s) == (STROKE_X, 0.2)
+    assert strokes(s)[1] == ("rig.coupled.sway.stroke_limit_m",
+                             "0.2 m (rig.coupled.sway.stroke_limit_m)")
+    s = load_scenario(gantry_scenario(tmp_path), ["rig.coupled.surge.stroke_limit_m=0.28"])
+    assert held(s) == (0.28, STROKE_Y)
+    # the rig-wide key is the fallback of a [[coupled]] entry without one
+    plain = tmp_path / "plain"
+    shutil.copytree(GANTRY, plain)
+    toml = plain / "rig.toml"
+    text = toml.read_text()
+    assert text.count("stroke_limit_m = 0.25 ") == 1
+    toml.write_text(text.replace("stroke_limit_m = 0.25 ", "# "))
+    s = load_scenario(gantry_scenario(tmp_path, package=plain), ["rig.surge_limit_m=0.22"])
+    assert stroke_limit(s, load_package(plain), 1) == (0.22, "rig.surge_limit_m")
+    assert stroke_limit(s, load_package(plain), 0) == (STROKE_X, "coupled[0].stroke_limit_m")
+    # refused by key: a bad value, an unknown DOF, a limit beyond the end stops (0.33 m)
+    with pytest.raises(ConfigError, match=r"rig\.coupled\.sway\.stroke_limit_m"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = -0.1\n"))
+    with pytest.raises(ConfigError, match=r"rig\.coupled\.heave"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.coupled.heave]\nstroke_limit_m = 0.1\n"))
+    with pytest.raises(ConfigError, match=r"rig\.coupled\.sway\.typo"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\ntypo = 0.1\n"))
+    far = load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = 0.4\n"))
+    problems = check_package(GANTRY, far, run=False)
+    assert len(problems) == 1 and "key 'rig.coupled.sway.stroke_limit_m'" in problems[0], problems
+    assert "end stops of 'raft_y'" in problems[0]
+    toml.write_text(text.replace("stroke_limit_m = 0.25 ", "stroke_limit_m = 0.34 "))
+    problems = check_package(plain, run=False)
+    assert len(problems) == 1 and "key 'coupled[1].stroke_limit_m'" in problems[0], problems
+    toml.write_text(text.replace("stroke_limit_m = 0.25 ", 'stroke_limit_m = "far" '))
+    problems = check_package(plain, run=False)
+    assert len(problems) == 1 and "coupled[1].stroke_limit_m" in problems[0], problems
+
+
+def test_the_st_trips_on_the_axis_own_travel(tmp_path):
+    """The y travel set to 5 cm by the scenario: the hand's 8 cm pull on y trips the PLC on y
+    (its own code), while x (5 cm pulled, 0.3 m travel) does not; the loop notes no end stop
+    (the raft is inside the MJCF's stops on both axes)."""
+    from rthmt_mj.run import run_file
+
+    path = gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = 0.05\n")
+    path.write_text(path.read_text().replace("duration_s = 6.0", "duration_s = 2.0"))
+    _, summary = run_file(path, out_dir=tmp_path / "runs", report=False)
+    assert summary["outcome"] == "tripped", summary
+    assert summary["trip_cause"] == "raft beyond its travel on y", summary
+    assert summary.get("end_stop_time_s") is None

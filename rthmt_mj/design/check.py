@@ -21,6 +21,7 @@ from ..loop.tracking import sensor_delay_s
 from ..scaling import for_scenario
 from .mooring import FemMooring
 from .response import Floater, floater, forcing, respond
+from ..rig.limits import stroke_limit, stroke_limit_of_axis
 from ..rig.package import package_of
 from ..rig.springs import drive_limit, net_stiffness_n_per_m, springs_of
 
@@ -310,7 +311,7 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
             lines[-1] = stiffness_line(s, fem.static(amp), None, tag)
             continue
         if forced:
-            lines += motion_lines(s, rsp, tag)
+            lines += motion_lines(s, rsp, tag, axis)
             lines.append(friction_line(s, rsp, k_static, tag))
         # the carriage's velocity amplitude under the waves: friction's equivalent damping
         v = rsp.derivative(rsp.floater_m, 1)[rsp.t_s >= max(s.rthmt.waves_s, s.rthmt.run_s)]
@@ -322,18 +323,20 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
     return lines
 
 
-def motion_lines(s, rsp, tag: str) -> list[Line]:
-    """The floater's stroke and, per drive of the package on this axis (by name and role),
-    its stroke, its spring's length and its peak force, I2t and speed."""
+def motion_lines(s, rsp, tag: str, axis: str = "x") -> list[Line]:
+    """The floater's stroke (against this axis' own stroke limit, rthmt_mj/rig/limits.py)
+    and, per drive of the package on this axis (by name and role), its stroke, its spring's
+    length and its peak force, I2t and speed."""
 
     r = s.rig
     pkg = package_of(r)
     springs = springs_of(pkg, r)
     md = r.drive_wagon_mass_kg
     xc = rsp.floater_m
+    limit, key = stroke_limit_of_axis(s, pkg, "xyz".index(axis))
     lines = [
-        stroke_line(s, f"floater stroke{tag}", float(np.max(np.abs(xc))), r.surge_limit_m,
-                    "rig.surge_limit_m", f"K taken at {rsp.amplitude_full_m:.3g} m full scale")]
+        stroke_line(s, f"floater stroke{tag}", float(np.max(np.abs(xc))), limit, key,
+                    f"K taken at {rsp.amplitude_full_m:.3g} m full scale")]
     drive_rows = []
     on_axis = [d for d, xd in zip(pkg.drives, rsp.drives_m) if xd is not None]
     for d, sp, xd in zip(pkg.drives, springs, rsp.drives_m):
@@ -371,10 +374,11 @@ def motion_lines(s, rsp, tag: str) -> list[Line]:
 def prescribed_lines(s) -> list[Line]:
     """The dry rig's own tests: the strokes and forces they prescribe."""
     r, dr = s.rig, s.drive
+    stroke, stroke_key = stroke_limit(s, package_of(r), 0)
     lines = []
     if s.kind == "decay":
         x = abs(s.decay.release_offset_m) + 2 * s.decay.release_scatter_m
-        lines.append(stroke_line(s, "floater stroke", x, r.surge_limit_m, "rig.surge_limit_m",
+        lines.append(stroke_line(s, "floater stroke", x, stroke, stroke_key,
                                  "release offset + 2 sigma scatter"))
         lines.append(spring_line(s, "springs", r.spring_length_home_m + np.array([-x, x])))
     elif s.kind in ("drive_sine", "drive_step"):
@@ -393,8 +397,7 @@ def prescribed_lines(s) -> list[Line]:
             lines += drive_lines(s, f"{side} drive", force, x * w * np.cos(w * t), "")
     elif s.kind in ("friction_static", "friction_kinetic"):
         x = s.friction.tow_distance_m if s.kind == "friction_kinetic" else 0.0
-        lines.append(stroke_line(s, "floater stroke", x, r.surge_limit_m, "rig.surge_limit_m",
-                                 "tow distance"))
+        lines.append(stroke_line(s, "floater stroke", x, stroke, stroke_key, "tow distance"))
     return lines
 
 

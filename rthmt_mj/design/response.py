@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..loop.hybrid import decay_pulls
+from ..rig.limits import stroke_limit
 from ..rig.package import package_of
 from .actuation import identify, on_grid
 from .stability import environmental_spring_n_per_m, effective_delay_s
@@ -280,7 +281,8 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
         peak = (np.max(np.abs(fo.floater_m)) if prescribed else
                 np.max(np.abs(k_env * fo.env_m + fo.force_n)) / max(mooring.static(1.0), 1e-9))
         amp = max(sc.length_to_full(peak) / math.sqrt(2), 0.01)
-    cap = sc.length_to_full(s.rig.surge_limit_m)  # beyond it the floater line fails anyway
+    # beyond the axis' stroke limit the floater line fails anyway (rthmt_mj/rig/limits.py)
+    cap = sc.length_to_full(stroke_limit(s, package_of(s.rig), dof)[0])
     amp = min(amp, cap)
     after = fo.t_s >= s.rthmt.run_s
     if not after.any():  # the drive never follows (a pull-out): the whole run

@@ -298,10 +298,11 @@ class HybridRun:
         n = int(round(s.duration_s / s.cycle_s))
         mdl = rig.model
         d = mdl.data
-        q_c = mdl.q_carriage
         status_keys = rig.status_keys
-        # the floater's end stoppers' pistons (its first coupled joint's range); the hull has none
-        stop_lo, stop_hi = mdl.floater_stops_m or (-math.inf, math.inf)
+        # the floater's end stoppers' pistons per coupled DOF (its joint's range); the hull
+        # has none
+        stops = [(q, *st) for q, st in zip(mdl.q_axis, getattr(mdl, "axis_stops_m",
+                                                              [mdl.floater_stops_m])) if st]
         trip_seen = False
         delay_ms = 0.0
         hand = None
@@ -390,8 +391,8 @@ class HybridRun:
                 positions, tensions = scene() if scene is not None else (None, None)
                 observer.cycle(k, row, positions, tensions,
                                self._mooring_state if coupling.active else None)
-            x_c = d.qpos[q_c]
-            if result.end_stop_time_s is None and not stop_lo < x_c < stop_hi:
+            if result.end_stop_time_s is None and any(not lo < d.qpos[q] < hi
+                                                      for q, lo, hi in stops):
                 result.end_stop_time_s = d.time
             if tripped and not trip_seen:
                 trip_seen = True

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 from ..plc.iomap import load_iomap
 from ..plc.runtime import PLC
+from ..rig.limits import dof_name, stroke_limit
 from ..rig.optical import uses_tracking
 from ..rig.package import in_water, load_package, package_of, shipped
 from ..rig.springs import drive_limit, springs_of
@@ -107,7 +108,8 @@ def stamp_lead_s(cfg) -> float:
 
 
 def scenario_value(s, key: str):
-    """A scenario key's value ("rthmt.rampstep_cycles"), or one the loop derives from them:
+    """A scenario key's value ("rthmt.rampstep_cycles"), one by a drive's or a coupled DOF's
+    name (spring.NAME.*, limit.NAME, stroke.NAME, below), or one the loop derives from them:
     derived.delay_compensation_s, derived.wave_amplitude_x_counts / _y_counts (the sine's
     amplitude split by rthmt.wave_heading_deg), derived.waves_on."""
     r = s.rthmt
@@ -148,6 +150,15 @@ def scenario_value(s, key: str):
         if name not in drives:
             raise KeyError(key)
         return drive_limit(s, drives[name])[0]
+    if key.startswith("stroke."):
+        # a coupled DOF's stroke limit by its name (m): stroke.surge, stroke.sway
+        # (rig.coupled.NAME.stroke_limit_m, [[coupled]] stroke_limit_m, rig.surge_limit_m;
+        # rthmt_mj/rig/limits.py)
+        pkg = package_of(s.rig)
+        names = [dof_name(c) for c in pkg.coupled]
+        if key[7:] not in names:
+            raise KeyError(key)
+        return stroke_limit(s, pkg, names.index(key[7:]))[0]
     value = s
     for part in key.split("."):
         value = getattr(value, part)

@@ -27,6 +27,7 @@ The 2-DOF rig's (rigs/2dof) are these with N = 2: surge_m, sway_m, force_command
 """
 from __future__ import annotations
 
+from ..rig.package import DOF_NAMES
 from ..rig.springs import axis_force
 
 CHANNELS = {
@@ -42,7 +43,6 @@ CHANNELS = {
     "surge_true_m": "f8",  # the floater's true surge from its rest (no sensor)
 }
 
-DOF_NAMES = ("surge", "sway", "heave")  # by FEM axis (rthmt_mj.rig.package.AXES)
 AXIS_LETTERS = "xyz"
 
 

@@ -124,11 +124,12 @@ class RigModel:
         names = [d.joint for d in pkg.drives] + [c.joint for c in pkg.coupled]
         self.qadr = dict(zip(names, self.q_drive + self.q_axis))
         self.dadr = dict(zip(names, self.dof_drive + self.dof_axis))
-        j = axes[0]
-        # the floater's end stoppers' pistons (None: free, the hull in the basin)
-        self.floater_stops_m = ((float(m.jnt_range[j, 0] + m.jnt_margin[j]),
-                                 float(m.jnt_range[j, 1] - m.jnt_margin[j]))
-                                if m.jnt_limited[j] else None)
+        # the floater's end stoppers' pistons per coupled DOF (None: free, the hull in the
+        # basin); floater_stops_m the first's
+        self.axis_stops_m = [(float(m.jnt_range[j, 0] + m.jnt_margin[j]),
+                              float(m.jnt_range[j, 1] - m.jnt_margin[j]))
+                             if m.jnt_limited[j] else None for j in axes]
+        self.floater_stops_m = self.axis_stops_m[0]
         self._apply(config)
         self.hydro = None
         self.q_heave = self.q_pitch = None  # the hull's heave and pitch, if it has them

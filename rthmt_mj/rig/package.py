@@ -20,8 +20,9 @@ this module reads and checks the file (every problem one line naming the file an
                  spring_slack (SPRING_KEYS)
     [[coupled]]  one per coupled degree of freedom: MJCF joint, FEM axis, friction actuator,
                  encoder signal (encoder_type, encoder_bit_m, encoder_sign), yoke,
-                 start_scatter, and its link symbols to_fem,
-                 from_fem, position, command
+                 start_scatter, stroke_limit_m (the floater's stroke limit on this axis;
+                 default rig.surge_limit_m), and its link symbols to_fem, from_fem,
+                 position, command
     [trip_causes]  TripCause code = text
     [[start_up]]   appendix E as data: at (s or a scenario key), name, writes, wait_for,
                  action, when
@@ -45,6 +46,7 @@ key's value is true.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -64,6 +66,9 @@ def legacy_models() -> dict:
     """{the old rig.model value: the shipped package it stands for}."""
     return {load_package(shipped(n)).model.name: n for n in LEGACY_PACKAGES}
 AXES = ("x", "y", "z")
+# a coupled DOF's name by its axis: its channels (surge_m, sway_m) and scenario keys
+# (rig.coupled.NAME)
+DOF_NAMES = ("surge", "sway", "heave")
 ACTIONS = ("start_fem", "release")
 CONDITIONS = ("drives_following", "numerical_side_ready")
 ROLES = ("mooring", "environmental")
@@ -131,6 +136,9 @@ class CoupledSpec:
     encoder_type: str = "UDINT"  # ENCODER_TYPES
     encoder_bit_m: float = 1e-6
     encoder_sign: int = -1  # -1: moving towards +axis counts down
+    # the floater's stroke limit along this axis (m; the PLC's trip on its position): None,
+    # the scenario's rig.surge_limit_m (rthmt_mj/rig/limits.py)
+    stroke_limit_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -290,7 +298,8 @@ def _drive(t: dict, i: int, src: str) -> DriveSpec:
 def _coupled(t: dict, i: int, src: str) -> CoupledSpec:
     w = f"coupled[{i}]."
     _unknown(t, ("joint", "axis", "stiction", "encoder", "yoke", "start_scatter",
-                 "encoder_type", "encoder_bit_m", "encoder_sign", *COUPLED_LINK), src, w)
+                 "encoder_type", "encoder_bit_m", "encoder_sign", "stroke_limit_m",
+                 *COUPLED_LINK), src, w)
     scatter = t.get("start_scatter", True)
     if not isinstance(scatter, bool):
         raise InputError(f"expected true or false, got {scatter!r}", src, w + "start_scatter")
@@ -304,11 +313,15 @@ def _coupled(t: dict, i: int, src: str) -> CoupledSpec:
     sign = t.get("encoder_sign", -1)
     if sign not in (-1, 1) or isinstance(sign, bool):
         raise InputError(f"expected -1 or 1, got {sign!r}", src, w + "encoder_sign")
+    stroke = t.get("stroke_limit_m")
+    if stroke is not None and (isinstance(stroke, bool) or not isinstance(stroke, (int, float))
+                               or not (stroke > 0 and math.isfinite(stroke))):
+        raise InputError(f"expected metres > 0, got {stroke!r}", src, w + "stroke_limit_m")
     return CoupledSpec(_str(t, "joint", src, w), _axis(t.get("axis"), src, w + "axis"),
                        _str(t, "stiction", src, w), _str(t, "encoder", src, w),
                        _str(t, "yoke", src, w, default=""),
                        {k: _str(t, k, src, w) for k in COUPLED_LINK}, scatter, kind,
-                       float(bit), int(sign))
+                       float(bit), int(sign), None if stroke is None else float(stroke))
 
 
 def _value_spec(value, src, key):

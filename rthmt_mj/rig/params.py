@@ -32,6 +32,15 @@ class DriveKeys:
 
 
 @dataclass(frozen=True)
+class CoupledKeys:
+    """One coupled DOF's own values in a scenario, by its name (surge, sway, heave:
+    ``[rig.coupled.NAME]``; issue 37): over the package's [[coupled]] values, which are over
+    rig.surge_limit_m (rthmt_mj/rig/limits.py). Unset: the package's."""
+    stroke_limit_m: float | None = field(None, check=_optional_positive,
+                                         doc="the floater's stroke limit on this axis [choice]")
+
+
+@dataclass(frozen=True)
 class RigConfig:
     # The rig package (rigs/NAME/rig.toml, rthmt_mj/rig/package.py): its MJCF, PLC, I/O map,
     # coupled DOFs and link symbols. A path against the scenario file's folder, or a shipped
@@ -51,6 +60,8 @@ class RigConfig:
                            doc="'' the package's own mooring actuation, or force, cable")
     # each drive's own values by its name (DriveKeys): --set rig.drives.NAME.KEY=VALUE
     drives: dict[str, DriveKeys] = field({}, doc="per drive by name: its spring, its limit")
+    # each coupled DOF's own values by its name (CoupledKeys): --set rig.coupled.sway.KEY=VALUE
+    coupled: dict[str, CoupledKeys] = field({}, doc="per coupled DOF by name: its stroke limit")
     carriage_mass_kg: float = field(15.0, check=positive, doc="[8.1.2] the most it could carry; "
                                     "the floater's mass (the hull's: 406 kg, table 5.1)")
     spring_stiffness_n_per_m: float = field(60.9, check=positive, doc="both springs [6]")
@@ -99,7 +110,9 @@ class RigConfig:
     # Magnetic end switches cut torque when a drive wagon passes them [6.4]; the software
     # limits (+-0.4 m left, +-0.35 m right [C.2, C.4]) sit inside them [assumption: 0.42 m].
     end_switch_m: float = field(0.42, check=positive, doc="[6.4] [assumption: position]")
-    # The PLC's trip on the carriage's surge (DriveCommandsLeft.SurgeLimit) [5.2.3 +-0.4 m].
+    # The PLC's trip on the carriage's surge (DriveCommandsLeft.SurgeLimit) [5.2.3 +-0.4 m]:
+    # every coupled DOF's stroke limit where neither its package's [[coupled]] stroke_limit_m
+    # nor the scenario's rig.coupled.NAME.stroke_limit_m says otherwise (rig/limits.py).
     surge_limit_m: float = field(0.4, check=positive, doc="[5.2.3] PLC trip on the surge")
 
 

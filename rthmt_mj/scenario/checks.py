@@ -6,6 +6,7 @@ import dataclasses
 import re
 
 from ..config import ConfigError
+from ..rig.limits import dof_name, stroke_limit
 from ..rig.package import package_of
 from ..rig.springs import springs_of
 from .schema import QUALIFICATION_KINDS, Scenario
@@ -133,6 +134,12 @@ def _check_values(s: Scenario, source: str) -> None:
         if name not in names:
             raise ConfigError(f"the rig package {pkg.name} has no drive {name!r} (its drives: "
                               f"{', '.join(names)})", source, f"rig.drives.{name}")
+    dof_names = [dof_name(c) for c in pkg.coupled]
+    for name in rig.coupled:
+        if name not in dof_names:
+            raise ConfigError(f"the rig package {pkg.name} has no coupled DOF {name!r} (its "
+                              f"coupled DOFs: {', '.join(dof_names)})", source,
+                              f"rig.coupled.{name}")
     for d, sp in zip(pkg.drives, springs_of(pkg, rig)):
         if sp.preelongation_m >= rig.spring_length_home_m:
             scenario_own = (rig.drives.get(d.name) is not None
@@ -189,7 +196,7 @@ def _check_values(s: Scenario, source: str) -> None:
                    high=50.0)
         _range(q.force_amplitude_n, source, "qualification.force_amplitude_n", high=1e3)
         _range(q.motion_amplitude_m, source, "qualification.motion_amplitude_m",
-               high=s.rig.surge_limit_m)
+               high=stroke_limit(s, pkg, 0)[0])
         _range(q.motion_period_s, source, "qualification.motion_period_s", low=0.05,
                high=1e3)
         _range(abs(q.constant_force_n), source, "qualification.constant_force_n", high=1e3)

@@ -20,7 +20,8 @@ VAR
     fPreY : LREAL := 0.01;
     fLimitX : LREAL := 300000.0;     // set point limits, counts
     fLimitY : LREAL := 300000.0;
-    fTravel : LREAL := 0.3;          // trip: the raft beyond this on either axis, m
+    fTravelX : LREAL := 0.3;         // trip: the raft beyond this on x, m
+    fTravelY : LREAL := 0.25;        // trip: the raft beyond this on y, m
     fCount_m : LREAL := 0.000001;
     fCube : LREAL;
     fbX : FB_CoilServo;
@@ -47,9 +48,12 @@ nXSet := fbX.nSetCounts;
 nYSet := fbY.nSetCounts;
 
 IF NOT GVL_Gantry.bTripped THEN
-    IF ABS(GVL_Gantry.fRaftX_m) > fTravel OR ABS(GVL_Gantry.fRaftY_m) > fTravel THEN
+    IF ABS(GVL_Gantry.fRaftX_m) > fTravelX THEN
         GVL_Gantry.bTripped := TRUE;
         GVL_Gantry.nTripCode := 1;
+    ELSIF ABS(GVL_Gantry.fRaftY_m) > fTravelY THEN
+        GVL_Gantry.bTripped := TRUE;
+        GVL_Gantry.nTripCode := 5;
     ELSIF fbX.bBeyondLimit THEN
         GVL_Gantry.bTripped := TRUE;
         GVL_Gantry.nTripCode := 2;
