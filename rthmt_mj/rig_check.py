@@ -256,7 +256,7 @@ class Checker:
                         if spec.get(part):
                             self.scenario_key(scenario, spec[part],
                                               f"start_up[{i}].writes.{name}.{part}", scenario_value)
-            for part in ("at", "when"):
+            for part in ("at", "when", "delay_s"):
                 value = getattr(step, part)
                 if isinstance(value, str):
                     self.scenario_key(scenario, value, f"start_up[{i}].{part}", scenario_value)

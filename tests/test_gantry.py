@@ -452,3 +452,129 @@ def test_the_st_trips_on_the_axis_own_travel(tmp_path):
     assert summary["outcome"] == "tripped", summary
     assert summary["trip_cause"] == "raft beyond its travel on y", summary
     assert summary.get("end_stop_time_s") is None
+
+
+# The y axis excited by a sine force (no wave maker): [[rthmt.inputs]] on the sway
+SINE_N, SINE_HZ, SINE_START_S, SINE_RAMP_S = 10.0, 0.5, 1.0, 1.0
+SINE_INPUT = (f'[[rthmt.inputs]]\ndof = "sway"\nkind = "sine"\namplitude_n = {SINE_N}\n'
+              f'frequency_hz = {SINE_HZ}\nstart_s = {SINE_START_S}\nramp_s = {SINE_RAMP_S}\n')
+
+
+@pytest.fixture(scope="module")
+def sine_y(tmp_path_factory):
+    """12 s of the gantry coupled, the raft pushed along y by a 10 N, 0.5 Hz sine from 1 s
+    (ramped up over 1 s), x not excited: (scenario path, summary, channels, reference)."""
+    import pyarrow.parquet as pq
+
+    from rthmt_mj.record.timeseries import read_timeseries
+    from rthmt_mj.run import run_file
+
+    tmp = tmp_path_factory.mktemp("gantry_sine")
+    path = gantry_scenario(tmp)
+    text = path.read_text().replace("duration_s = 6.0", "duration_s = 12.0")
+    path.write_text(text.replace(f"decay_release_dof_m = [{PULL_X}, {PULL_Y}]\n", "")
+                    + SINE_INPUT)
+    run, summary = run_file(path, out_dir=tmp / "runs", report=False)
+    data = {k: np.asarray(v) for k, v in read_timeseries(run).to_pydict().items()}
+    ref = {k: np.asarray(v) for k, v in pq.read_table(run / "reference.parquet").to_pydict().items()}
+    return path, summary, data, ref
+
+
+def _phasor(t, x, f_hz, t0):
+    """x's complex amplitude at f_hz from t0 on (least squares with an offset and a drift)."""
+    w = t >= t0
+    a = np.column_stack([np.sin(2 * np.pi * f_hz * t[w]), np.cos(2 * np.pi * f_hz * t[w]),
+                         np.ones(w.sum()), t[w]])
+    c = np.linalg.lstsq(a, x[w], rcond=None)[0]
+    return complex(c[0], c[1])
+
+
+def test_a_sine_force_input_excites_the_y_axis_and_is_recorded(sine_y):
+    """The input's force is applied to the raft along y, cycle by cycle as the scenario
+    says, and recorded per DOF (input_force_y_n; x none); the raft answers at the forcing
+    frequency."""
+    from rthmt_mj.rig.excitation import dof_input_series
+    from rthmt_mj.scenario import load_scenario
+
+    path, summary, t, _ = sine_y
+    assert summary["outcome"] == "completed", summary
+    s = load_scenario(path)
+    # the row of a cycle is stamped at its end: the force it applied is the input at t - dt
+    want = dof_input_series(s, load_package(GANTRY), t["t_s"] - s.cycle_s)
+    # (to a micronewton: the clock's rounding; one cycle off would be ~30 mN)
+    np.testing.assert_allclose(t["input_force_y_n"], want[:, 1], rtol=0, atol=1e-6)
+    assert np.max(np.abs(t["input_force_y_n"])) == pytest.approx(SINE_N, rel=1e-3)
+    assert not np.any(t["input_force_x_n"])
+    y = _phasor(t["t_s"], t["carriage_y_m"], SINE_HZ, SINE_START_S + SINE_RAMP_S + 2.0)
+    assert abs(y) > 100 * 5e-6  # a hundred of the y encoder's counts
+
+
+def test_the_y_response_to_the_sine_matches_the_reference_within_friction(sine_y):
+    """The numerical reference (rthmt_mj/loop/reference.py) is driven by the same input force
+    and has no friction; the twin's raft slides on y against rig.friction_kinetic_n. In the
+    describing-function approximation (the motion a sine, friction a square wave against the
+    velocity: its fundamental 4 F / pi, along the velocity) the twin's complex amplitude X and
+    the reference's X_ref at the forcing frequency obey Z X + i (4 F / pi) X / |X| = F0 and
+    Z X_ref = F0 (Z the floater's and the mooring's dynamic stiffness), so exactly
+
+        |X - X_ref| / |X_ref| = 4 F / (pi F0),
+
+    F between the kinetic friction (sliding) and the static (its largest: the stick model's
+    breakaway). Besides friction the twin's mooring force is the loop's (link, servo): it
+    misses the desired force by J2_y of it, which moves X by at most J2_y |F_mooring| / F0.
+    The bound: 4 F_k / (pi F0) - that <= |X - X_ref| / |X_ref| <= 4 F_s / (pi F0) + that. A
+    reference that missed the input (the raft at rest) is off by 100 %, one without its
+    mooring (a free mass) by |Z - Z_free| / |Z_free| (the lines' ~9 N of the 10 N here)."""
+    from rthmt_mj.scenario import load_scenario
+
+    path, summary, t, ref = sine_y
+    s = load_scenario(path)
+    t0 = SINE_START_S + SINE_RAMP_S + 2.0  # the ramp's transient 2 s past (the lines damp it)
+    x = _phasor(t["t_s"], t["carriage_y_m"], SINE_HZ, t0)
+    x_ref = _phasor(ref["t_s"], ref["sway_m"], SINE_HZ, t0)
+    force = s.scale.force ** 3  # the FEM's force full scale: the force scale cubed
+    mooring = abs(_phasor(t["t_s"], t["fem_force_y_full_n"] / force, SINE_HZ, t0))
+    loop = summary["metrics"]["J2_y_pct"] / 100.0 * mooring / SINE_N
+    low = 4 * s.rig.friction_kinetic_n / (math.pi * SINE_N) - loop
+    high = 4 * max(s.rig.friction_static_n, s.rig.friction_kinetic_n) / (math.pi * SINE_N) + loop
+    rel = abs(x - x_ref) / abs(x_ref)
+    print(f"y at {SINE_HZ} Hz: twin {abs(x) * 1e3:.2f} mm, reference {abs(x_ref) * 1e3:.2f} mm, "
+          f"|X - X_ref| / |X_ref| {rel:.4f} in [{low:.4f}, {high:.4f}] (mooring "
+          f"{mooring:.3g} N, J2_y {summary['metrics']['J2_y_pct']:.3g} %, J4_y "
+          f"{summary['metrics']['J4_y_pct']:.3g} %)")
+    assert low <= rel <= high, (rel, low, high)
+
+
+def test_a_start_up_step_is_timed_after_another(tmp_path):
+    """[[start_up]] after = a step's name or "let_go" (the decay's hand letting go), with
+    delay_s: due that long after it, in order; refused by key where it names a later or
+    unknown step, or gives both at and after."""
+    from rthmt_mj.errors import RthmtError
+    from rthmt_mj.run import run_file
+
+    pkg = tmp_path / "timed"
+    shutil.copytree(GANTRY, pkg)
+    toml = pkg / "rig.toml"
+    base = toml.read_text()
+    steps = ('\n[[start_up]]\nafter = "couple"\ndelay_s = 0.25\nname = "mid-pull"\n'
+             'writes = {"GVL_Gantry.bServosOn" = true}\n'
+             '\n[[start_up]]\nafter = "let_go"\ndelay_s = 0.3\nname = "after the pull"\n'
+             'writes = {"GVL_Gantry.bServosOn" = true}\n')
+    toml.write_text(base.replace("\n[[constants]]", steps + "\n[[constants]]", 1))
+    path = gantry_scenario(tmp_path, package=pkg)
+    path.write_text(path.read_text().replace("duration_s = 6.0", "duration_s = 3.2"))
+    _, summary = run_file(path, out_dir=tmp_path / "runs", report=False)
+    log = {line.split(" s ", 1)[1]: float(line.split(" s ", 1)[0])
+           for line in summary["metrics"]["start_up"]}
+    assert log["mid-pull"] == pytest.approx(log["couple"] + 0.25, abs=1.5e-3)
+    # the hand lets go after its pull (decay_pull_s) and 1 s held
+    assert log["after the pull"] == pytest.approx(log["couple"] + 1.0 + 1.0 + 0.3, abs=1.5e-3)
+    for bad, key in (('after = "nothing"', "start_up[3].after"),
+                     ('after = "after the pull"', "start_up[3].after"),
+                     ('at = 1.0\nafter = "couple"', "start_up[3].at"),
+                     ('after = "couple"\ndelay_s = -1.0', "start_up[3].delay_s")):
+        toml.write_text(base.replace("\n[[constants]]", f'\n[[start_up]]\n{bad}\nname = "x"\n'
+                                     + steps.replace('after = "let_go"', 'after = "x"', 1)
+                                     + "\n[[constants]]", 1))
+        with pytest.raises(RthmtError, match=key.replace("[", r"\[").replace("]", r"\]")):
+            load_package(pkg)

@@ -90,6 +90,7 @@ class QualificationRun:
                     plc.write(name, value)
                 if step.action == "release":
                     run_s = t
+                    self.sequence.mark("let_go", t)  # no hand holds it
             t_run = t - run_s if run_s is not None else -1.0
             f_cmd = command(t_run) if t_run >= 0 else 0.0
             sym_force.set(f_cmd * force_full)

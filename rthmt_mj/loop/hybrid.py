@@ -29,6 +29,7 @@ from ..shipped import SCENARIOS_DIR
 from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.optical import uses_tracking
 from ..rig.concepts import make_rig
+from ..rig.excitation import dof_input_series
 from ..rig.package import in_water, package_of
 from ..rig.springs import environmental_stiffness_n_per_m
 from ..scaling import check_plc_scales, for_scenario
@@ -247,6 +248,12 @@ class HybridRun:
         self.observer = None  # e.g. a RerunLogger: .cycle(k, row, ...), .event(t, text)
         self.progress = None  # f(simulated_s, total_s), called once a simulated second
         self.watched = []  # getters of PLC symbols recorded after the channels (--watch)
+        # the scenario's force inputs per DOF ([[rthmt.inputs]], rthmt_mj/rig/excitation.py),
+        # one row a cycle; what the last cycle applied, for the recording
+        n_cycles = int(round(s.duration_s / s.cycle_s))
+        self.inputs_n = (dof_input_series(s, pkg, np.arange(n_cycles) * s.cycle_s)
+                         if s.rthmt.inputs else None)
+        self.input_force_n = [0.0] * self.n_dof
 
     # ------------------------------------------------------------------ FEM and link
     @property
@@ -318,6 +325,7 @@ class HybridRun:
             observer.attach(mdl.model, d)
         scene = one_dof_scene(rig) if observer is not None and not generic_scene else None
         watched = self.watched
+        inputs_n = self.inputs_n
         for k in range(n):
             t = k * s.cycle_s
             steps = ()
@@ -342,12 +350,19 @@ class HybridRun:
                                       mass) if p else None
                                 for p, q, mass in zip(pulls, mdl.q_axis, rig_masses(rig, s))]
                         result.release_time_s = next(h.release_s for h in hand if h)
-            if hand is not None:
-                for j, h in enumerate(hand):
-                    if h is None:
+                    # a step may be timed after the hand lets go (rig.package.EVENTS)
+                    self.sequence.mark("let_go", result.release_time_s
+                                       if result.release_time_s is not None else t)
+            if hand is not None or inputs_n is not None:
+                if inputs_n is not None:
+                    self.input_force_n[:] = inputs_n[k].tolist()
+                for j, f in enumerate(self.input_force_n):
+                    h = hand[j] if hand is not None else None
+                    if h is None and inputs_n is None:
                         continue
-                    f = h.force(t, float(mdl.data.qpos[mdl.q_axis[j]]),
-                                float(mdl.data.qvel[mdl.dof_axis[j]]))
+                    if h is not None:
+                        f += h.force(t, float(mdl.data.qpos[mdl.q_axis[j]]),
+                                     float(mdl.data.qvel[mdl.dof_axis[j]]))
                     if j == 0:
                         rig.external_force_n = f
                     else:

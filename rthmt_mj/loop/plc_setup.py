@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..errors import ConfigError
 from ..plc.iomap import load_iomap
 from ..plc.runtime import PLC
 from ..rig.limits import dof_name, stroke_limit
@@ -58,31 +59,45 @@ def rig_plc(cycle_s: float = 0.001, sources: str = "") -> PLC:
 
 @dataclass
 class Step:
-    time_s: float
+    time_s: float | None  # None: ``delay_s`` after the step or event ``after``
     name: str
     writes: dict = field(default_factory=dict)
     wait_for: str | None = None  # a BOOL-valued condition name understood by Sequence
     action: str | None = None  # a hook the loop performs (e.g. 'start_fem')
     done: bool = False
+    after: str | None = None  # an earlier step's name or an event (rig.package.EVENTS)
+    delay_s: float = 0.0
 
 
 class Sequence:
-    """Steps run in order; a step is due at its time once its condition holds."""
+    """Steps run in order; a step is due at its time (or ``delay_s`` after the step or the
+    event it is timed after, once that has happened) once its condition holds."""
 
     def __init__(self, steps: list[Step]):
         self.steps = steps
         self.log: list[tuple[float, str]] = []
+        self.times: dict = {}  # when each step was done, and each event marked
+
+    def mark(self, event: str, t_s: float) -> None:
+        """Event ``event`` (rig.package.EVENTS) happens at ``t_s``."""
+        self.times[event] = t_s
 
     def due(self, t_s: float, conditions: dict) -> list[Step]:
         out = []
         for step in self.steps:
             if step.done:
                 continue
-            if t_s + 1e-12 < step.time_s:
+            at = step.time_s
+            if step.after is not None:
+                if step.after not in self.times:
+                    break
+                at = self.times[step.after] + step.delay_s
+            if t_s + 1e-12 < at:
                 break
             if step.wait_for and not conditions.get(step.wait_for, False):
                 break
             step.done = True
+            self.times.setdefault(step.name, t_s)
             self.log.append((t_s, step.name))
             out.append(step)
         return out
@@ -182,12 +197,21 @@ def spec_value(s, spec):
 def start_up(package, s) -> Sequence:
     """The package's [[start_up]] steps for scenario ``s``: a step (or a write) with ``when``
     only when that key's value is true."""
-    steps = []
-    for spec in package.start_up:
+    steps, skipped = [], []
+    for i, spec in enumerate(package.start_up):
         if spec.when and not scenario_value(s, spec.when):
+            skipped.append(spec.name)
             continue
+        if spec.after in skipped:
+            raise ConfigError(f"timed after {spec.after!r}, a step this scenario leaves out "
+                              "(its when)", str(package.source), f"start_up[{i}].after")
         writes = {sym: spec_value(s, v) for sym, v in spec.writes.items()
                   if not (isinstance(v, dict) and v.get("when") and not scenario_value(s, v["when"]))}
-        at = scenario_value(s, spec.at) if isinstance(spec.at, str) else float(spec.at)
-        steps.append(Step(at, spec.name, writes, wait_for=spec.wait_for, action=spec.action))
+
+        def seconds(value):
+            return scenario_value(s, value) if isinstance(value, str) else float(value)
+
+        at = None if spec.after is not None else seconds(spec.at)
+        steps.append(Step(at, spec.name, writes, wait_for=spec.wait_for, action=spec.action,
+                          after=spec.after, delay_s=seconds(spec.delay_s)))
     return Sequence(steps)

@@ -18,6 +18,9 @@ x surge, y sway, z heave (``DOF_NAMES``; <a> below is the axis letter, <dof> its
     target_<name>_m          per drive: its set point (the PLC's target counts times
                              drive.position_bit_m)
     spring_<name>_n          per drive: its spring's true tension
+    input_force_<a>_n        per DOF: the scenario's force input on the floater along a
+                             ([[rthmt.inputs]], rthmt_mj/rig/excitation.py; the decay's hand
+                             not in it)
     link_new, trip           a new force arrived this cycle; the PLC's trip
     ring_mooring_<a>_n       per DOF: the force rings as the PLC combines them (achieved force
                              of the benchmark)
@@ -61,6 +64,8 @@ def dof_channels(package) -> dict:
     # per drive its set point and its spring's true tension
     out.update({f"target_{d.name}_m": "f8" for d in package.drives})
     out.update({f"spring_{d.name}_n": "f8" for d in package.drives})
+    # per DOF the scenario's input force on the floater (rthmt_mj/rig/excitation.py; 0: none)
+    out.update({f"input_force_{a}_n": "f8" for a in axes})
     return out
 
 
@@ -186,5 +191,5 @@ def dof_row(run):
         rings = [a.of(ring_n, drives, e) for a in axes]
         return (rig.time_s, *[p.get() for p in positions], *[c.get() for c in commands],
                 *achieved, *coupling.last, *drives, new, tripped, *rings, *rig.position_m(),
-                *[out[k] * bit for k in targets], *tension)
+                *[out[k] * bit for k in targets], *tension, *run.input_force_n)
     return row

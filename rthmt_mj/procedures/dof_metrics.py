@@ -19,6 +19,7 @@ from . import criteria
 from ..loop.hybrid import HybridResult, fem_system
 from ..loop.reference import PointMass, desired_force, simulate
 from ..loop.rows import AXIS_LETTERS, DOF_NAMES, axis_drives
+from ..rig.excitation import dof_input_series
 from ..rig.package import package_of
 
 
@@ -38,7 +39,7 @@ def achieved_channel(package, axis: int, letter: str) -> str:
 def dof_reference(s: Scenario, hybrid, result: HybridResult, data: dict) -> dict:
     """The numerical reference from the start of RTHMT and J4/J5 per DOF against it; the
     environmental forces are the springs' share that each DOF's environmental drive puts on
-    the floater (k times its displacement)."""
+    the floater (k times its displacement) and the scenario's force inputs ([[rthmt.inputs]])."""
     t = data["t_s"]
     # from the release of a decay's pull (the hand holds the floater until then), as the
     # 1-DOF reference (procedures/rthmt.py), else from runRTHMT
@@ -56,6 +57,9 @@ def dof_reference(s: Scenario, hybrid, result: HybridResult, data: dict) -> dict
         if i_env is not None:
             x = data[f"drive_{pkg.drives[i_env].name}_m"]
             env[:, j] = springs[i_env].stiffness_n_per_m * (x[i0:] - x[i0])
+    # the scenario's force inputs, as the loop applied them: the cycle from the sample at t
+    # pushed with the input at t (rthmt_mj/rig/excitation.py)
+    env += dof_input_series(s, pkg, t[i0:])
     names = dofs(pkg)
     start = [float(data[f"{name}_m"][i0]) for _, _, name in names]
     floaters = [PointMass(m, x) for m, x in zip(hybrid.rig.axis_mass_kg, start)]

@@ -24,8 +24,9 @@ this module reads and checks the file (every problem one line naming the file an
                  default rig.surge_limit_m), and its link symbols to_fem, from_fem,
                  position, command
     [trip_causes]  TripCause code = text
-    [[start_up]]   appendix E as data: at (s or a scenario key), name, writes, wait_for,
-                 action, when
+    [[start_up]]   appendix E as data: at (s or a scenario key) or after (an earlier
+                 step's name, or let_go: the decay's hand letting go) with delay_s, name,
+                 writes, wait_for, action, when
     [[constants]]  PLC symbols that follow scenario keys: symbol, key, per, factor
     in_water     the floater floats in the basin (hydrodynamics, waves; default false)
     fem_start    where the FEM's coupled points start: "deck" (its fairleads, the default)
@@ -71,6 +72,10 @@ AXES = ("x", "y", "z")
 DOF_NAMES = ("surge", "sway", "heave")
 ACTIONS = ("start_fem", "release")
 CONDITIONS = ("drives_following", "numerical_side_ready")
+# what a start-up step may be timed after besides an earlier step (``after``): the decay's
+# hand letting go of the floater (rthmt_mj/loop/hybrid.py; at the release step when nothing
+# is pulled)
+EVENTS = ("let_go",)
 ROLES = ("mooring", "environmental")
 # the drive models a rig class knows (rthmt_mj/rig/drive.py: position control over the
 # control word and a set point in counts); a package names one per drive
@@ -149,6 +154,10 @@ class StepSpec:
     wait_for: str | None = None
     action: str | None = None
     when: str | None = None
+    # timed relative to another step instead of ``at``: an earlier step's name or an EVENT,
+    # ``delay_s`` (s, or a scenario key) after it
+    after: str | None = None
+    delay_s: object = 0.0
 
 
 @dataclass(frozen=True)
@@ -340,10 +349,22 @@ def _value_spec(value, src, key):
 
 def _step(t: dict, i: int, src: str) -> StepSpec:
     w = f"start_up[{i}]."
-    _unknown(t, ("at", "name", "writes", "wait_for", "action", "when"), src, w)
-    at = t.get("at")
-    if isinstance(at, bool) or not isinstance(at, (int, float, str)):
+    _unknown(t, ("at", "after", "delay_s", "name", "writes", "wait_for", "action", "when"),
+             src, w)
+    at, after, delay = t.get("at"), t.get("after"), t.get("delay_s", 0.0)
+    if (at is None) == (after is None):
+        raise InputError("give either at (seconds or a scenario key) or after (an earlier "
+                         "step's name or " + ", ".join(EVENTS) + ")", src, w + "at")
+    if after is None and (isinstance(at, bool) or not isinstance(at, (int, float, str))):
         raise InputError(f"expected seconds or a scenario key, got {at!r}", src, w + "at")
+    if after is not None and not isinstance(after, str):
+        raise InputError(f"expected a step's name, got {after!r}", src, w + "after")
+    if "delay_s" in t and after is None:
+        raise InputError("delay_s times a step after another (after = ...)", src, w + "delay_s")
+    if isinstance(delay, bool) or not isinstance(delay, (int, float, str)) or \
+            isinstance(delay, (int, float)) and not (0 <= delay < 1e9):
+        raise InputError(f"expected seconds >= 0 or a scenario key, got {delay!r}", src,
+                         w + "delay_s")
     writes = t.get("writes", {})
     if not isinstance(writes, dict):
         raise InputError("expected a table of PLC symbol = value", src, w + "writes")
@@ -359,7 +380,8 @@ def _step(t: dict, i: int, src: str) -> StepSpec:
     when = t.get("when")
     if when is not None and not isinstance(when, str):
         raise InputError("expected a scenario key", src, w + "when")
-    return StepSpec(at, _str(t, "name", src, w), writes, wait_for, action, when)
+    return StepSpec(at, _str(t, "name", src, w), writes, wait_for, action, when, after,
+                    delay if isinstance(delay, str) else float(delay))
 
 
 def _constant(t: dict, i: int, src: str) -> ConstantSpec:
@@ -481,6 +503,12 @@ def _from_table(folder: Path, t: dict, src: str) -> RigPackage:
             raise InputError("expected an integer code = text", src, f"trip_causes.{code}")
         causes[int(code)] = text
     start_up = [_step(s, i, src) for i, s in enumerate(_tables(t, "start_up", src))]
+    for i, step in enumerate(start_up):
+        earlier = [s.name for s in start_up[:i]]
+        if step.after is not None and step.after not in earlier + list(EVENTS):
+            raise InputError(f"{step.after!r} is no earlier step (earlier: "
+                             f"{', '.join(earlier) or 'none'}) nor one of {', '.join(EVENTS)}",
+                             src, f"start_up[{i}].after")
     constants = [_constant(c, i, src) for i, c in enumerate(t.get("constants", []))
                  if isinstance(c, dict)]
     limits = {}

@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 import re
 
+import numpy as np
+
 from ..config import ConfigError
 from ..rig.limits import dof_name, stroke_limit
 from ..rig.package import package_of
@@ -140,6 +142,7 @@ def _check_values(s: Scenario, source: str) -> None:
             raise ConfigError(f"the rig package {pkg.name} has no coupled DOF {name!r} (its "
                               f"coupled DOFs: {', '.join(dof_names)})", source,
                               f"rig.coupled.{name}")
+    _check_inputs(s, pkg, dof_names, source)
     for d, sp in zip(pkg.drives, springs_of(pkg, rig)):
         if sp.preelongation_m >= rig.spring_length_home_m:
             scenario_own = (rig.drives.get(d.name) is not None
@@ -218,6 +221,46 @@ def _check_values(s: Scenario, source: str) -> None:
         for i, v in enumerate(m.latencies_s):
             _range(v, source, f"map.latencies_s[{i}]", low=0, high=MAX_LINK_S)
         _range(m.duration_s, source, "map.duration_s", high=MAX_DURATION_S)
+
+
+# the largest input force (N, rig scale): a thousand times the gantry's coil force, beyond
+# any lab floater's drives (the AL3806's 1400 N peak)
+MAX_INPUT_N = 1e4
+
+
+def _check_inputs(s: Scenario, pkg, dof_names: list, source: str) -> None:
+    """[[rthmt.inputs]] (rthmt_mj/rig/excitation.py): on a coupled DOF of the package, of an
+    N-DOF hybrid run (the one whose recording has the input per DOF), while coupled."""
+    from ..rig.excitation import AxisInput
+
+    for i, c in enumerate(s.rthmt.inputs):
+        key = f"rthmt.inputs[{i}]"
+        if c.dof not in dof_names:
+            raise ConfigError(f"the rig package {pkg.name} has no coupled DOF {c.dof!r} (its "
+                              f"coupled DOFs: {', '.join(dof_names)})", source, f"{key}.dof")
+        if len(dof_names) < 2 or s.kind not in ("rthmt", "rthmt_2dof"):
+            raise ConfigError("force inputs are for a hybrid run of a rig package with 2 or "
+                              "more coupled DOFs (its recording has input_force_<a>_n)",
+                              source, key)
+        if c.start_s < s.rthmt.run_s:
+            raise ConfigError(f"starts at {c.start_s:g} s, before the floater is coupled at "
+                              f"rthmt.run_s = {s.rthmt.run_s:g} s", source, f"{key}.start_s")
+        if c.end_s <= c.start_s:
+            raise ConfigError(f"must be after start_s = {c.start_s:g} s", source, f"{key}.end_s")
+        _range(abs(c.amplitude_n), source, f"{key}.amplitude_n", high=MAX_INPUT_N)
+        # above half the PLC's rate a sine is not a force the loop can apply
+        _range(c.frequency_hz, source, f"{key}.frequency_hz", high=0.5 / s.cycle_s)
+        if c.kind == "file":
+            if not c.file:
+                raise ConfigError("kind = \"file\" needs a file (CSV of t_s, force_n)", source,
+                                  f"{key}.file")
+            f = AxisInput(c).file[1]  # the file's own errors name it and its line
+            if np.max(np.abs(f)) > MAX_INPUT_N:
+                raise ConfigError(f"{c.file}: a force beyond {MAX_INPUT_N:g} N", source,
+                                  f"{key}.file")
+        elif c.file:
+            raise ConfigError(f"a file is read for kind = \"file\" only (kind = {c.kind!r})",
+                              source, f"{key}.file")
 
 
 # a decay holds the carriage this long before it pulls and releases it

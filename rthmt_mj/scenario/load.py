@@ -9,6 +9,7 @@ import re
 from pathlib import Path
 
 from ..config import ConfigError, apply_overrides, build, load_toml
+from ..rig.excitation import resolve_files
 from ..shipped import SCENARIOS_DIR
 from .checks import MAX_NAME, _check, _range
 from .schema import Scenario
@@ -25,6 +26,7 @@ def load_scenario(path: str | Path, overrides: list[str] = (), seed: int | None 
     source = str(path) + (" (with --set)" if overrides else "")
     _resolve_deck(table, path.resolve().parent)
     _resolve_package(table, path.resolve().parent, str(path))
+    resolve_files(table, path.resolve().parent)  # [[rthmt.inputs]] files
     table = apply_overrides(table, list(overrides), source)
     if any(str(o).split("=", 1)[0].strip() == "fem.deck" for o in overrides):
         _resolve_deck(table, Path.cwd())

@@ -8,6 +8,7 @@ from ..config import field, non_negative, one_of, positive
 from .design_params import DesignConfig
 from ..link.model import LinkConfig
 from ..rig.actuation import ActuationConfig
+from ..rig.excitation import InputConfig
 from ..rig.optical import TrackingConfig
 from ..rig.params import DriveConfig, RigConfig
 from ..water.params import WaterConfig
@@ -128,6 +129,9 @@ class RTHMTConfig:
     # [[coupled]] (the 2-DOF rig: surge, sway), each pulled, held and released together;
     # given, it replaces decay_release_m
     decay_release_dof_m: list[float] = field([], doc="per coupled DOF: its pull (m)")
+    # a force on the floater per coupled DOF by its name (issue 37, rthmt_mj/rig/excitation.py):
+    # [[rthmt.inputs]] dof = "sway", kind = "sine", amplitude_n, frequency_hz, start_s, ...
+    inputs: list[InputConfig] = field([], doc="force inputs per coupled DOF (sine, step, file)")
     # irregular sea (waves = "series"): JONSWAP, full scale, first order + slow drift
     hs_full_m: float = field(14.7, check=positive, doc="[table 4.2]")
     tp_full_s: float = field(17.2, check=positive, doc="[table 4.2]")
