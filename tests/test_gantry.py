@@ -175,11 +175,10 @@ def test_the_decay_completes_and_each_axis_force_has_the_right_sign_and_lag(deca
         assert m[f"J2_{a}_pct"] < J2_RIGHT_SIGN_MAX_PCT, (a, m)
         assert m[f"J1_{a}_ms"] is not None and m[f"J1_{a}_ms"] >= 0.0
     # The numerical reference (the FEM and a frictionless point mass of what moves on the
-    # axis) starts at the release from where the hand held the floater: on x the twin differs
-    # from it by its friction (1.5 N against the x mooring's ~20 N at the release) and its
-    # servo's lag; a reference that missed the pull (from rest at home) would be off by the
-    # whole motion, 100 %. (y is friction's: 1.5 N against its lines' ~3 N, it sticks where
-    # the reference swings; J4_y is not bounded here.)
+    # axis) is pulled by the same hand from the FEM's start: on x the twin differs from it by
+    # its friction (1.5 N against the x mooring's ~20 N at the release) and its servo's lag;
+    # a reference that missed the pull (from rest at home) would be off by the whole motion,
+    # 100 %. (y is friction's: test_j4_y_is_the_friction_the_reference_has_not.)
     assert m["J4_x_pct"] < 50.0, m
     assert summary["rig_package"]["drives"] == [
         {"name": "xservo", "role": "mooring", "axis": "x", "side": -1},
@@ -578,3 +577,66 @@ def test_a_start_up_step_is_timed_after_another(tmp_path):
                                      + "\n[[constants]]", 1))
         with pytest.raises(RthmtError, match=key.replace("[", r"\[").replace("]", r"\]")):
             load_package(pkg)
+
+
+@pytest.fixture(scope="module")
+def frictionless_decay(tmp_path_factory):
+    """The module's decay with the raft's friction taken off (rig.friction_kinetic_n and
+    _static_n 0): (summary, reference series)."""
+    import pyarrow.parquet as pq
+
+    from rthmt_mj.run import run_file
+    from rthmt_mj.scenario import load_scenario
+
+    tmp = tmp_path_factory.mktemp("gantry_frictionless")
+    path = gantry_scenario(tmp)
+    path.write_text(path.read_text().replace(
+        "[rig]\npackage", "[rig]\nfriction_kinetic_n = 0.0\nfriction_static_n = 0.0\npackage", 1))
+    s = load_scenario(path)
+    assert (s.rig.friction_kinetic_n, s.rig.friction_static_n) == (0.0, 0.0)
+    run, summary = run_file(path, out_dir=tmp / "runs", report=False)
+    ref = {k: np.asarray(v) for k, v in pq.read_table(run / "reference.parquet").to_pydict().items()}
+    return summary, ref
+
+
+def test_j4_y_is_the_friction_the_reference_has_not(decay, frictionless_decay):
+    """J4_y of the decay measures the raft's friction on y, which the numerical reference has
+    not (rthmt_mj/loop/reference.py: no friction, by design): the y lines pull the raft back
+    with at most a few N, against 2 N of static friction, so the raft sticks for much of the
+    decay where the reference creeps on.
+
+    Without friction the same decay is the loop's alone, and there a derived bound holds: the
+    twin's floater moves under the achieved force where the reference's moves under the
+    desired one, which it misses by J2 (RMS, of the desired's RMS). Away from resonance
+    (|Z| >= m w^2) that error moves the floater by at most J2 of its motion; at resonance the
+    lines' damping bounds the gain by 1 / (2 zeta), zeta the reference's own decay's damping
+    ratio (criteria.damping_ratio; 1.0: no overshoot, the y decay creeps). So J4 <=
+    J2 max(1, 1 / (2 zeta_ref)) per axis. With friction J4_y is far beyond that: the limit of
+    a frictionless reference on a friction-dominated axis, not the loop's error."""
+    from rthmt_mj.procedures.criteria import damping_ratio
+
+    path, summary, t = decay
+    free, ref = frictionless_decay
+    assert free["outcome"] == "completed", free
+    fm, m = free["metrics"], summary["metrics"]
+    release = ref["t_s"] >= 2.6  # the couple at 0.6 s, 1 s of pull, 1 s held
+    for a, name in (("x", "surge_m"), ("y", "sway_m")):
+        zeta = damping_ratio(ref["t_s"][release], ref[name][release], 0.0)
+        bound = fm[f"J2_{a}_pct"] * max(1.0, 1.0 / (2.0 * zeta))
+        print(f"{a}: frictionless J4 {fm[f'J4_{a}_pct']:.3g} % <= {bound:.3g} % (J2 "
+              f"{fm[f'J2_{a}_pct']:.3g} %, zeta_ref {zeta:.3g}); with friction J4 "
+              f"{m[f'J4_{a}_pct']:.3g} %")
+        assert fm[f"J4_{a}_pct"] <= bound, (a, fm, zeta)
+    # with the raft's friction: J4_y beyond the loop's bound, the raft stuck on y for much
+    # of the decay (its speed under the stick threshold) while the frictionless one moves
+    zeta_y = damping_ratio(ref["t_s"][release], ref["sway_m"][release], 0.0)
+    assert m["J4_y_pct"] > 5 * m["J2_y_pct"] * max(1.0, 1.0 / (2.0 * zeta_y)), m
+    def stuck(t_s, y_m):  # the share of the decay under the stick speed (rig.stick_velocity_m_per_s)
+        after = t_s > 2.6
+        return float(np.mean(np.abs(np.gradient(y_m, t_s)[after]) < 1e-3))
+
+    twin, reference = stuck(t["t_s"], t["carriage_y_m"]), stuck(ref["t_s"], ref["sway_m"])
+    print(f"y stuck {twin:.0%} of the decay after the release, the reference {reference:.0%}")
+    # the reference stands still only about its turnarounds; a stick of the raft adds at
+    # least a fifth of the 3.4 s (0.7 s: several of the y mooring's slow swings' tenths)
+    assert twin > reference + 0.2, (twin, reference)

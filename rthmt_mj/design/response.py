@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..loop.hybrid import decay_pulls
+from ..loop.hand import decay_pulls
 from ..rig.limits import stroke_limit
 from ..rig.package import package_of
 from .actuation import identify, on_grid
@@ -129,7 +129,7 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
     if pull:
         start = r.run_s
         ramp = np.clip((t - start) / r.decay_pull_s, 0.0, 1.0)
-        # the twin's hand's smooth step (loop/hybrid.py _Hand), held from there on
+        # the twin's hand's smooth step (loop/hand.py Hand), held from there on
         path = pull * (3 * ramp ** 2 - 2 * ramp ** 3)
     return Forcing(t, env, set_point, force, path, kind)
 

@@ -37,13 +37,14 @@ from ..scenario import Scenario
 from ..link.coupling import FemCoupling
 from ..water.spectrum import irregular_force_series
 from ..link.model import Link
+from .hand import Hand, decay_pulls
 from .plc_constants import package_constants, write_rig_constants
 from .plc_setup import package_plc, start_up
 from .rows import CHANNELS, channels_of, dof_row, one_dof_row, one_dof_scene
 from .tracking import TrackingInLoop
 
-__all__ = ["CHANNELS", "HybridResult", "HybridRun", "coupled_start", "deck_path", "fem_system",
-           "mooring_state"]
+__all__ = ["CHANNELS", "HybridResult", "HybridRun", "coupled_start", "decay_pulls", "deck_path",
+           "fem_system", "mooring_state"]
 
 
 
@@ -90,39 +91,6 @@ def mooring_state(fem: MooringSystem):
         ten = fem.node_tensions(i)
         tensions.append(np.append(ten, ten[-1]))
     return lines, tensions, 2.0 * max(float(np.max(fem.fairlead_tensions())), 1.0)
-
-
-class _Hand:
-    """A hand that pulls the carriage out slowly (so the FEM follows), holds it and lets go:
-    the start of a decay test under RTHMT. A stiff, damped grip moving on a smooth ramp."""
-
-    def __init__(self, x0_m: float, offset_m: float, start_s: float, pull_s: float,
-                 mass_kg: float):
-        self.x0, self.offset, self.start, self.pull = x0_m, offset_m, start_s, pull_s
-        self.release_s = start_s + pull_s + 1.0  # held for 1 s
-        # grip 200 N/m and 20 N s/m per kg of floater (3000 N/m, 300 N s/m at 15 kg): the
-        # same stiff, well damped hold for the carriage and for the hull
-        self.k, self.c = 200.0 * mass_kg, 20.0 * mass_kg
-
-    def force(self, t: float, x: float, v: float) -> float:
-        if t >= self.release_s:
-            return 0.0
-        u = min(max((t - self.start) / self.pull, 0.0), 1.0)
-        target = self.x0 + self.offset * (3 * u * u - 2 * u ** 3)  # smooth step
-        v_target = self.offset * 6 * u * (1 - u) / self.pull if u < 1 else 0.0
-        return self.k * (target - x) + self.c * (v_target - v)
-
-
-def decay_pulls(s, n_dof: int) -> list:
-    """The hand's pull per coupled DOF (rthmt.decay_release_dof_m, else decay_release_m on
-    the first)."""
-    per = list(s.rthmt.decay_release_dof_m)
-    if per:
-        if len(per) != n_dof:
-            raise ConfigError(f"{len(per)} pulls for {n_dof} coupled degrees of freedom", None,
-                              "rthmt.decay_release_dof_m")
-        return [float(p) for p in per]
-    return [s.rthmt.decay_release_m] + [0.0] * (n_dof - 1)
 
 
 def rig_masses(rig, s) -> list:
@@ -346,8 +314,8 @@ class HybridRun:
                     result.run_time_s = t
                     pulls = decay_pulls(s, len(mdl.q_axis))
                     if any(pulls):
-                        hand = [_Hand(float(mdl.data.qpos[q]), p, t, s.rthmt.decay_pull_s,
-                                      mass) if p else None
+                        hand = [Hand(float(mdl.data.qpos[q]), p, t, s.rthmt.decay_pull_s,
+                                     mass) if p else None
                                 for p, q, mass in zip(pulls, mdl.q_axis, rig_masses(rig, s))]
                         result.release_time_s = next(h.release_s for h in hand if h)
                     # a step may be timed after the hand lets go (rig.package.EVENTS)

@@ -4,7 +4,8 @@ floater and the FEM in one loop, model scale, stepped at the PLC cycle with the 
 ``fem_step_s`` (its force interpolated linearly over the step, MoorDyn's coupling).
 
 One floater per coupled degree of freedom (rthmt_mj.loop.hybrid runs N): the carriage as
-a point mass along each (with the mass that moves along it), or the hull of rthmt_mj/rigs/hull/model/hull_in_water.xml in its
+a point mass along each (with the mass that moves along it; GrippedMass: held until the
+floater is coupled, then pulled by the decay's hand as the twin's), or the hull of rthmt_mj/rigs/hull/model/hull_in_water.xml in its
 basin (MuJoCo, the same water and waves) with the springs taken off and the force put where
 the springs put it: at the deck hooks.
 """
@@ -17,6 +18,7 @@ import numpy as np
 
 from ..fem.system import MooringSystem, translate
 from ..scaling import RIG, Scales
+from .hand import Hand
 
 
 class PointMass:
@@ -27,6 +29,32 @@ class PointMass:
         self.v += force_n / self.mass_kg * dt_s
         self.x += self.v * dt_s
         return self.x, self.v
+
+
+class GrippedMass(PointMass):
+    """A PointMass that stands at rest for ``hold_cycles`` (the FEM running, the floater not
+    yet coupled) and is then free, with the decay's hand (rthmt_mj/loop/hand.py) pulling it by
+    ``pull_m`` (0: no hand) from where it stands, as the loop's hand pulls the twin's floater:
+    the same grip, the same smooth step, let go at the same time. ``t0_s``: the clock of the
+    first step (the cycle's start, as the loop's hand reads it)."""
+
+    def __init__(self, mass_kg: float, surge0_m: float, hold_cycles: int, pull_m: float,
+                 pull_s: float, t0_s: float, dt_s: float):
+        super().__init__(mass_kg, surge0_m)
+        self.hold, self.pull, self.pull_s = hold_cycles, pull_m, pull_s
+        self.t0, self.dt, self.k = t0_s, dt_s, 0
+        self.hand = None
+
+    def step(self, force_n: float, dt_s: float) -> tuple[float, float]:
+        k, self.k = self.k, self.k + 1
+        if k < self.hold:
+            return self.x, self.v
+        t = self.t0 + k * self.dt
+        if k == self.hold and self.pull:
+            self.hand = Hand(self.x, self.pull, t, self.pull_s, self.mass_kg)
+        if self.hand is not None:
+            force_n += self.hand.force(t, self.x, self.v)
+        return super().step(force_n, dt_s)
 
 
 class FloatingHull:

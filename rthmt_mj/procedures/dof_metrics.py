@@ -8,7 +8,8 @@ J1-J3 as rthmt_mj.procedures.criteria defines them (desired: a fresh FEM along t
 recorded positions; achieved: the rings as the PLC combines them, ring_mooring_<a>_n, where
 the drives on that axis have rings, else the springs' true force, force_achieved_<a>_n), J4/J5
 against the numerical reference (rthmt_mj.loop.reference.simulate, a point mass per DOF with
-the mass that moves along it).
+the mass that moves along it, from the FEM's start, with the decay's hand and the force
+inputs; no friction, no link, ideal actuators).
 """
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ import numpy as np
 from ..scenario import Scenario
 from . import criteria
 from ..loop.hybrid import HybridResult, fem_system
-from ..loop.reference import PointMass, desired_force, simulate
+from ..loop.hand import decay_pulls
+from ..loop.reference import GrippedMass, desired_force, simulate
 from ..loop.rows import AXIS_LETTERS, DOF_NAMES, axis_drives
 from ..rig.excitation import dof_input_series
 from ..rig.package import package_of
@@ -41,13 +43,19 @@ def dof_reference(s: Scenario, hybrid, result: HybridResult, data: dict) -> dict
     environmental forces are the springs' share that each DOF's environmental drive puts on
     the floater (k times its displacement) and the scenario's force inputs ([[rthmt.inputs]])."""
     t = data["t_s"]
-    # from the release of a decay's pull (the hand holds the floater until then), as the
-    # 1-DOF reference (procedures/rthmt.py), else from runRTHMT
-    start_s = result.release_time_s if result.release_time_s is not None else result.run_time_s
+    # from the FEM's start (where the twin's FEM starts, its lines at rest), the floater held
+    # until it is coupled at runRTHMT, then free, with the decay's hand pulling it as the
+    # twin's (GrippedMass): the same excitation, so that the lines' state at the release is
+    # the pull's, not a fresh static one
+    start_s = result.start_time_s if result.start_time_s else result.run_time_s
     i0 = int(np.searchsorted(t, start_s + 0.5 * s.cycle_s))
+    # J4/J5 judge from the release of a decay's pull (the hand holds the floater until then),
+    # as the 1-DOF reference (procedures/rthmt.py), else from runRTHMT
+    judge_s = result.release_time_s if result.release_time_s is not None else result.run_time_s
+    j0 = int(np.searchsorted(t, judge_s + 0.5 * s.cycle_s))
     end = result.trip_time_s if result.trip_time_s is not None else t[-1]
-    stop = int(np.searchsorted(t, end)) - i0
-    if not s.reference.enabled or stop < 100:
+    stop = int(np.searchsorted(t, end)) - j0
+    if not s.reference.enabled or stop < 100 or j0 < i0:
         return {}
     pkg = hybrid.package
     springs = hybrid.rig.model.springs
@@ -62,16 +70,22 @@ def dof_reference(s: Scenario, hybrid, result: HybridResult, data: dict) -> dict
     env += dof_input_series(s, pkg, t[i0:])
     names = dofs(pkg)
     start = [float(data[f"{name}_m"][i0]) for _, _, name in names]
-    floaters = [PointMass(m, x) for m, x in zip(hybrid.rig.axis_mass_kg, start)]
+    # the reference's step k is the twin's cycle from t[i0] + k dt (rows are stamped at a
+    # cycle's end); the loop's hand grips at runRTHMT's cycle
+    hold = int(round((result.run_time_s - t[i0]) / s.cycle_s))
+    pulls = decay_pulls(s, len(pkg.coupled))
+    floaters = [GrippedMass(m, x, hold, p, s.rthmt.decay_pull_s, float(t[i0]), s.cycle_s)
+                for m, x, p in zip(hybrid.rig.axis_mass_kg, start, pulls)]
     ref = simulate(fem_system(s), floaters, start, env, s.cycle_s, s.reference.fem_step_s,
                    hybrid.scales, x0_coupled=hybrid.x0_coupled,
                    axes=[c.axis for c in pkg.coupled])
     out = {"t_s": t[i0:], **{f"{name}_m": ref[:, j] for j, (_, _, name) in enumerate(names)}}
     m = {}
-    # J4/J5 over the window of J1-J3: after the start ramp, up to a trip
-    w = t[i0:i0 + stop] >= result.run_time_s + s.rthmt.rampstep_cycles * s.cycle_s
+    # J4/J5 over the window of J1-J3 (after the start ramp, up to a trip) from judge_s
+    w = t[j0:j0 + stop] >= result.run_time_s + s.rthmt.rampstep_cycles * s.cycle_s
     for j, (_, a, name) in enumerate(names):
-        r = criteria.response(data[f"{name}_m"][i0:i0 + stop][w], ref[:stop, j][w])
+        r = criteria.response(data[f"{name}_m"][j0:j0 + stop][w],
+                              ref[j0 - i0:j0 - i0 + stop, j][w])
         m[f"J4_{a}_pct"], m[f"J5_{a}_pct"] = r["J4_pct"], r["J5_pct"]
     return {"metrics": m, "series": out}
 
