@@ -638,5 +638,50 @@ def test_j4_y_is_the_friction_the_reference_has_not(decay, frictionless_decay):
     twin, reference = stuck(t["t_s"], t["carriage_y_m"]), stuck(ref["t_s"], ref["sway_m"])
     print(f"y stuck {twin:.0%} of the decay after the release, the reference {reference:.0%}")
     # the reference stands still only about its turnarounds; a stick of the raft adds at
-    # least a fifth of the 3.4 s (0.7 s: several of the y mooring's slow swings' tenths)
+    # least a fifth of the 3.4 s [choice: 0.7 s of sticking, beyond any turnaround's instant]
     assert twin > reference + 0.2, (twin, reference)
+
+
+def test_force_inputs_of_each_kind_and_bad_ones_refused(tmp_path):
+    """A step and a file input as the scenario says them (a file against the scenario's
+    folder, linearly interpolated, zero outside its times); an input on a DOF the package
+    lacks, before the floater is coupled, of a 1-DOF rig or with a broken file is refused
+    naming the key (the file's line)."""
+    from rthmt_mj.config import ConfigError
+    from rthmt_mj.rig.excitation import dof_input_series
+    from rthmt_mj.scenario import load_scenario
+
+    (tmp_path / "push.csv").write_text("t_s, force_n\n0.0, 0.0\n1.0, 4.0\n2.0, -2.0\n")
+    inputs = ('[[rthmt.inputs]]\ndof = "surge"\nkind = "step"\namplitude_n = 3.0\n'
+              'start_s = 1.0\nend_s = 2.0\n'
+              '[[rthmt.inputs]]\ndof = "sway"\nkind = "file"\nfile = "push.csv"\nstart_s = 1.0\n'
+              '[[rthmt.inputs]]\ndof = "sway"\nkind = "step"\namplitude_n = 0.5\nstart_s = 2.5\n')
+    s = load_scenario(gantry_scenario(tmp_path, rthmt=inputs))
+    f = dof_input_series(s, load_package(GANTRY), np.array([0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]))
+    assert f[:, 0].tolist() == [0.0, 3.0, 3.0, 0.0, 0.0, 0.0, 0.0]
+    assert f[:, 1].tolist() == [0.0, 0.0, 2.0, 4.0, 1.0 + 0.5, -2.0 + 0.5, 0.5]
+
+    def refused(text, match, files=None):
+        for name, body in (files or {}).items():
+            (tmp_path / name).write_text(body)
+        with pytest.raises(ConfigError, match=match):
+            load_scenario(gantry_scenario(tmp_path, rthmt=text))
+
+    one = '[[rthmt.inputs]]\ndof = "sway"\nkind = "sine"\namplitude_n = 1.0\nstart_s = 1.0\n'
+    refused(one.replace('"sway"', '"heave"'), r"rthmt\.inputs\[0\]\.dof")
+    refused(one.replace("start_s = 1.0", "start_s = 0.2"), r"rthmt\.inputs\[0\]\.start_s")
+    refused(one + "end_s = 0.5\n", r"rthmt\.inputs\[0\]\.end_s")
+    refused(one.replace('"sine"', '"wave"'), r"rthmt\.inputs\[0\]\.kind")
+    refused(one.replace("amplitude_n = 1.0", "amplitude_n = 1e7"), r"rthmt\.inputs\[0\]\.amplitude_n")
+    refused(one + "frequency_hz = 900.0\n", r"rthmt\.inputs\[0\]\.frequency_hz")
+    refused(one.replace('"sine"', '"file"'), r"rthmt\.inputs\[0\]\.file")
+    refused(one.replace('"sine"', '"file"') + 'file = "bad.csv"\n', r"bad\.csv.*line 3",
+            {"bad.csv": "t_s, force_n\n0.0, 1.0\n0.5, lots\n"})
+    refused(one.replace('"sine"', '"file"') + 'file = "back.csv"\n', r"back\.csv.*line 3.*rise",
+            {"back.csv": "t_s, force_n\n0.0, 1.0\n0.0, 2.0\n"})
+    refused(one.replace('"sine"', '"file"') + 'file = "none.csv"\n', r"none\.csv.*not found")
+    sled = gantry_scenario(tmp_path, rthmt=one.replace('"sway"', '"surge"'),
+                           package=Path(__file__).parent / "packages" / "sled")
+    sled.write_text(sled.read_text().replace('kind = "rthmt_2dof"', 'kind = "rthmt"'))
+    with pytest.raises(ConfigError, match=r"rthmt\.inputs\[0\].*2 or more coupled DOFs"):
+        load_scenario(sled)  # the 1-DOF sled: its recording has no input channel
