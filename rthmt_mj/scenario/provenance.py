@@ -54,7 +54,7 @@ KEYS = {
         "rthmt.delay_compensation_spacing_cycles", "rthmt.delay_compensation_s",
         "rthmt.drive_feedforward", "rthmt.adaptive_compensation", "rthmt.friction_estimator",
         "rthmt.stability_guard", "rthmt.decay_release_m", "rthmt.decay_release_dof_m", "rig.drives",
-        "rig.coupled",
+        "rig.coupled", "rthmt.inputs",
         "rthmt.decay_pull_s", "map.criterion",
         "reference.enabled", "reference.fem_step_s", "pullout.step_m", "pullout.max_offset_m",
         "pullout.settle_cycles", "pullout.record_every_m", "map.latencies_s", "map.mass_min_kg",
