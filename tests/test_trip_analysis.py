@@ -63,3 +63,15 @@ def test_a_stroke_with_a_small_ripple_is_not_called_an_oscillation():
         2 * np.pi * 2 * t)
     out = classify_trip(_series(target, force), t[-1], CAUSE, SCEN)
     assert out["kind"] == "quasi-static stroke", out["text"]
+
+
+def test_a_surge_trip_is_judged_against_the_surges_own_stroke_limit():
+    """A scenario's rig.coupled.surge.stroke_limit_m (rthmt_mj/rig/limits.py) over the
+    rig-wide rig.surge_limit_m."""
+    t = np.arange(0, 20, DT)
+    data = _series(np.zeros(len(t)), 3.0 * np.sin(2 * np.pi * t / 20))
+    data["surge_m"] = 0.31 * t / t[-1]
+    cause = "carriage surge beyond its limit"
+    assert classify_trip(data, t[-1], cause, SCEN)["limit_m"] == 0.4
+    own = {**SCEN, "rig": {"surge_limit_m": 0.4, "coupled": {"surge": {"stroke_limit_m": 0.3}}}}
+    assert classify_trip(data, t[-1], cause, own)["limit_m"] == 0.3

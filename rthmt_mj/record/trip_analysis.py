@@ -37,7 +37,12 @@ def _limit_of(cause: str, scenario: dict) -> tuple[str, str, float] | None:
         return col, "environmental drive " + ("set point" if "set point" in cause else "position"), \
             float(drive.get("software_limit_right_m", 0.35))
     if "surge" in cause:
-        return "surge_m", "carriage surge", float(rig.get("surge_limit_m", 0.4))
+        # the surge's own stroke limit where the scenario gives one (rthmt_mj/rig/limits.py;
+        # a package's [[coupled]] stroke_limit_m is not in the scenario: the shipped 1-DOF
+        # packages set none), else the rig-wide one
+        own = ((rig.get("coupled") or {}).get("surge") or {}).get("stroke_limit_m")
+        return "surge_m", "carriage surge", float(own if own is not None else
+                                                  rig.get("surge_limit_m", 0.4))
     return None
 
 
