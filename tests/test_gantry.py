@@ -685,3 +685,21 @@ def test_force_inputs_of_each_kind_and_bad_ones_refused(tmp_path):
     sled.write_text(sled.read_text().replace('kind = "rthmt_2dof"', 'kind = "rthmt"'))
     with pytest.raises(ConfigError, match=r"rthmt\.inputs\[0\].*2 or more coupled DOFs"):
         load_scenario(sled)  # the 1-DOF sled: its recording has no input channel
+
+
+def test_the_design_check_sees_the_force_input(sine_y):
+    """The design check's linear response takes the input's force on the floater (a sine's
+    describing function for friction): its sway strokes against the twin's, within the
+    design's linearisation factor (DESIGN_FACTOR above); x, not pushed, has no stroke."""
+    from rthmt_mj.design.check import design_check
+    from rthmt_mj.scenario import load_scenario
+
+    path, _, t, _ = sine_y
+    lines = {ln["quantity"]: ln for ln in design_check(load_scenario(path))["lines"]}
+    assert "floater stroke (surge)" not in lines
+    on = t["t_s"] > SINE_START_S
+    for what, twin in (("floater stroke (sway)", t["carriage_y_m"]),
+                       ("mooring drive stroke (sway)", t["drive_yservo_m"])):
+        design, got = lines[what]["value"], float(np.max(np.abs(twin[on])))
+        print(f"{what}: design {design:.4g} m, twin {got:.4g} m")
+        assert 1 / DESIGN_FACTOR < design / got < DESIGN_FACTOR, (what, design, got)

@@ -30,7 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..loop.hand import decay_pulls
-from ..rig.limits import stroke_limit
+from ..rig.excitation import dof_input_series
+from ..rig.limits import dof_name, stroke_limit
 from ..rig.package import package_of
 from .actuation import identify, on_grid
 from .stability import environmental_spring_n_per_m, effective_delay_s
@@ -123,6 +124,17 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
     if fl.hydro is not None and s.water.waves != "none" and axis == "x":
         force = np.array([fl.hydro.surge_force_n(float(ti), 0.0, 0.0) for ti in t])
         kind = "sine" if s.water.waves == "regular" else "random"
+    # the scenario's force inputs on the floater along this axis ([[rthmt.inputs]],
+    # rthmt_mj/rig/excitation.py): a sine's describing function where they are all sines
+    if s.rthmt.inputs:
+        pkg = package_of(s.rig)
+        dof = coupled_dof(s, axis)
+        pushed = dof_input_series(s, pkg, t)[:, dof]
+        if np.any(pushed):
+            force = force + pushed
+            if kind == "none":
+                kinds = {c.kind for c in s.rthmt.inputs if c.dof == dof_name(pkg.coupled[dof])}
+                kind = "sine" if kinds == {"sine"} else "random"
     set_point = env
     env = drive_follows(s, env)
     pull = decay_pulls(s, len(package_of(s.rig).coupled))[coupled_dof(s, axis)]
