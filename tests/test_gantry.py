@@ -175,11 +175,10 @@ def test_the_decay_completes_and_each_axis_force_has_the_right_sign_and_lag(deca
         assert m[f"J2_{a}_pct"] < J2_RIGHT_SIGN_MAX_PCT, (a, m)
         assert m[f"J1_{a}_ms"] is not None and m[f"J1_{a}_ms"] >= 0.0
     # The numerical reference (the FEM and a frictionless point mass of what moves on the
-    # axis) starts at the release from where the hand held the floater: on x the twin differs
-    # from it by its friction (1.5 N against the x mooring's ~20 N at the release) and its
-    # servo's lag; a reference that missed the pull (from rest at home) would be off by the
-    # whole motion, 100 %. (y is friction's: 1.5 N against its lines' ~3 N, it sticks where
-    # the reference swings; J4_y is not bounded here.)
+    # axis) is pulled by the same hand from the FEM's start: on x the twin differs from it by
+    # its friction (1.5 N against the x mooring's ~20 N at the release) and its servo's lag;
+    # a reference that missed the pull (from rest at home) would be off by the whole motion,
+    # 100 %. (y is friction's: test_j4_y_is_the_friction_the_reference_has_not.)
     assert m["J4_x_pct"] < 50.0, m
     assert summary["rig_package"]["drives"] == [
         {"name": "xservo", "role": "mooring", "axis": "x", "side": -1},
@@ -370,3 +369,337 @@ def test_a_scenario_gives_one_drive_its_own_spring_and_limit(tmp_path):
         load_scenario(gantry_scenario(tmp_path, "[rig.drives.zservo]\nsoftware_limit_m = 0.2\n"))
     with pytest.raises(ConfigError, match="rig.drives.yservo.spring_stiffness_n_per_m"):
         load_scenario(gantry_scenario(tmp_path, "[rig.drives.yservo]\nspring_stiffness_n_per_m = -1\n"))
+
+
+# the gantry's own stroke limits ([[coupled]] stroke_limit_m), x and y different
+STROKE_X, STROKE_Y = 0.3, 0.25
+
+
+def test_each_axis_has_its_own_stroke_limit(tmp_path):
+    """The floater's stroke limit per coupled DOF: the package's [[coupled]] stroke_limit_m
+    (x 0.3 m, y 0.25 m; not the rig-wide rig.surge_limit_m), a scenario's
+    [rig.coupled.NAME] over it, reaching the ST's travel constants, the design check's
+    floater stroke lines and rig check; bad values and unknown names refused by key."""
+    from rthmt_mj.config import ConfigError
+    from rthmt_mj.design.check import design_check
+    from rthmt_mj.loop.plc_constants import package_constants
+    from rthmt_mj.rig.limits import stroke_limit
+    from rthmt_mj.scenario import load_scenario
+
+    pkg = load_package(GANTRY)
+
+    def held(s):
+        c = {c.symbol: c.value for c in package_constants(pkg, s)}
+        return c["GantryTask.fTravelX"], c["GantryTask.fTravelY"]
+
+    def strokes(s):
+        lines = {ln["quantity"]: ln for ln in design_check(s)["lines"]}
+        return [(lines[f"floater stroke ({tag})"]["key"], lines[f"floater stroke ({tag})"]["limit"])
+                for tag in ("surge", "sway")]
+
+    s = load_scenario(gantry_scenario(tmp_path))
+    assert [stroke_limit(s, pkg, j) for j in (0, 1)] == [
+        (STROKE_X, "coupled[0].stroke_limit_m"), (STROKE_Y, "coupled[1].stroke_limit_m")]
+    assert held(s) == (STROKE_X, STROKE_Y)
+    assert strokes(s) == [("coupled[0].stroke_limit_m", "0.3 m (coupled[0].stroke_limit_m)"),
+                          ("coupled[1].stroke_limit_m", "0.25 m (coupled[1].stroke_limit_m)")]
+    # the scenario's own, by the DOF's name, over the package's; the other axis keeps its own
+    s = load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = 0.2\n"))
+    assert held(s) == (STROKE_X, 0.2)
+    assert strokes(s)[1] == ("rig.coupled.sway.stroke_limit_m",
+                             "0.2 m (rig.coupled.sway.stroke_limit_m)")
+    s = load_scenario(gantry_scenario(tmp_path), ["rig.coupled.surge.stroke_limit_m=0.28"])
+    assert held(s) == (0.28, STROKE_Y)
+    # the rig-wide key is the fallback of a [[coupled]] entry without one
+    plain = tmp_path / "plain"
+    shutil.copytree(GANTRY, plain)
+    toml = plain / "rig.toml"
+    text = toml.read_text()
+    assert text.count("stroke_limit_m = 0.25 ") == 1
+    toml.write_text(text.replace("stroke_limit_m = 0.25 ", "# "))
+    s = load_scenario(gantry_scenario(tmp_path, package=plain), ["rig.surge_limit_m=0.22"])
+    assert stroke_limit(s, load_package(plain), 1) == (0.22, "rig.surge_limit_m")
+    assert stroke_limit(s, load_package(plain), 0) == (STROKE_X, "coupled[0].stroke_limit_m")
+    # refused by key: a bad value, an unknown DOF, a limit beyond the end stops (0.33 m)
+    with pytest.raises(ConfigError, match=r"rig\.coupled\.sway\.stroke_limit_m"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = -0.1\n"))
+    with pytest.raises(ConfigError, match=r"rig\.coupled\.heave"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.coupled.heave]\nstroke_limit_m = 0.1\n"))
+    with pytest.raises(ConfigError, match=r"rig\.coupled\.sway\.typo"):
+        load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\ntypo = 0.1\n"))
+    far = load_scenario(gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = 0.4\n"))
+    problems = check_package(GANTRY, far, run=False)
+    assert len(problems) == 1 and "key 'rig.coupled.sway.stroke_limit_m'" in problems[0], problems
+    assert "end stops of 'raft_y'" in problems[0]
+    toml.write_text(text.replace("stroke_limit_m = 0.25 ", "stroke_limit_m = 0.34 "))
+    problems = check_package(plain, run=False)
+    assert len(problems) == 1 and "key 'coupled[1].stroke_limit_m'" in problems[0], problems
+    toml.write_text(text.replace("stroke_limit_m = 0.25 ", 'stroke_limit_m = "far" '))
+    problems = check_package(plain, run=False)
+    assert len(problems) == 1 and "coupled[1].stroke_limit_m" in problems[0], problems
+
+
+def test_the_st_trips_on_the_axis_own_travel(tmp_path):
+    """The y travel set to 5 cm by the scenario: the hand's 8 cm pull on y trips the PLC on y
+    (its own code), while x (5 cm pulled, 0.3 m travel) does not; the loop notes no end stop
+    (the raft is inside the MJCF's stops on both axes)."""
+    from rthmt_mj.run import run_file
+
+    path = gantry_scenario(tmp_path, "[rig.coupled.sway]\nstroke_limit_m = 0.05\n")
+    path.write_text(path.read_text().replace("duration_s = 6.0", "duration_s = 2.0"))
+    _, summary = run_file(path, out_dir=tmp_path / "runs", report=False)
+    assert summary["outcome"] == "tripped", summary
+    assert summary["trip_cause"] == "raft beyond its travel on y", summary
+    assert summary.get("end_stop_time_s") is None
+
+
+# The y axis excited by a sine force (no wave maker): [[rthmt.inputs]] on the sway
+SINE_N, SINE_HZ, SINE_START_S, SINE_RAMP_S = 10.0, 0.5, 1.0, 1.0
+SINE_INPUT = (f'[[rthmt.inputs]]\ndof = "sway"\nkind = "sine"\namplitude_n = {SINE_N}\n'
+              f'frequency_hz = {SINE_HZ}\nstart_s = {SINE_START_S}\nramp_s = {SINE_RAMP_S}\n')
+
+
+@pytest.fixture(scope="module")
+def sine_y(tmp_path_factory):
+    """12 s of the gantry coupled, the raft pushed along y by a 10 N, 0.5 Hz sine from 1 s
+    (ramped up over 1 s), x not excited: (scenario path, summary, channels, reference)."""
+    import pyarrow.parquet as pq
+
+    from rthmt_mj.record.timeseries import read_timeseries
+    from rthmt_mj.run import run_file
+
+    tmp = tmp_path_factory.mktemp("gantry_sine")
+    path = gantry_scenario(tmp)
+    text = path.read_text().replace("duration_s = 6.0", "duration_s = 12.0")
+    path.write_text(text.replace(f"decay_release_dof_m = [{PULL_X}, {PULL_Y}]\n", "")
+                    + SINE_INPUT)
+    run, summary = run_file(path, out_dir=tmp / "runs", report=False)
+    data = {k: np.asarray(v) for k, v in read_timeseries(run).to_pydict().items()}
+    ref = {k: np.asarray(v) for k, v in pq.read_table(run / "reference.parquet").to_pydict().items()}
+    return path, summary, data, ref
+
+
+def _phasor(t, x, f_hz, t0):
+    """x's complex amplitude at f_hz from t0 on (least squares with an offset and a drift)."""
+    w = t >= t0
+    a = np.column_stack([np.sin(2 * np.pi * f_hz * t[w]), np.cos(2 * np.pi * f_hz * t[w]),
+                         np.ones(w.sum()), t[w]])
+    c = np.linalg.lstsq(a, x[w], rcond=None)[0]
+    return complex(c[0], c[1])
+
+
+def test_a_sine_force_input_excites_the_y_axis_and_is_recorded(sine_y):
+    """The input's force is applied to the raft along y, cycle by cycle as the scenario
+    says, and recorded per DOF (input_force_y_n; x none); the raft answers at the forcing
+    frequency."""
+    from rthmt_mj.rig.excitation import dof_input_series
+    from rthmt_mj.scenario import load_scenario
+
+    path, summary, t, _ = sine_y
+    assert summary["outcome"] == "completed", summary
+    s = load_scenario(path)
+    # the row of a cycle is stamped at its end: the force it applied is the input at t - dt
+    want = dof_input_series(s, load_package(GANTRY), t["t_s"] - s.cycle_s)
+    # (to a micronewton: the clock's rounding; one cycle off would be ~30 mN)
+    np.testing.assert_allclose(t["input_force_y_n"], want[:, 1], rtol=0, atol=1e-6)
+    assert np.max(np.abs(t["input_force_y_n"])) == pytest.approx(SINE_N, rel=1e-3)
+    assert not np.any(t["input_force_x_n"])
+    y = _phasor(t["t_s"], t["carriage_y_m"], SINE_HZ, SINE_START_S + SINE_RAMP_S + 2.0)
+    assert abs(y) > 100 * 5e-6  # a hundred of the y encoder's counts
+
+
+def test_the_y_response_to_the_sine_matches_the_reference_within_friction(sine_y):
+    """The numerical reference (rthmt_mj/loop/reference.py) is driven by the same input force
+    and has no friction; the twin's raft slides on y against rig.friction_kinetic_n. In the
+    describing-function approximation (the motion a sine, friction a square wave against the
+    velocity: its fundamental 4 F / pi, along the velocity) the twin's complex amplitude X and
+    the reference's X_ref at the forcing frequency obey Z X + i (4 F / pi) X / |X| = F0 and
+    Z X_ref = F0 (Z the floater's and the mooring's dynamic stiffness), so exactly
+
+        |X - X_ref| / |X_ref| = 4 F / (pi F0),
+
+    F between the kinetic friction (sliding) and the static (its largest: the stick model's
+    breakaway). Besides friction the twin's mooring force is the loop's (link, servo): it
+    misses the desired force by J2_y of it, which moves X by at most J2_y |F_mooring| / F0.
+    The bound: 4 F_k / (pi F0) - that <= |X - X_ref| / |X_ref| <= 4 F_s / (pi F0) + that. A
+    reference that missed the input (the raft at rest) is off by 100 %, one without its
+    mooring (a free mass) by |Z - Z_free| / |Z_free| (the lines' ~9 N of the 10 N here)."""
+    from rthmt_mj.scenario import load_scenario
+
+    path, summary, t, ref = sine_y
+    s = load_scenario(path)
+    t0 = SINE_START_S + SINE_RAMP_S + 2.0  # the ramp's transient 2 s past (the lines damp it)
+    x = _phasor(t["t_s"], t["carriage_y_m"], SINE_HZ, t0)
+    x_ref = _phasor(ref["t_s"], ref["sway_m"], SINE_HZ, t0)
+    force = s.scale.force ** 3  # the FEM's force full scale: the force scale cubed
+    mooring = abs(_phasor(t["t_s"], t["fem_force_y_full_n"] / force, SINE_HZ, t0))
+    loop = summary["metrics"]["J2_y_pct"] / 100.0 * mooring / SINE_N
+    low = 4 * s.rig.friction_kinetic_n / (math.pi * SINE_N) - loop
+    high = 4 * max(s.rig.friction_static_n, s.rig.friction_kinetic_n) / (math.pi * SINE_N) + loop
+    rel = abs(x - x_ref) / abs(x_ref)
+    print(f"y at {SINE_HZ} Hz: twin {abs(x) * 1e3:.2f} mm, reference {abs(x_ref) * 1e3:.2f} mm, "
+          f"|X - X_ref| / |X_ref| {rel:.4f} in [{low:.4f}, {high:.4f}] (mooring "
+          f"{mooring:.3g} N, J2_y {summary['metrics']['J2_y_pct']:.3g} %, J4_y "
+          f"{summary['metrics']['J4_y_pct']:.3g} %)")
+    assert low <= rel <= high, (rel, low, high)
+
+
+def test_a_start_up_step_is_timed_after_another(tmp_path):
+    """[[start_up]] after = a step's name or "let_go" (the decay's hand letting go), with
+    delay_s: due that long after it, in order; refused by key where it names a later or
+    unknown step, or gives both at and after."""
+    from rthmt_mj.errors import RthmtError
+    from rthmt_mj.run import run_file
+
+    pkg = tmp_path / "timed"
+    shutil.copytree(GANTRY, pkg)
+    toml = pkg / "rig.toml"
+    base = toml.read_text()
+    steps = ('\n[[start_up]]\nafter = "couple"\ndelay_s = 0.25\nname = "mid-pull"\n'
+             'writes = {"GVL_Gantry.bServosOn" = true}\n'
+             '\n[[start_up]]\nafter = "let_go"\ndelay_s = 0.3\nname = "after the pull"\n'
+             'writes = {"GVL_Gantry.bServosOn" = true}\n')
+    toml.write_text(base.replace("\n[[constants]]", steps + "\n[[constants]]", 1))
+    path = gantry_scenario(tmp_path, package=pkg)
+    path.write_text(path.read_text().replace("duration_s = 6.0", "duration_s = 3.2"))
+    _, summary = run_file(path, out_dir=tmp_path / "runs", report=False)
+    log = {line.split(" s ", 1)[1]: float(line.split(" s ", 1)[0])
+           for line in summary["metrics"]["start_up"]}
+    assert log["mid-pull"] == pytest.approx(log["couple"] + 0.25, abs=1.5e-3)
+    # the hand lets go after its pull (decay_pull_s) and 1 s held
+    assert log["after the pull"] == pytest.approx(log["couple"] + 1.0 + 1.0 + 0.3, abs=1.5e-3)
+    for bad, key in (('after = "nothing"', "start_up[3].after"),
+                     ('after = "after the pull"', "start_up[3].after"),
+                     ('at = 1.0\nafter = "couple"', "start_up[3].at"),
+                     ('after = "couple"\ndelay_s = -1.0', "start_up[3].delay_s")):
+        toml.write_text(base.replace("\n[[constants]]", f'\n[[start_up]]\n{bad}\nname = "x"\n'
+                                     + steps.replace('after = "let_go"', 'after = "x"', 1)
+                                     + "\n[[constants]]", 1))
+        with pytest.raises(RthmtError, match=key.replace("[", r"\[").replace("]", r"\]")):
+            load_package(pkg)
+
+
+@pytest.fixture(scope="module")
+def frictionless_decay(tmp_path_factory):
+    """The module's decay with the raft's friction taken off (rig.friction_kinetic_n and
+    _static_n 0): (summary, reference series)."""
+    import pyarrow.parquet as pq
+
+    from rthmt_mj.run import run_file
+    from rthmt_mj.scenario import load_scenario
+
+    tmp = tmp_path_factory.mktemp("gantry_frictionless")
+    path = gantry_scenario(tmp)
+    path.write_text(path.read_text().replace(
+        "[rig]\npackage", "[rig]\nfriction_kinetic_n = 0.0\nfriction_static_n = 0.0\npackage", 1))
+    s = load_scenario(path)
+    assert (s.rig.friction_kinetic_n, s.rig.friction_static_n) == (0.0, 0.0)
+    run, summary = run_file(path, out_dir=tmp / "runs", report=False)
+    ref = {k: np.asarray(v) for k, v in pq.read_table(run / "reference.parquet").to_pydict().items()}
+    return summary, ref
+
+
+def test_j4_y_is_the_friction_the_reference_has_not(decay, frictionless_decay):
+    """J4_y of the decay measures the raft's friction on y, which the numerical reference has
+    not (rthmt_mj/loop/reference.py: no friction, by design): the y lines pull the raft back
+    with at most a few N, against 2 N of static friction, so the raft sticks for much of the
+    decay where the reference creeps on.
+
+    Without friction the same decay is the loop's alone, and there a derived bound holds: the
+    twin's floater moves under the achieved force where the reference's moves under the
+    desired one, which it misses by J2 (RMS, of the desired's RMS). Away from resonance
+    (|Z| >= m w^2) that error moves the floater by at most J2 of its motion; at resonance the
+    lines' damping bounds the gain by 1 / (2 zeta), zeta the reference's own decay's damping
+    ratio (criteria.damping_ratio; 1.0: no overshoot, the y decay creeps). So J4 <=
+    J2 max(1, 1 / (2 zeta_ref)) per axis. With friction J4_y is far beyond that: the limit of
+    a frictionless reference on a friction-dominated axis, not the loop's error."""
+    from rthmt_mj.procedures.criteria import damping_ratio
+
+    path, summary, t = decay
+    free, ref = frictionless_decay
+    assert free["outcome"] == "completed", free
+    fm, m = free["metrics"], summary["metrics"]
+    release = ref["t_s"] >= 2.6  # the couple at 0.6 s, 1 s of pull, 1 s held
+    for a, name in (("x", "surge_m"), ("y", "sway_m")):
+        zeta = damping_ratio(ref["t_s"][release], ref[name][release], 0.0)
+        bound = fm[f"J2_{a}_pct"] * max(1.0, 1.0 / (2.0 * zeta))
+        print(f"{a}: frictionless J4 {fm[f'J4_{a}_pct']:.3g} % <= {bound:.3g} % (J2 "
+              f"{fm[f'J2_{a}_pct']:.3g} %, zeta_ref {zeta:.3g}); with friction J4 "
+              f"{m[f'J4_{a}_pct']:.3g} %")
+        assert fm[f"J4_{a}_pct"] <= bound, (a, fm, zeta)
+    # with the raft's friction: J4_y beyond the loop's bound, the raft stuck on y for much
+    # of the decay (its speed under the stick threshold) while the frictionless one moves
+    zeta_y = damping_ratio(ref["t_s"][release], ref["sway_m"][release], 0.0)
+    assert m["J4_y_pct"] > 5 * m["J2_y_pct"] * max(1.0, 1.0 / (2.0 * zeta_y)), m
+    def stuck(t_s, y_m):  # the share of the decay under the stick speed (rig.stick_velocity_m_per_s)
+        after = t_s > 2.6
+        return float(np.mean(np.abs(np.gradient(y_m, t_s)[after]) < 1e-3))
+
+    twin, reference = stuck(t["t_s"], t["carriage_y_m"]), stuck(ref["t_s"], ref["sway_m"])
+    print(f"y stuck {twin:.0%} of the decay after the release, the reference {reference:.0%}")
+    # the reference stands still only about its turnarounds; a stick of the raft adds at
+    # least a fifth of the 3.4 s [choice: 0.7 s of sticking, beyond any turnaround's instant]
+    assert twin > reference + 0.2, (twin, reference)
+
+
+def test_force_inputs_of_each_kind_and_bad_ones_refused(tmp_path):
+    """A step and a file input as the scenario says them (a file against the scenario's
+    folder, linearly interpolated, zero outside its times); an input on a DOF the package
+    lacks, before the floater is coupled, of a 1-DOF rig or with a broken file is refused
+    naming the key (the file's line)."""
+    from rthmt_mj.config import ConfigError
+    from rthmt_mj.rig.excitation import dof_input_series
+    from rthmt_mj.scenario import load_scenario
+
+    (tmp_path / "push.csv").write_text("t_s, force_n\n0.0, 0.0\n1.0, 4.0\n2.0, -2.0\n")
+    inputs = ('[[rthmt.inputs]]\ndof = "surge"\nkind = "step"\namplitude_n = 3.0\n'
+              'start_s = 1.0\nend_s = 2.0\n'
+              '[[rthmt.inputs]]\ndof = "sway"\nkind = "file"\nfile = "push.csv"\nstart_s = 1.0\n'
+              '[[rthmt.inputs]]\ndof = "sway"\nkind = "step"\namplitude_n = 0.5\nstart_s = 2.5\n')
+    s = load_scenario(gantry_scenario(tmp_path, rthmt=inputs))
+    f = dof_input_series(s, load_package(GANTRY), np.array([0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]))
+    assert f[:, 0].tolist() == [0.0, 3.0, 3.0, 0.0, 0.0, 0.0, 0.0]
+    assert f[:, 1].tolist() == [0.0, 0.0, 2.0, 4.0, 1.0 + 0.5, -2.0 + 0.5, 0.5]
+
+    def refused(text, match, files=None):
+        for name, body in (files or {}).items():
+            (tmp_path / name).write_text(body)
+        with pytest.raises(ConfigError, match=match):
+            load_scenario(gantry_scenario(tmp_path, rthmt=text))
+
+    one = '[[rthmt.inputs]]\ndof = "sway"\nkind = "sine"\namplitude_n = 1.0\nstart_s = 1.0\n'
+    refused(one.replace('"sway"', '"heave"'), r"rthmt\.inputs\[0\]\.dof")
+    refused(one.replace("start_s = 1.0", "start_s = 0.2"), r"rthmt\.inputs\[0\]\.start_s")
+    refused(one + "end_s = 0.5\n", r"rthmt\.inputs\[0\]\.end_s")
+    refused(one.replace('"sine"', '"wave"'), r"rthmt\.inputs\[0\]\.kind")
+    refused(one.replace("amplitude_n = 1.0", "amplitude_n = 1e7"), r"rthmt\.inputs\[0\]\.amplitude_n")
+    refused(one + "frequency_hz = 900.0\n", r"rthmt\.inputs\[0\]\.frequency_hz")
+    refused(one.replace('"sine"', '"file"'), r"rthmt\.inputs\[0\]\.file")
+    refused(one.replace('"sine"', '"file"') + 'file = "bad.csv"\n', r"bad\.csv.*line 3",
+            {"bad.csv": "t_s, force_n\n0.0, 1.0\n0.5, lots\n"})
+    refused(one.replace('"sine"', '"file"') + 'file = "back.csv"\n', r"back\.csv.*line 3.*rise",
+            {"back.csv": "t_s, force_n\n0.0, 1.0\n0.0, 2.0\n"})
+    refused(one.replace('"sine"', '"file"') + 'file = "none.csv"\n', r"none\.csv.*not found")
+    sled = gantry_scenario(tmp_path, rthmt=one.replace('"sway"', '"surge"'),
+                           package=Path(__file__).parent / "packages" / "sled")
+    sled.write_text(sled.read_text().replace('kind = "rthmt_2dof"', 'kind = "rthmt"'))
+    with pytest.raises(ConfigError, match=r"rthmt\.inputs\[0\].*2 or more coupled DOFs"):
+        load_scenario(sled)  # the 1-DOF sled: its recording has no input channel
+
+
+def test_the_design_check_sees_the_force_input(sine_y):
+    """The design check's linear response takes the input's force on the floater (a sine's
+    describing function for friction): its sway strokes against the twin's, within the
+    design's linearisation factor (DESIGN_FACTOR above); x, not pushed, has no stroke."""
+    from rthmt_mj.design.check import design_check
+    from rthmt_mj.scenario import load_scenario
+
+    path, _, t, _ = sine_y
+    lines = {ln["quantity"]: ln for ln in design_check(load_scenario(path))["lines"]}
+    assert "floater stroke (surge)" not in lines
+    on = t["t_s"] > SINE_START_S
+    for what, twin in (("floater stroke (sway)", t["carriage_y_m"]),
+                       ("mooring drive stroke (sway)", t["drive_yservo_m"])):
+        design, got = lines[what]["value"], float(np.max(np.abs(twin[on])))
+        print(f"{what}: design {design:.4g} m, twin {got:.4g} m")
+        assert 1 / DESIGN_FACTOR < design / got < DESIGN_FACTOR, (what, design, got)

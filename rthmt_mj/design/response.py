@@ -29,7 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..loop.hybrid import decay_pulls
+from ..loop.hand import decay_pulls
+from ..rig.excitation import dof_input_series
+from ..rig.limits import dof_name, stroke_limit
 from ..rig.package import package_of
 from .actuation import identify, on_grid
 from .stability import environmental_spring_n_per_m, effective_delay_s
@@ -122,13 +124,24 @@ def forcing(s, fl: Floater, axis: str = "x") -> Forcing:
     if fl.hydro is not None and s.water.waves != "none" and axis == "x":
         force = np.array([fl.hydro.surge_force_n(float(ti), 0.0, 0.0) for ti in t])
         kind = "sine" if s.water.waves == "regular" else "random"
+    # the scenario's force inputs on the floater along this axis ([[rthmt.inputs]],
+    # rthmt_mj/rig/excitation.py): a sine's describing function where they are all sines
+    if s.rthmt.inputs:
+        pkg = package_of(s.rig)
+        dof = coupled_dof(s, axis)
+        pushed = dof_input_series(s, pkg, t)[:, dof]
+        if np.any(pushed):
+            force = force + pushed
+            if kind == "none":
+                kinds = {c.kind for c in s.rthmt.inputs if c.dof == dof_name(pkg.coupled[dof])}
+                kind = "sine" if kinds == {"sine"} else "random"
     set_point = env
     env = drive_follows(s, env)
     pull = decay_pulls(s, len(package_of(s.rig).coupled))[coupled_dof(s, axis)]
     if pull:
         start = r.run_s
         ramp = np.clip((t - start) / r.decay_pull_s, 0.0, 1.0)
-        # the twin's hand's smooth step (loop/hybrid.py _Hand), held from there on
+        # the twin's hand's smooth step (loop/hand.py Hand), held from there on
         path = pull * (3 * ramp ** 2 - 2 * ramp ** 3)
     return Forcing(t, env, set_point, force, path, kind)
 
@@ -280,7 +293,8 @@ def respond(s, fl: Floater, fo: Forcing, mooring, points: int = 8,
         peak = (np.max(np.abs(fo.floater_m)) if prescribed else
                 np.max(np.abs(k_env * fo.env_m + fo.force_n)) / max(mooring.static(1.0), 1e-9))
         amp = max(sc.length_to_full(peak) / math.sqrt(2), 0.01)
-    cap = sc.length_to_full(s.rig.surge_limit_m)  # beyond it the floater line fails anyway
+    # beyond the axis' stroke limit the floater line fails anyway (rthmt_mj/rig/limits.py)
+    cap = sc.length_to_full(stroke_limit(s, package_of(s.rig), dof)[0])
     amp = min(amp, cap)
     after = fo.t_s >= s.rthmt.run_s
     if not after.any():  # the drive never follows (a pull-out): the whole run

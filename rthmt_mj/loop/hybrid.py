@@ -29,6 +29,7 @@ from ..shipped import SCENARIOS_DIR
 from ..rig.drive import STATUS_FOLLOWING, STATUS_TORQUE
 from ..rig.optical import uses_tracking
 from ..rig.concepts import make_rig
+from ..rig.excitation import dof_input_series
 from ..rig.package import in_water, package_of
 from ..rig.springs import environmental_stiffness_n_per_m
 from ..scaling import check_plc_scales, for_scenario
@@ -36,13 +37,14 @@ from ..scenario import Scenario
 from ..link.coupling import FemCoupling
 from ..water.spectrum import irregular_force_series
 from ..link.model import Link
+from .hand import Hand, decay_pulls
 from .plc_constants import package_constants, write_rig_constants
 from .plc_setup import package_plc, start_up
 from .rows import CHANNELS, channels_of, dof_row, one_dof_row, one_dof_scene
 from .tracking import TrackingInLoop
 
-__all__ = ["CHANNELS", "HybridResult", "HybridRun", "coupled_start", "deck_path", "fem_system",
-           "mooring_state"]
+__all__ = ["CHANNELS", "HybridResult", "HybridRun", "coupled_start", "decay_pulls", "deck_path",
+           "fem_system", "mooring_state"]
 
 
 
@@ -89,39 +91,6 @@ def mooring_state(fem: MooringSystem):
         ten = fem.node_tensions(i)
         tensions.append(np.append(ten, ten[-1]))
     return lines, tensions, 2.0 * max(float(np.max(fem.fairlead_tensions())), 1.0)
-
-
-class _Hand:
-    """A hand that pulls the carriage out slowly (so the FEM follows), holds it and lets go:
-    the start of a decay test under RTHMT. A stiff, damped grip moving on a smooth ramp."""
-
-    def __init__(self, x0_m: float, offset_m: float, start_s: float, pull_s: float,
-                 mass_kg: float):
-        self.x0, self.offset, self.start, self.pull = x0_m, offset_m, start_s, pull_s
-        self.release_s = start_s + pull_s + 1.0  # held for 1 s
-        # grip 200 N/m and 20 N s/m per kg of floater (3000 N/m, 300 N s/m at 15 kg): the
-        # same stiff, well damped hold for the carriage and for the hull
-        self.k, self.c = 200.0 * mass_kg, 20.0 * mass_kg
-
-    def force(self, t: float, x: float, v: float) -> float:
-        if t >= self.release_s:
-            return 0.0
-        u = min(max((t - self.start) / self.pull, 0.0), 1.0)
-        target = self.x0 + self.offset * (3 * u * u - 2 * u ** 3)  # smooth step
-        v_target = self.offset * 6 * u * (1 - u) / self.pull if u < 1 else 0.0
-        return self.k * (target - x) + self.c * (v_target - v)
-
-
-def decay_pulls(s, n_dof: int) -> list:
-    """The hand's pull per coupled DOF (rthmt.decay_release_dof_m, else decay_release_m on
-    the first)."""
-    per = list(s.rthmt.decay_release_dof_m)
-    if per:
-        if len(per) != n_dof:
-            raise ConfigError(f"{len(per)} pulls for {n_dof} coupled degrees of freedom", None,
-                              "rthmt.decay_release_dof_m")
-        return [float(p) for p in per]
-    return [s.rthmt.decay_release_m] + [0.0] * (n_dof - 1)
 
 
 def rig_masses(rig, s) -> list:
@@ -247,6 +216,12 @@ class HybridRun:
         self.observer = None  # e.g. a RerunLogger: .cycle(k, row, ...), .event(t, text)
         self.progress = None  # f(simulated_s, total_s), called once a simulated second
         self.watched = []  # getters of PLC symbols recorded after the channels (--watch)
+        # the scenario's force inputs per DOF ([[rthmt.inputs]], rthmt_mj/rig/excitation.py),
+        # one row a cycle; what the last cycle applied, for the recording
+        n_cycles = int(round(s.duration_s / s.cycle_s))
+        self.inputs_n = (dof_input_series(s, pkg, np.arange(n_cycles) * s.cycle_s)
+                         if s.rthmt.inputs else None)
+        self.input_force_n = [0.0] * self.n_dof
 
     # ------------------------------------------------------------------ FEM and link
     @property
@@ -298,10 +273,11 @@ class HybridRun:
         n = int(round(s.duration_s / s.cycle_s))
         mdl = rig.model
         d = mdl.data
-        q_c = mdl.q_carriage
         status_keys = rig.status_keys
-        # the floater's end stoppers' pistons (its first coupled joint's range); the hull has none
-        stop_lo, stop_hi = mdl.floater_stops_m or (-math.inf, math.inf)
+        # the floater's end stoppers' pistons per coupled DOF (its joint's range); the hull
+        # has none
+        stops = [(q, *st) for q, st in zip(mdl.q_axis, getattr(mdl, "axis_stops_m",
+                                                              [mdl.floater_stops_m])) if st]
         trip_seen = False
         delay_ms = 0.0
         hand = None
@@ -317,6 +293,7 @@ class HybridRun:
             observer.attach(mdl.model, d)
         scene = one_dof_scene(rig) if observer is not None and not generic_scene else None
         watched = self.watched
+        inputs_n = self.inputs_n
         for k in range(n):
             t = k * s.cycle_s
             steps = ()
@@ -337,16 +314,23 @@ class HybridRun:
                     result.run_time_s = t
                     pulls = decay_pulls(s, len(mdl.q_axis))
                     if any(pulls):
-                        hand = [_Hand(float(mdl.data.qpos[q]), p, t, s.rthmt.decay_pull_s,
-                                      mass) if p else None
+                        hand = [Hand(float(mdl.data.qpos[q]), p, t, s.rthmt.decay_pull_s,
+                                     mass) if p else None
                                 for p, q, mass in zip(pulls, mdl.q_axis, rig_masses(rig, s))]
                         result.release_time_s = next(h.release_s for h in hand if h)
-            if hand is not None:
-                for j, h in enumerate(hand):
-                    if h is None:
+                    # a step may be timed after the hand lets go (rig.package.EVENTS)
+                    self.sequence.mark("let_go", result.release_time_s
+                                       if result.release_time_s is not None else t)
+            if hand is not None or inputs_n is not None:
+                if inputs_n is not None:
+                    self.input_force_n[:] = inputs_n[k].tolist()
+                for j, f in enumerate(self.input_force_n):
+                    h = hand[j] if hand is not None else None
+                    if h is None and inputs_n is None:
                         continue
-                    f = h.force(t, float(mdl.data.qpos[mdl.q_axis[j]]),
-                                float(mdl.data.qvel[mdl.dof_axis[j]]))
+                    if h is not None:
+                        f += h.force(t, float(mdl.data.qpos[mdl.q_axis[j]]),
+                                     float(mdl.data.qvel[mdl.dof_axis[j]]))
                     if j == 0:
                         rig.external_force_n = f
                     else:
@@ -390,8 +374,8 @@ class HybridRun:
                 positions, tensions = scene() if scene is not None else (None, None)
                 observer.cycle(k, row, positions, tensions,
                                self._mooring_state if coupling.active else None)
-            x_c = d.qpos[q_c]
-            if result.end_stop_time_s is None and not stop_lo < x_c < stop_hi:
+            if result.end_stop_time_s is None and any(not lo < d.qpos[q] < hi
+                                                      for q, lo, hi in stops):
                 result.end_stop_time_s = d.time
             if tripped and not trip_seen:
                 trip_seen = True
