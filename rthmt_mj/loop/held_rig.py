@@ -32,7 +32,7 @@ class QualificationRun:
         self.package = pkg = package_of(s.rig)
         self.rig = make_rig(s, pkg, s.cycle_s, rng=np.random.default_rng(s.seed),
                             water=s.water, scales=self.scales, seed=s.seed)
-        self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources)
+        self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources, s.rthmt.plc_engine)
         self.plc.write(pkg.scales["length"], self.scales.length)
         self.plc.write(pkg.scales["force"], self.scales.force)
         check_plc_scales(self.plc, self.scales, pkg.scales)

@@ -182,7 +182,7 @@ class HybridRun:
         self.channels = channels_of(pkg)
         self.rig = make_rig(s, pkg, s.cycle_s, rng=self.rng, water=s.water,
                             scales=self.scales, seed=s.seed)
-        self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources)
+        self.plc = package_plc(pkg, s.cycle_s, s.rthmt.plc_sources, s.rthmt.plc_engine)
         # the scenario's scales go into the PLC, as an operator sets them in TwinCAT
         self.plc.write(pkg.scales["length"], self.scales.length)
         self.plc.write(pkg.scales["force"], self.scales.force)

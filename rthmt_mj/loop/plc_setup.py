@@ -31,12 +31,18 @@ def software_limits_m(plc, package, s) -> dict:
     return out
 
 
-def package_plc(package, cycle_s: float = 0.001, sources: str = "") -> PLC:
+def package_plc(package, cycle_s: float = 0.001, sources: str = "",
+                engine: str = "interpreted") -> PLC:
     """The package's PLC from its sources, or from ``sources`` (rthmt.plc_sources: a TwinCAT
-    project or folder holding the same programs; the I/O map stays the package's)."""
+    project or folder holding the same programs; the I/O map stays the package's), on the
+    ``engine`` (rthmt.plc_engine: "interpreted", the reference, or "compiled",
+    rthmt_mj/plc/flat_runtime.py)."""
+    from ..plc.flat_runtime import make_plc
+
     paths = [sources or package.plc_sources] + list(package.extra_sources)
-    return PLC.from_files(paths, package.plc_tasks, cycle_s=cycle_s,
-                          iomap=package_iomap(package), fp_exceptions=package.fp_exceptions)
+    plc = PLC.from_files(paths, package.plc_tasks, cycle_s=cycle_s,
+                         iomap=package_iomap(package), fp_exceptions=package.fp_exceptions)
+    return make_plc(plc, engine, package.fp_exceptions)
 
 
 def package_iomap(package):

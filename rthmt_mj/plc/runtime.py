@@ -80,7 +80,9 @@ class Symbol:
                 value = float(value)
             else:
                 raise PLCCompileError(f"'{self.display}' is a {t.name}: cannot write {value!r}")
-        value = coerce(value, t)
+        self._store(coerce(value, t))
+
+    def _store(self, value) -> None:
         if self.path is not None:
             kind, key = self.path[-1]
             parent = self._parent()
@@ -369,7 +371,10 @@ class PLC:
         points 0) and every AT %Q* variable in the PLC's memory is zeroed, so nothing that
         reads the PLC after the stop sees a live command."""
         file, line = self.project.locate(tb)
-        self.fault = exc.locate(file, line)
+        self._halt(exc.locate(file, line))
+
+    def _halt(self, fault: PLCRuntimeError) -> None:
+        self.fault = fault
         self.stopped = True
         for _sym, sig in self._out:
             self.outputs[sig] = self.iomap.safe.get(sig, 0)

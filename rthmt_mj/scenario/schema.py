@@ -95,6 +95,15 @@ class RTHMTConfig:
                                       "without a new force (0: off) [assumption]")
     plc_sources: str = field("", doc="the PLC's sources: a TwinCAT .plcproj, a folder of "
                              ".TcPOU/.TcGVL/.TcDUT or .st files ('': the rig's .st files)")
+    # the PLC's engine (rthmt_mj/plc/flat.py): the interpreter is the reference (--watch,
+    # --trace and the tests run on it); "compiled" runs the same ST as numba code over a flat
+    # process image, equal to the interpreter scan by scan on the shipped rigs
+    # (tests/test_plc_compiled.py), and refuses, naming the ST file:line, what it cannot take.
+    # Default interpreted: the equality is tested on the shipped scenarios, not on every ST.
+    plc_engine: str = field("interpreted", check=one_of("interpreted", "compiled"),
+                            doc="interpreted | compiled: the PLC's engine (compiled: the ST "
+                            "as numba code, equal to the interpreter scan by scan on the "
+                            "shipped rigs; refuses what it cannot take with its file:line)")
     friction_compensation: bool = field(False, doc="PLC feed-forward of Coulomb friction")
     friction_compensation_n: float = field(3.40, check=non_negative, doc="[table 8.1] kinetic")
     # delay compensation (issue 17, docs/explanation/compensation.md), each an ST function block:

@@ -1,0 +1,142 @@
+"""The compiled PLC (plc/flat.py) behind the interpreter's interface: ``CompiledPLC`` is a
+``PLC`` whose state lives in the flat arrays and whose scan is the numba kernel.
+
+Symbols keep their names and checks (the interpreter's ``symbol`` resolves and validates the
+name); they become index views into ``F``/``I``: ``get`` reads the slot as the interpreter's
+Python value (bool, int, float), ``set`` coerces as the interpreter does and stores it. A PLC
+exception in the kernel stops the PLC exactly as the interpreter's ``_stop`` does, with the
+same message and the same ST file:line (the kernel reports the site, the origin table maps it).
+
+The interpreter stays the reference: watch, trace and the debugger-like paths use ``PLC``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import stdlib
+from .errors import PLCCompileError, PLCRuntimeError
+from .flat import build
+from .flat_std import FAULT_INDEX, KernelFault, fault_message
+from .runtime import PLC, Symbol, _converter
+from .types import Elementary, to_real32
+
+ENGINES = ("interpreted", "compiled")
+
+
+def _cast(typ):
+    if isinstance(typ, Elementary):
+        if typ.kind == "bool":
+            return bool
+        if typ.is_real:
+            return float
+        return int
+    return None
+
+
+@dataclass
+class FlatSymbol(Symbol):
+    array: object = None
+    slot: int = 0
+    cast: object = None
+
+    def get(self):
+        return self.cast(self.array[self.slot])
+
+    def _store(self, value) -> None:
+        self.array[self.slot] = value
+
+
+class CompiledPLC(PLC):
+    """A PLC on the compiled path, made from a fresh interpreter ``PLC`` (whose parsing,
+    I/O map, checks and symbol names it reuses; its objects are not used after)."""
+
+    engine = "compiled"
+
+    def __init__(self, plc: PLC, fp_exceptions: bool = True):  # noqa: D107 - not PLC's
+        self.__dict__.update(plc.__dict__)
+        self.inputs, self.outputs = dict(plc.inputs), dict(plc.outputs)  # its own images
+        self.kernel = build(plc.project, self.task_names, fp_exceptions)
+        self.F, self.I = self.kernel.layout.F, self.kernel.layout.I
+        self._scan = self.kernel.scan
+        self._in_flat = []
+        for owner, attr, sig, conv in self._in_fast:
+            sym = self._flat(Symbol(owner, attr, None, sig))
+            fn = eval(f"lambda v: {conv}", {"to_real32": to_real32})  # noqa: S307 - ours
+            self._in_flat.append((sig, sym.array, sym.slot, fn))
+        self._out_flat = []
+        for sym, sig in self._out:
+            flat = self._flat(sym)
+            self._out_flat.append((sig, flat.array, flat.slot, flat.cast))
+        self._out = [(self._flat(sym), sig) for sym, sig in self._out]
+        self._in = [(self._flat(sym), sig) for sym, sig in self._in]
+
+    def _flat(self, sym: Symbol) -> FlatSymbol:
+        if sym.path is not None:
+            kind, key = sym.path[-1]
+            parent = sym._parent()
+        elif sym.index is not None:
+            parent, key = getattr(sym.owner, sym.attr), sym.index
+        else:
+            parent, key = sym.owner, sym.attr
+        where = self.kernel.layout.slots.get((id(parent), key))
+        cast = _cast(sym.type) if sym.type is not None else None
+        if where is None or (sym.type is not None and cast is None):
+            raise PLCCompileError(f"'{sym.display}' is not a number or BOOL the compiled PLC "
+                                  "holds (a whole array, block instance or STRING): read it "
+                                  "on the interpreted path")
+        array = self.F if where[0] == "F" else self.I
+        if cast is None:
+            cast = float if where[0] == "F" else int
+        return FlatSymbol(sym.owner, sym.attr, sym.type, sym.display, sym.index, sym.location,
+                          sym.path, array=array, slot=where[1], cast=cast)
+
+    def symbol(self, name: str) -> FlatSymbol:
+        return self._flat(PLC.symbol(self, name))
+
+    def _located_outputs(self):
+        for sym in PLC._located_outputs(self):
+            yield self._flat(sym)
+
+    def scan(self) -> dict:
+        if self.stopped:
+            return self.outputs
+        values = self.inputs
+        for sig, array, slot, conv in self._in_flat:
+            if sig in values:
+                array[slot] = conv(values[sig])
+        self._clock_ms += self.cycle_ms
+        now = int(round(self._clock_ms))
+        stdlib.CLOCK.now_ms = now
+        try:
+            self._scan(self.F, self.I, now)
+        except KernelFault as exc:
+            self._halt(self._fault(exc))
+            return self.outputs
+        out = self.outputs
+        for sig, array, slot, cast in self._out_flat:
+            out[sig] = cast(array[slot])
+        self.cycles += 1
+        return out
+
+    def _fault(self, exc: KernelFault) -> PLCRuntimeError:
+        code, site, a, b = exc.args
+        lineno, info = self.kernel.sites[site]
+        if code == FAULT_INDEX:
+            lo, hi = info
+            message = f"array bound violation: index {int(a)} outside [{lo}..{hi}]"
+        else:
+            message = fault_message(code, a, b)
+        file, line = None, None
+        origin = self.project.origin
+        if lineno is not None and 0 < lineno <= len(origin) and origin[lineno - 1][0]:
+            file, line = origin[lineno - 1]
+        return PLCRuntimeError(message).locate(file, line)
+
+
+def make_plc(plc: PLC, engine: str, fp_exceptions: bool = True) -> PLC:
+    """``plc`` itself (the interpreter) or its compiled twin, by the engine's name."""
+    if engine == "interpreted":
+        return plc
+    if engine == "compiled":
+        return CompiledPLC(plc, fp_exceptions)
+    raise PLCCompileError(f"unknown PLC engine '{engine}' (one of {', '.join(ENGINES)})")

@@ -1,0 +1,171 @@
+"""Issue 34: the compiled PLC path (rthmt_mj/plc/flat.py) equals the interpreter, the
+reference, scan by scan on the shipped scenarios; a wrong translation fails that check; a PLC
+exception stops the compiled PLC with the interpreter's message and ST file:line; what the
+compiled path cannot take is refused with its file:line.
+
+Lock step: the scenario runs its loop on the interpreter; before every scan the compiled
+kernel is given the interpreter's whole state (every variable of every program, global list
+and block instance, the standard blocks' hidden state) and the same inputs and clock; after
+the scan both states are compared, every slot, and both output images.
+
+Tolerance: exact, integers, BOOLs and REAL/LREAL alike. Both paths evaluate the same
+expressions (the translation keeps the interpreter's generated expressions and their order)
+in IEEE double arithmetic without contraction or fast-math (numba's default), and REAL's
+rounding to single is the IEEE cast in both. The one place they could differ is a libm
+function (SIN, COS, EXP, EXPT: Python's math calls the C library; numba calls LLVM's
+intrinsics, which lower to the same C library on this platform): if a platform's differs,
+this test names the slot, and the tolerance must then get its reason here, not be widened.
+"""
+import ast
+
+import numpy as np
+import pytest
+
+from rthmt_mj.loop import hybrid
+from rthmt_mj.loop.plc_setup import package_plc
+from rthmt_mj.plc import flat
+from rthmt_mj.plc.errors import PLCCompileError
+from rthmt_mj.plc.flat_runtime import CompiledPLC
+from rthmt_mj.scenario import load_scenario
+from rthmt_mj.shipped import SCENARIOS_DIR
+from tests.plc_helpers import plc_from
+
+
+class Lockstep:
+    """The interpreter PLC (what the loop reads and writes), its compiled twin re-seeded with
+    the interpreter's state before every scan and compared after it."""
+
+    def __init__(self, ref):
+        self.ref = ref
+        self.comp = CompiledPLC(ref, True)
+        self.layout = self.comp.kernel.layout
+        self.F = np.zeros_like(self.comp.F)
+        self.I = np.zeros_like(self.comp.I)
+        self.scans = 0
+        self.mismatch = []  # (scan, what)
+
+    def __getattr__(self, name):
+        return getattr(self.ref, name)
+
+    def scan(self):
+        c, r = self.comp, self.ref
+        self.layout.capture(c.F, c.I)
+        c.inputs = dict(r.inputs)
+        c._clock_ms, c.stopped = r._clock_ms, r.stopped
+        out_c = dict(c.scan())
+        out_r = r.scan()
+        self.layout.capture(self.F, self.I)
+        self.scans += 1
+        if not self.mismatch:
+            bad_f = np.flatnonzero(~((self.F == c.F) | (np.isnan(self.F) & np.isnan(c.F))))
+            bad_i = np.flatnonzero(self.I != c.I)
+            if len(bad_f) or len(bad_i) or out_c != out_r or c.stopped != r.stopped:
+                self.mismatch.append((self.scans, f"F slots {bad_f[:5].tolist()} "
+                                      f"{self.F[bad_f[:3]].tolist()} vs {c.F[bad_f[:3]].tolist()}; "
+                                      f"I slots {bad_i[:5].tolist()}; outputs equal "
+                                      f"{out_c == out_r}"))
+        return out_r
+
+
+def _lockstep_run(monkeypatch, scenario, duration_s):
+    made = []
+
+    def plc(*args, **kwargs):
+        kwargs.pop("engine", None)
+        args = args[:3]
+        made.append(Lockstep(package_plc(*args, **kwargs)))
+        return made[-1]
+
+    monkeypatch.setattr(hybrid, "package_plc", plc)
+    s = load_scenario(SCENARIOS_DIR / scenario, [f"duration_s={duration_s}"])
+    result = hybrid.HybridRun(s).run()
+    return made[0], result
+
+
+# short runs that pass the whole start-up (drives on, calibration, RTHMT, waves) and the FEM
+# coupling: rthmt_regular's waves start at 2 s
+CASES = [("rthmt_regular.toml", 3.0), ("rthmt_in_water.toml", 2.0), ("rthmt_2dof.toml", 2.0)]
+
+
+@pytest.mark.parametrize("scenario,duration_s", CASES)
+def test_compiled_equals_interpreter_scan_by_scan(monkeypatch, scenario, duration_s):
+    step, result = _lockstep_run(monkeypatch, scenario, duration_s)
+    assert step.scans >= duration_s * 1000 - 1
+    assert not step.mismatch, step.mismatch
+    assert result.outcome == "completed"
+
+
+def test_a_flipped_operator_fails_the_equality(monkeypatch):
+    """A translation with one operator wrong ('-' compiled as '+') must not pass."""
+    monkeypatch.setitem(flat._BINOPS, ast.Sub, "+")
+    step, _ = _lockstep_run(monkeypatch, "rthmt_regular.toml", 1.0)
+    assert step.mismatch
+
+
+def test_a_flipped_comparison_fails_the_equality(monkeypatch):
+    """Subtler: '>' compiled as '>=' (differs only where both sides are equal)."""
+    monkeypatch.setitem(flat._CMPOPS, ast.Gt, ">=")
+    step, _ = _lockstep_run(monkeypatch, "rthmt_regular.toml", 1.0)
+    assert step.mismatch
+
+
+def test_the_free_running_compiled_loop_equals_the_interpreted_one():
+    """The whole loop on either engine (the key rthmt.plc_engine): the same rows."""
+    rows = {}
+    for engine in ("interpreted", "compiled"):
+        s = load_scenario(SCENARIOS_DIR / "rthmt_regular.toml",
+                          ["duration_s=2.5", f"rthmt.plc_engine={engine}"])
+        run = hybrid.HybridRun(s)
+        assert type(run.plc).__name__ == ("CompiledPLC" if engine == "compiled" else "PLC")
+        rows[engine] = run.run().rows
+    assert len(rows["compiled"]) == len(rows["interpreted"]) > 2000
+    assert rows["compiled"] == rows["interpreted"]
+
+
+# ------------------------------------------------------------------ faults and refusals
+def _both(tmp_path, body, decls):
+    ref = plc_from(tmp_path, body, decls)
+    return ref, CompiledPLC(plc_from(tmp_path, body, decls))
+
+
+def test_a_division_by_zero_stops_the_compiled_plc_as_the_interpreter(tmp_path):
+    body = "n := n + 1;\nIF n > 3 THEN\n  y := x / d;\nEND_IF\nq := n;"
+    decls = "n : INT; x : REAL := 1.0; d : REAL; y : REAL; q AT %Q* : INT;"
+    ref, comp = _both(tmp_path, body, decls)
+    for _ in range(6):
+        ref.scan()
+        comp.scan()
+    assert comp.stopped and ref.stopped
+    assert str(comp.fault) == str(ref.fault)
+    assert "t.st" in str(comp.fault) and ":11" in str(comp.fault)  # y := x / d
+    assert comp.read("T.n") == ref.read("T.n") == 4
+    assert comp.read("T.q") == ref.read("T.q") == 0  # an AT %Q* output zeroed at the stop
+
+
+def test_an_array_bound_violation_names_its_index_and_line(tmp_path):
+    body = "i := i + 1;\na[i] := 2.0 * i;"
+    decls = "i : INT; a : ARRAY[0..3] OF LREAL;"
+    ref, comp = _both(tmp_path, body, decls)
+    for _ in range(6):
+        ref.scan()
+        comp.scan()
+    assert comp.stopped and str(comp.fault) == str(ref.fault)
+    assert "index 4 outside [0..3]" in str(comp.fault)
+    assert [comp.read(f"T.a[{k}]") for k in range(4)] == [0.0, 2.0, 4.0, 6.0]
+
+
+@pytest.mark.parametrize("body,decls,what", [
+    ("FOR i := 0 TO 3 DO\n  x := x + 1;\nEND_FOR", "i : INT; x : INT;", "a loop"),
+    ("s := CONCAT(s, 'a');", "s : STRING;", "STRING"),
+    ("x := x + 1;", "x : LINT;", None),
+])
+def test_what_the_compiled_path_cannot_take_is_refused_with_its_line(tmp_path, body, decls,
+                                                                      what):
+    ref = plc_from(tmp_path, body, decls)
+    if what is None:  # a LINT: 64-bit wrap-around, outside int64's exact mask
+        with pytest.raises(PLCCompileError, match="64-bit|int64"):
+            CompiledPLC(ref)
+        return
+    with pytest.raises(PLCCompileError, match=what) as err:
+        CompiledPLC(ref)
+    assert "t.st" in str(err.value)
