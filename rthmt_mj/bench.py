@@ -178,11 +178,17 @@ def _hybrid(scenario, writer):
     return run, run.channels
 
 
+ENGINES = ("interpreted", "compiled")  # the PLC's engines (rthmt.plc_engine), side by side
+
+
 def bench_loop(args) -> dict:
     """A scenario's hybrid loop alone (default rthmt_regular), in this process after building
-    the run, recording its time series as `rthmt run` does; no reference, no summary. With
-    ``--profile`` a second run, instrumented (rthmt_mj/profile.py), gives the per-cycle
-    cost of each part; the first run's factor is the one without instrumentation."""
+    the run, recording its time series as `rthmt run` does; no reference, no summary. Each
+    PLC engine (rthmt.plc_engine: the interpreter, the compiled path) in turn, in one run.
+    ``build_s``: building the run (PLC parse or cache load, the compiled kernel's numba
+    compile or cache load, the FEM), the first engine also paying the process's imports. With
+    ``--profile`` a second run per engine, instrumented (rthmt_mj/profile.py), gives the
+    per-cycle cost of each part; the first run's factor is the one without instrumentation."""
     import tempfile
     from pathlib import Path
 
@@ -191,37 +197,56 @@ def bench_loop(args) -> dict:
     from .scenario import load_scenario
 
     path = args.scenario or SCENARIOS_DIR / "rthmt_regular.toml"
-    scenario = load_scenario(path, [*args.set, f"duration_s={args.seconds}"])
-    out = {"scenario": str(path), "overrides": list(args.set), "simulated_s": args.seconds}
+    out = {"scenario": str(path), "overrides": list(args.set), "simulated_s": args.seconds,
+           "load_at_start": _load()}
     modes = ("plain", "profiled") if args.profile else ("plain",)
+    lines = []
     with tempfile.TemporaryDirectory() as tmp, _one_blas_thread():  # as `rthmt run`
-        for mode in modes:
-            run, channels = _hybrid(scenario, None)
-            run.writer = TimeSeriesWriter(Path(tmp) / mode, channels)
-            prof = profile.instrument(run) if mode == "profiled" else None
-            t0, c0 = time.perf_counter(), time.process_time()
-            result = run.run()
-            run.writer.close()  # the last part's flush, as `rthmt run` does
-            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-            cycles = run.writer.rows_written
-            sim = cycles * scenario.cycle_s
-            out[mode] = {"outcome": result.outcome, "loop_wall_s": round(wall, 3),
-                         "real_time_factor_loop": round(sim / wall, 2),
-                         "us_per_cycle": round(wall / cycles * 1e6, 2),
-                         # the CPU time this process got: on a loaded machine the wall
-                         # also holds the waits for a core
-                         "loop_cpu_s": round(cpu, 3),
-                         "real_time_factor_loop_cpu": round(sim / cpu, 2),
-                         "fem_steps": result.fem_steps}
-            if prof is not None:
-                out["profile"] = profile.table(prof, wall, cycles, result.fem_steps)
-    lines = [f"{mode}: loop {out[mode]['real_time_factor_loop']}x real time, "
-             f"{out[mode]['us_per_cycle']} us a cycle; on its CPU time "
-             f"{out[mode]['real_time_factor_loop_cpu']}x ({out[mode]['outcome']}, "
-             f"{out[mode]['fem_steps']} FEM steps)" for mode in modes]
-    lines.append(f"load average at the end: {_load()}")
+        for engine in ENGINES:
+            scenario = load_scenario(path, [*args.set, f"duration_s={args.seconds}",
+                                            f"rthmt.plc_engine={engine}"])
+            res = out[engine] = {}
+            for mode in modes:
+                b0 = time.perf_counter()
+                run, channels = _hybrid(scenario, None)
+                build_s = time.perf_counter() - b0
+                run.writer = TimeSeriesWriter(Path(tmp) / f"{engine}_{mode}", channels)
+                prof = profile.instrument(run) if mode == "profiled" else None
+                t0, c0 = time.perf_counter(), time.process_time()
+                result = run.run()
+                run.writer.close()  # the last part's flush, as `rthmt run` does
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                cycles = run.writer.rows_written
+                sim = cycles * scenario.cycle_s
+                res[mode] = {"outcome": result.outcome, "build_s": round(build_s, 3),
+                             "loop_wall_s": round(wall, 3),
+                             "real_time_factor_loop": round(sim / wall, 2),
+                             "us_per_cycle": round(wall / cycles * 1e6, 2),
+                             # the CPU time this process got: on a loaded machine the wall
+                             # also holds the waits for a core
+                             "loop_cpu_s": round(cpu, 3),
+                             "real_time_factor_loop_cpu": round(sim / cpu, 2),
+                             "fem_steps": result.fem_steps}
+                if prof is not None:
+                    res["profile"] = profile.table(prof, wall, cycles, result.fem_steps)
+                    res["plc_scan_us"] = res["profile"]["parts"]["PLC scan"]["us_per_cycle"]
+            lines += [f"{engine} {mode}: loop {res[mode]['real_time_factor_loop']}x real time, "
+                      f"{res[mode]['us_per_cycle']} us a cycle; on its CPU time "
+                      f"{res[mode]['real_time_factor_loop_cpu']}x ({res[mode]['outcome']}, "
+                      f"{res[mode]['fem_steps']} FEM steps); run built in "
+                      f"{res[mode]['build_s']} s" for mode in modes]
+    a, b = (out[e]["plain"] for e in ENGINES)
+    out["compiled_over_interpreted"] = {
+        "real_time_factor_loop": round(b["real_time_factor_loop"] / a["real_time_factor_loop"], 2),
+        "real_time_factor_loop_cpu": round(b["real_time_factor_loop_cpu"]
+                                           / a["real_time_factor_loop_cpu"], 2)}
+    lines.append(f"compiled / interpreted (plain, one run): "
+                 f"{out['compiled_over_interpreted']['real_time_factor_loop']}x on the wall, "
+                 f"{out['compiled_over_interpreted']['real_time_factor_loop_cpu']}x on CPU time")
+    lines.append(f"load average at the start: {out['load_at_start']}, at the end: {_load()}")
     if args.profile:
-        lines += ["", profile.format_table(out["profile"])]
+        for engine in ENGINES:
+            lines += ["", f"{engine}:", profile.format_table(out[engine]["profile"])]
     out["table"] = "\n".join([f"{path} {' '.join(args.set)} {args.seconds} s"] + lines)
     return out
 

@@ -10,7 +10,8 @@ its part's own (exclusive) time, so the rows add up to the loop's wall:
     water loads    the hull's loads before every physics step (Hydrodynamics.apply)
     rig drives     the drives' cascade, actuator parameters, stiction: rig.cycle less the rest
     sensors        encoders and force rings into the %I* image (rig._update_inputs)
-    PLC scan       the generated programs' run() (the ST)
+    PLC scan       the generated programs' run() (the ST); on the compiled path the kernel's
+                   scan (rthmt_mj/plc/flat.py)
     PLC image      plc.write_inputs and the rest of plc.scan: the %I* copy into the programs'
                    variables, the clock and watchdog, the %Q* image
     FEM            fem.step, per call (the loop's FEM sub-steps)
@@ -78,7 +79,10 @@ def instrument(run) -> Profile:
     rig.cycle = prof.wrap("rig drives", rig.cycle)
     rig._update_inputs = prof.wrap("sensors", rig._update_inputs)
     plc.write_inputs = prof.wrap("PLC image", plc.write_inputs)
-    plc.task = [_TimedProgram(p, prof.wrap("PLC scan", p.run)) for p in plc.task]
+    if getattr(plc, "engine", "interpreted") == "compiled":  # the numba kernel's one call
+        plc._scan = prof.wrap("PLC scan", plc._scan)
+    else:
+        plc.task = [_TimedProgram(p, prof.wrap("PLC scan", p.run)) for p in plc.task]
     plc.scan = prof.wrap("PLC image", plc.scan)  # less the programs' run()
     run.fem.step = prof.wrap("FEM", run.fem.step)
     coupling = run.coupling  # the FEM's side of the link (link/coupling.py)

@@ -137,7 +137,7 @@ def test_a_division_by_zero_stops_the_compiled_plc_as_the_interpreter(tmp_path):
         comp.scan()
     assert comp.stopped and ref.stopped
     assert str(comp.fault) == str(ref.fault)
-    assert "t.st" in str(comp.fault) and ":11" in str(comp.fault)  # y := x / d
+    assert "t.st:8:" in str(comp.fault)  # y := x / d (line 1 empty, 2 PROGRAM, 3-5 VAR)
     assert comp.read("T.n") == ref.read("T.n") == 4
     assert comp.read("T.q") == ref.read("T.q") == 0  # an AT %Q* output zeroed at the stop
 
@@ -156,7 +156,7 @@ def test_an_array_bound_violation_names_its_index_and_line(tmp_path):
 
 @pytest.mark.parametrize("body,decls,what", [
     ("FOR i := 0 TO 3 DO\n  x := x + 1;\nEND_FOR", "i : INT; x : INT;", "a loop"),
-    ("s := CONCAT(s, 'a');", "s : STRING;", "STRING"),
+    ("sName := CONCAT(sName, 'a');", "sName : STRING;", "STRING"),
     ("x := x + 1;", "x : LINT;", None),
 ])
 def test_what_the_compiled_path_cannot_take_is_refused_with_its_line(tmp_path, body, decls,

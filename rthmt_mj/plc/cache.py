@@ -1,7 +1,8 @@
 """On-disk cache of compiled PLC projects, so that a second process does not parse and compile
 the same sources again (blark's Earley parser takes seconds for the rig's programs).
 
-Key: SHA-256 of the compiler's version (the bytes of this package's modules, blark's and
+Key: SHA-256 of the compiler's version (the bytes of this package's modules but flat*.py, the
+compiled path that reads the generated module and never changes it; blark's and
 Python's versions) and of every source's file name and content, not its folder: a copy of the
 sources elsewhere (``rthmt rig new``, a package copied to check it) is a hit. An entry holds the
 generated Python source, its line origins, the marshalled code object and the project's symbol
@@ -50,6 +51,8 @@ def compiler_version() -> str:
     except Exception:  # noqa: BLE001 - no metadata: the package's own bytes still key it
         pass
     for path in sorted(Path(__file__).parent.glob("*.py")):
+        if path.name.startswith("flat"):  # the compiled path reads the module, never makes it
+            continue
         h.update(path.name.encode())
         h.update(path.read_bytes())
     return h.hexdigest()

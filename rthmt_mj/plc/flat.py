@@ -263,6 +263,8 @@ class _Fn:
                 raise Refused(f"'{node.attr[2:]}': {f[1]}", node)
             return (f[0], f[1], (fb, fc + f[2]), (ib, ic + f[3]))
         if isinstance(node, ast.Subscript):
+            if isinstance(node.slice, ast.Slice):
+                raise Refused("a STRING (its length cut to the declared size)", node)
             base = self.ref(node.value)
             if base[0] != "list":
                 raise Refused("an index into something that is not an array", node)
@@ -404,8 +406,9 @@ class _Fn:
                 for t, name in zip(target.elts, temps):
                     self.emit(depth, f"{self.target(t)} = {name}")
                 return
-            if isinstance(target, ast.Name) and target.id.startswith("_t"):
-                r = self.ref(node.value)
+            if isinstance(target, ast.Name) and target.id.startswith("_t") and \
+                    isinstance(node.value, (ast.Name, ast.Attribute, ast.Subscript)):
+                r = self.ref(node.value)  # a block instance's alias, or a scalar temporary
                 if r[0] in ("inst", "list"):
                     fname, iname = f"a_{target.id}_f", f"a_{target.id}_i"
                     self.emit(depth, f"{fname} = {_off(*r[2])}")
@@ -456,7 +459,7 @@ class _Fn:
 
     def target(self, node) -> str:
         if isinstance(node, ast.Name) and node.id not in self.aliases and \
-                not node.id.startswith("_t") and node.id not in ("self", "F", "I"):
+                node.id not in ("self", "F", "I", "now"):
             self.locals.add(node.id)
             return f"l_{node.id}"
         r = self.ref(node)

@@ -58,16 +58,12 @@ class CompiledPLC(PLC):
         self.kernel = build(plc.project, self.task_names, fp_exceptions)
         self.F, self.I = self.kernel.layout.F, self.kernel.layout.I
         self._scan = self.kernel.scan
-        self._in_flat = []
-        for owner, attr, sig, conv in self._in_fast:
-            sym = self._flat(Symbol(owner, attr, None, sig))
-            fn = eval(f"lambda v: {conv}", {"to_real32": to_real32})  # noqa: S307 - ours
-            self._in_flat.append((sig, sym.array, sym.slot, fn))
-        self._out_flat = []
-        for sym, sig in self._out:
-            flat = self._flat(sym)
-            self._out_flat.append((sig, flat.array, flat.slot, flat.cast))
+        try:  # compile (or load from numba's cache) now, not in the first cycle: on copies
+            self._scan(self.F.copy(), self.I.copy(), 0)
+        except KernelFault:
+            pass
         self._out = [(self._flat(sym), sig) for sym, sig in self._out]
+        self._copy_in, self._copy_out = self._image_copiers()
         self._in = [(self._flat(sym), sig) for sym, sig in self._in]
 
     def _flat(self, sym: Symbol) -> FlatSymbol:
@@ -90,6 +86,27 @@ class CompiledPLC(PLC):
         return FlatSymbol(sym.owner, sym.attr, sym.type, sym.display, sym.index, sym.location,
                           sym.path, array=array, slot=where[1], cast=cast)
 
+    def _image_copiers(self):
+        """The process image's copies as two generated functions, as the interpreter's
+        (runtime._image_copiers): each mapped input converted as the interpreter converts
+        it into its slot, each mapped output read from its slot as a Python value."""
+        env = {"to_real32": to_real32, "F": self.F, "I": self.I, "bool": bool,
+               "int": int, "float": float}
+        rows = ["def copy_in(values):"]
+        for owner, attr, sig, conv in self._in_fast:
+            sym = self._flat(Symbol(owner, attr, None, sig))
+            where = f"{'F' if sym.array is self.F else 'I'}[{sym.slot}]"
+            rows += [f"    if {sig!r} in values:",
+                     f"        v = values[{sig!r}]",
+                     f"        {where} = {conv}"]
+        rows += ["    return None", "def copy_out(out):"]
+        for sym, sig in self._out:
+            where = f"{'F' if sym.array is self.F else 'I'}[{sym.slot}]"
+            rows.append(f"    out[{sig!r}] = {sym.cast.__name__}({where})")
+        rows.append("    return None")
+        exec(compile("\n".join(rows), "<compiled plc process image>", "exec"), env)  # noqa: S102
+        return env["copy_in"], env["copy_out"]
+
     def symbol(self, name: str) -> FlatSymbol:
         return self._flat(PLC.symbol(self, name))
 
@@ -100,10 +117,7 @@ class CompiledPLC(PLC):
     def scan(self) -> dict:
         if self.stopped:
             return self.outputs
-        values = self.inputs
-        for sig, array, slot, conv in self._in_flat:
-            if sig in values:
-                array[slot] = conv(values[sig])
+        self._copy_in(self.inputs)
         self._clock_ms += self.cycle_ms
         now = int(round(self._clock_ms))
         stdlib.CLOCK.now_ms = now
@@ -113,8 +127,7 @@ class CompiledPLC(PLC):
             self._halt(self._fault(exc))
             return self.outputs
         out = self.outputs
-        for sig, array, slot, cast in self._out_flat:
-            out[sig] = cast(array[slot])
+        self._copy_out(out)
         self.cycles += 1
         return out
 

@@ -179,6 +179,8 @@ def check_strict(warnings) -> None:
 
 
 class PLC:
+    engine = "interpreted"  # the reference; plc/flat_runtime.CompiledPLC: "compiled"
+
     def __init__(self, project: CompiledProject, task_programs: list[str] | None = None,
                  cycle_s: float = 0.001, iomap: IOMap | None = None,
                  watchdog_s: float | None = None):
