@@ -93,10 +93,11 @@ class Layout:
         self.namespace = namespace
         self.capture(self.F, self.I)
 
-    def capture(self, F, I) -> None:
-        """The namespace's objects' present values into ``F`` and ``I`` (at build: the
-        initial image; the equality tests: the interpreter's state after each scan)."""
-        self._target = (F, I)
+    def capture(self, floats, ints) -> None:
+        """The namespace's objects' present values into the arrays ``floats`` (F) and
+        ``ints`` (I) (at build: the initial image; the equality tests: the interpreter's
+        state after each scan)."""
+        self._target = (floats, ints)
         for name, (lay, bf, bi) in self.roots.items():
             self._fill(self.namespace[name], lay, bf, bi)
 
@@ -290,8 +291,8 @@ class _Fn:
                 return repr(v)
             if isinstance(v, int):
                 if not -_INT64 <= v < _INT64:
-                    raise Refused(f"the integer {v} (64-bit unsigned integers are not held in "
-                                  "int64)", node)
+                    raise Refused(f"the integer {v}: the wrap-around of a 64-bit integer "
+                                  "(LINT, ULINT, LWORD, LTIME) is not held in int64", node)
                 return repr(v)
             if isinstance(v, float):
                 if math.isnan(v):

@@ -17,7 +17,7 @@ from . import stdlib
 from .errors import PLCCompileError, PLCRuntimeError
 from .flat import build
 from .flat_std import FAULT_INDEX, KernelFault, fault_message
-from .runtime import PLC, Symbol, _converter
+from .runtime import PLC, Symbol
 from .types import Elementary, to_real32
 
 ENGINES = ("interpreted", "compiled")
