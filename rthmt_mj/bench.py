@@ -92,10 +92,8 @@ RTHMT_INCLUDES = {
 LOOP_START_TARGET_S = 1.5  # issue 22: a cold `rthmt run` enters its loop within 1.5 s
 
 
-def bench_rthmt(args) -> dict:
-    """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
-    fresh process: cold (empty PLC, numba, force-ring filter and catenary cache folders) and then
-    warm (the same folders again). One run each, not a best of several."""
+def _rthmt_engine_runs(engine: str, short: str, path, seconds: float, out: dict) -> None:
+    """`bench rthmt`'s cold and warm runs on one PLC engine, in caches of their own."""
     import json
     import os
     import subprocess
@@ -103,17 +101,16 @@ def bench_rthmt(args) -> dict:
     import tempfile
     from pathlib import Path
 
-    path = SCENARIOS_DIR / "rthmt_regular.toml"
-    out = {"simulated_s": args.seconds, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba",
                    RTHMT_FILTER_CACHE=f"{tmp}/filters", RTHMT_CATENARY_CACHE=f"{tmp}/catenary")
         os.makedirs(env["RTHMT_PLC_CACHE"])
         os.makedirs(env["NUMBA_CACHE_DIR"])
-        for label in ("cold", "warm"):
-            run_dir = Path(tmp) / label
+        for label in (f"{short} cold", f"{short} warm"):
+            run_dir = Path(tmp) / label.replace(" ", "_")
             cmd = [sys.executable, "-m", "rthmt_mj.cli", "run", str(path), "--set",
-                   f"duration_s={args.seconds}", "--out", str(run_dir)]
+                   f"duration_s={seconds}", "--set", f"rthmt.plc_engine={engine}",
+                   "--out", str(run_dir)]
             t0 = time.perf_counter()
             done = subprocess.run(cmd, env=env, capture_output=True, text=True)
             wall = time.perf_counter() - t0
@@ -136,6 +133,19 @@ def bench_rthmt(args) -> dict:
                 "real_time_factor_loop": timing.get("real_time_factor_loop"),
                 "real_time_factor_process": round(sim / wall, 2),
                 "exit_code": done.returncode}
+
+
+def bench_rthmt(args) -> dict:
+    """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
+    fresh process: cold (empty PLC, numba, force-ring filter and catenary cache folders) and then
+    warm (the same folders again), on each PLC engine (rthmt.plc_engine) with caches of its
+    own. One run each, not a best of several."""
+    import os
+
+    path = SCENARIOS_DIR / "rthmt_regular.toml"
+    out = {"simulated_s": args.seconds, "runs": {}, "load_at_start": _load()}
+    for engine, short in (("interpreted", "int"), ("compiled", "comp")):
+        _rthmt_engine_runs(engine, short, path, args.seconds, out)
     # Python's own bytecode cache is the environment's, in both runs (not emptied for cold)
     out["python_bytecode"] = ("not written (PYTHONDONTWRITEBYTECODE set): every module "
                               "compiled from source in each run"
@@ -147,8 +157,11 @@ def bench_rthmt(args) -> dict:
                          for label, run in out["runs"].items()}
     out["includes"] = RTHMT_INCLUDES
     out["table"] = _table(out["runs"], RTHMT_INCLUDES) + (
+        "\nint = the interpreted PLC, comp = the compiled PLC (rthmt.plc_engine), each with "
+        "its own caches."
         f"\ncold = empty PLC, numba, filter and catenary caches (temporary folders); warm = the "
         f"same folders after the cold run. Python bytecode: {out['python_bytecode']}.\n"
+        f"load average at the start: {out['load_at_start']}, at the end: {_load()}\n"
         f"target loop_start_s <= {LOOP_START_TARGET_S} s: " + ", ".join(
             f"{label} {'met' if ok else 'NOT met'}" for label, ok in out["target_met"].items()))
     return out

@@ -37,11 +37,13 @@ def package_plc(package, cycle_s: float = 0.001, sources: str = "",
     project or folder holding the same programs; the I/O map stays the package's), on the
     ``engine`` (rthmt.plc_engine: "interpreted", the reference, or "compiled",
     rthmt_mj/plc/flat_runtime.py)."""
-    from ..plc.flat_runtime import make_plc
-
     paths = [sources or package.plc_sources] + list(package.extra_sources)
     plc = PLC.from_files(paths, package.plc_tasks, cycle_s=cycle_s,
                          iomap=package_iomap(package), fp_exceptions=package.fp_exceptions)
+    if engine == "interpreted":
+        return plc
+    from ..plc.flat_runtime import make_plc  # numba: only when asked for
+
     return make_plc(plc, engine, package.fp_exceptions)
 
 

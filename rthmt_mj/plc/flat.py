@@ -23,6 +23,7 @@ import hashlib
 import importlib.util
 import inspect
 import math
+import re
 import sys
 import textwrap
 from dataclasses import dataclass, field
@@ -485,8 +486,10 @@ def _const_int(node, where) -> int:
 
 
 class Translator:
-    def __init__(self, source: str, layout: Layout, tasks: list[str], fp_exceptions: bool):
+    def __init__(self, source: str, layout: Layout, tasks: list[str], fp_exceptions: bool,
+                 inputs=()):
         self.tree = ast.parse(source)
+        self.inputs = list(inputs)  # (array "F"|"I", slot, runtime._converter's expression)
         self.layout = layout
         self.tasks = tasks
         self.fp_exceptions = fp_exceptions
@@ -542,14 +545,40 @@ class Translator:
             self.done[lay.name] = fn.rows
             rows += ["@njit(cache=True)", f"def run_{lay.name}(F, I, bf, bi, now):", *fn.rows,
                      "", ""]
-        rows += ["@njit(cache=True)", "def scan(F, I, now):", *calls, ""]
+        rows += ["@njit(cache=True)", "def scan(F, I, now):", *calls, "", ""]
+        # the %I* image: raw values in a buffer, converted as the interpreter converts them
+        # (runtime._converter), each only where present (its flag), then the scan
+        rows += ["@njit(cache=True)", "def scan_io(F, I, raw, present, now):"]
+        for k, (kind, slot, conv) in enumerate(self.inputs):
+            rows += [f"    if present[{k}]:", f"        {kind}[{slot}] = {_input_code(conv, k)}"]
+        rows += ["    scan(F, I, now)", ""]
         return "\n".join(rows) + "\n"
+
+
+def _input_code(conv: str, k: int) -> str:
+    """runtime._converter's expression of ``v`` on the raw buffer's float64 ``raw[k]``:
+    every integer input is at most 32 bits wide (wider ones are refused), and a value the rig
+    sends it (an int below 2**53 or a float) is exact in a double; int() truncates as
+    Python's."""
+    x = f"raw[{k}]"
+    if any(int(c) >= 1 << 33 for c in re.findall(r"\d+", conv)):
+        raise Refused(f"a 64-bit integer input ({conv}): a double holds 53 bits exactly")
+    if conv == "bool(v)":
+        return f"({x} != 0)"
+    if conv == "float(v)":
+        return x
+    if conv == "to_real32(v)":
+        return f"REAL32({x})"
+    if conv.startswith(("int(v)", "((int(v)")):
+        return conv.replace("int(v)", f"int({x})")
+    raise Refused(f"the input conversion {conv}")
 
 
 # ---------------------------------------------------------------- build and load
 @dataclass
 class Kernel:
     scan: object
+    scan_io: object
     layout: Layout
     sites: list
     path: Path
@@ -562,12 +591,14 @@ def _kernel_dir() -> Path | None:
     return None if d is None else d.parent / "plc_flat"
 
 
-def build(project, tasks: list[str], fp_exceptions: bool) -> Kernel:
+def build(project, tasks: list[str], fp_exceptions: bool, inputs=None) -> Kernel:
     """The compiled scan of ``project`` (a fresh CompiledProject, its objects at their initial
     values) for the task's programs, or PLCCompileError naming the ST file:line of the first
-    construct the compiled path does not take."""
+    construct the compiled path does not take. ``inputs(layout)``: the mapped inputs as
+    (array, slot, conversion), for ``scan_io``."""
     layout = Layout(project.namespace)
-    tr = Translator(project.source, layout, tasks, fp_exceptions)
+    tr = Translator(project.source, layout, tasks, fp_exceptions,
+                    inputs(layout) if inputs else ())
     try:
         text = tr.generate()
     except Refused as exc:
@@ -593,4 +624,4 @@ def build(project, tasks: list[str], fp_exceptions: bool) -> Kernel:
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         sys.modules[modname] = module
-    return Kernel(module.scan, layout, tr.sites, path)
+    return Kernel(module.scan, module.scan_io, layout, tr.sites, path)

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from . import stdlib
 from .errors import PLCCompileError, PLCRuntimeError
 from .flat import build
 from .flat_std import FAULT_INDEX, KernelFault, fault_message
 from .runtime import PLC, Symbol
-from .types import Elementary, to_real32
+from .types import Elementary
 
 ENGINES = ("interpreted", "compiled")
 
@@ -55,16 +57,26 @@ class CompiledPLC(PLC):
     def __init__(self, plc: PLC, fp_exceptions: bool = True):  # noqa: D107 - not PLC's
         self.__dict__.update(plc.__dict__)
         self.inputs, self.outputs = dict(plc.inputs), dict(plc.outputs)  # its own images
-        self.kernel = build(plc.project, self.task_names, fp_exceptions)
+        self.kernel = build(plc.project, self.task_names, fp_exceptions, self._input_slots)
         self.F, self.I = self.kernel.layout.F, self.kernel.layout.I
-        self._scan = self.kernel.scan
+        self._scan = self.kernel.scan_io
+        n = len(self._in_fast)
+        self._raw = np.zeros(max(n, 1))
+        self._present = np.zeros(max(n, 1), dtype=np.bool_)
         try:  # compile (or load from numba's cache) now, not in the first cycle: on copies
-            self._scan(self.F.copy(), self.I.copy(), 0)
+            self._scan(self.F.copy(), self.I.copy(), self._raw, self._present, 0)
         except KernelFault:
             pass
         self._out = [(self._flat(sym), sig) for sym, sig in self._out]
         self._copy_in, self._copy_out = self._image_copiers()
         self._in = [(self._flat(sym), sig) for sym, sig in self._in]
+
+    def _input_slots(self, layout) -> list:
+        out = []
+        for owner, attr, _sig, conv in self._in_fast:
+            kind, slot = layout.slots[(id(owner), attr)]
+            out.append((kind, slot, conv))
+        return out
 
     def _flat(self, sym: Symbol) -> FlatSymbol:
         if sym.path is not None:
@@ -90,15 +102,19 @@ class CompiledPLC(PLC):
         """The process image's copies as two generated functions, as the interpreter's
         (runtime._image_copiers): each mapped input converted as the interpreter converts
         it into its slot, each mapped output read from its slot as a Python value."""
-        env = {"to_real32": to_real32, "F": self.F, "I": self.I, "bool": bool,
-               "int": int, "float": float}
-        rows = ["def copy_in(values):"]
-        for owner, attr, sig, conv in self._in_fast:
-            sym = self._flat(Symbol(owner, attr, None, sig))
-            where = f"{'F' if sym.array is self.F else 'I'}[{sym.slot}]"
-            rows += [f"    if {sig!r} in values:",
-                     f"        v = values[{sig!r}]",
-                     f"        {where} = {conv}"]
+        env = {"F": self.F, "I": self.I, "bool": bool, "int": int, "float": float,
+               "raw": self._raw, "present": self._present}
+        sigs = [sig for _owner, _attr, sig, _conv in self._in_fast]
+        rows = ["def copy_in(values):",
+                "    try:",  # every input present (the rig's image): one copy
+                f"        raw[:{len(sigs)}] = ({''.join(f'values[{s!r}], ' for s in sigs)})",
+                "        present[:] = True",
+                "    except KeyError:",
+                "        present[:] = False"]
+        for k, sig in enumerate(sigs):
+            rows += [f"        if {sig!r} in values:",
+                     f"            raw[{k}] = values[{sig!r}]",
+                     f"            present[{k}] = True"]
         rows += ["    return None", "def copy_out(out):"]
         for sym, sig in self._out:
             where = f"{'F' if sym.array is self.F else 'I'}[{sym.slot}]"
@@ -122,7 +138,7 @@ class CompiledPLC(PLC):
         now = int(round(self._clock_ms))
         stdlib.CLOCK.now_ms = now
         try:
-            self._scan(self.F, self.I, now)
+            self._scan(self.F, self.I, self._raw, self._present, now)
         except KernelFault as exc:
             self._halt(self._fault(exc))
             return self.outputs
