@@ -42,7 +42,7 @@ class FlatSymbol(Symbol):
     cast: object = None
 
     def get(self):
-        return self.cast(self.array[self.slot])
+        return self.cast(self.array.item(self.slot))
 
     def _store(self, value) -> None:
         self.array[self.slot] = value
@@ -99,29 +99,37 @@ class CompiledPLC(PLC):
                           sym.path, array=array, slot=where[1], cast=cast)
 
     def _image_copiers(self):
-        """The process image's copies as two generated functions, as the interpreter's
-        (runtime._image_copiers): each mapped input converted as the interpreter converts
-        it into its slot, each mapped output read from its slot as a Python value."""
-        env = {"F": self.F, "I": self.I, "bool": bool, "int": int, "float": float,
-               "raw": self._raw, "present": self._present}
-        sigs = [sig for _owner, _attr, sig, _conv in self._in_fast]
-        rows = ["def copy_in(values):",
-                "    try:",  # every input present (the rig's image): one copy
-                f"        raw[:{len(sigs)}] = ({''.join(f'values[{s!r}], ' for s in sigs)})",
-                "        present[:] = True",
-                "    except KeyError:",
-                "        present[:] = False"]
-        for k, sig in enumerate(sigs):
-            rows += [f"        if {sig!r} in values:",
-                     f"            raw[{k}] = values[{sig!r}]",
-                     f"            present[{k}] = True"]
-        rows += ["    return None", "def copy_out(out):"]
+        """The %Q* image's copy as a generated function, as the interpreter's
+        (runtime._image_copiers): each mapped output read from its slot as a Python value.
+        The %I* copy is ``_bind_inputs``'s."""
+        env = {"F": self.F, "I": self.I, "bool": bool, "int": int, "float": float}
+        rows = ["def copy_out(out):"]
         for sym, sig in self._out:
-            where = f"{'F' if sym.array is self.F else 'I'}[{sym.slot}]"
-            rows.append(f"    out[{sig!r}] = {sym.cast.__name__}({where})")
+            where = f"{'F' if sym.array is self.F else 'I'}.item({sym.slot})"  # a Python value
+            native = (float if sym.array is self.F else int) is sym.cast
+            rows.append(f"    out[{sig!r}] = " + (where if native else
+                                                  f"{sym.cast.__name__}({where})"))
         rows.append("    return None")
         exec(compile("\n".join(rows), "<compiled plc process image>", "exec"), env)  # noqa: S102
-        return env["copy_in"], env["copy_out"]
+        self._seen_inputs = -1
+        return self._bind_inputs, env["copy_out"]
+
+    def _bind_inputs(self, values) -> None:
+        """The %I* copy for the inputs ``values`` holds now: the interpreter copies a mapped
+        input only when present, so the kernel's ``present`` flags are set here, and the
+        copy is generated for the present ones (a raw value into the buffer each; the kernel
+        converts). ``inputs`` only grows (write_inputs updates it), so it is bound again
+        only when its size changes (or a signal went missing: KeyError)."""
+        env = {"raw": self._raw}
+        rows = ["def copy_in(values):"]
+        for k, (_owner, _attr, sig, _conv) in enumerate(self._in_fast):
+            self._present[k] = sig in values
+            if self._present[k]:
+                rows.append(f"    raw[{k}] = values[{sig!r}]")
+        rows.append("    return None")
+        exec(compile("\n".join(rows), "<compiled plc inputs>", "exec"), env)  # noqa: S102
+        self._copy_in, self._seen_inputs = env["copy_in"], len(values)
+        self._copy_in(values)
 
     def symbol(self, name: str) -> FlatSymbol:
         return self._flat(PLC.symbol(self, name))
@@ -133,7 +141,14 @@ class CompiledPLC(PLC):
     def scan(self) -> dict:
         if self.stopped:
             return self.outputs
-        self._copy_in(self.inputs)
+        values = self.inputs
+        if len(values) != self._seen_inputs:
+            self._bind_inputs(values)
+        else:
+            try:
+                self._copy_in(values)
+            except KeyError:
+                self._bind_inputs(values)
         self._clock_ms += self.cycle_ms
         now = int(round(self._clock_ms))
         stdlib.CLOCK.now_ms = now
