@@ -35,9 +35,9 @@ class Lockstep:
     """The interpreter PLC (what the loop reads and writes), its compiled twin re-seeded with
     the interpreter's state before every scan and compared after it."""
 
-    def __init__(self, ref):
+    def __init__(self, ref, fp_exceptions=True):
         self.ref = ref
-        self.comp = CompiledPLC(ref, True)
+        self.comp = CompiledPLC(ref, fp_exceptions)
         self.layout = self.comp.kernel.layout
         self.F = np.zeros_like(self.comp.F)
         self.I = np.zeros_like(self.comp.I)
@@ -169,3 +169,81 @@ def test_what_the_compiled_path_cannot_take_is_refused_with_its_line(tmp_path, b
     with pytest.raises(PLCCompileError, match=what) as err:
         CompiledPLC(ref)
     assert "t.st" in str(err.value)
+
+
+def test_a_run_on_the_compiled_engine_refuses_a_loop_with_its_file_and_line(tmp_path, capsys):
+    """`rthmt run` with rthmt.plc_engine = compiled on a copy of the dry rig's ST with a FOR
+    loop in MAIN: the run fails (exit 7, as any PLC compile error found while the run is
+    built) naming MAIN.st and the loop's line and the key to change, with no traceback."""
+    import shutil
+
+    from rthmt_mj.cli import main
+    from rthmt_mj.errors import EXIT_FAILED
+
+    src = SCENARIOS_DIR.parent / "rigs" / "dry" / "plc"
+    st = tmp_path / "plc"
+    shutil.copytree(src, st)
+    lines = (st / "MAIN.st").read_text().splitlines()
+    end_var = lines.index("END_VAR")
+    lines[end_var:end_var] = ["    k34 : INT;"]
+    lines[end_var + 2:end_var + 2] = ["FOR k34 := 1 TO 2 DO", "    k34 := k34;", "END_FOR"]
+    (st / "MAIN.st").write_text("\n".join(lines) + "\n")
+    code = main(["run", str(SCENARIOS_DIR / "rthmt_regular.toml"), "--no-report",
+                 "--out", str(tmp_path / "r"), "--set", "duration_s=0.3",
+                 "--set", f"rthmt.plc_sources={st}", "--set", "rthmt.plc_engine=compiled"])
+    err = capsys.readouterr().err
+    assert code == EXIT_FAILED, err
+    assert f"MAIN.st:{end_var + 3}" in err and "does not take a loop" in err
+    assert 'rthmt.plc_engine = "interpreted"' in err
+    assert "Traceback" not in err
+
+
+STD_BODY = """
+fbT1(IN := bX, PT := T#5MS); fbT2(IN := bX, PT := T#3MS); fbT3(IN := bX, PT := T#4MS);
+fbR(CLK := bX); fbF(CLK := bX);
+fbC(CU := bX, RESET := bRs, PV := 3); fbD(CD := bX, LOAD := bRs, PV := 2);
+bQ := fbT1.Q AND NOT fbT2.Q OR fbT3.Q OR fbR.Q OR fbF.Q OR fbC.Q OR fbD.Q;
+tEt := fbT1.ET + fbT2.ET + fbT3.ET;
+fY := SQRT(fA) + EXPT(fA, 1.5) + SIN(fA) + COS(fA) + EXP(fA) + LN(fA + 1.0) + ATAN(fA)
+     + LIMIT(0.0, fA, 1.0) + SEL(bX, fA, 2.0 * fA) + ABS(-fA) + LOG(fA + 2.0) + ASIN(fA / 10.0);
+fR32 := LREAL_TO_REAL(fY / 3.0);
+nN := REAL_TO_DINT(fA * 1000.0);
+nM := nN MOD 7;
+nK := nN / 3;
+nI16 := DINT_TO_INT(nN * 40000);
+wW := DINT_TO_WORD(nN);
+wSh := SHL(wW, 3); wSr := SHR(wW, 2); wRo := ROL(wW, 5); wRr := ROR(wW, 3);
+wZ := (wW AND 16#0F0F) OR (wW XOR 16#00FF);
+"""
+STD_DECLS = """fbT1 : TON; fbT2 : TOF; fbT3 : TP; fbR : R_TRIG; fbF : F_TRIG; fbC : CTU; fbD : CTD;
+bX : BOOL; bRs : BOOL; bQ : BOOL; tEt : TIME; fA : LREAL; fY : LREAL; fR32 : REAL;
+nN : DINT; nM : DINT; nK : DINT; nI16 : INT; wW : WORD; wSh : WORD; wSr : WORD; wRo : WORD;
+wRr : WORD; wZ : WORD;"""
+
+
+@pytest.mark.parametrize("fp_exceptions", [True, False])
+def test_the_standard_blocks_and_functions_equal_the_interpreter(tmp_path, fp_exceptions):
+    """The timers, edges, counters and the standard functions the shipped ST does not all
+    use, in lock step over 200 scans of a pattern of inputs, with the task's floating-point
+    exceptions on and off."""
+    from rthmt_mj.plc.runtime import PLC
+
+    path = tmp_path / "t.st"
+    path.write_text(f"PROGRAM T\nVAR\n{STD_DECLS}\nEND_VAR\n{STD_BODY}\nEND_PROGRAM\n")
+    ref = PLC.from_files([path], ["T"], fp_exceptions=fp_exceptions)
+    step = Lockstep(ref, fp_exceptions)
+    for k in range(200):
+        ref.write("T.bX", (k // 3) % 2 == 0 or k % 11 == 0)
+        ref.write("T.bRs", k % 37 == 0)
+        # exceptions off: negative values too (SQRT, LN, EXPT give NaN); on: one at scan 150
+        # stops the PLC (SQRT of a negative number)
+        negative = (k % 2) * 0.5 if not fp_exceptions else (10.0 if k == 149 else 0.0)
+        ref.write("T.fA", 0.37 * (k % 23) - negative)
+        step.scan()
+        if ref.stopped:
+            break
+    assert not step.mismatch, step.mismatch
+    assert step.comp.stopped == ref.stopped == fp_exceptions
+    assert step.scans == (150 if fp_exceptions else 200)
+    if fp_exceptions:
+        assert str(step.comp.fault) == str(ref.fault) and "SQRT(" in str(ref.fault)

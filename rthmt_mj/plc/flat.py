@@ -461,7 +461,7 @@ class _Fn:
 
     def target(self, node) -> str:
         if isinstance(node, ast.Name) and node.id not in self.aliases and \
-                node.id not in ("self", "F", "I", "now"):
+                node.id not in ("self", "F", "I"):
             self.locals.add(node.id)
             return f"l_{node.id}"
         r = self.ref(node)
@@ -605,7 +605,8 @@ def build(project, tasks: list[str], fp_exceptions: bool, inputs=None) -> Kernel
         file, line = (project.origin[exc.lineno - 1] if exc.lineno and
                       exc.lineno <= len(project.origin) else (None, None))
         raise PLCCompileError(f"the compiled PLC path does not take {exc.what}; run this PLC "
-                              "with plc_engine = 'interpreted'", file, line) from None
+                              "on the interpreter (rthmt.plc_engine = \"interpreted\")",
+                              file, line) from None
     digest = hashlib.sha256(f"{FORMAT}|{text}".encode()).hexdigest()[:24]
     folder = _kernel_dir()
     if folder is None:  # caches off: a private folder for this process
