@@ -154,21 +154,28 @@ def test_an_array_bound_violation_names_its_index_and_line(tmp_path):
     assert [comp.read(f"T.a[{k}]") for k in range(4)] == [0.0, 2.0, 4.0, 6.0]
 
 
-@pytest.mark.parametrize("body,decls,what", [
-    ("FOR i := 0 TO 3 DO\n  x := x + 1;\nEND_FOR", "i : INT; x : INT;", "a loop"),
-    ("sName := CONCAT(sName, 'a');", "sName : STRING;", "STRING"),
-    ("x := x + 1;", "x : LINT;", None),
+STRUCT_A = "TYPE ST_A :\nSTRUCT\n  x : INT;\nEND_STRUCT\nEND_TYPE\n"
+FUNC_SQ = "FUNCTION F_Sq : LREAL\nVAR_INPUT\n  x : LREAL;\nEND_VAR\nF_Sq := x * x;\nEND_FUNCTION\n"
+FB_BUMP = ("FUNCTION_BLOCK FB_A\nVAR\n  n : INT;\nEND_VAR\nn := n + 1;\nEND_FUNCTION_BLOCK\n"
+           "METHOD Bump : INT\nVAR_INPUT\n  k : INT;\nEND_VAR\nn := n + k;\nBump := n;\n"
+           "END_METHOD\n")
+
+
+@pytest.mark.parametrize("body,decls,extra,what", [
+    ("FOR i := 0 TO 3 DO\n  x := x + 1;\nEND_FOR", "i : INT; x : INT;", "", "a loop"),
+    ("sName := CONCAT(sName, 'a');", "sName : STRING;", "", "STRING"),
+    ("p := ADR(x);\np^ := 3;", "x : INT; p : POINTER TO INT;", "", "POINTER"),
+    ("a.x := a.x + 1;\nb := a;", "a : ST_A; b : ST_A;", STRUCT_A, "memory copy"),
+    ("y := F_Sq(2.0);", "y : LREAL;", FUNC_SQ, "FUNCTION call"),
+    ("nRes := a.Bump(2);", "a : FB_A; nRes : INT;", FB_BUMP, "METHOD"),
+    ("x := x + 1;", "x : LINT;", "", "64-bit integer"),
 ])
 def test_what_the_compiled_path_cannot_take_is_refused_with_its_line(tmp_path, body, decls,
-                                                                      what):
-    ref = plc_from(tmp_path, body, decls)
-    if what is None:  # a LINT: 64-bit wrap-around, outside int64's exact mask
-        with pytest.raises(PLCCompileError, match="64-bit|int64"):
-            CompiledPLC(ref)
-        return
+                                                                      extra, what):
+    ref = plc_from(tmp_path, body, decls, extra=extra)
     with pytest.raises(PLCCompileError, match=what) as err:
         CompiledPLC(ref)
-    assert "t.st" in str(err.value)
+    assert "t.st:" in str(err.value) and "rthmt.plc_engine" in str(err.value)
 
 
 def test_a_run_on_the_compiled_engine_refuses_a_loop_with_its_file_and_line(tmp_path, capsys):

@@ -202,6 +202,12 @@ _STD = {"fdiv": (("fdiv", "fdiv_ieee"), True), "idiv": ("idiv", True),
         "expt": (("expt_strict", "expt_ieee"), True), "exp": ("exp", True),
         "atan": ("atan", True), "atan2": ("atan2", True)}
 _TRIG = {"sin": 0, "cos": 1, "tan": 2}
+_STD_REFUSED = {
+    "AttrRef": "a POINTER or REFERENCE (ADR, REF=, an interface or VAR_IN_OUT binding)",
+    "ItemRef": "a POINTER or REFERENCE (ADR, REF=, an interface or VAR_IN_OUT binding)",
+    "clone": "a whole STRUCT, array or block instance assigned (a memory copy)",
+    "mux": "MUX (a variable number of operands)",
+    "string_to": "a STRING conversion", "to_string": "a STRING conversion"}
 _SHIFTS = {"shl", "shr", "rol", "ror"}
 
 
@@ -338,10 +344,25 @@ class _Fn:
         raise Refused(f"a {type(node).__name__} expression", node)
 
     def call(self, node) -> str:
+        fn = node.func
+        name = fn.id if isinstance(fn, ast.Name) else getattr(fn, "attr", "?")
+        if isinstance(fn, ast.Attribute) and isinstance(fn.value, ast.Name) and \
+                fn.value.id == "STD" and name in _STD_REFUSED:
+            raise Refused(_STD_REFUSED[name], node)
+        if name.startswith("F_"):
+            raise Refused(f"the FUNCTION call '{name[2:]}' (FUNCTIONs are not compiled yet)",
+                          node)
+        library = isinstance(fn, ast.Attribute) and isinstance(fn.value, ast.Name) and \
+            fn.value.id in ("STD", "math")
+        if library and name.startswith("s_"):
+            raise Refused(f"a STRING function ({name[2:].upper()})", node)
+        if name.startswith(("m_", "sm_", "s_")) and isinstance(fn, ast.Attribute) and \
+                not library:
+            raise Refused(f"the METHOD, PROPERTY or SUPER call '{name.split('_', 1)[1]}' "
+                          "(OOP is not compiled)", node)
         if node.keywords:
             raise Refused("a call with named arguments", node)
         args = [self.expr(a) for a in node.args]
-        fn = node.func
         if isinstance(fn, ast.Name) and fn.id in _BUILTINS:
             return f"{fn.id}({', '.join(args)})"
         if isinstance(fn, ast.Attribute) and isinstance(fn.value, ast.Name):
@@ -349,12 +370,6 @@ class _Fn:
                 return f"math.{fn.attr}({', '.join(args)})"
             if fn.value.id == "STD":
                 return self.std_call(fn.attr, node, args)
-        name = fn.id if isinstance(fn, ast.Name) else getattr(fn, "attr", "?")
-        if name.startswith("F_"):
-            raise Refused(f"the FUNCTION call '{name[2:]}' (FUNCTIONs are not compiled yet)",
-                          node)
-        if name.startswith(("m_", "sm_", "s_")):
-            raise Refused(f"the METHOD or SUPER call '{name}' (OOP is not compiled)", node)
         raise Refused(f"the call '{name}'", node)
 
     def std_call(self, name: str, node, args: list[str]) -> str:
