@@ -254,3 +254,19 @@ def test_the_standard_blocks_and_functions_equal_the_interpreter(tmp_path, fp_ex
     assert step.scans == (150 if fp_exceptions else 200)
     if fp_exceptions:
         assert str(step.comp.fault) == str(ref.fault) and "SQRT(" in str(ref.fault)
+
+
+def test_the_kernel_folder_keeps_the_newest(tmp_path, monkeypatch):
+    """Generated kernels are kept as the PLC cache keeps its entries: the newest used, each
+    with its numba cache files, the older ones removed."""
+    import os
+
+    (tmp_path / "__pycache__").mkdir()
+    for k in range(5):
+        (tmp_path / f"plc_{k}.py").write_text("")
+        (tmp_path / "__pycache__" / f"plc_{k}.scan-1.py311.nbi").write_text("")
+        os.utime(tmp_path / f"plc_{k}.py", (1000 + k, 1000 + k))
+    monkeypatch.setattr(flat, "MAX_KERNELS", 2)
+    flat._prune(tmp_path)
+    assert sorted(p.name for p in tmp_path.rglob("*") if p.is_file()) == [
+        "plc_3.py", "plc_3.scan-1.py311.nbi", "plc_4.py", "plc_4.scan-1.py311.nbi"]

@@ -23,6 +23,7 @@ import hashlib
 import importlib.util
 import inspect
 import math
+import os
 import re
 import sys
 import textwrap
@@ -31,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import stdfbs
+from . import stdlib  # the standard blocks (stdfbs.py) as stdlib re-exports them
 from .errors import PLCCompileError
 
 FORMAT = 1  # bump when the generated file's shape changes
@@ -526,7 +527,7 @@ class Translator:
         node = self.classes.get(lay.name)
         std = node is None
         if std:
-            cls = getattr(stdfbs, lay.name, None)
+            cls = getattr(stdlib, lay.name, None) if lay.name.startswith("FB_") else None
             if cls is None or "run" not in cls.__dict__:
                 raise Refused(f"the block '{lay.name}'")
             node = ast.parse(textwrap.dedent(inspect.getsource(cls.__dict__["run"]))).body[0]
@@ -606,6 +607,19 @@ def _kernel_dir() -> Path | None:
     return None if d is None else d.parent / "plc_flat"
 
 
+MAX_KERNELS = 256  # generated files kept (the newest used), with numba's cache of each
+
+
+def _prune(folder: Path) -> None:
+    """Keep the MAX_KERNELS newest kernels; an older one goes with its numba cache files
+    (``__pycache__/plc_<digest>.*``). Another process's file in use is only re-made."""
+    files = sorted(folder.glob("plc_*.py"), key=lambda p: p.stat().st_mtime, reverse=True)
+    for old in files[MAX_KERNELS:]:
+        for cached in (folder / "__pycache__").glob(f"{old.stem}.*"):
+            cached.unlink(missing_ok=True)
+        old.unlink(missing_ok=True)
+
+
 def build(project, tasks: list[str], fp_exceptions: bool, inputs=None) -> Kernel:
     """The compiled scan of ``project`` (a fresh CompiledProject, its objects at their initial
     values) for the task's programs, or PLCCompileError naming the ST file:line of the first
@@ -633,6 +647,12 @@ def build(project, tasks: list[str], fp_exceptions: bool, inputs=None) -> Kernel
         tmp = path.with_suffix(f".{id(text)}.tmp")
         tmp.write_text(text)
         tmp.replace(path)
+        _prune(folder)
+    else:
+        try:
+            os.utime(path)  # the newest use, for _prune
+        except OSError:
+            pass
     modname = f"rthmt_plc_flat_{digest}"
     module = sys.modules.get(modname)
     if module is None:
