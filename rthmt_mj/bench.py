@@ -44,7 +44,7 @@ def bench_rig(args) -> dict:
 def bench_plc(args) -> dict:
     """The dry rig's ST program set (MAIN and the six programs it calls) on one core, after
     its whole start-up (rigs/dry [[start_up]]: RTHMT running, waves on), its drives
-    following and its encoder off zero."""
+    following and its encoder off zero; on each PLC engine (rthmt.plc_engine) in turn."""
     from .loop.plc_setup import package_plc, start_up
     from .rig.drive import STATUS_FOLLOWING
     from .rig.package import load_package, shipped
@@ -52,20 +52,25 @@ def bench_plc(args) -> dict:
     from .shipped import SCENARIOS_DIR
 
     pkg = load_package(shipped("dry"))
-    plc = package_plc(pkg)
-    plc.write_inputs({**{d.signals["status_word"]: STATUS_FOLLOWING for d in pkg.drives},
-                      **{d.signals["position"]: 1000 * int(d.side) for d in pkg.drives},
-                      pkg.coupled[0].encoder: 12345})
-    for step in start_up(pkg, load_scenario(SCENARIOS_DIR / "rthmt_regular.toml")).steps:
-        for name, value in step.writes.items():
-            plc.write(name, value)
-    n = int(args.seconds * 1000)
-    t0 = time.perf_counter()
-    for _ in range(n):
-        plc.scan()
-    wall = time.perf_counter() - t0
-    return {"scans": n, "scans_per_s": round(n / wall), "us_per_scan": round(wall / n * 1e6, 2),
-            "real_time_factor_at_1ms": round(n / wall / 1000, 1)}
+    out = {"load_at_start": _load()}
+    for engine in ENGINES:
+        plc = package_plc(pkg, engine=engine)
+        plc.write_inputs({**{d.signals["status_word"]: STATUS_FOLLOWING for d in pkg.drives},
+                          **{d.signals["position"]: 1000 * int(d.side) for d in pkg.drives},
+                          pkg.coupled[0].encoder: 12345})
+        for step in start_up(pkg, load_scenario(SCENARIOS_DIR / "rthmt_regular.toml")).steps:
+            for name, value in step.writes.items():
+                plc.write(name, value)
+        n = int(args.seconds * 1000)
+        t0 = time.perf_counter()
+        for _ in range(n):
+            plc.scan()
+        wall = time.perf_counter() - t0
+        out[engine] = {"scans": n, "scans_per_s": round(n / wall),
+                       "us_per_scan": round(wall / n * 1e6, 2),
+                       "real_time_factor_at_1ms": round(n / wall / 1000, 1)}
+    out["load_at_end"] = _load()
+    return out
 
 
 # What each number of `rthmt bench rthmt` includes (printed with the numbers).
