@@ -77,7 +77,7 @@ def _lockstep_run(monkeypatch, scenario, duration_s):
         return made[-1]
 
     monkeypatch.setattr(hybrid, "package_plc", plc)
-    s = load_scenario(SCENARIOS_DIR / scenario, [f"duration_s={duration_s}"])
+    s = load_scenario(SCENARIOS_DIR / scenario, [f"duration_s={duration_s}"])  # or a path
     result = hybrid.HybridRun(s).run()
     return made[0], result
 
@@ -93,6 +93,16 @@ def test_compiled_equals_interpreter_scan_by_scan(monkeypatch, scenario, duratio
     assert step.scans >= duration_s * 1000 - 1
     assert not step.mismatch, step.mismatch
     assert result.outcome == "completed"
+
+
+def test_compiled_equals_interpreter_on_the_gantry_package(monkeypatch, tmp_path):
+    """A package of its own ST (tests/packages/gantry: FB_CoilServo, a 2-DOF gantry with
+    coils), its decay: released from the hand's pull."""
+    from tests.test_gantry import gantry_scenario
+
+    step, result = _lockstep_run(monkeypatch, gantry_scenario(tmp_path), 2.0)
+    assert step.scans >= 1999
+    assert not step.mismatch, step.mismatch
 
 
 def test_a_flipped_operator_fails_the_equality(monkeypatch):
