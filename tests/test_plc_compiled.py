@@ -280,3 +280,17 @@ def test_the_kernel_folder_keeps_the_newest(tmp_path, monkeypatch):
     flat._prune(tmp_path)
     assert sorted(p.name for p in tmp_path.rglob("*") if p.is_file()) == [
         "plc_3.py", "plc_3.scan-1.py311.nbi", "plc_4.py", "plc_4.scan-1.py311.nbi"]
+
+
+def test_a_value_beyond_int64_is_refused_not_wrapped(tmp_path):
+    """A ULINT whose code needs no wrap compiles, but a value int64 cannot hold is refused
+    (initial or written), never stored modulo 2**64."""
+    comp = CompiledPLC(plc_from(tmp_path, "y := x;", "x : ULINT; y : ULINT;"))
+    comp.write("T.x", 2**63 - 1)
+    comp.scan()
+    assert comp.read("T.y") == 2**63 - 1
+    with pytest.raises(PLCCompileError, match="int64"):
+        comp.write("T.x", 2**64 - 1)
+    with pytest.raises(PLCCompileError, match="int64"):
+        CompiledPLC(plc_from(tmp_path, "y := x;",
+                             "x : ULINT := 18446744073709551615; y : ULINT;", name="u.st"))

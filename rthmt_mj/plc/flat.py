@@ -625,7 +625,12 @@ def build(project, tasks: list[str], fp_exceptions: bool, inputs=None) -> Kernel
     values) for the task's programs, or PLCCompileError naming the ST file:line of the first
     construct the compiled path does not take. ``inputs(layout)``: the mapped inputs as
     (array, slot, conversion), for ``scan_io``."""
-    layout = Layout(project.namespace)
+    try:
+        layout = Layout(project.namespace)
+    except OverflowError:
+        raise PLCCompileError("the compiled PLC path does not take an initial value beyond "
+                              "int64 (a 64-bit unsigned integer); run this PLC on the "
+                              "interpreter (rthmt.plc_engine = \"interpreted\")") from None
     tr = Translator(project.source, layout, tasks, fp_exceptions,
                     inputs(layout) if inputs else ())
     try:

@@ -45,7 +45,12 @@ class FlatSymbol(Symbol):
         return self.cast(self.array.item(self.slot))
 
     def _store(self, value) -> None:
-        self.array[self.slot] = value
+        try:
+            self.array[self.slot] = value
+        except OverflowError:  # a 64-bit unsigned value: int64 holds it not
+            raise PLCCompileError(f"'{self.display}': {value} does not fit the compiled PLC's "
+                                  "int64 slot (run it on the interpreter: rthmt.plc_engine = "
+                                  "\"interpreted\")") from None
 
 
 class CompiledPLC(PLC):
