@@ -44,7 +44,7 @@ def bench_rig(args) -> dict:
 def bench_plc(args) -> dict:
     """The dry rig's ST program set (MAIN and the six programs it calls) on one core, after
     its whole start-up (rigs/dry [[start_up]]: RTHMT running, waves on), its drives
-    following and its encoder off zero."""
+    following and its encoder off zero; on each PLC engine (rthmt.plc_engine) in turn."""
     from .loop.plc_setup import package_plc, start_up
     from .rig.drive import STATUS_FOLLOWING
     from .rig.package import load_package, shipped
@@ -52,20 +52,25 @@ def bench_plc(args) -> dict:
     from .shipped import SCENARIOS_DIR
 
     pkg = load_package(shipped("dry"))
-    plc = package_plc(pkg)
-    plc.write_inputs({**{d.signals["status_word"]: STATUS_FOLLOWING for d in pkg.drives},
-                      **{d.signals["position"]: 1000 * int(d.side) for d in pkg.drives},
-                      pkg.coupled[0].encoder: 12345})
-    for step in start_up(pkg, load_scenario(SCENARIOS_DIR / "rthmt_regular.toml")).steps:
-        for name, value in step.writes.items():
-            plc.write(name, value)
-    n = int(args.seconds * 1000)
-    t0 = time.perf_counter()
-    for _ in range(n):
-        plc.scan()
-    wall = time.perf_counter() - t0
-    return {"scans": n, "scans_per_s": round(n / wall), "us_per_scan": round(wall / n * 1e6, 2),
-            "real_time_factor_at_1ms": round(n / wall / 1000, 1)}
+    out = {"load_at_start": _load()}
+    for engine in ENGINES:
+        plc = package_plc(pkg, engine=engine)
+        plc.write_inputs({**{d.signals["status_word"]: STATUS_FOLLOWING for d in pkg.drives},
+                          **{d.signals["position"]: 1000 * int(d.side) for d in pkg.drives},
+                          pkg.coupled[0].encoder: 12345})
+        for step in start_up(pkg, load_scenario(SCENARIOS_DIR / "rthmt_regular.toml")).steps:
+            for name, value in step.writes.items():
+                plc.write(name, value)
+        n = int(args.seconds * 1000)
+        t0 = time.perf_counter()
+        for _ in range(n):
+            plc.scan()
+        wall = time.perf_counter() - t0
+        out[engine] = {"scans": n, "scans_per_s": round(n / wall),
+                       "us_per_scan": round(wall / n * 1e6, 2),
+                       "real_time_factor_at_1ms": round(n / wall / 1000, 1)}
+    out["load_at_end"] = _load()
+    return out
 
 
 # What each number of `rthmt bench rthmt` includes (printed with the numbers).
@@ -92,10 +97,8 @@ RTHMT_INCLUDES = {
 LOOP_START_TARGET_S = 1.5  # issue 22: a cold `rthmt run` enters its loop within 1.5 s
 
 
-def bench_rthmt(args) -> dict:
-    """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
-    fresh process: cold (empty PLC, numba, force-ring filter and catenary cache folders) and then
-    warm (the same folders again). One run each, not a best of several."""
+def _rthmt_engine_runs(engine: str, short: str, path, seconds: float, out: dict) -> None:
+    """`bench rthmt`'s cold and warm runs on one PLC engine, in caches of their own."""
     import json
     import os
     import subprocess
@@ -103,17 +106,16 @@ def bench_rthmt(args) -> dict:
     import tempfile
     from pathlib import Path
 
-    path = SCENARIOS_DIR / "rthmt_regular.toml"
-    out = {"simulated_s": args.seconds, "runs": {}}
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, RTHMT_PLC_CACHE=f"{tmp}/plc", NUMBA_CACHE_DIR=f"{tmp}/numba",
                    RTHMT_FILTER_CACHE=f"{tmp}/filters", RTHMT_CATENARY_CACHE=f"{tmp}/catenary")
         os.makedirs(env["RTHMT_PLC_CACHE"])
         os.makedirs(env["NUMBA_CACHE_DIR"])
-        for label in ("cold", "warm"):
-            run_dir = Path(tmp) / label
+        for label in (f"{short} cold", f"{short} warm"):
+            run_dir = Path(tmp) / label.replace(" ", "_")
             cmd = [sys.executable, "-m", "rthmt_mj.cli", "run", str(path), "--set",
-                   f"duration_s={args.seconds}", "--out", str(run_dir)]
+                   f"duration_s={seconds}", "--set", f"rthmt.plc_engine={engine}",
+                   "--out", str(run_dir)]
             t0 = time.perf_counter()
             done = subprocess.run(cmd, env=env, capture_output=True, text=True)
             wall = time.perf_counter() - t0
@@ -136,6 +138,19 @@ def bench_rthmt(args) -> dict:
                 "real_time_factor_loop": timing.get("real_time_factor_loop"),
                 "real_time_factor_process": round(sim / wall, 2),
                 "exit_code": done.returncode}
+
+
+def bench_rthmt(args) -> dict:
+    """rthmt_regular (two-line deck, 15 kg, 5 s sine) as `python -m rthmt_mj.cli run` in a
+    fresh process: cold (empty PLC, numba, force-ring filter and catenary cache folders) and then
+    warm (the same folders again), on each PLC engine (rthmt.plc_engine) with caches of its
+    own. One run each, not a best of several."""
+    import os
+
+    path = SCENARIOS_DIR / "rthmt_regular.toml"
+    out = {"simulated_s": args.seconds, "runs": {}, "load_at_start": _load()}
+    for engine, short in (("interpreted", "int"), ("compiled", "comp")):
+        _rthmt_engine_runs(engine, short, path, args.seconds, out)
     # Python's own bytecode cache is the environment's, in both runs (not emptied for cold)
     out["python_bytecode"] = ("not written (PYTHONDONTWRITEBYTECODE set): every module "
                               "compiled from source in each run"
@@ -147,8 +162,11 @@ def bench_rthmt(args) -> dict:
                          for label, run in out["runs"].items()}
     out["includes"] = RTHMT_INCLUDES
     out["table"] = _table(out["runs"], RTHMT_INCLUDES) + (
+        "\nint = the interpreted PLC, comp = the compiled PLC (rthmt.plc_engine), each with "
+        "its own caches."
         f"\ncold = empty PLC, numba, filter and catenary caches (temporary folders); warm = the "
         f"same folders after the cold run. Python bytecode: {out['python_bytecode']}.\n"
+        f"load average at the start: {out['load_at_start']}, at the end: {_load()}\n"
         f"target loop_start_s <= {LOOP_START_TARGET_S} s: " + ", ".join(
             f"{label} {'met' if ok else 'NOT met'}" for label, ok in out["target_met"].items()))
     return out
@@ -178,11 +196,17 @@ def _hybrid(scenario, writer):
     return run, run.channels
 
 
+ENGINES = ("interpreted", "compiled")  # the PLC's engines (rthmt.plc_engine), side by side
+
+
 def bench_loop(args) -> dict:
     """A scenario's hybrid loop alone (default rthmt_regular), in this process after building
-    the run, recording its time series as `rthmt run` does; no reference, no summary. With
-    ``--profile`` a second run, instrumented (rthmt_mj/profile.py), gives the per-cycle
-    cost of each part; the first run's factor is the one without instrumentation."""
+    the run, recording its time series as `rthmt run` does; no reference, no summary. Each
+    PLC engine (rthmt.plc_engine: the interpreter, the compiled path) in turn, in one run.
+    ``build_s``: building the run (PLC parse or cache load, the compiled kernel's numba
+    compile or cache load, the FEM), the first engine also paying the process's imports. With
+    ``--profile`` a second run per engine, instrumented (rthmt_mj/profile.py), gives the
+    per-cycle cost of each part; the first run's factor is the one without instrumentation."""
     import tempfile
     from pathlib import Path
 
@@ -191,37 +215,56 @@ def bench_loop(args) -> dict:
     from .scenario import load_scenario
 
     path = args.scenario or SCENARIOS_DIR / "rthmt_regular.toml"
-    scenario = load_scenario(path, [*args.set, f"duration_s={args.seconds}"])
-    out = {"scenario": str(path), "overrides": list(args.set), "simulated_s": args.seconds}
+    out = {"scenario": str(path), "overrides": list(args.set), "simulated_s": args.seconds,
+           "load_at_start": _load()}
     modes = ("plain", "profiled") if args.profile else ("plain",)
+    lines = []
     with tempfile.TemporaryDirectory() as tmp, _one_blas_thread():  # as `rthmt run`
-        for mode in modes:
-            run, channels = _hybrid(scenario, None)
-            run.writer = TimeSeriesWriter(Path(tmp) / mode, channels)
-            prof = profile.instrument(run) if mode == "profiled" else None
-            t0, c0 = time.perf_counter(), time.process_time()
-            result = run.run()
-            run.writer.close()  # the last part's flush, as `rthmt run` does
-            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-            cycles = run.writer.rows_written
-            sim = cycles * scenario.cycle_s
-            out[mode] = {"outcome": result.outcome, "loop_wall_s": round(wall, 3),
-                         "real_time_factor_loop": round(sim / wall, 2),
-                         "us_per_cycle": round(wall / cycles * 1e6, 2),
-                         # the CPU time this process got: on a loaded machine the wall
-                         # also holds the waits for a core
-                         "loop_cpu_s": round(cpu, 3),
-                         "real_time_factor_loop_cpu": round(sim / cpu, 2),
-                         "fem_steps": result.fem_steps}
-            if prof is not None:
-                out["profile"] = profile.table(prof, wall, cycles, result.fem_steps)
-    lines = [f"{mode}: loop {out[mode]['real_time_factor_loop']}x real time, "
-             f"{out[mode]['us_per_cycle']} us a cycle; on its CPU time "
-             f"{out[mode]['real_time_factor_loop_cpu']}x ({out[mode]['outcome']}, "
-             f"{out[mode]['fem_steps']} FEM steps)" for mode in modes]
-    lines.append(f"load average at the end: {_load()}")
+        for engine in ENGINES:
+            scenario = load_scenario(path, [*args.set, f"duration_s={args.seconds}",
+                                            f"rthmt.plc_engine={engine}"])
+            res = out[engine] = {}
+            for mode in modes:
+                b0 = time.perf_counter()
+                run, channels = _hybrid(scenario, None)
+                build_s = time.perf_counter() - b0
+                run.writer = TimeSeriesWriter(Path(tmp) / f"{engine}_{mode}", channels)
+                prof = profile.instrument(run) if mode == "profiled" else None
+                t0, c0 = time.perf_counter(), time.process_time()
+                result = run.run()
+                run.writer.close()  # the last part's flush, as `rthmt run` does
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                cycles = run.writer.rows_written
+                sim = cycles * scenario.cycle_s
+                res[mode] = {"outcome": result.outcome, "build_s": round(build_s, 3),
+                             "loop_wall_s": round(wall, 3),
+                             "real_time_factor_loop": round(sim / wall, 2),
+                             "us_per_cycle": round(wall / cycles * 1e6, 2),
+                             # the CPU time this process got: on a loaded machine the wall
+                             # also holds the waits for a core
+                             "loop_cpu_s": round(cpu, 3),
+                             "real_time_factor_loop_cpu": round(sim / cpu, 2),
+                             "fem_steps": result.fem_steps}
+                if prof is not None:
+                    res["profile"] = profile.table(prof, wall, cycles, result.fem_steps)
+                    res["plc_scan_us"] = res["profile"]["parts"]["PLC scan"]["us_per_cycle"]
+            lines += [f"{engine} {mode}: loop {res[mode]['real_time_factor_loop']}x real time, "
+                      f"{res[mode]['us_per_cycle']} us a cycle; on its CPU time "
+                      f"{res[mode]['real_time_factor_loop_cpu']}x ({res[mode]['outcome']}, "
+                      f"{res[mode]['fem_steps']} FEM steps); run built in "
+                      f"{res[mode]['build_s']} s" for mode in modes]
+    a, b = (out[e]["plain"] for e in ENGINES)
+    out["compiled_over_interpreted"] = {
+        "real_time_factor_loop": round(b["real_time_factor_loop"] / a["real_time_factor_loop"], 2),
+        "real_time_factor_loop_cpu": round(b["real_time_factor_loop_cpu"]
+                                           / a["real_time_factor_loop_cpu"], 2)}
+    lines.append(f"compiled / interpreted (plain, one run): "
+                 f"{out['compiled_over_interpreted']['real_time_factor_loop']}x on the wall, "
+                 f"{out['compiled_over_interpreted']['real_time_factor_loop_cpu']}x on CPU time")
+    lines.append(f"load average at the start: {out['load_at_start']}, at the end: {_load()}")
     if args.profile:
-        lines += ["", profile.format_table(out["profile"])]
+        for engine in ENGINES:
+            lines += ["", f"{engine}:", profile.format_table(out[engine]["profile"])]
     out["table"] = "\n".join([f"{path} {' '.join(args.set)} {args.seconds} s"] + lines)
     return out
 

@@ -55,8 +55,9 @@ def is_warm() -> bool:
 
 
 def items() -> list[str]:
-    """What ``warm`` does, in order: ``plc:NAME`` (a shipped rig package's PLC compiled) and
-    ``run:NAME`` (a shipped RTHMT scenario's loop built and stepped)."""
+    """What ``warm`` does, in order: ``plc:NAME`` (a shipped rig package's PLC compiled),
+    ``run:NAME`` (a shipped RTHMT scenario's loop built and stepped) and ``kernel:NAME`` (the
+    package's PLC on the compiled engine, its numba kernel)."""
     from .inputs import read_toml
     from .rig.package import RIGS_DIR
     from .shipped import SCENARIOS_DIR
@@ -64,7 +65,10 @@ def items() -> list[str]:
     plcs = [f"plc:{p.parent.name}" for p in sorted(RIGS_DIR.glob("*/rig.toml"))]
     runs = [f"run:{p.stem}" for p in sorted(SCENARIOS_DIR.glob("*.toml"))
             if read_toml(p).get("kind", "") == "rthmt"]
-    return plcs + runs
+    # the compiled engine's kernels (rthmt.plc_engine = "compiled") of the packages the
+    # shipped loops run
+    kernels = [f"kernel:{name}" for name in ("dry", "hull", "2dof")]
+    return plcs + runs + kernels
 
 
 def warm_one(item: str) -> None:
@@ -78,13 +82,14 @@ def warm_one(item: str) -> None:
         s = load_scenario(SCENARIOS_DIR / f"{name}.toml",
                           [f"duration_s={WARM_SECONDS}", "reference.enabled=false"])
         HybridRun(s).run()
-    elif kind == "plc":
+    elif kind in ("plc", "kernel"):  # kernel: the package's PLC on the compiled engine
         from .loop.plc_setup import package_plc
         from .rig.package import load_package, shipped
 
-        package_plc(load_package(shipped(name)), 0.001)
+        package_plc(load_package(shipped(name)), 0.001,
+                    engine="compiled" if kind == "kernel" else "interpreted")
     else:
-        raise ValueError(f"not a warm item: {item!r} (plc:NAME or run:NAME)")
+        raise ValueError(f"not a warm item: {item!r} (plc:NAME, kernel:NAME or run:NAME)")
 
 
 def warm(progress=None, only: list[str] | None = None) -> list[dict]:
