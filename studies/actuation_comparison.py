@@ -10,8 +10,8 @@ the measured frequencies), the disturbance rejection test (scenarios/disturbance
 force error RMS and peak), an RTHMT run (the dry rig: rthmt_mj/scenarios/rthmt_regular.toml; the hull:
 the first minute of rthmt_mj/scenarios/rthmt_in_water.toml; J1, J2, J4 and J1's parts), and on the dry
 rig the critical carriage mass by bisection at zero link latency (the stability map's probes,
-rthmt_mj/scenarios/stability_map.toml). Writes comparison.json and comparison.md in DIR and
-docs/explanation/actuation_comparison.png. The force concept's loop gains are each package's: the dry
+rthmt_mj/scenarios/stability_map.toml). Writes comparison.json, comparison.md and
+actuation_bode.png in DIR. The force concept's loop gains are each package's: the dry
 rig's calibrated Ki 20 1/s, the hull's Ki 6.9 1/s (rigs/hull/rig.toml [defaults.actuation], a
 design choice, docs/explanation/actuation.md). The critical mass is not measured on the hull: the probe
 varies the floater's mass, and a hull's is its displacement.
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -129,6 +130,74 @@ def plot(rows, path: Path) -> None:
     plt.close(fig)
 
 
+RTHMT_SHORT_S = 20.0  # the registered study's RTHMT run: the regular sea's first 20 s
+
+
+def _bandwidth(v, at_5hz: str) -> str:
+    """A bandwidth: "> 5 (its gain or phase at 5 Hz)" without a crossing up to 5 Hz, "< 0.05"
+    with one already at the lowest frequency."""
+    return f"> 5 ({at_5hz} at 5 Hz)" if v is None else "< 0.05" if v == 0.0 else f"{v:.2f}"
+
+
+def run_dry(out_dir: Path) -> dict:
+    """The registered study (rthmt study run actuation_dry): the three concepts on the dry
+    rig, both qualification tests and a 20 s rthmt_regular run each (no critical mass: its
+    bisection is the stability map's, too long for a study); the Bode plot into ``out_dir``."""
+    from rthmt_mj.procedures.qualification import run_disturbance_rejection, run_load_tracking
+    from rthmt_mj.run import run_file
+    from rthmt_mj.scenario import load_scenario
+
+    import tempfile
+
+    from studies._common import table as md_table
+
+    sc = ROOT / "rthmt_mj" / "scenarios"
+    rows, out, values = [], [], {}
+    for concept in CONCEPTS:
+        act = [f'rig.actuation="{concept}"']
+        row = {"concept": concept, "floater": "dry"}
+        row["load_tracking"], _ = run_load_tracking(load_scenario(sc / "load_tracking.toml", act))
+        row["load_tracking_default_tuning_0p5hz"], _ = run_load_tracking(load_scenario(
+            sc / "load_tracking.toml", act + ['drive.tuning="default"',
+                                              "qualification.frequencies_hz=[0.5]"]))
+        row["disturbance_rejection"], _ = run_disturbance_rejection(
+            load_scenario(sc / "disturbance_rejection.toml", act))
+        with tempfile.TemporaryDirectory() as tmp:
+            _, summary = run_file(sc / "rthmt_regular.toml",
+                                  act + [f"duration_s={RTHMT_SHORT_S}"], out_dir=tmp, report=False)
+        m = summary["metrics"]
+        row["rthmt"] = {"outcome": summary["outcome"],
+                        **{k: m.get(k) for k in ("J1_ms", "J2_pct", "J4_pct")}}
+        rows.append(row)
+        lt, dr = row["load_tracking"], row["disturbance_rejection"]
+        lag = next(b["true_lag_ms"] for b in lt["bode"] if b["frequency_hz"] == 0.5)
+        drive = row["load_tracking_default_tuning_0p5hz"].get("drive_position_lag_ms")
+        at5 = lt["bode"][-1]
+        gain5 = 20 * math.log10(at5["true_gain"])
+        values[concept] = {"bandwidth_3db_hz": lt["true_bandwidth_3db_hz"],
+                           "bandwidth_10deg_hz": lt["true_bandwidth_10deg_hz"],
+                           "force_lag_0p5hz_ms": lag, "drive_lag_0p5hz_ms": drive,
+                           "gain_5hz_db": gain5, "phase_5hz_deg": at5["true_phase_deg"],
+                           "disturbance_rms_n": dr["true_error_rms_n"],
+                           "disturbance_peak_n": dr["true_error_peak_n"],
+                           "line_min_tension_n": dr.get("line_min_tension_n"),
+                           "rthmt": row["rthmt"]}
+        r = row["rthmt"]
+        out.append([LABELS[concept], _bandwidth(lt["true_bandwidth_3db_hz"], f"{gain5:+.1f} dB"),
+                    _bandwidth(lt["true_bandwidth_10deg_hz"], f"{at5['true_phase_deg']:+.1f} deg"),
+                    f"{lag:.1f}", "-" if drive is None else f"{drive:.1f}",
+                    f"{dr['true_error_rms_n']:.3f} / {dr['true_error_peak_n']:.2f}",
+                    "-" if dr.get("line_min_tension_n") is None
+                    else f"{dr['line_min_tension_n']:.1f}",
+                    r["outcome"], _n(r["J1_ms"]), _n(r["J2_pct"]), _n(r["J4_pct"])])
+    plot(rows, out_dir / "actuation_bode.png")
+    return {"values": values, "render": {"table": md_table(
+        ["actuation (dry rig)", "-3 dB [Hz]", "10 deg [Hz]", "force lag at 0.5 Hz [ms]",
+         "drive lag at 0.5 Hz, default tuning [ms]", "disturbance error RMS / peak [N]",
+         "least line tension [N]", f"rthmt_regular, first {RTHMT_SHORT_S:g} s",
+         "J1 [ms]", "J2 [%]", "J4 [%]"], out)}}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default="/tmp/actuation_comparison")
@@ -144,7 +213,7 @@ def main() -> None:
         rows = json.loads((out / "comparison.json").read_text())
         md = table(rows)
         (out / "comparison.md").write_text(md + "\n")
-        plot(rows, ROOT / "docs" / "actuation_comparison.png")
+        plot(rows, out / "actuation_bode.png")
         print(md)
         return
     jobs = [(c, floater, out, a.tolerance_kg) for floater in a.floaters for c in CONCEPTS]
@@ -153,7 +222,7 @@ def main() -> None:
     (out / "comparison.json").write_text(json.dumps(rows, indent=1, default=str))
     md = table(rows)
     (out / "comparison.md").write_text(md + "\n")
-    plot(rows, ROOT / "docs" / "actuation_comparison.png")
+    plot(rows, out / "actuation_bode.png")
     print(md)
 
 

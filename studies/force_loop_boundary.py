@@ -75,6 +75,89 @@ def one(job) -> dict:
             "model_least_damped_abs_z": z, "model_ringing_hz": f_model}
 
 
+def _wrong_models(floater: str) -> dict:
+    """The critical Ki of models that leave one thing out (tests/test_force_loop_model.py
+    checks that they miss): the link without its damping, the cell read without its filter
+    and its cycle of delay."""
+    from dataclasses import replace
+
+    from rthmt_mj.design import force_loop
+    from rthmt_mj.scenario import load_scenario
+
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml", sets(floater, 1.0))
+    p = force_loop.plant_of(s)
+    return {"undamped link": force_loop.critical_ki(replace(p, link_damping_n_s_per_m=0.0)),
+            "cell unfiltered": force_loop.critical_ki(replace(p, loadcell_filter=False))}
+
+
+def plant_row(floater: str) -> dict:
+    """The load link's mode and the rule's gains from the scenario's keys (the rule:
+    studies/force_loop_tuning.py)."""
+    import math
+
+    from rthmt_mj.design import force_loop
+    from rthmt_mj.scenario import load_scenario
+    from studies.force_loop_tuning import DRY_CALIBRATED_KI_PER_S
+
+    s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml",
+                      ['rig.actuation="force"'] + (hull_overrides() if floater == "hull" else []))
+    held, free = force_loop.plant_of(s), force_loop.plant_of(s, held=False)
+    k, m, c = held.link_stiffness_n_per_m, held.forcer_mass_kg, held.link_damping_n_s_per_m
+    zeta = c / (2 * math.sqrt(k * m))
+    rule = force_loop.tuned_gains(held, 6.0, 0.0, DRY_CALIBRATED_KI_PER_S)
+    return {"link_hz": math.sqrt(k / m) / (2 * math.pi), "link_zeta": zeta,
+            "ki_estimate_per_s": 2 * zeta * math.sqrt(k / m),
+            "critical_held_per_s": force_loop.critical_ki(held),
+            "critical_free_per_s": force_loop.critical_ki(free),
+            "rule_ki_per_s": rule, "package_ki_per_s": s.actuation.force_ki_per_s,
+            "free_margin_db": force_loop.gain_margin_db(free, 0.0, rule)}
+
+
+def run(out_dir: Path) -> dict:
+    """The registered study (rthmt study run force_loop): every Ki of KI on the twin's
+    disturbance rejection test per floater, the model's critical Ki and ringing beside it,
+    the wrong models' critical Ki, the load link's mode and the design rule's gains."""
+    from studies._common import fmt, table
+
+    rows = [one((f, ki)) for f in KI for ki in KI[f]]
+    values, t_rows, m_rows = {}, [], []
+    for f in KI:
+        mine = [r for r in rows if r["floater"] == f]
+        below = max((r["ki_per_s"] for r in mine if not r["rings"]), default=None)
+        above = min((r["ki_per_s"] for r in mine if r["rings"]), default=None)
+        plant, wrong = plant_row(f), _wrong_models(f)
+        ringing = [r for r in mine if r["rings"]]
+        quiet = [r for r in mine if not r["rings"]]
+        values[f] = {"runs": mine, "twin_stable_ki_per_s": below, "twin_ringing_ki_per_s": above,
+                     "plant": plant, "wrong_models": wrong}
+        t_rows.append([
+            f"{f}, held",
+            ", ".join(f"{r['ki_per_s']:g} ({r['error_rms_n']:.1f} N, {r['top_line_hz']:.1f} Hz)"
+                      for r in ringing) or "-",
+            ", ".join(f"{r['ki_per_s']:g}" for r in quiet) + (
+                f" ({min(r['error_rms_n'] for r in quiet):.1f}-"
+                f"{max(r['error_rms_n'] for r in quiet):.1f} N)" if quiet else ""),
+            f"{fmt(below, 0)}-{fmt(above, 0)}", fmt(plant["critical_held_per_s"], 2),
+            "-" if not ringing else
+            f"{min(r['model_ringing_hz'] for r in ringing):.1f}-"
+            f"{max(r['model_ringing_hz'] for r in ringing):.1f}"])
+        m_rows.append([f, fmt(plant["link_hz"], 1), fmt(100 * plant["link_zeta"], 1),
+                       fmt(plant["ki_estimate_per_s"], 1), fmt(plant["critical_held_per_s"], 2),
+                       fmt(plant["critical_free_per_s"], 2), fmt(wrong["undamped link"], 1),
+                       fmt(wrong["cell unfiltered"], 1), fmt(plant["rule_ki_per_s"], 1),
+                       fmt(plant["free_margin_db"], 1), fmt(plant["package_ki_per_s"], 1)])
+    return {"values": values, "render": {
+        "twin": table(["floater", "Ki [1/s] the twin rang at (error RMS, largest line)",
+                       "quiet at Ki [1/s] (error RMS)", "twin's bracket [1/s]",
+                       "model's critical Ki [1/s]", "model's ringing [Hz]"], t_rows),
+        "model": table(["floater", "link resonance, floater fixed [Hz]",
+                        "link damping [% of critical]", "2 zeta w_n [1/s]",
+                        "critical Ki, held [1/s]", "critical Ki, free on its springs [1/s]",
+                        "critical Ki, link undamped [1/s]", "critical Ki, cell unfiltered [1/s]",
+                        "the rule's Ki [1/s]", "free floater's margin at it [dB]",
+                        "the package's Ki [1/s]"], m_rows)}}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--floaters", nargs="+", default=["dry", "hull"], choices=["dry", "hull"])

@@ -61,6 +61,39 @@ def _false_case(case):
     return run_one(scenario, [f"duration_s={duration}", "rthmt.stability_guard=true"], seed)
 
 
+# the registered study's false-trip campaign [choice: 5 seeds of 15 s per sea, what fits a
+# study's two minutes; `python -m studies.guard_margin false` runs more and longer]
+STUDY_SEEDS, STUDY_DURATION_S = 5, 15.0
+
+
+def run(out_dir: Path) -> dict:
+    """The registered study (rthmt study run guard_margin): every runaway of RUNAWAYS with and
+    without the guard, and STUDY_SEEDS seeds of the regular and the irregular sea with it."""
+    from studies._common import fmt, table
+
+    margins = [_margin_case(c) for c in RUNAWAYS]
+    false = [_false_case((sc, seed, STUDY_DURATION_S))
+             for sc in ("rthmt_regular.toml", "rthmt_irregular.toml")
+             for seed in range(STUDY_SEEDS)]
+    m_rows = [[fmt(r["mass_kg"], 1), fmt(1e3 * r["latency_s"], 0), fmt(r["limit_trip_s"], 3),
+               r["limit_cause"] or "-", fmt(r["guard_trip_s"], 3), r["guard_cause"] or "-",
+               fmt(r["margin_s"], 2)] for r in margins]
+    f_rows = []
+    for sc in ("rthmt_regular.toml", "rthmt_irregular.toml"):
+        mine = [r for r in false if r["scenario"] == sc]
+        trips = sum(r["outcome"] != "completed" for r in mine)
+        peaks = [r["guard_peak_j"] for r in mine]
+        f_rows.append([sc.removesuffix(".toml"), f"{len(mine)} x {STUDY_DURATION_S:g} s",
+                       str(trips), f"{min(peaks):.4f}-{max(peaks):.4f}",
+                       f"{mine[0]['guard_trip_j']:g}"])
+    return {"values": {"margins": margins, "false_trips": false},
+            "render": {"margin": table(["mass (kg)", "latency (ms)", "limit trip (s)",
+                                        "its cause", "guard trip (s)", "its cause",
+                                        "margin (s)"], m_rows),
+                       "false": table(["scenario (guard on)", "seeds x duration", "trips",
+                                       "guard peak (J)", "guard trip threshold (J)"], f_rows)}}
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("mode", choices=("margin", "false"))

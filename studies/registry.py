@@ -43,3 +43,43 @@ STUDIES = [
           fast=True, code=("studies/validation_cases.py", "studies/_common.py"),
           uses=("regular_run", "instability", "stability_map")),
 ]
+
+# issue 30: the explanation docs' tables (actuation, compensation, design-check,
+# optical-tracking), each rendered from its study
+STUDIES += [
+    Study("force_loop", "studies.force_loop_boundary:run",
+          "the force concept's loop: the twin's boundary in Ki per floater, the linear model's, "
+          "the load link's mode and the design rule's gains",
+          fast=False, inputs=("rthmt_mj/scenarios/disturbance_rejection.toml",
+                              "studies/hull.toml"),
+          code=(*ENGINE, "studies/force_loop_tuning.py", "studies/__init__.py")),
+    Study("actuation_dry", "studies.actuation_comparison:run_dry",
+          "the three actuation concepts on the dry rig: qualification tests and a short "
+          "regular-sea run, the Bode plot",
+          fast=False, inputs=("rthmt_mj/scenarios/load_tracking.toml",
+                              "rthmt_mj/scenarios/disturbance_rejection.toml",
+                              "rthmt_mj/scenarios/rthmt_regular.toml", DECK_2LINE),
+          code=(*ENGINE, "studies/__init__.py")),
+    Study("compensation", "studies.compensation_study:run",
+          "the delay compensators on the regular sea (J1, J2, J4, J1's parts) and the drive's "
+          "identified lag",
+          fast=False, inputs=("rthmt_mj/scenarios/rthmt_regular.toml",
+                              "rthmt_mj/scenarios/drive_sine.toml", DECK_2LINE), code=ENGINE),
+    Study("guard_margin", "studies.guard_margin:run",
+          "the stability guard: its margin before the limit trip per runaway, false trips",
+          fast=False, inputs=("rthmt_mj/scenarios/instability.toml",
+                              "rthmt_mj/scenarios/rthmt_regular.toml",
+                              "rthmt_mj/scenarios/rthmt_irregular.toml", DECK_2LINE),
+          code=ENGINE),
+    Study("design_shipped", "studies.design_shipped:run",
+          "the design check of every shipped scenario: status, failing and warning lines",
+          fast=False, code=ENGINE),  # every shipped scenario: ENGINE has rthmt_mj/scenarios
+    Study("design_critical_mass", "studies.bisect_design:run",
+          "the design check's critical mass against the twin's bisection at 2 ms",
+          fast=False, inputs=("rthmt_mj/scenarios/rthmt_regular.toml", DECK_2LINE),
+          code=ENGINE),
+    Study("tracking_loop", "studies.tracking_loop:run",
+          "the hull's RTHMT decay with the encoder and the optical tracker's variants",
+          fast=False, inputs=("rthmt_mj/scenarios/rthmt_decay_in_water.toml",),
+          code=(*ENGINE, "rthmt_mj/campaign/tracking_study.py")),
+]
