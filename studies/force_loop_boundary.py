@@ -97,14 +97,14 @@ def plant_row(floater: str) -> dict:
 
     from rthmt_mj.design import force_loop
     from rthmt_mj.scenario import load_scenario
-    from studies.force_loop_tuning import DRY_CALIBRATED_KI_PER_S
+    from studies.force_loop_tuning import DRY_CALIBRATED_KI_PER_S, RULE_MARGIN_DB
 
     s = load_scenario(ROOT / "rthmt_mj" / "scenarios" / "disturbance_rejection.toml",
                       ['rig.actuation="force"'] + (hull_overrides() if floater == "hull" else []))
     held, free = force_loop.plant_of(s), force_loop.plant_of(s, held=False)
     k, m, c = held.link_stiffness_n_per_m, held.forcer_mass_kg, held.link_damping_n_s_per_m
     zeta = c / (2 * math.sqrt(k * m))
-    rule = force_loop.tuned_gains(held, 6.0, 0.0, DRY_CALIBRATED_KI_PER_S)
+    rule = force_loop.tuned_gains(held, RULE_MARGIN_DB, 0.0, DRY_CALIBRATED_KI_PER_S)
     return {"link_hz": math.sqrt(k / m) / (2 * math.pi), "link_zeta": zeta,
             "ki_estimate_per_s": 2 * zeta * math.sqrt(k / m),
             "critical_held_per_s": force_loop.critical_ki(held),
@@ -146,6 +146,8 @@ def run(out_dir: Path) -> dict:
                        fmt(plant["critical_free_per_s"], 2), fmt(wrong["undamped link"], 1),
                        fmt(wrong["cell unfiltered"], 1), fmt(plant["rule_ki_per_s"], 1),
                        fmt(plant["free_margin_db"], 1), fmt(plant["package_ki_per_s"], 1)])
+    from studies.force_loop_tuning import RULE_MARGIN_DB
+
     return {"values": values, "render": {
         "twin": table(["floater", "Ki [1/s] the twin rang at (error RMS, largest line)",
                        "quiet at Ki [1/s] (error RMS)", "twin's bracket [1/s]",
@@ -154,7 +156,7 @@ def run(out_dir: Path) -> dict:
                         "link damping [% of critical]", "2 zeta w_n [1/s]",
                         "critical Ki, held [1/s]", "critical Ki, free on its springs [1/s]",
                         "critical Ki, link undamped [1/s]", "critical Ki, cell unfiltered [1/s]",
-                        "the rule's Ki [1/s]", "free floater's margin at it [dB]",
+                        f"the rule's Ki ({RULE_MARGIN_DB:g} dB margin, held) [1/s]", "free floater's margin at it [dB]",
                         "the package's Ki [1/s]"], m_rows)}}
 
 

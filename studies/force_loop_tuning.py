@@ -20,13 +20,14 @@ import math
 from studies import ROOT, hull_overrides
 
 DRY_CALIBRATED_KI_PER_S = 20.0  # rthmt_mj/rig/actuation.py: the dry rig's load tracking test
+RULE_MARGIN_DB = 6.0  # the rule's gain margin at the link's resonance [choice]
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--hull", action="store_true", help="the hull in water, held as in "
                                                         "studies/actuation_comparison.py")
-    ap.add_argument("--margin-db", type=float, default=6.0)
+    ap.add_argument("--margin-db", type=float, default=RULE_MARGIN_DB)
     ap.add_argument("--set", dest="sets", action="append", default=[])
     a = ap.parse_args(argv)
     HULL = hull_overrides()

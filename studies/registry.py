@@ -83,3 +83,9 @@ STUDIES += [
           fast=False, inputs=("rthmt_mj/scenarios/rthmt_decay_in_water.toml",),
           code=(*ENGINE, "rthmt_mj/campaign/tracking_study.py")),
 ]
+STUDIES += [
+    Study("doc_keys", "studies.doc_keys:run",
+          "the parameters the explanation docs name, with their values and sources",
+          fast=True, code=("rthmt_mj/scenario", "rthmt_mj/scenarios", "rthmt_mj/rig/params.py",
+                           "rthmt_mj/rig/actuation.py", "rthmt_mj/link", "studies/_common.py")),
+]

@@ -17,10 +17,10 @@ from .schema import Scenario
 # The sections each kind reads; the other sections keep their defaults.
 
 # name suffix -> unit, longest first
-UNITS = [("_n_s_per_m", "N s/m"), ("_a_per_m_per_s", "A/(m/s)"), ("_n_per_a", "N/A"),
+UNITS = [("_m_per_s_per_n", "(m/s)/N"), ("_n_s_per_m", "N s/m"), ("_a_per_m_per_s", "A/(m/s)"), ("_n_per_a", "N/A"),
          ("_n_per_m", "N/m"), ("_n_per_s", "N/s"), ("_m_per_s", "m/s"),
          ("_kg_per_m3", "kg/m^3"), ("_per_s", "1/s"), ("_counts", "counts"),
-         ("_cycles", "PLC cycles"), ("_deg", "deg"), ("_rad", "rad"), ("_ms", "ms"),
+         ("_cycles", "PLC cycles"), ("_mm", "mm"), ("_deg", "deg"), ("_rad", "rad"), ("_ms", "ms"),
          ("_kg", "kg"), ("_hz", "Hz"), ("_m", "m"), ("_s", "s"), ("_n", "N")]
 FIELD_LINE = re.compile(r"^\s+(\w+)\s*:\s*[^=]+=\s*field\(")
 
