@@ -127,6 +127,55 @@ QUANTITIES = ("floater stroke", "mooring drive stroke", "environmental drive str
 UNITS = {"stroke": "m", "force": "N", "peak": "N", "I2t": ""}
 
 
+def rows_of(design: dict, twin: dict) -> list[tuple]:
+    """(quantity, design, twin, error, twin below the loop band) per quantity and axis."""
+    rows = []
+    for tag, dv in design.items():
+        tv = twin[tag]
+        for q in QUANTITIES:
+            unit = next(u for k, u in UNITS.items() if q.endswith(k))
+            d, w = dv[q], tv[q]
+            err = f"{100 * (d - w) / w:+.0f} %" if w else "-"
+            low = tv.get(f"{q}, loop band")
+            rows.append((f"{q}{tag}", f"{d:.3g} {unit}".strip(), f"{w:.3g} {unit}".strip(), err,
+                         "" if low is None else f"{low:.3g} {unit}".strip()))
+    return rows
+
+
+# the registered study's scenarios [choice: the two dry seas, whose twin runs take seconds;
+# the hull's and the 2-DOF rig's twin runs take minutes]
+STUDY_SCENARIOS = ("rthmt_regular", "rthmt_irregular")
+
+
+def run(out_dir: Path) -> dict:
+    """The registered study (rthmt study run design_vs_twin): STUDY_SCENARIOS, each its twin
+    (studies/twin_drives.py) and its design check, the table of docs/explanation/design-check.md."""
+    import tempfile
+
+    from rthmt_mj.shipped import SCENARIOS_DIR
+    from studies import twin_drives
+    from studies._common import table
+
+    values, out = {}, []
+    for name in STUDY_SCENARIOS:
+        path = SCENARIOS_DIR / f"{name}.toml"
+        s = load_scenario(path)
+        with tempfile.TemporaryDirectory() as tmp:
+            twin_drives.main([str(path), tmp])
+            twin = twin_values(s, Path(tmp))
+        design = design_values(s)
+        values[name] = {"twin": twin, "design": {t: {k: v for k, v in d.items()
+                                                     if not isinstance(v, tuple)}
+                                                 for t, d in design.items()}}
+        cause, at = twin["_trip"]
+        label = name if not cause else f"{name} (twin tripped at {at:.1f} s: {cause})"
+        for i, r in enumerate(rows_of(design, twin)):
+            out.append([label if i == 0 else "", *r])
+    return {"values": values, "render": {"table": table(
+        ["scenario", "quantity", "design check", "twin", "error",
+         f"twin below {LOOP_BAND_HZ:g} Hz"], out)}}
+
+
 def main(argv):
     s = load_scenario(argv[0], argv[2:])
     twin = twin_values(s, Path(argv[1]))

@@ -123,12 +123,18 @@ def run(out_dir: Path) -> dict:
     values, t_rows, m_rows = {}, [], []
     for f in KI:
         mine = [r for r in rows if r["floater"] == f]
-        below = max((r["ki_per_s"] for r in mine if not r["rings"]), default=None)
+        # the bracket: the first Ki that rings and the last quiet one below it; a quiet Ki
+        # above the first ringing one (friction near the boundary) is named beside it
         above = min((r["ki_per_s"] for r in mine if r["rings"]), default=None)
+        below = max((r["ki_per_s"] for r in mine if not r["rings"]
+                     and (above is None or r["ki_per_s"] < above)), default=None)
+        quiet_above = [r["ki_per_s"] for r in mine if not r["rings"] and above is not None
+                       and r["ki_per_s"] > above]
         plant, wrong = plant_row(f), _wrong_models(f)
         ringing = [r for r in mine if r["rings"]]
         quiet = [r for r in mine if not r["rings"]]
         values[f] = {"runs": mine, "twin_stable_ki_per_s": below, "twin_ringing_ki_per_s": above,
+                     "quiet_above_ki_per_s": quiet_above,
                      "plant": plant, "wrong_models": wrong}
         t_rows.append([
             f"{f}, held",
@@ -137,7 +143,9 @@ def run(out_dir: Path) -> dict:
             ", ".join(f"{r['ki_per_s']:g}" for r in quiet) + (
                 f" ({min(r['error_rms_n'] for r in quiet):.1f}-"
                 f"{max(r['error_rms_n'] for r in quiet):.1f} N)" if quiet else ""),
-            f"{fmt(below, 0)}-{fmt(above, 0)}", fmt(plant["critical_held_per_s"], 2),
+            f"{fmt(below, 0)}-{fmt(above, 0)}" + (
+                " (quiet again at " + ", ".join(f"{k:g}" for k in quiet_above) + ")"
+                if quiet_above else ""), fmt(plant["critical_held_per_s"], 2),
             "-" if not ringing else
             f"{min(r['model_ringing_hz'] for r in ringing):.1f}-"
             f"{max(r['model_ringing_hz'] for r in ringing):.1f}"])

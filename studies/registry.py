@@ -89,3 +89,10 @@ STUDIES += [
           fast=True, code=("rthmt_mj/scenario", "rthmt_mj/scenarios", "rthmt_mj/rig/params.py",
                            "rthmt_mj/rig/actuation.py", "rthmt_mj/link", "studies/_common.py")),
 ]
+STUDIES += [
+    Study("design_vs_twin", "studies.design_vs_twin:run",
+          "the design check's strokes, forces and I2t against the twin's run of the same sea",
+          fast=False, inputs=("rthmt_mj/scenarios/rthmt_regular.toml",
+                              "rthmt_mj/scenarios/rthmt_irregular.toml", DECK_2LINE),
+          code=(*ENGINE, "studies/twin_drives.py")),
+]
