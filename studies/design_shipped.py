@@ -1,7 +1,9 @@
 """The design check (`rthmt design NAME`, rthmt_mj/design/check.py) of every shipped scenario
 it takes: status, exit code and the failing and warning lines, and the full table of a few
 (docs/explanation/design-check.md). The 2-DOF scenario is checked with fewer band points
-(design.band_points, see TWO_DOF) to keep the study to minutes on a cold stiffness cache."""
+(design.band_points, see TWO_DOF). Its run time is the stiffness cache's
+($RTHMT_DESIGN_CACHE): seconds to a minute when warm; cold, the forced FEM runs of every band
+take tens of minutes (most of it the 2-DOF rig's 16-line deck and the hull's decay)."""
 from __future__ import annotations
 
 from pathlib import Path
