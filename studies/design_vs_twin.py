@@ -137,8 +137,10 @@ def rows_of(design: dict, twin: dict) -> list[tuple]:
             d, w = dv[q], tv[q]
             err = f"{100 * (d - w) / w:+.0f} %" if w else "-"
             low = tv.get(f"{q}, loop band")
+            started = tv.get(f"{q} after start-up")
             rows.append((f"{q}{tag}", f"{d:.3g} {unit}".strip(), f"{w:.3g} {unit}".strip(), err,
-                         "" if low is None else f"{low:.3g} {unit}".strip()))
+                         "" if low is None else f"{low:.3g} {unit}".strip(),
+                         "" if started is None else f"{started:.3g} {unit}".strip()))
     return rows
 
 
@@ -173,7 +175,8 @@ def run(out_dir: Path) -> dict:
             out.append([label if i == 0 else "", *r])
     return {"values": values, "render": {"table": table(
         ["scenario", "quantity", "design check", "twin", "error",
-         f"twin below {LOOP_BAND_HZ:g} Hz"], out)}}
+         f"twin below {LOOP_BAND_HZ:g} Hz", f"twin after the start-up (t >= {STARTED_S:g} s)"],
+        out)}}
 
 
 def main(argv):
