@@ -128,7 +128,8 @@ UNITS = {"stroke": "m", "force": "N", "peak": "N", "I2t": ""}
 
 
 def rows_of(design: dict, twin: dict) -> list[tuple]:
-    """(quantity, design, twin, error, twin below the loop band) per quantity and axis."""
+    """(quantity, design, twin, error, the twin below the loop band, the twin's peak after the
+    start-up) per quantity and axis."""
     rows = []
     for tag, dv in design.items():
         tv = twin[tag]
@@ -183,19 +184,9 @@ def main(argv):
     s = load_scenario(argv[0], argv[2:])
     twin = twin_values(s, Path(argv[1]))
     design = design_values(s)
-    rows = []
-    for tag, dv in design.items():
-        tv = twin[tag]
-        for q in QUANTITIES:
-            unit = next(u for k, u in UNITS.items() if q.endswith(k))
-            d, w = dv[q], tv[q]
-            err = f"{100 * (d - w) / w:+.0f} %" if w else "-"
-            rows.append((f"{q}{tag}", f"{d:.3g} {unit}".strip(), f"{w:.3g} {unit}".strip(), err))
-            if "drive" in q and "stroke" not in q:
-                w = tv[f"{q}, loop band"]
-                err = f"{100 * (d - w) / w:+.0f} %" if w else "-"
-                rows.append((f"{q}{tag}, twin below {LOOP_BAND_HZ:g} Hz", "", f"{w:.3g} {unit}".strip(), err))
-    print(f"| {s.name} | design check | twin | error |\n|---|---|---|---|")
+    rows = rows_of(design, twin)
+    print(f"| {s.name} | design check | twin | error | twin below {LOOP_BAND_HZ:g} Hz | "
+          f"twin after the start-up |\n|---|---|---|---|---|---|")
     for r in rows:
         print("| " + " | ".join(r) + " |")
     cause, at = twin["_trip"]
