@@ -162,3 +162,14 @@ def test_2dof_lines_per_axis_split_the_sine_by_its_heading():
     assert got["environmental drive stroke (surge)"]["value"] == pytest.approx(a * math.cos(math.pi / 6), rel=1e-3)
     assert got["environmental drive stroke (sway)"]["value"] == pytest.approx(a * 0.5, rel=1e-3)
     assert "floater mass / critical mass (sway)" in got
+
+
+def test_a_pullout_design_is_the_stiffness_over_its_offsets_without_a_loop():
+    """A pull-out holds the carriage (rthmt.run_s = 1e9: the drive never follows): its design
+    check is the springs against the mooring over the offsets it pulls to, and it does not
+    identify a loop that never closes (which sized a run of 1e9 s: a MemoryError)."""
+    from rthmt_mj.scenario import load_scenario
+    from rthmt_mj.shipped import SCENARIOS_DIR
+
+    r = design_check(load_scenario(SCENARIOS_DIR / "pullout.toml"))
+    assert [ln["quantity"] for ln in r["lines"]] == ["springs / mooring stiffness"]

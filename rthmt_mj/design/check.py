@@ -317,15 +317,15 @@ def loop_lines(s, mooring_factory=FemMooring) -> list[Line]:
         tag = {"x": " (surge)", "y": " (sway)"}[axis] if len(axes) > 1 else ""
         fl_axis = floater(s, axis)
         fem = mooring_factory(s, axis)
+        if s.kind == "pullout":  # held: the stiffness over the offsets it pulls to, no loop
+            amp = for_scenario(s).length_to_full(s.pullout.max_offset_m)
+            lines += [ln for ln in [stiffness_line(s, fem.static(amp), None, tag)] if ln]
+            continue
         fo = forcing(s, fl_axis, axis)
         rsp = respond(s, fl_axis, fo, fem, s.design.forcing_points, axis=axis)
         k_static = fem.static(rsp.amplitude_full_m)
         forced = fo.kind != "none" or fo.floater_m is not None
         k_wave = complex(rsp.k_n_per_m[0]) if fo.kind == "sine" else None
-        if s.kind == "pullout":  # the stiffness over the offsets it pulls to
-            amp = for_scenario(s).length_to_full(s.pullout.max_offset_m)
-            lines += [ln for ln in [stiffness_line(s, fem.static(amp), None, tag)] if ln]
-            continue
         lines += [ln for ln in [stiffness_line(s, k_static, k_wave, tag)] if ln]
         if forced:
             lines += motion_lines(s, rsp, tag, axis)
