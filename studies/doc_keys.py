@@ -31,6 +31,10 @@ BLOCKS = {
         "rig.viscous_friction_n_s_per_m", "rthmt.guard_window_s", "rthmt.guard_warn_j",
         "rthmt.guard_trip_j", "rthmt.guard_trip_cycles")),
     "tracking": ("rthmt_decay_in_water", [], None),  # every [tracking] key
+    "physics": ("rthmt_regular", [], (
+        "rig.presliding_displacement_m", "rig.friction_static_n", "rig.friction_kinetic_n",
+        "rig.physics_step_s", "cycle_s", "drive.position_bit_m", "drive.actual_position_bit_m",
+        "link.step_s", "link.substeps", "link.latency_s", "link.jitter_s")),
 }
 
 
