@@ -53,13 +53,18 @@ UNITS = r"(?:ms|s|%|Hz|1/s|/s|kg|N|N/m|N s/m|kN|MN|dB|deg|J|m|mm|µm|m/s|x real 
 NUMBER_WITH_UNIT = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?:e[+-]?\d+)?\s*" + UNITS + r"(?![\w/])")
 
 
-def numbers_outside_blocks(text: str) -> list[str]:
-    """The numbers with a unit outside the rendered blocks, code blocks and code spans (a
-    command or a key's name is an input), with their line."""
+def _prose(text: str) -> str:
+    """The text without its rendered blocks, code blocks and code spans (line numbers kept)."""
     prose = BLOCK.sub(lambda m: "\n" * m.group(0).count("\n"), text)
     prose = re.sub(r"```.*?```", lambda m: "\n" * m.group(0).count("\n"), prose, flags=re.S)
     prose = re.sub(r"^    .*$", "", prose, flags=re.M)  # indented code
-    prose = re.sub(r"`[^`\n]*`", "", prose)
+    return re.sub(r"`[^`\n]*`", "", prose)
+
+
+def numbers_outside_blocks(text: str) -> list[str]:
+    """The numbers with a unit outside the rendered blocks, code blocks and code spans (a
+    command or a key's name is an input), with their line."""
+    prose = _prose(text)
     return [f"line {prose.count(chr(10), 0, m.start()) + 1}: {m.group(0)}"
             for m in NUMBER_WITH_UNIT.finditer(prose)]
 
@@ -71,17 +76,66 @@ def test_the_number_check_sees_a_typed_number():
                                             "line 9: 1e-3 N/m", "line 9: 3 kg"]
 
 
-@pytest.mark.parametrize("doc", RENDERED_DOCS, ids=lambda p: p.name)
-def test_no_result_number_outside_a_rendered_block_in_the_explanation(doc):
-    """No number with a unit, no date and no before -> after outside the marked blocks: the
-    page's tables are rendered by `rthmt study render` from their studies (studies/registry.py),
-    a parameter is named by its key."""
+# every page of docs/ is either checked for typed numbers or exempt, with the reason beside it
+DOCS = ROOT / "docs"
+EXEMPT = {
+    "reference/rig-facts.md": "the thesis' facts, each with its section: the reference itself",
+    "notebook/lab-notebook.md": "the dated record: its entries keep their dates and numbers",
+    # not yet converted (issue 30): their numbers are still typed
+    "explanation/fem-accuracy.md": "not yet converted: the accuracy targets and bench steps typed",
+    "reference/exit-codes.md": "not yet converted: examples of the messages with their numbers",
+    "reference/cli.md": "not yet converted: options' defaults typed beside them",
+    "reference/criteria.md": "not yet converted: the criteria's windows and filters typed",
+    "reference/outputs.md": "not yet converted: example values of the output files",
+    "plc-language.md": "not yet converted: TIME literals and the watchdog's limits typed",
+    "your-own-rig.md": "not yet converted: the sled's definition and a run's typed numbers",
+    "appendix-c-changes.md": "not yet converted: the listing's constants beside each change",
+}
+# a number a checked page may type: a definition it gives (a test package, a thesis case), not
+# a result
+DEFINITIONS = {
+    "reference/rig-packages.md": {"10 kg": "the hand-changed package of tests/test_rig_packages.py"},
+    "explanation/stability.md": {
+        "2 kg": "the thesis' light carriage of 8.1.2, the `instability` scenario's definition",
+        "15 %": "the model's acceptance, VALIDATION.md L-08/L-09",
+        "25 kg": "the sled of tests/packages/sled, its definition",
+        "120 N/m": "the sled's coil, its definition"},
+    "tutorials/first-run.md": {"2 kg": "the thesis' light carriage of 8.1.2 (the scenario)"},
+    "bridge.md": {"2 Hz": "the frequency the statement is about, not a measured number"},
+}
+CHECKED_DOCS = [p for p in sorted(DOCS.rglob("*.md"))
+                if p.relative_to(DOCS).as_posix() not in EXEMPT]
+
+
+def test_every_page_is_checked_or_exempt_with_a_reason():
+    names = {p.relative_to(DOCS).as_posix() for p in DOCS.rglob("*.md")}
+    assert set(EXEMPT) <= names, "an exemption for a page that does not exist"
+    assert set(DEFINITIONS) <= names - set(EXEMPT)
+    for name in ("explanation/validation-notes.md", "explanation/benchmarks.md",
+                 "reference/rig-packages.md", "explanation/physics-and-choices.md",
+                 "twincat-import.md", *(f"explanation/{p.name}" for p in RENDERED_DOCS)):
+        assert name in names and name not in EXEMPT, name
+
+
+@pytest.mark.parametrize("doc", CHECKED_DOCS, ids=lambda p: p.relative_to(DOCS).as_posix())
+def test_no_result_number_outside_a_rendered_block_in_the_docs(doc):
+    """No number with a unit, no date and no before -> after outside the marked blocks: a
+    result is rendered by `rthmt study render` from its study (studies/registry.py) or kept,
+    with its date, in the lab notebook; a parameter is named by its key; a definition the page
+    gives is listed in DEFINITIONS with its reason."""
     text = doc.read_text(encoding="utf-8")
-    assert numbers_outside_blocks(text) == []
-    prose = _outside_blocks(text)
+    allowed = DEFINITIONS.get(doc.relative_to(DOCS).as_posix(), {})
+    typed = [n for n in numbers_outside_blocks(text) if n.split(": ", 1)[1] not in allowed]
+    assert typed == []
+    prose = _prose(text)  # a diagram's arrows in a code block are not a before -> after
     assert not re.search(r"\b20\d\d-\d\d-\d\d\b", prose), "a date"
     assert "→" not in prose and " -> " not in prose, "a before -> after"
-    assert "<!-- study:" in text, "no rendered block: where do its numbers come from?"
+
+
+@pytest.mark.parametrize("doc", RENDERED_DOCS, ids=lambda p: p.name)
+def test_the_explanation_pages_with_tables_render_them(doc):
+    assert "<!-- study:" in doc.read_text(encoding="utf-8"), \
+        "no rendered block: where do its numbers come from?"
 
 
 def test_the_notebook_says_it_is_the_dated_record():
