@@ -1,7 +1,8 @@
 """The README is a user's page and the docs' links hold: at most 250 lines, the two set-up
 commands as they are, no dates, no before -> after, no machine load; every relative link of
-README.md and docs/ points at a file that exists; a rendered number sits inside a block, in
-the README and in the explanation pages whose tables are studies. The lab notebook
+README.md and docs/ points at a file that exists; a number with a unit sits inside a rendered block, in
+the README and in every page of docs/ but the exempt ones (EXEMPT, each with its reason); a
+definition a page gives is listed in DEFINITIONS with its reason. The lab notebook
 (docs/notebook/) is the dated record: its entries keep their dates and numbers, and it says so
 at its top."""
 import re
@@ -80,19 +81,13 @@ def test_the_number_check_sees_a_typed_number():
 DOCS = ROOT / "docs"
 EXEMPT = {
     "reference/rig-facts.md": "the thesis' facts, each with its section: the reference itself",
+    "appendix-c-changes.md": "the listing's constants and the thesis' facts beside each change, "
+                             "each with its line (the table's thesis column)",
     "notebook/lab-notebook.md": "the dated record: its entries keep their dates and numbers",
-    # not yet converted (issue 30): their numbers are still typed
-    "explanation/fem-accuracy.md": "not yet converted: the accuracy targets and bench steps typed",
-    "reference/exit-codes.md": "not yet converted: examples of the messages with their numbers",
-    "reference/cli.md": "not yet converted: options' defaults typed beside them",
-    "reference/criteria.md": "not yet converted: the criteria's windows and filters typed",
-    "reference/outputs.md": "not yet converted: example values of the output files",
-    "plc-language.md": "not yet converted: TIME literals and the watchdog's limits typed",
-    "your-own-rig.md": "not yet converted: the sled's definition and a run's typed numbers",
-    "appendix-c-changes.md": "not yet converted: the listing's constants beside each change",
 }
-# a number a checked page may type: a definition it gives (a test package, a thesis case), not
-# a result
+# a number a checked page may type: a definition it gives (a test package, a thesis case, a
+# bound or default of the code, a test's construction), not a result; "400 s" is the end of
+# "86 400 s"
 DEFINITIONS = {
     "reference/rig-packages.md": {"10 kg": "the hand-changed package of tests/test_rig_packages.py"},
     "explanation/stability.md": {
@@ -102,6 +97,31 @@ DEFINITIONS = {
         "120 N/m": "the sled's coil, its definition"},
     "tutorials/first-run.md": {"2 kg": "the thesis' light carriage of 8.1.2 (the scenario)"},
     "bridge.md": {"2 Hz": "the frequency the statement is about, not a measured number"},
+    "your-own-rig.md": {
+        "25 kg": "the sled of tests/packages/sled", "40 kg": "the gantry of tests/packages/gantry",
+        "150 N/m": "the gantry's x coil", "90 N/m": "the gantry's y coil",
+        "0.3 m": "the gantry's x stroke limit", "0.25 m": "the gantry's y stroke limit"},
+    "reference/exit-codes.md": {
+        "400 s": "the loader's bound on duration_s (86 400 s)", "0.1 s": "the bound on cycle_s",
+        "1 s": "the bound on link times", "2 s": "the ADS server's first-request timeout",
+        "10 s": "the ADS server's silence timeout", "4 ms": "the test client's period",
+        "20 s": "the fuzz test's time bound per mutant"},
+    "reference/cli.md": {
+        "200 Hz": "the viewer's series rate", "50 Hz": "the viewer's 3D scene rate",
+        "25 Hz": "the viewer's lines rate", "1 ms": "the PLC cycle [6.2.6]",
+        "1 s": "the Parquet part's model-time period", "0.5 s": "the part's wall-time period"},
+    "reference/criteria.md": {
+        "200 ms": "J1's search window, its definition", "20 Hz": "the ring's filter [6.2.7]",
+        "100 Hz": "the ring's sampling [6.2.7]", "20 s": "the j1_leads study's run length",
+        "150 ms": "a synthetic test delay", "300 ms": "a synthetic delay outside the window",
+        "10 %": "a synthetic surge error"},
+    "plc-language.md": {"127ms": "an ST literal of the example", "10 ms": "the watchdog's floor"},
+    "explanation/fem-accuracy.md": {
+        "1000 m": "the deck family's depths", "100 s": "the periods compared (1-100 s)",
+        "5 m": "the surge amplitudes compared", "0.5 %": "MoorDyn's convergence bound and the "
+        "fairlead accuracy target", "0.5 deg": "MoorDyn's convergence bound in phase",
+        "1 %": "the initial-condition bound", "3 %": "the |K| target", "3 deg": "the phase target",
+        "2 s": "the period the known failure is at"},
 }
 CHECKED_DOCS = [p for p in sorted(DOCS.rglob("*.md"))
                 if p.relative_to(DOCS).as_posix() not in EXEMPT]
@@ -111,6 +131,9 @@ def test_every_page_is_checked_or_exempt_with_a_reason():
     names = {p.relative_to(DOCS).as_posix() for p in DOCS.rglob("*.md")}
     assert set(EXEMPT) <= names, "an exemption for a page that does not exist"
     assert set(DEFINITIONS) <= names - set(EXEMPT)
+    for name, allowed in DEFINITIONS.items():  # no allowance outlives its number
+        typed = {n.split(": ", 1)[1] for n in numbers_outside_blocks((DOCS / name).read_text())}
+        assert set(allowed) <= typed, f"{name}: {set(allowed) - typed} no longer typed"
     for name in ("explanation/validation-notes.md", "explanation/benchmarks.md",
                  "reference/rig-packages.md", "explanation/physics-and-choices.md",
                  "twincat-import.md", *(f"explanation/{p.name}" for p in RENDERED_DOCS)):
