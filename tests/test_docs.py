@@ -38,10 +38,15 @@ def test_the_readme_is_a_users_page():
 def test_no_result_number_outside_a_rendered_block_in_the_readme():
     """Results (ms, %, kg, Hz, 1/s, x real time) of the README come from studies: outside the
     marked blocks only inputs and commands carry numbers."""
-    prose = _outside_blocks(README.read_text(encoding="utf-8"))
+    text = README.read_text(encoding="utf-8")
+    prose = _outside_blocks(text)
     prose = re.sub(r"```.*?```", "", prose, flags=re.S)  # commands
     found = re.findall(r"\b\d+(?:\.\d+)?\s*(?:ms|%|Hz|1/s|x real time)\b", prose)
     assert found == []
+    # every unit the docs' check knows, but the two thesis cases the README's scenarios are
+    definitions = {"15 kg": "the thesis' carriage of the regular run (8.1.2, table 5.1)",
+                   "2 kg": "the thesis' light carriage of 8.1.2, the `instability` scenario"}
+    assert [n for n in numbers_outside_blocks(text) if n.split(": ", 1)[1] not in definitions] == []
 
 
 # the explanation pages whose every table is rendered from a study (issue 30)
