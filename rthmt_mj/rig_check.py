@@ -4,9 +4,12 @@ Loads the MJCF and finds every name the package gives it; compiles the PLC; chec
 name in the I/O map exists on both sides (the PLC variable, AT %I* or %Q* as its side says,
 and the twin's signal) with compatible types (counts and status words an integer, force
 rings and link quantities a REAL), that the coupled DOFs' and the link's symbols, the
-start-up's and the constants' exist; then runs the rig and its PLC for one second with the
-drives off. Every problem is one line naming the file and the key; none means the package
-passes.
+start-up's and the constants' exist, that each drive's spring hangs on its drive and no
+spring on the floater is left out of [[drives]], that each encoder's PLC variable is of its
+type; then runs the rig and its PLC for one second with the drives off and holds the floater
+1 cm along each coupled axis (the PLC's measured position must follow it, the same way).
+Every problem is one line naming the file and the key; none means the package passes. An ST
+default that differs from its [[constants]] value is a warning.
 """
 from __future__ import annotations
 
@@ -66,6 +69,7 @@ class Checker:
     def __init__(self, package):
         self.p = package
         self.problems: list[str] = []
+        self.warnings: list[str] = []  # keys warned of (printed to stderr)
 
     def problem(self, key: str, text: str, source: str | None = None) -> None:
         self.problems.append(f"{source or self.p.source}: key '{key}': {text}")
@@ -122,7 +126,58 @@ class Checker:
             need(obj.mjOBJ_TENDON, d.spring, f"drives[{i}].spring", "tendon")
         if not self.problems and not p.cable_edit:
             self.sides(m)
+            self.attachments(m)
         return m
+
+    @staticmethod
+    def _slope(m, d, tendon: int, qadr: int) -> float:
+        """d(tendon length) / d(qpos[qadr]) at the keyframe (or qpos0)."""
+        import mujoco
+
+        lengths = []
+        for dq in (0.0, 1e-4):
+            if m.nkey:
+                mujoco.mj_resetDataKeyframe(m, d, 0)
+            else:
+                mujoco.mj_resetData(m, d)
+            d.qpos[qadr] += dq
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_tendon(m, d)
+            lengths.append(float(d.ten_length[tendon]))
+        return (lengths[1] - lengths[0]) / 1e-4
+
+    def attachments(self, m) -> None:
+        """Each drive's spring hooked to its drive (its length changes with the drive's joint),
+        and no spring on the floater that is no drive's: the twin records and judges the
+        force of the package's springs only, so an undeclared one (a coil to the frame) would
+        be left out of every force and criterion."""
+        import mujoco
+
+        p, obj = self.p, mujoco.mjtObj
+        d = mujoco.MjData(m)
+        springs = set()
+        for i, dr in enumerate(p.drives):
+            ten = mujoco.mj_name2id(m, obj.mjOBJ_TENDON, dr.spring)
+            springs.add(ten)
+            if dr.model == "winch":
+                continue
+            q = m.jnt_qposadr[mujoco.mj_name2id(m, obj.mjOBJ_JOINT, dr.joint)]
+            if abs(self._slope(m, d, ten, q)) < 0.5:
+                self.problem(f"drives[{i}].spring", f"tendon {dr.spring!r} does not change "
+                             f"with the drive's joint {dr.joint!r} in {p.model.name}: it is "
+                             "not hooked to the drive")
+        for t in range(m.ntendon):
+            if t in springs or m.tendon_stiffness[t] <= 0:
+                continue
+            for c in p.coupled:
+                q = m.jnt_qposadr[mujoco.mj_name2id(m, obj.mjOBJ_JOINT, c.joint)]
+                if abs(self._slope(m, d, t, q)) > 0.5:
+                    name = mujoco.mj_id2name(m, obj.mjOBJ_TENDON, t)
+                    self.problem("drives", f"tendon {name!r} (stiffness "
+                                 f"{m.tendon_stiffness[t]:g} N/m) pulls the floater along "
+                                 f"{c.joint!r} in {p.model.name} but is no [[drives]] entry's "
+                                 "spring: the twin's forces and criteria would leave it out")
+                    break
 
     def sides(self, m) -> None:
         """Each drive's ``side`` is where its spring pulls the floater (the sign of every
@@ -140,17 +195,7 @@ class Checker:
                 continue
             ten = mujoco.mj_name2id(m, obj.mjOBJ_TENDON, dr.spring)
             q = m.jnt_qposadr[mujoco.mj_name2id(m, obj.mjOBJ_JOINT, c.joint)]
-            lengths = []
-            for dq in (0.0, 1e-4):
-                if m.nkey:
-                    mujoco.mj_resetDataKeyframe(m, d, 0)
-                else:
-                    mujoco.mj_resetData(m, d)
-                d.qpos[q] += dq
-                mujoco.mj_kinematics(m, d)
-                mujoco.mj_tendon(m, d)
-                lengths.append(float(d.ten_length[ten]))
-            slope = (lengths[1] - lengths[0]) / 1e-4
+            slope = self._slope(m, d, ten, q)
             if abs(slope) > 0.5 and (slope < 0) != (dr.side > 0):
                 where = "+" if slope < 0 else "-"
                 self.problem(f"drives[{i}].side",
@@ -242,6 +287,20 @@ class Checker:
             if c.encoder not in mapped_in:
                 self.problem(f"coupled[{i}].encoder", f"signal {c.encoder!r} is not in the I/O "
                              f"map's [inputs] ({self.p.io_map.name}): the PLC would not see it")
+                continue
+            # TwinCAT links a terminal's channel only to a variable of its own type
+            for name, signal in iomap.inputs.items():
+                if signal != c.encoder:
+                    continue
+                try:
+                    typ = str(plc.symbol(name).type).upper()
+                except Exception:  # noqa: BLE001 - named above as no PLC variable
+                    continue
+                if typ != c.encoder_type:
+                    self.problem(f"inputs.{name}", f"{name} is {typ}, the encoder "
+                                 f"{c.encoder!r} counts as {c.encoder_type} "
+                                 f"(coupled[{i}].encoder_type): its channel would not link",
+                                 src)
 
     def symbols(self, plc, scenario) -> None:
         from .loop.plc_setup import scenario_value
@@ -275,6 +334,34 @@ class Checker:
         for name, (low, high, _) in p.software_limits.items():
             for sym in (low, high):
                 self.symbol(plc, sym.lstrip("-"), f"software_limits.{name}")
+
+    def constant_defaults(self, plc, scenario) -> None:
+        """Each [[constants]] symbol's ST default is the package's value: the twin writes the
+        value at start-up, but a PLC built from this ST (`rthmt plc export` into TwinCAT, the
+        real rig behind `rthmt bridge`) runs with the default (a REAL's rounding allowed)."""
+        from .loop.plc_constants import package_constants
+
+        try:
+            constants = package_constants(self.p, scenario)
+        except Exception:  # noqa: BLE001 - a bad key is named by symbols() above
+            return
+        where = {c.symbol: i for i, c in enumerate(self.p.constants)}
+        for c in constants:
+            try:
+                held = float(plc.read(c.symbol))
+            except Exception:  # noqa: BLE001 - no such symbol: named above
+                continue
+            if abs(held - c.value) > 1e-6 * max(1.0, abs(c.value)):
+                # a warning, not a problem: the ST may hold its listing's own value on purpose
+                # (the thesis' springOffset1/2 are the real rig's, recalibrated by its ST at
+                # startRTHMT), but the lab should know which value its hardware starts with
+                i = where.get(c.symbol)
+                key = f"constants[{i}]" if i is not None else "constants"
+                print(f"rthmt: warning: {self.p.source}: key '{key}': the ST's default "
+                      f"{c.symbol} = {held:g}, the package's {c.key} = {c.value:g}: the twin "
+                      f"writes {c.value:g} at start-up, a PLC built from this ST (TwinCAT, the "
+                      f"bridge) starts with {held:g}", file=sys.stderr)
+                self.warnings.append(key)
 
     def scenario_key(self, scenario, key: str, where: str, scenario_value) -> None:
         try:
@@ -322,9 +409,48 @@ class Checker:
             for name, x in zip([c.joint for c in p.coupled], rig.position_m()):
                 if not math.isfinite(x):
                     self.problem("coupled", f"{name} is not finite after {seconds} s")
+            if not p.in_water:  # in water the PLC's surge is the tracker's, not the encoder's
+                self.encoder_direction(rig, plc)
         except Exception as exc:  # any failure of the run: one line, the package named
             self.problem("model", f"one second with the drives off failed: "
                          f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+
+
+    # a floater held this far from where it stands, for this many cycles (a filter in the
+    # PLC's measurement settles): its measured position must move as far, the same way
+    ENCODER_PROBE_M = 0.01
+    ENCODER_PROBE_CYCLES = 300
+
+    def encoder_direction(self, rig, plc) -> None:
+        """Each coupled DOF's encoder as the package says it counts (encoder_sign,
+        encoder_bit_m) and as the ST reads it: the floater held ENCODER_PROBE_M towards +axis,
+        the PLC's measured position ([[coupled]] position) must move by it, not against it
+        (a wrong sign would run with the force's sign inverted and say nothing)."""
+        mdl = rig.model
+        start = list(rig.position_m())
+        drives = list(mdl.drive_positions_m())
+        for j, c in enumerate(self.p.coupled):
+            sym = plc.symbol(c.link["position"])
+            before = float(sym.get())
+            moved = list(start)
+            moved[j] += self.ENCODER_PROBE_M
+            for _ in range(self.ENCODER_PROBE_CYCLES):
+                mdl.set_positions(moved, drives)
+                rig._update_inputs()
+                plc.write_inputs(rig.inputs)
+                plc.scan()
+            ratio = (float(sym.get()) - before) / self.ENCODER_PROBE_M
+            mdl.set_positions(start, drives)
+            if ratio < 0:
+                self.problem(f"coupled[{j}].encoder_sign", f"the floater moved "
+                             f"{self.ENCODER_PROBE_M * 1e3:g} mm towards +{'xyz'[c.axis]} and the "
+                             f"PLC's {c.link['position']} moved {ratio * self.ENCODER_PROBE_M * 1e3:.3g} mm: "
+                             "the encoder counts the other way from what the ST reads")
+            elif not 0.5 < ratio < 2.0:
+                self.problem(f"coupled[{j}].encoder_bit_m", f"the floater moved "
+                             f"{self.ENCODER_PROBE_M * 1e3:g} mm and the PLC's {c.link['position']} "
+                             f"{ratio * self.ENCODER_PROBE_M * 1e3:.3g} mm: the encoder's count "
+                             "is not the one the ST reads")
 
 
 def check_package(folder, scenario=None, run: bool = True) -> list[str]:
@@ -365,6 +491,8 @@ def check_package(folder, scenario=None, run: bool = True) -> list[str]:
         if iomap is not None:
             c.io_map(plc, iomap)
         c.symbols(plc, scenario)
+        if not c.problems:
+            c.constant_defaults(plc, scenario)  # warnings only
     if run and model is not None and plc is not None and not c.problems:
         c.run_drives_off(scenario)
     return c.problems

@@ -176,3 +176,68 @@ def test_the_wave_force_goes_through_the_environmental_spring_of_the_package(tmp
                     '[rthmt]\nwave_force_amplitude_n = 10.0\n')
     s = load_scenario(path)
     assert s.rthmt.wave_amplitude_counts == pytest.approx(10.0 / (50.0 * s.drive.position_bit_m))
+
+
+# ---------------------------------------------------------------- what rig check sees
+# (a lab's review, issue 29: each of these passed rig check and ran with wrong forces)
+def _edited(tmp_path, package, path, old, new, name="edited"):
+    pkg = tmp_path / name
+    shutil.copytree(package, pkg)
+    f = pkg / path
+    text = f.read_text()
+    assert old in text, (path, old)
+    f.write_text(text.replace(old, new, 1))
+    return pkg
+
+
+def test_a_spring_on_the_floater_that_no_drive_names_is_refused(tmp_path):
+    """A coil from the sled to the frame is in the MJCF but in no [[drives]] entry: the
+    twin records and judges the drives' springs only, so the run would leave it out."""
+    pkg = _edited(tmp_path, SLED, "model/sled.xml", "  </tendon>",
+                  '    <spatial name="anchor" stiffness="200" springlength="0.2">\n'
+                  '      <site site="sled_hook"/>\n      <site site="frame_eye"/>\n'
+                  '    </spatial>\n  </tendon>')
+    xml = pkg / "model" / "sled.xml"
+    xml.write_text(xml.read_text().replace(
+        '<geom name="rail"', '<site name="frame_eye" pos="0.45 0 0" size="0.01"/>\n'
+        '    <geom name="rail"', 1))
+    problems = check_package(pkg)
+    assert any("key 'drives'" in p and "'anchor'" in p and "no [[drives]]" in p
+               for p in problems), problems
+
+
+def test_a_drive_whose_spring_is_not_hooked_to_it_is_refused():
+    from rthmt_mj.rig_check import Checker
+
+    gantry = Path(__file__).parent / "packages" / "gantry"
+    p = load_package(gantry)
+    import dataclasses
+
+    drives = [dataclasses.replace(p.drives[0], spring=p.drives[1].spring), *p.drives[1:]]
+    c = Checker(dataclasses.replace(p, drives=drives))
+    c.model()
+    assert any("drives[0].spring" in x and "not hooked" in x for x in c.problems), c.problems
+
+
+def test_an_encoder_wired_to_a_variable_of_another_type_is_refused(tmp_path):
+    pkg = _edited(tmp_path, SLED, "rig.toml", 'encoder_type = "DINT"', 'encoder_type = "UINT"')
+    problems = check_package(pkg)
+    assert any("inputs.SledMain.nSledCounts" in p and "counts as UINT" in p
+               for p in problems), problems
+
+
+def test_an_encoder_counting_against_the_sts_reading_is_refused(tmp_path):
+    """encoder_sign = -1 while the sled's ST reads up-counts: the PLC's surge moves against
+    the floater (the run would apply the force with its sign inverted)."""
+    pkg = _edited(tmp_path, SLED, "rig.toml", "encoder_sign = 1", "encoder_sign = -1")
+    problems = check_package(pkg)
+    assert any("coupled[0].encoder_sign" in p for p in problems), problems
+
+
+def test_a_stale_st_default_of_a_constant_is_warned_of(tmp_path, capsys):
+    pkg = _edited(tmp_path, SLED, "plc/SledMain.st", "fCoilK : LREAL := 120.0;",
+                  "fCoilK : LREAL := 100.0;")
+    capsys.readouterr()
+    assert check_package(pkg) == []  # the twin runs with the package's 120 N/m
+    err = capsys.readouterr().err
+    assert "SledMain.fCoilK = 100" in err and "spring.servo.stiffness_n_per_m = 120" in err

@@ -2,8 +2,10 @@
 start-up as an operator sets them in TwinCAT, and checked there like the scales (which
 ``rthmt_mj.scaling.check_plc_scales`` writes and checks).
 
-Each constant names the PLC symbol and the scenario key it comes from, so a PLC that holds
-something else (a TwinCAT project set by hand, a stale ST default) is refused with both named.
+Each constant names the PLC symbol and the scenario key it comes from; the twin writes the
+value at start-up and refuses a PLC that then holds something else, naming both. An ST
+default that differs from the package's value is overwritten in the twin, so `rthmt rig
+check` warns of it (a PLC built from that ST starts with its default).
 A scenario whose quantities the rig's code cannot hold together (a software limit outside the
 end switches, a friction feed-forward larger than the friction it compensates) is refused
 before the run with its key named.
