@@ -363,6 +363,25 @@ class Checker:
                       f"bridge) starts with {held:g}", file=sys.stderr)
                 self.warnings.append(key)
 
+    def force_ranges(self, m, scenario) -> None:
+        """A drive's MJCF forcerange is replaced by the drive model's limit
+        (drive.peak_force_n, lowered by I2t): a different one in the MJCF is warned of, since
+        the design check and the run use the key's."""
+        import mujoco
+
+        peak = scenario.drive.peak_force_n
+        for i, d in enumerate(self.p.drives):
+            a = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, d.actuator)
+            if a < 0 or d.model == "winch" or not m.actuator_forcelimited[a]:
+                continue
+            lo, hi = (float(x) for x in m.actuator_forcerange[a])
+            if abs(hi - peak) > 1e-9 * peak or abs(lo + peak) > 1e-9 * peak:
+                print(f"rthmt: warning: {self.p.source}: key 'drives[{i}].actuator': "
+                      f"{d.actuator!r} has forcerange {lo:g} {hi:g} N in {self.p.model.name}; "
+                      f"the twin limits the drive to drive.peak_force_n = {peak:g} N (set it "
+                      "in the package's [defaults.drive])", file=sys.stderr)
+                self.warnings.append(f"drives[{i}].actuator")
+
     def scenario_key(self, scenario, key: str, where: str, scenario_value) -> None:
         try:
             value = scenario_value(scenario, key)
@@ -493,6 +512,8 @@ def check_package(folder, scenario=None, run: bool = True) -> list[str]:
         c.symbols(plc, scenario)
         if not c.problems:
             c.constant_defaults(plc, scenario)  # warnings only
+    if model is not None:
+        c.force_ranges(model, scenario)  # warnings only
     if run and model is not None and plc is not None and not c.problems:
         c.run_drives_off(scenario)
     return c.problems

@@ -36,7 +36,7 @@
   </tendon>
   <actuator>
     <general name="forcer_force" joint="forcer_x" gaintype="fixed" gainprm="0"
-             biastype="affine" biasprm="0 0 0" forcelimited="true" forcerange="-600 600"/>
+             biastype="affine" biasprm="0 0 0" forcelimited="true" forcerange="-1400 1400"/>
     <general name="sled_stick" joint="sled_x" gaintype="fixed" gainprm="0" biastype="affine"
              biasprm="0 0 0"/>
   </actuator>

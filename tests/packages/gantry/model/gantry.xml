@@ -65,10 +65,10 @@
   <actuator>
     <general name="x_servo_motor" joint="x_servo_slide" dyntype="integrator" gaintype="fixed"
              gainprm="0" biastype="affine" biasprm="0 0 0" forcelimited="true"
-             forcerange="-600 600"/>
+             forcerange="-1400 1400"/>
     <general name="y_servo_motor" joint="y_servo_slide" dyntype="integrator" gaintype="fixed"
              gainprm="0" biastype="affine" biasprm="0 0 0" forcelimited="true"
-             forcerange="-600 600"/>
+             forcerange="-1400 1400"/>
     <general name="bridge_grip" joint="bridge_x" gaintype="fixed" gainprm="0" biastype="affine"
              biasprm="0 0 0"/>
     <general name="raft_grip" joint="raft_y" gaintype="fixed" gainprm="0" biastype="affine"

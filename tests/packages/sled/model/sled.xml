@@ -34,7 +34,7 @@
   </tendon>
   <actuator>
     <general name="servo_force" joint="servo_x" dyntype="integrator" gaintype="fixed" gainprm="0"
-             biastype="affine" biasprm="0 0 0" forcelimited="true" forcerange="-600 600"/>
+             biastype="affine" biasprm="0 0 0" forcelimited="true" forcerange="-1400 1400"/>
     <general name="sled_stick" joint="sled_x" gaintype="fixed" gainprm="0" biastype="affine"
              biasprm="0 0 0"/>
   </actuator>
