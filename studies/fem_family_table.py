@@ -2,7 +2,7 @@
 
     rthmt study run fem_family_table        (the registered study, rendered into
                                              docs/explanation/fem-accuracy.md)
-    python -m studies.fem_family_table [--json]
+    python -m studies.fem_family_table [--json] [--hydro-directions node|element]
 
 For each tests/reference/moordyn_family_<deck>.json (studies/decks/make_family_references.py):
 |K| and phase of MoorDyn and ours, and our difference, per amplitude and period; the target
@@ -15,6 +15,7 @@ import json
 from importlib.metadata import version
 from pathlib import Path
 
+from rthmt_mj.fem.model import HYDRO_DIRECTIONS
 from studies._common import fmt, table as md_table
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -33,7 +34,9 @@ def inputs() -> tuple[str, ...]:
     return (*(str(p.relative_to(ROOT)) for p in refs), *decks)
 
 
-def table() -> list[dict]:
+def table(hydro_directions: str = "element") -> list[dict]:
+    """``hydro_directions``: our FEM's drag and added-mass direction convention
+    (rthmt_mj.fem.model.hydro_direction_ends; the registered study uses the default)."""
     from rthmt_mj.fem.stiffness import dynamic_stiffness, magnitude_phase
 
     rows = []
@@ -41,7 +44,7 @@ def table() -> list[dict]:
         ref = json.loads(path.read_text())
         for amp, md in ref["moordyn"].items():
             ours = dynamic_stiffness(ROOT / ref["deck"], md["period_s"], float(amp),
-                                     **ref["schedule"])
+                                     hydro_directions=hydro_directions, **ref["schedule"])
             mag, ph = magnitude_phase(ours["k_real_N_per_m"], ours["k_imag_N_per_m"])
             for T, m, p, mr, pr in zip(md["period_s"], mag, ph, md["k_abs_N_per_m"],
                                        md["phase_deg"]):
@@ -104,8 +107,11 @@ def run(out_dir: Path) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true")
-    rows = table()
-    if ap.parse_args().json:
+    ap.add_argument("--hydro-directions", choices=HYDRO_DIRECTIONS, default="element",
+                    help="the drag and added-mass direction convention of our FEM")
+    args = ap.parse_args()
+    rows = table(args.hydro_directions)
+    if args.json:
         print(json.dumps(rows, indent=1))
         return
     print(f"rthmt_mj FEM against MoorDyn {rows[0]['moordyn_version'] if rows else '?'} "

@@ -1,6 +1,7 @@
 """Our nodal forces and masses against MoorDyn's for the same state (issue 33, item 1).
 
     python -m studies.fem_node_compare DECK [--period 5] [--amplitude 1] [--stop 5.25]
+        [--hydro-directions node|element]
 
 MoorDyn runs the ramped sine of ``rthmt fem stiffness`` (rthmt_mj.fem.moordyn_ref.node_state)
 and stops after ``--stop`` periods; its node positions and velocities are put into our mesh
@@ -28,7 +29,7 @@ import numpy as np
 
 from rthmt_mj.fem import moordyn_ref
 from rthmt_mj.fem.forces import force_components
-from rthmt_mj.fem.model import FIXED
+from rthmt_mj.fem.model import FIXED, HYDRO_DIRECTIONS
 from rthmt_mj.fem.system import MooringSystem
 
 KINDS = ("weight", "axial", "drag", "seabed", "force")
@@ -48,8 +49,9 @@ def node_map(ms: MooringSystem) -> list[list[int]]:
     return out
 
 
-def compare(deck: str, period_s: float, amplitude_m: float, stop_periods: float) -> dict:
-    ms = MooringSystem.from_moordyn(deck)
+def compare(deck: str, period_s: float, amplitude_m: float, stop_periods: float,
+            hydro_directions: str = "element") -> dict:
+    ms = MooringSystem.from_moordyn(deck, hydro_directions=hydro_directions)
     statics = ms.initialize().reshape(-1, 3)
     md = moordyn_ref.node_state({"deck": deck, "x0": ms.coupled_x0.tolist(), "axis": "x",
                                  "amplitude_m": amplitude_m, "period_s": period_s,
@@ -88,6 +90,12 @@ def compare(deck: str, period_s: float, amplitude_m: float, stop_periods: float)
     rows["mass"] = {"max_abs_diff_kg": float(np.abs(dm).max()),
                     "rel": float(np.abs(dm).max() / np.abs(mass).max()),
                     "node": int(np.unravel_index(np.abs(dm).argmax(), dm.shape)[0])}
+    # the same away from the deck points (whose own mass MoorDyn's line-node outputs leave out)
+    inner = ms.mesh.point_of_node < 0
+    dmi = np.where(inner[:, None, None], dm, 0.0)
+    rows["mass_inner"] = {"max_abs_diff_kg": float(np.abs(dmi).max()),
+                          "rel": float(np.abs(dmi).max() / np.abs(mass[inner]).max()),
+                          "node": int(np.unravel_index(np.abs(dmi).argmax(), dm.shape)[0])}
     cp = np.concatenate(ms.mesh.coupled_nodes)
     rows["coupled_force_diff_N"] = (ours["force"][cp] - theirs["force"][cp]).sum(axis=0).tolist()
     rows["coupled_force_moordyn_N"] = theirs["force"][cp].sum(axis=0).tolist()
@@ -105,13 +113,15 @@ def main() -> None:
     ap.add_argument("--amplitude", type=float, default=1.0)
     ap.add_argument("--stop", type=float, default=5.25, help="periods (5.25: peak velocity)")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--hydro-directions", choices=HYDRO_DIRECTIONS, default="element",
+                    help="our FEM's drag and added-mass direction convention")
     a = ap.parse_args()
-    rows = compare(a.deck, a.period, a.amplitude, a.stop)
+    rows = compare(a.deck, a.period, a.amplitude, a.stop, a.hydro_directions)
     if a.json:
         print(json.dumps(rows, indent=1))
         return
     print(f"{a.deck} at t = {rows['time_s']:.3f} s (T = {a.period} s, A = {a.amplitude} m)")
-    for k in (*KINDS, "mass"):
+    for k in (*KINDS, "mass", "mass_inner"):
         r = rows[k]
         big = r.get("max_abs_diff_N", r.get("max_abs_diff_kg"))
         print(f"  {k:7s} max |ours - MoorDyn| {big:10.4g} ({100 * r['rel']:6.3f} % of MoorDyn's "

@@ -27,7 +27,8 @@ def test_every_family_deck_has_a_reference():
 # open: found by this test, not explained yet (the physics is to be fixed, not the bound)
 OPEN = {"moordyn_family_buoyed_300": "the buoyed line at T = 2 s: our |K| +9.3 % (0.1 m) and "
         "+4.3 % (1 m) against MoorDyn's, phase within 2.5 deg; every other period and deck "
-        "within 3 % / 3 deg"}
+        "within 3 % / 3 deg; not the drag and added-mass direction convention (MoorDyn's, "
+        "hydro_directions=\"node\": +9.3 % and +4.2 %)"}
 
 
 def _cases():

@@ -15,8 +15,9 @@ CURRENT = ((0.0, 1.0), (150.0, 0.5), (300.0, 0.2))  # depth below the surface (m
 
 
 @pytest.mark.parametrize("current", [(), CURRENT])
-def test_kernel_matches_numpy_evaluator(current):
-    ms = MooringSystem.from_moordyn(TWO_LINE, friction=True)
+@pytest.mark.parametrize("hydro_directions", ["element", "node"])
+def test_kernel_matches_numpy_evaluator(current, hydro_directions):
+    ms = MooringSystem.from_moordyn(TWO_LINE, friction=True, hydro_directions=hydro_directions)
     # the thesis' seabed friction 0.6 (appendix B), a sheared current 30 deg off x
     env = dataclasses.replace(ms.env, current_profile=current, current_heading_deg=30.0,
                               friction_coefficient=0.6)
@@ -193,3 +194,40 @@ def test_statics_evaluation_is_the_numpy_evaluators(current):
     np.testing.assert_allclose(ab, ab_ref, rtol=1e-9, atol=1e-9 * np.abs(ab_ref[DIAG]).max())
     # off the equilibrium the force is not small (the comparison is not of zeros)
     assert np.abs(F[ms.free]).max() > 1e3
+
+
+def test_hydro_directions_are_the_neighbours_chord_inside_a_line_and_own_at_deck_points():
+    """MoorDyn's node tangent (Line.cpp: q of node i from node i-1 to i+1; a line's end nodes
+    take their end segment's), computed here from the chains' node lists, against
+    Evaluator.tangents with hydro_directions="node"; at an in-line deck point (the buoy) each
+    half keeps its own element's direction, as each MoorDyn line's end node does. "element":
+    every half its element's direction."""
+    from tests.fem_helpers import ROOT
+
+    deck = ROOT / "studies" / "decks" / "family" / "buoyed_300.txt"
+    ms = MooringSystem.from_moordyn(deck, hydro_directions="node")
+    ms.initialize()
+    X, m = ms.X, ms.mesh
+    th = ms.evaluator.tangents(X)
+    unit = lambda d: d / np.linalg.norm(d)  # noqa: E731
+    checked_inner = checked_point = 0
+    for chain in m.chains:
+        nodes = chain.nodes
+        for k, e in enumerate(chain.elements):
+            own = unit(X[m.b[e]] - X[m.a[e]])
+            for end, i in ((0, k), (1, k + 1)):
+                n = nodes[i]
+                inner = m.point_of_node[n] < 0 and 0 < i < len(nodes) - 1
+                want = unit(X[nodes[i + 1]] - X[nodes[i - 1]]) if inner else own
+                np.testing.assert_allclose(th[e, end], want, atol=1e-12)
+                checked_inner += inner
+                checked_point += (not inner) and 0 < i < len(nodes) - 1
+    assert checked_inner > 100 and checked_point >= 6  # the buoys and in-line joints
+    # on a sagging line the two differ
+    own = ms.evaluator.tangents(X)
+    ms_e = MooringSystem.from_moordyn(deck, hydro_directions="element")
+    th_e = ms_e.evaluator.tangents(X)
+    np.testing.assert_allclose(th_e[:, 0], th_e[:, 1])
+    assert np.abs(own - th_e).max() > 1e-3
+    with pytest.raises(ValueError, match="hydro_directions"):
+        MooringSystem.from_moordyn(deck, hydro_directions="segment")

@@ -65,3 +65,22 @@ def test_nodal_forces_and_masses_are_moordyns_for_the_same_state():
     assert rows["mass"]["rel"] < 5e-3
     # the drag is not zero at that instant (the test compares something)
     assert rows["drag"]["moordyn_max_N"] > 1e3
+
+
+def test_node_direction_option_is_moordyns_added_mass_node_by_node():
+    """``hydro_directions="node"`` (rthmt_mj.fem.model.hydro_direction_ends) takes MoorDyn's
+    node tangent for drag and added mass: for the same state the line nodes' mass matrices
+    (structural plus added) are MoorDyn's to round-off, where each half's own direction (the
+    default, "element") is off by the directions' difference [bounds: 1e-6 of MoorDyn's
+    largest, the same formula in both codes up to float round-off of the state passed over;
+    "element" measured 8e-5 here, so a convention that is not MoorDyn's fails]. Drag comes
+    nearer too (its rest is not the direction: 0.2 % here, within the 1 % above)."""
+    pytest.importorskip("moordyn")
+    from studies.fem_node_compare import compare
+
+    node = compare(str(DEEP), period_s=2.0, amplitude_m=1.0, stop_periods=5.25,
+                   hydro_directions="node")
+    element = compare(str(DEEP), period_s=2.0, amplitude_m=1.0, stop_periods=5.25)
+    assert node["mass_inner"]["rel"] < 1e-6 < 1e-5 < element["mass_inner"]["rel"]
+    assert node["drag"]["rel"] < element["drag"]["rel"]
+    assert node["weight"]["rel"] < 1e-9 and node["axial"]["rel"] < 1e-3

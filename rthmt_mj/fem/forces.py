@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import Mesh
+from .model import Mesh, hydro_direction_ends
 
 EYE = np.eye(3)
 # Kinks smoothed for Newton [assumption: far below any strain or penetration that matters:
@@ -41,6 +41,9 @@ class Environment:
     friction_velocity_m_per_s: float = 0.01
     rayleigh_mass_per_s: float = 0.0
     rayleigh_stiffness_s: float = 0.0
+    # the direction drag and added mass take at each element half (model.hydro_direction_ends):
+    # "node", MoorDyn's node tangent, or "element", each half its own element's
+    hydro_directions: str = "element"
 
 
 def soft_ramp(x: np.ndarray, e0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -92,6 +95,7 @@ class Evaluator:
                               + rho * m.node_volume * m.node_ca)
         self.has_point_drag = bool(np.any(m.node_cda > 0))
         self.broken = np.zeros(len(m.L0), dtype=bool)
+        self.hydro_from, self.hydro_to = hydro_direction_ends(m, env.hydro_directions)
         # Along the chains every node is end a of at most one element and end b of at most
         # one, so scattering element-end values to nodes is a plain indexed add.
         if len(np.unique(m.a)) != len(m.a) or len(np.unique(m.b)) != len(m.b):
@@ -102,13 +106,15 @@ class Evaluator:
         return soft_ramp(raw, SEABED_BLEND_M)[1]
 
     def tangents(self, X: np.ndarray) -> np.ndarray:
-        dX = X[self.mesh.b] - X[self.mesh.a]
-        return dX / np.sqrt(np.einsum("ij,ij->i", dX, dX))[:, None]
+        """The drag and added-mass direction at each element end, (ne, 2, 3)."""
+        dX = X[self.hydro_to] - X[self.hydro_from]
+        return dX / np.sqrt(np.einsum("ijk,ijk->ij", dX, dX))[:, :, None]
 
     def evaluate(self, X: np.ndarray, V: np.ndarray, jacobian: bool = True,
                  hydro_tangent: np.ndarray | None = None,
                  damper_engagement: np.ndarray | None = None):
-        """``hydro_tangent``: element directions for drag and added mass, held over a time
+        """``hydro_tangent``: directions for drag and added mass at each element end (ne, 2,
+        3; ``tangents``), held over a time
         step (lagged) so that the hydrodynamic forces are exactly linear in the velocities
         within Newton; None uses the present directions. ``damper_engagement``: likewise, how
         far each node's seabed damper is engaged (0..1), held over the step; cBot is a very
@@ -137,9 +143,11 @@ class Evaluator:
         vra, vrb = Vr[a], Vr[b]
         blocks = {}
         tt = t[:, :, None] * t[:, None, :]
-        th = t if hydro_tangent is None else hydro_tangent
-        tth = tt if hydro_tangent is None else th[:, :, None] * th[:, None, :]
-        for end, vr, idx in (("a", vra, a), ("b", vrb, b)):
+        th2 = self.tangents(X) if hydro_tangent is None else hydro_tangent
+        tths = {}
+        for k, (end, vr, idx) in enumerate((("a", vra, a), ("b", vrb, b))):
+            th = th2[:, k]
+            tth = tths[end] = th[:, :, None] * th[:, None, :]
             vt_mag = np.einsum("ij,ij->i", vr, th)
             vt = vt_mag[:, None] * th
             vn = vr - vt
@@ -192,11 +200,11 @@ class Evaluator:
         geo = np.maximum(T, 0.0) / length
         Ke = EAL[:, None, None] * tt + geo[:, None, None] * (EYE - tt)
         Ce = (ba / m.L0)[:, None, None] * tt
-        Ma = self.madd_n[:, None, None] * (EYE - tth) + self.madd_t[:, None, None] * tth
         nn = len(X)
         Mloc = self.node_mass_iso[:, None, None] * EYE
-        Mloc[a] += Ma
-        Mloc[b] += Ma
+        for end, idx in (("a", a), ("b", b)):
+            tth = tths[end]
+            Mloc[idx] += self.madd_n[:, None, None] * (EYE - tth) + self.madd_t[:, None, None] * tth
         Cloc = np.zeros((nn, 3, 3))
         Cloc[a] += blocks["Ca"]
         Cloc[b] += blocks["Cb"]

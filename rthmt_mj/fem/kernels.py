@@ -3,7 +3,7 @@
 The physics is that of forces.py (which stays as the readable numpy reference, and the tests
 check the two against each other): per element, tension-only axial stiffness with a C1
 slack blend, axial damping, geometric stiffness, Morison drag and added mass on each half
-(with lagged directions ``th``); per node, weight, seabed spring-damper (C1 blend, lagged
+(with lagged directions ``th`` at each element end); per node, weight, seabed spring-damper (C1 blend, lagged
 damper engagement), regularized seabed friction, point drag, Rayleigh mass damping.
 
 numba is used because a step of the two-line deck must take well under a millisecond and
@@ -78,16 +78,11 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
         F[ib, 0] -= ten * t0
         F[ib, 1] -= ten * t1
         F[ib, 2] -= ten * t2
-        h0 = th[e, 0]
-        h1 = th[e, 1]
-        h2 = th[e, 2]
-        if want_jac:
-            hv = (h0, h1, h2)
-            for r in range(3):
-                for c in range(3):
-                    tth[r, c] = hv[r] * hv[c]
         for end in range(2):
             node = ia if end == 0 else ib
+            h0 = th[e, end, 0]
+            h1 = th[e, end, 1]
+            h2 = th[e, end, 2]
             vr0 = U[node, 0] - V[node, 0]
             vr1 = U[node, 1] - V[node, 1]
             vr2 = U[node, 2] - V[node, 2]
@@ -112,6 +107,10 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
                 R[k, 1] += madd_n[e] * (acc1 - at * h1) + madd_t[e] * at * h1
                 R[k, 2] += madd_n[e] * (acc2 - at * h2) + madd_t[e] * at * h2
                 if want_jac:
+                    hv = (h0, h1, h2)
+                    for r in range(3):
+                        for c in range(3):
+                            tth[r, c] = hv[r] * hv[c]
                     vnv = (vn0, vn1, vn2)
                     inv = kdn[e] / vn if vn > 1e-9 else 0.0
                     for r in range(3):
@@ -183,16 +182,19 @@ def residual_jacobian(X, V, A, th, engage, U, a, b, L0, EA, BA, kdn, kdt, madd_n
 
 
 @njit(cache=True)
-def lagged_state(X, a, b, depth, seabed_blend, th, engage):
-    """Element directions and seabed damper engagement at the start of a step."""
-    for e in range(a.shape[0]):
-        d0 = X[b[e], 0] - X[a[e], 0]
-        d1 = X[b[e], 1] - X[a[e], 1]
-        d2 = X[b[e], 2] - X[a[e], 2]
-        inv = 1.0 / np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-        th[e, 0] = d0 * inv
-        th[e, 1] = d1 * inv
-        th[e, 2] = d2 * inv
+def lagged_state(X, frm, to, depth, seabed_blend, th, engage):
+    """Drag and added-mass directions at each element end (th (ne, 2, 3): the unit vector
+    X[to] - X[frm], model.hydro_direction_ends) and seabed damper engagement at the start of
+    a step."""
+    for e in range(frm.shape[0]):
+        for k in range(2):
+            d0 = X[to[e, k], 0] - X[frm[e, k], 0]
+            d1 = X[to[e, k], 1] - X[frm[e, k], 1]
+            d2 = X[to[e, k], 2] - X[frm[e, k], 2]
+            inv = 1.0 / np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            th[e, k, 0] = d0 * inv
+            th[e, k, 1] = d1 * inv
+            th[e, k, 2] = d2 * inv
     p0 = seabed_blend
     for n in range(X.shape[0]):
         raw = -depth - X[n, 2]

@@ -214,3 +214,36 @@ def build_mesh(deck: Deck, segments_scale: float = 1.0, elements_per_line: int |
                 [np.array(node_of_point[p], dtype=int) for p in coupled],
                 np.array(node_mass), np.array(node_vol), np.array(node_cda), np.array(node_ca),
                 Sa, Sb)
+
+
+HYDRO_DIRECTIONS = ("node", "element")
+
+
+def hydro_direction_ends(mesh: Mesh, convention: str) -> tuple[np.ndarray, np.ndarray]:
+    """The direction drag and added mass take at each element end, as two node indices per
+    end: the direction at end k (0: a, 1: b) of element e is that of X[to[e, k]] -
+    X[frm[e, k]] (each (ne, 2)).
+
+    ``"node"`` (MoorDyn's, Line.cpp: the node's tangent q, its two neighbours' chord, at a
+    line's end nodes its end segment's): both halves at a node inside a line take the
+    direction from the node before to the node after; at a deck point (a line's end, an
+    in-line connection such as a buoy) each half keeps its own element's direction, as each
+    MoorDyn line's end node does. ``"element"``: each half its own element's direction."""
+    if convention not in HYDRO_DIRECTIONS:
+        raise ValueError(f"hydro_directions must be one of {HYDRO_DIRECTIONS}, got {convention!r}")
+    a, b = mesh.a, mesh.b
+    frm = np.stack([a, a], axis=1)
+    to = np.stack([b, b], axis=1)
+    if convention == "node":
+        nn = len(mesh.X0)
+        into = np.full(nn, -1)
+        out = np.full(nn, -1)
+        into[b] = np.arange(len(b))
+        out[a] = np.arange(len(a))
+        inner = (mesh.point_of_node < 0) & (into >= 0) & (out >= 0)
+        for e in range(len(a)):
+            if inner[a[e]]:
+                frm[e, 0] = a[into[a[e]]]
+            if inner[b[e]]:
+                to[e, 1] = b[out[b[e]]]
+    return frm, to

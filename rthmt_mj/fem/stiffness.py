@@ -95,7 +95,7 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
                       dt_s: float | None = None, friction: bool = True,
                       system: MooringSystem | None = None,
                       velocity_tolerance_m_per_s: float = VELOCITY_TOLERANCE_M_PER_S,
-                      offset_m=None) -> dict:
+                      offset_m=None, hydro_directions: str = "element") -> dict:
     """K(iw) = k_real + i k_imag of the deck's coupled points moved together along ``axis``
     (full scale, N/m), one entry per period in ``periods_s``. Each period starts from the
     static equilibrium. ``dt_s`` None: T/200, at most 0.5 s. Newton is converged on the
@@ -104,7 +104,9 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
     points stand at, off the deck's (e.g. the lines' horizontal equilibrium,
     rthmt_mj.fem.analysis.horizontal_equilibrium, where the 2-DOF rig's FEM starts); default
     none. ``cross``: the same harmonic analysis of the force along each axis (x, y, z) for the
-    motion along ``axis``: the column of the stiffness matrix, K_ij = -dF_i / dx_j."""
+    motion along ``axis``: the column of the stiffness matrix, K_ij = -dF_i / dx_j.
+    ``hydro_directions``: the drag and added-mass direction convention of a system built here
+    (rthmt_mj.fem.model.hydro_direction_ends)."""
     periods = [float(p) for p in periods_s]
     _check(periods, float(amplitude_m), axis)
     k = AXES[axis]
@@ -115,7 +117,7 @@ def dynamic_stiffness(deck_path, periods_s, amplitude_m: float, axis: str = "x",
         if segments_scale:
             mesh["segments_scale"] = float(segments_scale)
         system = MooringSystem.from_moordyn(
-            str(deck_path), friction=friction, **mesh,
+            str(deck_path), friction=friction, hydro_directions=hydro_directions, **mesh,
             integration=Integration(velocity_tolerance_m_per_s=velocity_tolerance_m_per_s,
                                     max_iterations=60))
     ms = system

@@ -78,7 +78,8 @@ class Integration:
 class MooringSystem(BodyCoupling):
     def __init__(self, deck: Deck, segments_scale: float = 1.0, elements_per_line: int | None = None,
                  integration: Integration = Integration(), friction: bool = True,
-                 rayleigh_mass_per_s: float = 0.0, rayleigh_stiffness_s: float = 0.0):
+                 rayleigh_mass_per_s: float = 0.0, rayleigh_stiffness_s: float = 0.0,
+                 hydro_directions: str = "element"):
         self.deck = deck
         self.mesh = build_mesh(deck, segments_scale, elements_per_line)
         self.env = Environment(deck.depth_m, deck.rho_kg_m3, deck.g_m_s2, deck.kbot_pa_per_m,
@@ -86,7 +87,8 @@ class MooringSystem(BodyCoupling):
                                deck.friction_coefficient if friction else 0.0,
                                tuple(deck.current_profile), deck.current_heading_deg,
                                rayleigh_mass_per_s=rayleigh_mass_per_s,
-                               rayleigh_stiffness_s=rayleigh_stiffness_s)
+                               rayleigh_stiffness_s=rayleigh_stiffness_s,
+                               hydro_directions=hydro_directions)
         self.evaluator = Evaluator(self.mesh, self.env)
         self.assembler = BandedAssembler(self.mesh)
         self.integration = integration
@@ -135,7 +137,7 @@ class MooringSystem(BodyCoupling):
         self._newmark = (np.zeros(3 * nfree), np.zeros(3 * nfree),
                          *(np.zeros((nfree, 3)) for _ in range(4)))
         self._no_current = np.zeros((nn, 3))
-        self._lag = (np.zeros((ne, 3)), np.zeros(nn))
+        self._lag = (np.zeros((ne, 2, 3)), np.zeros(nn))
         # what the factorization in self._work's ab was made for: (dt, kernel arguments);
         # None when it is stale (a new equilibrium, a broken line, a failed step)
         self._lu_for = None
@@ -279,8 +281,9 @@ class MooringSystem(BodyCoupling):
         assembled; tests/test_fem_kernel.py holds the two together) [issue 33: the numpy
         evaluation and assembly were 0.5-0.9 s of the 16-line deck's start statics]."""
         nn, ne = len(X), len(self.mesh.L0)
-        th, engage = np.empty((ne, 3)), np.empty(nn)
-        lagged_state(X, self.mesh.a, self.mesh.b, self.env.depth_m, self._seabed_blend, th,
+        th, engage = np.empty((ne, 2, 3)), np.empty(nn)
+        ev = self.evaluator
+        lagged_state(X, ev.hydro_from, ev.hydro_to, self.env.depth_m, self._seabed_blend, th,
                      engage)
         zeros = np.zeros((nn, 3))
         F, T = np.empty((nn, 3)), np.empty(ne)
@@ -425,8 +428,8 @@ class MooringSystem(BodyCoupling):
         X = self.X
         # directions and seabed contact lagged over the step (see Evaluator.evaluate)
         hydro_t, engage = self._lag
-        lagged_state(X, self.mesh.a, self.mesh.b, self.env.depth_m, self._seabed_blend,
-                     hydro_t, engage)
+        lagged_state(X, self.evaluator.hydro_from, self.evaluator.hydro_to, self.env.depth_m,
+                     self._seabed_blend, hydro_t, engage)
         U = self._current(X)
         F, T, R, ab = self._work
         lu_for = self._lu_for
