@@ -90,7 +90,23 @@ def run(out_dir: Path) -> dict:
             f"{r['deck']} A {fmt(r['amplitude_m'], 1)} m T {fmt(r['period_s'], 0)} s "
             f"({r['abs_K_diff_pct']:+.1f} %, {r['phase_diff_deg']:+.1f} deg)" for r in outside)
         summary += "."
+    # MoorDyn's own node-direction convention for drag and added mass, the same cases
+    node_rows = table("node")
+    node_outside = [r for r in node_rows if not within(r)]
+    moved = max(zip(rows, node_rows), key=lambda p: abs(p[1]["abs_K_diff_pct"]
+                                                        - p[0]["abs_K_diff_pct"]))
+    node_summary = (
+        f"With MoorDyn's node directions (hydro_directions \"node\"): "
+        f"{len(node_rows) - len(node_outside)} of {len(node_rows)} within the target; outside: "
+        + "; ".join(f"{r['deck']} A {fmt(r['amplitude_m'], 1)} m T {fmt(r['period_s'], 0)} s "
+                    f"({r['abs_K_diff_pct']:+.2f} %, {r['phase_diff_deg']:+.2f} deg)"
+                    for r in node_outside)
+        + f". The largest change of the |K| difference between the two conventions: "
+          f"{moved[0]['deck']} A {fmt(moved[0]['amplitude_m'], 1)} m T "
+          f"{fmt(moved[0]['period_s'], 0)} s, {moved[0]['abs_K_diff_pct']:+.2f} -> "
+          f"{moved[1]['abs_K_diff_pct']:+.2f} %.\n")
     render = {
+        "node_directions": node_summary,
         "k_table": md_table(["deck", "A m", "T s", "MoorDyn \\|K\\| kN/m", "MoorDyn phase deg",
                              "ours \\|K\\| kN/m", "ours phase deg", "\\|K\\| diff %",
                              "phase diff deg", f"within {ABS_K_PCT:g} % / {PHASE_DEG:g} deg"],
@@ -100,7 +116,8 @@ def run(out_dir: Path) -> dict:
     }
     return {"values": {"rows": rows, "moordyn_versions": md_versions,
                        "rthmt_mj_version": ours_version, "outside_target": len(outside),
-                       "worst": w},
+                       "worst": w, "node_directions_rows": node_rows,
+                       "node_directions_outside_target": len(node_outside)},
             "render": render}
 
 

@@ -188,6 +188,13 @@ def lagged_state(X, frm, to, depth, seabed_blend, th, engage):
     a step."""
     for e in range(frm.shape[0]):
         for k in range(2):
+            if k == 1 and frm[e, 1] == frm[e, 0] and to[e, 1] == to[e, 0]:
+                # the element's own direction at both ends (the "element" convention, the
+                # ends of a line): computed once
+                th[e, 1, 0] = th[e, 0, 0]
+                th[e, 1, 1] = th[e, 0, 1]
+                th[e, 1, 2] = th[e, 0, 2]
+                continue
             d0 = X[to[e, k], 0] - X[frm[e, k], 0]
             d1 = X[to[e, k], 1] - X[frm[e, k], 1]
             d2 = X[to[e, k], 2] - X[frm[e, k], 2]

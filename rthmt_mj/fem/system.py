@@ -138,6 +138,7 @@ class MooringSystem(BodyCoupling):
                          *(np.zeros((nfree, 3)) for _ in range(4)))
         self._no_current = np.zeros((nn, 3))
         self._lag = (np.zeros((ne, 2, 3)), np.zeros(nn))
+        self._saved = tuple(np.zeros((nn, 3)) for _ in range(3))  # step's start X, V, A
         # what the factorization in self._work's ab was made for: (dt, kernel arguments);
         # None when it is stale (a new equilibrium, a broken line, a failed step)
         self._lu_for = None
@@ -403,13 +404,18 @@ class MooringSystem(BodyCoupling):
         A step whose Newton iterations fail is retried as two half steps (up to 3 times)."""
         x = np.asarray(x, float)
         v = np.asarray(v, float)
-        saved = (self.X.copy(), self.V.copy(), self.A.copy())
+        # the start state, for a retry: one buffer serves every depth, as a level restores it
+        # right after its own _step fails, before any deeper call writes it
+        saved = self._saved
+        for keep, now in zip(saved, (self.X, self.V, self.A)):
+            np.copyto(keep, now)
         try:
             return self._step(x, v, t, dt)
         except FEMDivergence:
             if _depth >= 3:
                 raise
-            self.X, self.V, self.A = saved
+            for now, keep in zip((self.X, self.V, self.A), saved):
+                np.copyto(now, keep)
             self.substeps_taken += 1
             self.step(x, v, t, dt / 2, _depth + 1)
             return self.step(x + v * dt / 2, v, t + dt / 2, dt / 2, _depth + 1)
