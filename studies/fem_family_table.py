@@ -58,6 +58,51 @@ def table(hydro_directions: str = "element") -> list[dict]:
     return rows
 
 
+BUOYED = "studies/decks/family/buoyed_300.txt"
+BUOYED_CASE = {"amplitude_m": 0.1, "period_s": 2.0}  # the case furthest outside the target
+MESH_SCALES = (1, 2, 4)
+
+
+def buoyed_mesh() -> list[dict]:
+    """The buoyed line's case outside the target at the deck's mesh and at two and four times
+    as many segments on every line, MoorDyn (run here, dtM 1 ms over the mesh scale, the
+    reference's dynamic IC) and ours on the same mesh each: whether the two codes' difference
+    is one of the mesh's resonance or stays as the mesh converges."""
+    import tempfile
+
+    from rthmt_mj.fem import moordyn_ref
+    from rthmt_mj.fem.deck import read_deck
+    from rthmt_mj.fem.stiffness import dynamic_stiffness, magnitude_phase
+    from rthmt_mj.fem.system import MooringSystem
+    from rthmt_mj.fem.variants import write_variant
+
+    ref = json.loads((ROOT / "tests" / "reference" / "moordyn_family_buoyed_300.json").read_text())
+    deck = ROOT / BUOYED
+    lines = read_deck(deck).lines
+    amp, period = BUOYED_CASE["amplitude_m"], BUOYED_CASE["period_s"]
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for scale in MESH_SCALES:
+            variant = write_variant(deck, Path(tmp) / f"buoyed_x{scale}.txt",
+                                    dtm_s=ref["dtM_s"] / scale,
+                                    segments={k: line.segments * scale
+                                              for k, line in enumerate(lines)},
+                                    options=ref.get("ic_options"))
+            ms = MooringSystem.from_moordyn(variant)
+            md = moordyn_ref.stiffness({"deck": str(variant), "x0": ms.coupled_x0.tolist(),
+                                        "axis": "x", "amplitude_m": amp, "periods_s": [period],
+                                        **ref["schedule"]})
+            mk, mp = magnitude_phase(md["k_real_N_per_m"], md["k_imag_N_per_m"])
+            ours = dynamic_stiffness(variant, [period], amp, **ref["schedule"])
+            ok, op = magnitude_phase(ours["k_real_N_per_m"], ours["k_imag_N_per_m"])
+            out.append({"mesh_scale": scale, "elements": int(len(ms.mesh.L0)),
+                        "moordyn_abs_K_N_per_m": float(mk[0]), "moordyn_phase_deg": float(mp[0]),
+                        "ours_abs_K_N_per_m": float(ok[0]), "ours_phase_deg": float(op[0]),
+                        "abs_K_diff_pct": 100 * (float(ok[0]) / float(mk[0]) - 1),
+                        "phase_diff_deg": (float(op[0]) - float(mp[0]) + 180) % 360 - 180})
+    return out
+
+
 def within(r: dict) -> bool:
     return abs(r["abs_K_diff_pct"]) < ABS_K_PCT and abs(r["phase_diff_deg"]) < PHASE_DEG
 
@@ -105,7 +150,17 @@ def run(out_dir: Path) -> dict:
           f"{moved[0]['deck']} A {fmt(moved[0]['amplitude_m'], 1)} m T "
           f"{fmt(moved[0]['period_s'], 0)} s, {moved[0]['abs_K_diff_pct']:+.2f} -> "
           f"{moved[1]['abs_K_diff_pct']:+.2f} %.\n")
+    mesh_rows = buoyed_mesh()
+    mesh_table = md_table(
+        ["segments x", "elements", "MoorDyn \\|K\\| kN/m", "MoorDyn phase deg",
+         "ours \\|K\\| kN/m", "ours phase deg", "\\|K\\| diff %", "phase diff deg"],
+        [[str(r["mesh_scale"]), str(r["elements"]), fmt(r["moordyn_abs_K_N_per_m"] / 1e3, 2),
+          fmt(r["moordyn_phase_deg"], 1), fmt(r["ours_abs_K_N_per_m"] / 1e3, 2),
+          fmt(r["ours_phase_deg"], 1), f"{r['abs_K_diff_pct']:+.1f}",
+          f"{r['phase_diff_deg']:+.1f}"] for r in mesh_rows])
     render = {
+        "buoyed_mesh": f"buoyed_300, A {fmt(BUOYED_CASE['amplitude_m'], 1)} m, "
+                       f"T {fmt(BUOYED_CASE['period_s'], 0)} s:\n\n" + mesh_table,
         "node_directions": node_summary,
         "k_table": md_table(["deck", "A m", "T s", "MoorDyn \\|K\\| kN/m", "MoorDyn phase deg",
                              "ours \\|K\\| kN/m", "ours phase deg", "\\|K\\| diff %",
@@ -117,7 +172,8 @@ def run(out_dir: Path) -> dict:
     return {"values": {"rows": rows, "moordyn_versions": md_versions,
                        "rthmt_mj_version": ours_version, "outside_target": len(outside),
                        "worst": w, "node_directions_rows": node_rows,
-                       "node_directions_outside_target": len(node_outside)},
+                       "node_directions_outside_target": len(node_outside),
+                       "buoyed_mesh": mesh_rows},
             "render": render}
 
 
