@@ -7,7 +7,10 @@
 For each tests/reference/moordyn_family_<deck>.json (studies/decks/make_family_references.py):
 |K| and phase of MoorDyn and ours, and our difference, per amplitude and period; the target
 is 3 % / 3 deg (tests/test_fem_family.py). MoorDyn's side is the cached reference (the study's
-stamp hashes it and its deck); ours is recomputed."""
+stamp hashes it and its deck); ours is recomputed. The registered study also renders the same
+cases with MoorDyn's node directions for drag and added mass (``node_directions``) and the
+buoyed line's worst case at 1, 2 and 4 times the deck's segments, MoorDyn run live on each
+(``buoyed_mesh``)."""
 from __future__ import annotations
 
 import argparse
