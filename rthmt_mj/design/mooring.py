@@ -89,7 +89,12 @@ class FemMooring:
         self.friction = s.fem.seabed_friction
         self.offset = fem_start_offset_m(s)
         start = "" if self.offset is None else f"|start {self.offset[0]:.6g} {self.offset[1]:.6g}"
-        self._key = _digest(self.deck.read_bytes(), self.mesh, self.friction, f"{axis}{start}")
+        from .stability import K_MEASURE_PERIODS, K_SETTLE_PERIODS
+
+        # K(i w) as the stability map measures it (design.stability.fem_stiffness)
+        self.periods = {"settle_periods": K_SETTLE_PERIODS, "measure_periods": K_MEASURE_PERIODS}
+        self._key = _digest(self.deck.read_bytes(), self.mesh, self.friction, f"{axis}{start}",
+                            K_SETTLE_PERIODS, K_MEASURE_PERIODS)
         self._memory: dict[str, list[float]] = {}
 
     # ------------------------------------------------------------------ cache
@@ -142,7 +147,7 @@ class FemMooring:
         if missing:
             r = dynamic_stiffness(self.deck, missing, amp, axis=self.axis,
                                   elements_per_line=self.mesh, friction=self.friction,
-                                  offset_m=self.offset)
+                                  offset_m=self.offset, **self.periods)
             new = {}
             for other in "xyz":
                 c = r["cross"][other]

@@ -309,18 +309,81 @@ def loop_band_growth(t: np.ndarray, force: np.ndarray, end_s: float, band_hz,
             "growth_windows": n}
 
 
+KICK_PUSH_S = 0.01  # each push of the kick: a velocity step in 10 ms [choice: far shorter than the loop band's periods]
+KICK_SETTLE_S = 0.5  # the kicked window starts after the pushes' forced response [choice]
+
+
+def kick_force(s: Scenario, mass_kg: float, t: float) -> float:
+    """The map's kick (map.kick_m_per_s, kick_s, kick_gap_s) on a floater of ``mass_kg`` at
+    run time ``t`` (N): a push of kick_m_per_s at kick_s and its opposite kick_gap_s later,
+    each over KICK_PUSH_S."""
+    mp = s.map
+    push = mass_kg * mp.kick_m_per_s / KICK_PUSH_S
+    if mp.kick_s <= t < mp.kick_s + KICK_PUSH_S:
+        return push
+    if mp.kick_s + mp.kick_gap_s <= t < mp.kick_s + mp.kick_gap_s + KICK_PUSH_S:
+        return -push
+    return 0.0
+
+
+def release_s(s: Scenario) -> float:
+    """When the floater is free: the release (rthmt.run_s), after the decay's hand when the
+    run pulls (loop.hybrid._Hand: the pull, then held for 1 s)."""
+    pulls = list(s.rthmt.decay_release_dof_m) or [s.rthmt.decay_release_m]
+    return s.rthmt.run_s + (s.rthmt.decay_pull_s + 1.0 if any(pulls) else 0.0)
+
+
+def kicked_growth(t: np.ndarray, force: np.ndarray, end_s: float, band_hz,
+                  kick_s: float) -> dict:
+    """The growth rate (1/s) of a run's loop-band oscillation (the command ``force`` (N)
+    band-passed to ``band_hz``) from the kick to the run's end ``end_s``: ln(late / kicked)
+    over the time between, ``kicked`` its RMS over the 1 s from kick_s + KICK_SETTLE_S, ``late``
+    over the last third of the time after that window. Whole thirds of the run, not one period:
+    the envelope beats (the loop band's close modes, the slow mode on the lines) and a loop
+    that grows slowly and then saturates, or decays and then jumps into a limit cycle, is
+    judged by where it ends, not by its first seconds."""
+    from scipy.signal import butter, sosfiltfilt
+
+    dt = t[1] - t[0]
+    keep = t <= end_s
+    tk = t[keep]
+    y = sosfiltfilt(butter(4, band_hz, btype="band", fs=1.0 / dt, output="sos"), force[keep])
+    a = kick_s + KICK_SETTLE_S
+    b = a + 1.0
+    if end_s - b < 3.0:
+        return {"kicked_rms_n": None, "late_rms_n": None, "growth_per_s": None}
+    c = end_s - (end_s - b) / 3.0
+    kicked = float(np.std(y[(tk >= a) & (tk < b)]))
+    late = float(np.std(y[tk >= c]))
+    rate = math.log(max(late, 1e-12) / max(kicked, 1e-12)) / (0.5 * (c + end_s) - 0.5 * (a + b))
+    return {"kicked_rms_n": kicked, "late_rms_n": late, "growth_per_s": rate}
+
+
 def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: float) -> dict:
     """One short RTHMT run of ``s`` at that carriage mass and link latency: stable when it
     completes without a trip and, with map.oscillation_limit_n > 0, the command's oscillation
-    in the loop's band over the last wave period stays below that limit."""
+    in the loop's band over the last wave period stays below that limit. map.criterion
+    "growth": the floater kicked (kick_force) and stable when it completes and the kicked
+    oscillation's growth rate (kicked_growth) is at most map.growth_limit_per_s."""
     import dataclasses
+
+    from ..errors import ConfigError
 
     cell = dataclasses.replace(
         s, kind="rthmt", duration_s=duration_s,
         rig=dataclasses.replace(s.rig, carriage_mass_kg=mass_kg),
         link=dataclasses.replace(s.link, latency_s=latency_s),
         reference=dataclasses.replace(s.reference, enabled=False))
-    result = HybridRun(cell).run()
+    growth = s.map.criterion == "growth"
+    run = HybridRun(cell)
+    if growth and s.map.kick_m_per_s > 0:
+        if s.map.kick_s < release_s(s):
+            raise ConfigError(f"the kick at {s.map.kick_s} s comes before the floater is "
+                              f"released ({release_s(s):.3g} s)", None, "map.kick_s")
+        # after the release nothing else pushes the floater: the kick is the external force
+        run.cycle_hook = lambda k, t: setattr(run.rig, "external_force_n",
+                                              kick_force(s, mass_kg, t))
+    result = run.run()
     completed = result.outcome == "completed"
     limit = s.map.oscillation_limit_n
     rms = loop_band_rms(result.rows, s.map.oscillation_band_hz, s.rthmt.wave_period_s)
@@ -328,15 +391,15 @@ def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: floa
            "stable": completed and (limit <= 0 or rms <= limit),
            "completed": completed, "oscillation_rms_n": rms,
            "trip_time_s": result.trip_time_s}
-    if s.map.criterion == "growth":
-        rate = None
+    if growth:
+        g = {"growth_per_s": None}
         if completed:
             cols = list(zip(*result.rows))
             t = np.asarray(cols[list(CHANNELS).index("t_s")])
             force = np.asarray(cols[list(CHANNELS).index("force_command_n")])
-            rate = loop_band_growth(t, force, float(t[-1]), s.map.oscillation_band_hz,
-                                    s.rthmt.wave_period_s)["growth_per_s"]
-        out["growth_per_s"] = rate
+            g = kicked_growth(t, force, float(t[-1]), s.map.oscillation_band_hz, s.map.kick_s)
+        out.update(g)
+        rate = g["growth_per_s"]
         out["stable"] = completed and rate is not None and rate <= s.map.growth_limit_per_s
     return out
 

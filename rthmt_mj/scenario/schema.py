@@ -182,6 +182,14 @@ class MapConfig:
                            doc="oscillation (waves) | growth (a decay)")
     # [choice: 0, growing at all is unstable]
     growth_limit_per_s: float = field(0.0, doc="criterion growth: the largest stable rate")
+    # criterion growth: a kick starts the loop band's oscillation at a known size, well above
+    # the noise floor the encoder's counts make, so that its envelope is measured, not the
+    # noise's (procedures.rthmt.kicked_growth): at kick_s two short pushes of the floater,
+    # kick_gap_s apart and opposite (no net impulse: the slow mode on the lines stays quiet),
+    # each a velocity step of kick_m_per_s (0: no kick, the growth from whatever excites it)
+    kick_m_per_s: float = field(0.0, check=non_negative, doc="model scale [choice]")
+    kick_s: float = field(3.0, check=positive, doc="run time; after the release [choice]")
+    kick_gap_s: float = field(0.2, check=positive, doc="half the loop band's period [choice]")
 
 
 @dataclass(frozen=True)
