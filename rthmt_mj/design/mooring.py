@@ -89,12 +89,7 @@ class FemMooring:
         self.friction = s.fem.seabed_friction
         self.offset = fem_start_offset_m(s)
         start = "" if self.offset is None else f"|start {self.offset[0]:.6g} {self.offset[1]:.6g}"
-        from .stability import K_MEASURE_PERIODS, K_SETTLE_PERIODS
-
-        # K(i w) as the stability map measures it (design.stability.fem_stiffness)
-        self.periods = {"settle_periods": K_SETTLE_PERIODS, "measure_periods": K_MEASURE_PERIODS}
-        self._key = _digest(self.deck.read_bytes(), self.mesh, self.friction, f"{axis}{start}",
-                            K_SETTLE_PERIODS, K_MEASURE_PERIODS)
+        self._key = _digest(self.deck.read_bytes(), self.mesh, self.friction, f"{axis}{start}")
         self._memory: dict[str, list[float]] = {}
 
     # ------------------------------------------------------------------ cache
@@ -136,23 +131,26 @@ class FemMooring:
         motion along its axis (j), K_ij = -dF_i / dx_j, the stiffness matrix's column; the
         same forced runs give all of it."""
         from ..fem.stiffness import dynamic_stiffness
+        from .stability import k_periods
 
         sc = self.scales
         amp = _round(amplitude_full_m)
         periods = [round(sc.time_to_full(1.0 / float(f)), 6) for f in freqs_hz]
         tag = "" if force_axis == self.axis else force_axis
-        keys = [f"k{tag}|{p}|{amp}" for p in periods]
+        how = k_periods(amp)  # the entry names the periods it was settled and measured over
+        run = "".join(f"|{v}" for v in how.values())
+        keys = [f"k{tag}|{p}|{amp}{run}" for p in periods]
         known = {**self._load(), **self._memory}
         missing = sorted({p for p, k in zip(periods, keys) if k not in known})
         if missing:
             r = dynamic_stiffness(self.deck, missing, amp, axis=self.axis,
                                   elements_per_line=self.mesh, friction=self.friction,
-                                  offset_m=self.offset, **self.periods)
+                                  offset_m=self.offset, **how)
             new = {}
             for other in "xyz":
                 c = r["cross"][other]
                 t = "" if other == self.axis else other
-                new.update({f"k{t}|{p}|{amp}": [a, b] for p, a, b in
+                new.update({f"k{t}|{p}|{amp}{run}": [a, b] for p, a, b in
                             zip(missing, c["k_real_N_per_m"], c["k_imag_N_per_m"])})
             self._memory.update(new)
             self._store(new)

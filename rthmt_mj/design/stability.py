@@ -48,13 +48,22 @@ DEFAULT_FREQS_HZ = tuple(np.round(np.geomspace(0.5, 20.0, 100), 5))
 # full-scale amplitudes at which K at the wave period is tabulated: the carriage's wave motion
 # (0.19 m on the rig with the C.7 sine, 5.7 m full scale) up to the 0.4 m software limit
 WAVE_AMPLITUDES_FULL_M = (0.1, 3.0, 6.0, 9.0, 13.0)
-# K(i w) measured after SETTLE periods, over MEASURE periods of the forced motion (after the
-# FEM's own 3 ramp periods): at small amplitude the lines are barely damped and their start
-# transient rings into a shorter fit [measured on the 2-line deck at 0.003 m full scale,
-# 0.5 Hz model: 1 + 3 periods gave k_imag -49 N/m, which no passive mooring has; 6 + 6 gave
-# +0.5 N/m; at 0.1 m 48 and 56 N/m]
+# K(i w) below SMALL_AMPLITUDE_FULL_M measured after K_SETTLE_PERIODS, over K_MEASURE_PERIODS
+# of the forced motion (after the FEM's own 3 ramp periods; above it dynamic_stiffness's 1 + 3):
+# at a small amplitude the lines are barely damped and their start transient rings into a
+# short fit [measured on the 2-line deck, 0.5 Hz model: at 0.003 m full scale 1 + 3 periods
+# gave k_imag -49 N/m, which no passive mooring has, 6 + 6 gave +0.5 N/m; at 0.1 m, 2.5-4.5 Hz,
+# 1 + 3, 6 + 6 and 12 + 12 periods agree within 6 %]
+SMALL_AMPLITUDE_FULL_M = 0.05
 K_SETTLE_PERIODS = 6
 K_MEASURE_PERIODS = 6
+
+
+def k_periods(amplitude_full_m: float) -> dict:
+    """dynamic_stiffness's settle and measure periods for K at ``amplitude_full_m``."""
+    if amplitude_full_m < SMALL_AMPLITUDE_FULL_M:
+        return {"settle_periods": K_SETTLE_PERIODS, "measure_periods": K_MEASURE_PERIODS}
+    return {}
 
 
 def _first_harmonic(t: np.ndarray, y: np.ndarray, w: float) -> complex:
@@ -159,8 +168,7 @@ def fem_stiffness(s, freqs_hz=DEFAULT_FREQS_HZ, amplitude_full_m: float = 0.1,
     deck = deck_path(s)
     mesh = elements_per_line or s.fem.elements_per_line or None
     r = dynamic_stiffness(deck, periods, amplitude_full_m, axis="x", elements_per_line=mesh,
-                          friction=s.fem.seabed_friction, settle_periods=K_SETTLE_PERIODS,
-                          measure_periods=K_MEASURE_PERIODS)
+                          friction=s.fem.seabed_friction, **k_periods(amplitude_full_m))
     out = {"freqs_hz": freqs, "amplitude_full_m": amplitude_full_m,
            "k_real_n_per_m": [sc.stiffness_to_model(v) for v in r["k_real_N_per_m"]],
            "k_imag_n_per_m": [sc.stiffness_to_model(v) for v in r["k_imag_N_per_m"]]}
@@ -169,9 +177,7 @@ def fem_stiffness(s, freqs_hz=DEFAULT_FREQS_HZ, amplitude_full_m: float = 0.1,
         kr, ki = [], []
         for a in WAVE_AMPLITUDES_FULL_M:
             rw = dynamic_stiffness(deck, [wave_full_s], a, axis="x", elements_per_line=mesh,
-                                   friction=s.fem.seabed_friction,
-                                   settle_periods=K_SETTLE_PERIODS,
-                                   measure_periods=K_MEASURE_PERIODS)
+                                   friction=s.fem.seabed_friction, **k_periods(a))
             kr.append(sc.stiffness_to_model(rw["k_real_N_per_m"][0]))
             ki.append(sc.stiffness_to_model(rw["k_imag_N_per_m"][0]))
         out["k_wave_table"] = {"amplitude_full_m": list(WAVE_AMPLITUDES_FULL_M),
