@@ -380,9 +380,14 @@ def probe_stable(s: Scenario, mass_kg: float, latency_s: float, duration_s: floa
         if s.map.kick_s < release_s(s):
             raise ConfigError(f"the kick at {s.map.kick_s} s comes before the floater is "
                               f"released ({release_s(s):.3g} s)", None, "map.kick_s")
-        # after the release nothing else pushes the floater: the kick is the external force
-        run.cycle_hook = lambda k, t: setattr(run.rig, "external_force_n",
-                                              kick_force(s, mass_kg, t))
+        # after the release nothing else pushes the floater (before it the decay's hand
+        # does): from then on the kick is the external force
+        free_s = release_s(s)
+
+        def kick(k, t):
+            if t >= free_s:
+                run.rig.external_force_n = kick_force(s, mass_kg, t)
+        run.cycle_hook = kick
     result = run.run()
     completed = result.outcome == "completed"
     limit = s.map.oscillation_limit_n
