@@ -37,36 +37,6 @@ RELEASE_AFTER_S = 5.1  # 0.5 s after the decay's release (rthmt_decay_in_water.t
 WATCHDOG_S = 5.0
 
 
-PATCHES = {  # file: (the line as shipped, the line in the study's copy)
-    "MAIN.st": ("ReadTracking(); // Added: optical tracking, before ReadSurgePos reads it",
-                "ReadTracking(); // Added: optical tracking, before ReadSurgePos reads it\n"
-                "ReadMotion(); // study copy (issue 32): the hull's motion chain"),
-    "ReadSurgePos.st": ("    GVL.Surgepos := GVL.SurgePosQTM;",
-                        "    GVL.Surgepos := ReadMotion.fSurge_m; // study copy (issue 32)"),
-}
-
-
-def fused_sources(folder: Path) -> Path:
-    """A copy of the dry rig's ST with the hull's motion chain (rigs/hull/plc) in it and two
-    lines changed (PATCHES): MAIN calls ReadMotion after ReadTracking, and ReadSurgePos sends
-    ReadMotion's fused surge on instead of the filtered optical one. For the loop
-    (``rthmt.plc_sources``); the shipped ST is not changed (docs/optical-tracking.md)."""
-    import shutil
-
-    from rthmt_mj.shipped import PACKAGE_DIR
-
-    folder.mkdir(parents=True, exist_ok=True)
-    for src in [*(PACKAGE_DIR / "rigs" / "dry" / "plc").glob("*.st"),
-                *(PACKAGE_DIR / "rigs" / "hull" / "plc").glob("*.st")]:
-        shutil.copy(src, folder / src.name)
-    for name, (old, new) in PATCHES.items():
-        text = (folder / name).read_text()
-        if text.count(old) != 1:
-            raise RuntimeError(f"{name}: the line to change is not there once: {old!r}")
-        (folder / name).write_text(text.replace(old, new))
-    return folder
-
-
 def motion(run_dir: Path) -> dict:
     from rthmt_mj.record.timeseries import read_timeseries
 
@@ -131,7 +101,7 @@ def run_chains(m: dict, seed: int = 0, tracking=None, imu_cfg=None, fusion=None,
                 p.write("ReadTracking.bFilter", on)
                 plcs[name] = (p, "ReadTracking", "GVL.SurgePosQTM")
     if "fusion" in chains:
-        p = PLC.from_files([hull], ["ReadMotion"], cycle_s=cycle_s, watchdog_s=WATCHDOG_S)
+        p = PLC.from_files([dry / "GVL.st", hull], ["ReadMotion"], cycle_s=cycle_s, watchdog_s=WATCHDOG_S)
         for sym, value in fusion_settings(fusion, tracking, imu_cfg, cycle_s).items():
             p.write(sym, value)
         plcs["fusion"] = (p, "ReadMotion", "ReadMotion.fSurge_m")

@@ -19,8 +19,8 @@ the numerical reference then runs on the same copy). For each run, from its own 
         [--only TEXT] [--table]
 
 ``--case waves``: rthmt_in_water.toml (JONSWAP, 120 s) with the encoder, the 25 Hz tracker
-and the fusion; its damping columns are empty (no decay). The fusion variants run the loop on
-studies.inwater_chain.fused_sources: the dry rig's ST with the hull's motion chain put in.
+and the fusion; its damping columns are empty (no decay). The fusion variants are the hull
+package's fused chain (tracking.chain = "fusion", rigs/hull ReadMotion).
 
 The same command resumes (a finished run's summary.json is kept); ``--table`` prints the
 markdown table from DIR/rows.json.
@@ -41,14 +41,17 @@ CASES = {  # the issue's table: the decay pulled 0.12 m, 100 s; the sea 120 s
 
 QUIET = ["tracking.noise_mm=0.0", "tracking.noise_deg=0.0", "tracking.outlier_rate_per_s=0.0",
          "tracking.dropout_rate_per_s=0.0"]
-ENC = ['tracking.sensor="encoder"']
-TRK = ['tracking.sensor="tracking"']
+# from the thesis' chain: no drive feed-forward (rigs/hull turns it on by default)
+NOFF = ["rthmt.drive_feedforward=false"]
+ENC = ['tracking.sensor="encoder"', *NOFF]
+TRK = ['tracking.sensor="tracking"', 'tracking.chain="filter"', *NOFF]  # the thesis' filter
+FUSED = ['tracking.sensor="tracking"', 'tracking.chain="fusion"', *NOFF]  # rigs/hull ReadMotion
 
 
-def variants(drag_off_deck: str, fused_st: str, case: str = "decay"):
+def variants(drag_off_deck: str, case: str = "decay"):
     """(name, --set list); one change at a time from the default (25 Hz, filter on)."""
     nodrag = [f'fem.deck="{drag_off_deck}"']
-    fused = TRK + [f'rthmt.plc_sources="{fused_st}"']
+    fused = FUSED
     if case == "waves":
         yield "encoder", ENC
         yield "tracking 25 Hz, filter 5 Hz (default)", TRK
@@ -186,18 +189,16 @@ def main(argv=None) -> None:
         print(table(json.loads((out / "rows.json").read_text())))
         return
     from rthmt_mj.loop.hybrid import deck_path
-    from studies.inwater_chain import fused_sources
 
     case, base_sets, duration = CASES[args.case]
     duration = args.duration or duration
     path = SCENARIOS_DIR / case
     base = load_scenario(path, base_sets)
     nodrag = drag_off_deck(Path(deck_path(base)), out / "asgard_b_2line_no_drag.txt").resolve()
-    fused = fused_sources(out / "fused_st").resolve()
     rows_path = out / "rows.json"
     rows = json.loads(rows_path.read_text()) if rows_path.exists() else []
     done = {r["variant"] for r in rows}
-    for name, sets in variants(str(nodrag), str(fused), args.case):
+    for name, sets in variants(str(nodrag), args.case):
         if args.only and args.only not in name:
             continue
         sets = base_sets + [f"duration_s={duration}"] + list(sets)

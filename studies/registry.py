@@ -31,6 +31,12 @@ STUDIES = [
     Study("j1_leads", "studies.j1_leads:run",
           "J1 where the force may lead: the cable and force concepts, the compensated run",
           fast=False, inputs=("rthmt_mj/scenarios/rthmt_regular.toml", DECK_2LINE), code=ENGINE),
+    Study("inwater_targets", "studies.inwater_targets:run",
+          "issue 32's targets in water: decay damping and J4, the sea's J2 and J4 per surge "
+          "chain, the design's mooring force, the force concept's held offset",
+          fast=False, inputs=("rthmt_mj/scenarios/rthmt_decay_in_water.toml",
+                              "rthmt_mj/scenarios/rthmt_in_water.toml", DECK_2LINE),
+          code=(*ENGINE, "studies/design_vs_twin.py")),
     Study("calibrations", "studies.calibrations:run",
           "the calibrated keys, their targets (rthmt_mj/scenario/provenance.py)",
           fast=True, code=("rthmt_mj/scenario", "rthmt_mj/rig/params.py", "rthmt_mj/link",

@@ -66,7 +66,7 @@ def test_imu_noise_bias_rate_and_latency_are_the_configured():
 
 
 def _fusion_plc(tracking, imu_cfg, fusion):
-    p = PLC.from_files([HULL_PLC], ["ReadMotion"], cycle_s=CYCLE_S, watchdog_s=WATCHDOG_S)
+    p = PLC.from_files([DRY_PLC / "GVL.st", HULL_PLC], ["ReadMotion"], cycle_s=CYCLE_S, watchdog_s=WATCHDOG_S)
     for sym, value in fusion_settings(fusion, tracking, imu_cfg, CYCLE_S).items():
         p.write(sym, value)
     return p
@@ -235,20 +235,38 @@ LOOP_SURGE_ERROR_BOUND_M = 5e-4
 
 
 def test_the_loop_runs_on_the_fused_surge(tmp_path):
-    """The hull's RTHMT decay on the study's copy of the dry ST with ReadMotion in it
-    (studies.inwater_chain.fused_sources): loop/tracking.py feeds ReadMotion, and the surge
-    the PLC uses follows the hull's true surge without the tracking chain's lag."""
+    """The hull's RTHMT decay with the package's fused chain (tracking.chain = "fusion":
+    rigs/hull runs ReadMotion before MAIN, ReadSurgePos sends GVL.SurgePosFused on): the
+    surge the PLC uses follows the hull's true surge without the tracking chain's lag; with
+    the thesis' filter (chain "filter") the same ST sends the filtered surge, 58 ms late."""
     from rthmt_mj.record.timeseries import read_timeseries
     from rthmt_mj.run import run_file
     from rthmt_mj.shipped import SCENARIOS_DIR
-    from studies.inwater_chain import fused_sources
 
-    st = fused_sources(tmp_path / "st")
-    run_file(SCENARIOS_DIR / "rthmt_decay_in_water.toml",
-             ["duration_s=4.0", "reference.enabled=false", "rthmt.decay_release_m=0.12",
-              f'rthmt.plc_sources="{st}"'], out_dir=tmp_path / "run", report=False)
-    tab = read_timeseries(tmp_path / "run")
-    t, plc, true = (tab.column(k).to_numpy() for k in ("t_s", "surge_m", "surge_true_m"))
-    pulling = (t > 1.5) & (t < 3.5)
-    assert np.ptp(true[pulling]) > 0.05  # the hull moves
-    assert np.abs(plc[pulling] - true[pulling]).max() < LOOP_SURGE_ERROR_BOUND_M
+    errors = {}
+    for chain in ("fusion", "filter"):
+        run_file(SCENARIOS_DIR / "rthmt_decay_in_water.toml",
+                 ["duration_s=4.0", "reference.enabled=false", "rthmt.decay_release_m=0.12",
+                  f'tracking.chain="{chain}"'], out_dir=tmp_path / chain, report=False)
+        tab = read_timeseries(tmp_path / chain)
+        t, plc, true = (tab.column(k).to_numpy() for k in ("t_s", "surge_m", "surge_true_m"))
+        pulling = (t > 1.5) & (t < 3.5)
+        assert np.ptp(true[pulling]) > 0.05  # the hull moves
+        errors[chain] = np.abs(plc[pulling] - true[pulling]).max()
+    assert errors["fusion"] < LOOP_SURGE_ERROR_BOUND_M
+    # the filter's 58 ms at the pull's 0.04 m/s: 2.3 mm behind (the switch switches)
+    assert errors["filter"] > 4 * LOOP_SURGE_ERROR_BOUND_M
+
+
+def test_fused_chain_needs_the_motion_program(tmp_path):
+    """tracking.chain = "fusion" on a package without ReadMotion: a clear error naming the
+    key, not the filtered surge sent silently."""
+    from rthmt_mj.errors import RthmtError
+    from rthmt_mj.run import run_file
+    from rthmt_mj.shipped import SCENARIOS_DIR
+
+    with pytest.raises(RthmtError, match="tracking.chain"):
+        run_file(SCENARIOS_DIR / "rthmt_decay_in_water.toml",
+                 ["duration_s=1.0", "reference.enabled=false", 'tracking.chain="fusion"',
+                  'tracking.sensor="tracking"', 'rig.package="rigs/dry"'],
+                 out_dir=tmp_path / "run", report=False)

@@ -39,8 +39,11 @@ def tracking_latency_s(cfg: TrackingConfig, cycle_s: float) -> float:
 
 def sensor_delay_s(s) -> float:
     """The surge's extra delay in the loop of scenario ``s``: tracking_latency_s when the
-    tracker measures it, 0 with the encoder (read every cycle)."""
-    if not uses_tracking(s.tracking, in_water(s.rig)):
+    tracker measures it through the thesis' filter, 0 with the encoder (read every cycle) and
+    with the fused chain (tracking.chain = "fusion": FB_SurgeFusion applies each frame at its
+    capture instant and leads the IMU by its latency, so its design delay is none; what it
+    leaves, the cycle's rounding, tests/test_inwater_chain.py bounds at 2 ms)."""
+    if not uses_tracking(s.tracking, in_water(s.rig)) or s.tracking.chain == "fusion":
         return 0.0
     return tracking_latency_s(s.tracking, s.cycle_s)
 
@@ -62,6 +65,12 @@ class TrackingInLoop:
         self.on_frame = None  # f(frame) as each frame arrives, e.g. QTMServer.publish
         self.motion = MotionInLoop(s, plc, model, data, self.body) if has_program(
             plc, "ReadMotion") else None
+        if s.tracking.chain == "fusion" and self.motion is None:
+            from ..errors import ConfigError
+
+            raise ConfigError(f'the fused chain needs a ReadMotion program in the PLC; the '
+                              f'package {package.name} has none (rigs/hull has it)', None,
+                              "tracking.chain")
 
     def cycle(self, t_s: float) -> float:
         """Capture if a frame is due, deliver what has arrived; returns the newest arrived
@@ -115,6 +124,8 @@ class MotionInLoop:
         for name, value in fusion_settings(FusionConfig(), s.tracking, imu_cfg,
                                            s.cycle_s).items():
             plc.write(name, value)
+        # the package's switch: ReadSurgePos sends the fused surge on (GVL.bUseFused)
+        plc.write("GVL.bUseFused", s.tracking.chain == "fusion")
         self.vel = np.zeros(6)
         self.prev = None
         self.syms = {k: plc.symbol(f"ReadMotion.{v}") for k, v in {**self.QTM,

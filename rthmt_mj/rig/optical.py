@@ -41,6 +41,12 @@ class TrackingConfig:
     sensor: str = field("auto", check=one_of("auto", "encoder", "tracking"),
                         doc="surge to the PLC from the carriage encoder or the optical "
                             "tracker; auto: tracking for a hull in water, encoder on the rail")
+    # what the PLC sends the FEM of the tracker's surge: the thesis' filter (ReadTracking /
+    # FB_PoseFilter, rigs/dry), or the frames fused with an IMU on the hull (ReadMotion /
+    # FB_SurgeFusion, a package's own chain: rigs/hull; issue 32, docs/explanation/in-water.md)
+    chain: str = field("filter", check=one_of("filter", "fusion"),
+                       doc="filter: FB_PoseFilter's surge [3.5]; fusion: the package's "
+                           "ReadMotion (tracker + IMU, rigs/hull)")
     frame_rate_hz: float = field(25.0, check=_frame_rate,
                                  doc="[3.5] 25 Hz in the EMT; up to 400 Hz possible [ch. 10]")
     exposure_s: float = field(0.001, check=non_negative,

@@ -37,4 +37,10 @@ VAR_GLOBAL
     SurgePosQTM : LREAL;
     bUseQTM : BOOL := FALSE;
     bQTMHold : BOOL;
+    // Added: a second in-water surge, a package's own motion chain (rigs/hull ReadMotion: the
+    // tracker fused with an IMU on the hull, issue 32), written by that program in a task
+    // before MAIN; ReadSurgePos sends it on instead of SurgePosQTM when bUseFused. Without such
+    // a program bUseFused stays FALSE and nothing changes.
+    SurgePosFused : LREAL;
+    bUseFused : BOOL := FALSE;
 END_VAR

@@ -41,7 +41,10 @@ ELSIF zero = TRUE THEN
 ELSIF EMT = TRUE THEN
   // Added: in water the floater's surge comes from optical tracking (ReadTracking), not the
   // carriage encoder (thesis ch. 10, further work)
-  IF GVL.bUseQTM THEN
+  // Added: or from the package's fused chain (GVL.bUseFused, rigs/hull ReadMotion)
+  IF GVL.bUseQTM AND GVL.bUseFused THEN
+    GVL.Surgepos := GVL.SurgePosFused;
+  ELSIF GVL.bUseQTM THEN
     GVL.Surgepos := GVL.SurgePosQTM;
   ELSE
     GVL.Surgepos := GVL.SurgePosLM10;

@@ -1,8 +1,10 @@
 // The hull's motion chain in the basin (issue 32): the optical tracker's pose (QTM, the same
 // inputs ReadTracking reads: an input may be linked to several PLC variables) and the IMU on
 // the hull, fused by FB_SurgeFusion into fSurge_m, the surge a basin sends the FEM. The twin
-// writes the settings from rthmt_mj/rig/fusion.py at start-up. Its output is this program's
-// own fSurge_m; ReadSurgePos (rigs/dry) does not read it yet (docs/optical-tracking.md).
+// writes the settings from rthmt_mj/rig/fusion.py at start-up. The hull package runs it as a
+// task before MAIN (rigs/hull/rig.toml [plc]); it writes fSurge_m into GVL.SurgePosFused, which
+// ReadSurgePos sends on instead of the filtered optical surge when GVL.bUseFused (the
+// scenario's tracking.chain = "fusion", written at start-up; docs/explanation/in-water.md).
 PROGRAM ReadMotion
 VAR
     nFrame AT %I* : UDINT;
@@ -35,4 +37,5 @@ fbFusion(nFrame := nFrame, fOptX_m := REAL_TO_LREAL(fX_mm) * 0.001,
          fGate_m := fGate_m, nHoldCycles := nHoldCycles);
 fSurge_m := fbFusion.fSurge_m;
 bHold := fbFusion.bHold;
+GVL.SurgePosFused := fSurge_m;
 END_PROGRAM
