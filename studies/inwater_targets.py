@@ -62,6 +62,8 @@ FORCE_RUN = ["rig.actuation=\"force\"", "reference.enabled=false", "rthmt.rampst
              "duration_s=4.0", "water.waves_start_s=0.6", "water.ramp_s=1.0",
              "rthmt.decay_release_m=0.05", "rthmt.decay_pull_s=1.0"]
 FORCE_AFTER_S = 1.0
+HELD_LIMITS = {"the forcer's rail friction off": ["rig.drive_wagon_friction_n=0.0"],
+               "Ki 20 1/s (the dry rig's)": ["actuation.force_ki_per_s=20.0"]}
 SMOOTH_CYCLES = 50  # 50 ms: below the load link's 46 Hz ringing
 
 
@@ -173,13 +175,17 @@ def run(out_dir: Path) -> dict:
         rows.append(_row("design check's mooring force peak / twin's - 1", chain, 100 * rel,
                          f"within {100 * DESIGN_FORCE_REL:.0f} %", abs(rel) <= DESIGN_FORCE_REL))
     held = held_offset_shortfall()
+    # what stops it (not targets): the forcer's rail friction removed, and the dry rig's
+    # force-loop integral (Ki 20 1/s, which rings at the hull's load-link resonance)
+    limits = {name: held_offset_shortfall(sets) for name, sets in HELD_LIMITS.items()}
     s = load_scenario(SCENARIOS_DIR / "rthmt_in_water.toml", FORCE_RUN)
     default_chain = "encoder" if s.tracking.sensor == "encoder" else s.tracking.chain
     rows.append(_row("force concept on the hull: held offset applied short", default_chain,
                      100 * held["shortfall"], f"within {100 * HELD_OFFSET_REL:.0f} %",
                      held["shortfall"] <= HELD_OFFSET_REL))
     met = {c: sum(1 for r in rows if r["chain"] == c and r["pass"]) for c in CHAINS}
-    values = {"chains": chains, "held_offset": held, "rows": rows, "targets_met": met,
+    values = {"chains": chains, "held_offset": held, "held_offset_limits": limits,
+              "rows": rows, "targets_met": met,
               "default_chain": s.tracking.chain}
     render = {
         "targets": table(["quantity", "chain", "value", "target", "pass"],
@@ -199,9 +205,11 @@ def run(out_dir: Path) -> dict:
                        fmt(d["sea"]["design_mooring_force_peak_n"], 2),
                        fmt(d["sea"]["twin_mooring_force_peak_n"], 2)]
                       for c, d in chains.items()]),
-        "held_offset": table(["FEM's mean force N", "applied N", "short %", "outcome"],
-                             [[fmt(held["command_mean_n"], 2), fmt(held["applied_mean_n"], 2),
-                               fmt(100 * held["shortfall"], 0), held["outcome"]]]),
+        "held_offset": table(["force concept on the hull", "FEM's mean force N", "applied N",
+                              "short %", "outcome"],
+                             [[name, fmt(h["command_mean_n"], 2), fmt(h["applied_mean_n"], 2),
+                               fmt(100 * h["shortfall"], 0), h["outcome"]]
+                              for name, h in {"as shipped": held, **limits}.items()]),
         "met": ", ".join(f"{c} {n} of {sum(1 for r in rows if r['chain'] == c)}"
                          for c, n in met.items()),
     }
