@@ -56,8 +56,14 @@ def test_rig_new_from_the_hull_copies_its_base_and_its_model(tmp_path):
     assert (folder / "base" / "rig.toml").is_file()
     assert copy.model == folder / "model" / "hull_in_water.xml"
     assert (folder / "model" / "common" / "rig_defaults.xml").is_file()
+    # the hull's own ST (its motion chain) copied beside its base's
+    assert copy.plc_sources == folder / "base" / "plc"
+    assert copy.extra_sources == (folder / "plc",)
+    assert sorted(f.name for f in (folder / "plc").glob("*.st")) == sorted(
+        f.name for f in hull.extra_sources[0].glob("*.st"))
     assert dataclasses.replace(copy, folder=hull.folder, name=hull.name, model=hull.model,
-                               plc_sources=hull.plc_sources, io_map=hull.io_map) == hull
+                               plc_sources=hull.plc_sources, io_map=hull.io_map,
+                               extra_sources=hull.extra_sources) == hull
 
 
 def test_a_scenario_reads_its_package_files_once(monkeypatch):

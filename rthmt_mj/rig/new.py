@@ -145,17 +145,28 @@ def _new_merged(folder: Path, found: Path, own: dict, pkg, source: str) -> Path:
     """A package written as its differences from a base (rigs/hull): its own copy of the base
     in NAME/base (made as above), its own files copied (its MJCF, if it names one) and its
     rig.toml's text kept with ``base`` and those paths pointing at the copies."""
-    if "plc" in own:
-        raise InputError("a package with its own [plc] over a base: copy it by hand", pkg.source,
-                         "plc")
+    base_dir = (found / own["base"]).resolve()
+    sources = _merged_sources(own, found, base_dir, pkg.source)
 
     def build(tmp: Path) -> None:
-        new_package(str(tmp / "base"), str((found / own["base"]).resolve()))
+        new_package(str(tmp / "base"), str(base_dir))
         text = (found / "rig.toml").read_text(encoding="utf-8")
         src = pkg.source
         if "model" in own:
             _copy_model(pkg, tmp)
             text = _set(text, "model", f"model/{pkg.model.name}", src)
+        if sources is not None:  # its own ST copied, the base's pointing at base/
+            for path, rel in sources:
+                if not rel.startswith("base/"):
+                    dest = tmp / rel
+                    dest.parent.mkdir(parents=True, exist_ok=True)
+                    if path.is_dir():
+                        shutil.copytree(path, dest, ignore=shutil.ignore_patterns("__pycache__"))
+                    else:
+                        shutil.copy2(path, dest)
+            listed = ", ".join(f'"{rel}"' for _, rel in sources)
+            pattern = re.compile(r'^(\s*sources\s*=\s*)(\[[^\]]*\]|"[^"]*")', re.MULTILINE)
+            text = pattern.sub(lambda m: f"{m.group(1)}[{listed}]", text, count=1)
         text = _set(_set(text, "base", "base", src), "name", folder.name, src)
         header = (f"# Made by `rthmt rig new {folder.name} --from {source}` from {pkg.folder}: "
                   "its base copied to base/;\n# change it freely, then `rthmt rig check` it "
@@ -163,6 +174,30 @@ def _new_merged(folder: Path, found: Path, own: dict, pkg, source: str) -> Path:
         (tmp / "rig.toml").write_text(header + text, encoding="utf-8")
 
     return _staged(folder, build)
+
+
+def _merged_sources(own: dict, found: Path, base_dir: Path, src: str):
+    """A merged package's own [plc] sources (rigs/hull: the base's ST and its own) as (path,
+    path in the copy): the base's under base/, its own folder's as they are; None without
+    [plc]. Anything else in [plc], or a source outside both folders: copy it by hand."""
+    plc = own.get("plc")
+    if plc is None:
+        return None
+    if not isinstance(plc, dict) or set(plc) - {"sources", "tasks"} or "sources" not in plc:
+        raise InputError("a package with its own [plc] over a base other than sources and "
+                         "tasks: copy it by hand", src, "plc")
+    listed = plc["sources"] if isinstance(plc["sources"], list) else [plc["sources"]]
+    out = []
+    for value in listed:
+        path = (found / str(value)).resolve()
+        if path == base_dir or base_dir in path.parents:
+            out.append((path, "base/" + path.relative_to(base_dir).as_posix()))
+        elif found.resolve() in path.parents:
+            out.append((path, path.relative_to(found.resolve()).as_posix()))
+        else:
+            raise InputError(f"{value}: outside the package and its base: copy it by hand",
+                             src, "plc.sources")
+    return out
 
 
 def _new_based(folder: Path, found: Path, pkg, source: str) -> Path:
