@@ -36,6 +36,7 @@ PLC) to show that part.
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -125,31 +126,47 @@ def _row(what: str, chain: str, value, target: str, ok) -> dict:
             "pass": None if ok is None else bool(ok)}
 
 
-def run(out_dir: Path) -> dict:
+def _chain(chain: str, out_dir: Path) -> dict:
+    """One chain's decays (drive feed-forward as shipped and off) and its sea run, with the
+    design check's and the twin's mooring force peaks."""
     from rthmt_mj.scenario import load_scenario
     from rthmt_mj.shipped import SCENARIOS_DIR
 
-    rows, chains = [], {}
-    for chain, sets in CHAINS.items():
-        d = {}
-        m = _run(DECAY[0], DECAY[1] + sets)[0]["metrics"]
-        d["decay"] = {k: m.get(k) for k in ("damping_ratio", "reference_damping_ratio",
-                                             "J2_pct", "J4_pct")}
-        m = _run(DECAY[0], DECAY[1] + sets + NO_FEEDFORWARD)[0]["metrics"]
-        d["decay_no_feedforward"] = {k: m.get(k) for k in ("damping_ratio",
-                                                        "reference_damping_ratio", "J4_pct")}
-        folder = out_dir / f"sea_{chain.replace(' ', '_')}"
-        summary, path = _run(SEA[0], SEA[1] + sets, folder)
-        s = load_scenario(SCENARIOS_DIR / f"{SEA[0]}.toml", SEA[1] + sets)
-        d["sea"] = {"outcome": summary["outcome"],
-                    **{k: summary["metrics"].get(k) for k in ("J1_ms", "J2_pct", "J4_pct")},
-                    "twin_mooring_force_peak_n": twin_mooring_force_peak(s, path),
-                    "design_mooring_force_peak_n": design_mooring_force_peak(s)}
-        for f in path.iterdir():  # keep the result folder small: the numbers are above
-            if f.is_file():
-                f.unlink()
-        path.rmdir()
-        chains[chain] = d
+    sets = CHAINS[chain]
+    d = {}
+    m = _run(DECAY[0], DECAY[1] + sets)[0]["metrics"]
+    d["decay"] = {k: m.get(k) for k in ("damping_ratio", "reference_damping_ratio",
+                                         "J2_pct", "J4_pct")}
+    m = _run(DECAY[0], DECAY[1] + sets + NO_FEEDFORWARD)[0]["metrics"]
+    d["decay_no_feedforward"] = {k: m.get(k) for k in ("damping_ratio",
+                                                       "reference_damping_ratio", "J4_pct")}
+    folder = out_dir / f"sea_{chain.replace(' ', '_')}"
+    summary, path = _run(SEA[0], SEA[1] + sets, folder)
+    s = load_scenario(SCENARIOS_DIR / f"{SEA[0]}.toml", SEA[1] + sets)
+    d["sea"] = {"outcome": summary["outcome"],
+                **{k: summary["metrics"].get(k) for k in ("J1_ms", "J2_pct", "J4_pct")},
+                "twin_mooring_force_peak_n": twin_mooring_force_peak(s, path),
+                "design_mooring_force_peak_n": design_mooring_force_peak(s)}
+    shutil.rmtree(path)  # keep the result folder small: the numbers are above
+    return d
+
+
+def run(out_dir: Path) -> dict:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from rthmt_mj.scenario import load_scenario
+    from rthmt_mj.shipped import SCENARIOS_DIR
+
+    rows = []
+    # the chains' runs and the force concept's, three processes at a time (each its own
+    # runs; the numbers do not depend on the order)
+    with ProcessPoolExecutor(max_workers=3) as pool:
+        jobs = {chain: pool.submit(_chain, chain, out_dir) for chain in CHAINS}
+        held_jobs = {"as shipped": pool.submit(held_offset_shortfall, ())}
+        held_jobs.update({name: pool.submit(held_offset_shortfall, tuple(sets))
+                          for name, sets in HELD_LIMITS.items()})
+        chains = {chain: job.result() for chain, job in jobs.items()}
+        helds = {name: job.result() for name, job in held_jobs.items()}
     for chain, d in chains.items():
         dec, ff = d["decay"], d["decay_no_feedforward"]
         rel = dec["damping_ratio"] / dec["reference_damping_ratio"] - 1.0
@@ -174,10 +191,10 @@ def run(out_dir: Path) -> dict:
         rel = sea["design_mooring_force_peak_n"] / sea["twin_mooring_force_peak_n"] - 1.0
         rows.append(_row("design check's mooring force peak / twin's - 1", chain, 100 * rel,
                          f"within {100 * DESIGN_FORCE_REL:.0f} %", abs(rel) <= DESIGN_FORCE_REL))
-    held = held_offset_shortfall()
     # what stops it (not targets): the forcer's rail friction removed, and the dry rig's
     # force-loop integral (Ki 20 1/s, which rings at the hull's load-link resonance)
-    limits = {name: held_offset_shortfall(sets) for name, sets in HELD_LIMITS.items()}
+    held = helds.pop("as shipped")
+    limits = helds
     s = load_scenario(SCENARIOS_DIR / "rthmt_in_water.toml", FORCE_RUN)
     default_chain = "encoder" if s.tracking.sensor == "encoder" else s.tracking.chain
     rows.append(_row("force concept on the hull: held offset applied short", default_chain,

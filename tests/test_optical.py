@@ -167,15 +167,19 @@ def test_in_water_scenarios_track_and_the_dry_rig_keeps_the_encoder():
     assert uses_tracking(decay.tracking, package_of(decay.rig).in_water)
     assert not uses_tracking(dry.tracking, package_of(dry.rig).in_water)
     assert sensor_delay_s(dry) == 0.0
-    # 25 Hz: 5.5 ms latency (half the exposure, processing, network) + 0.5 ms jitter + half
-    # a PLC cycle + 20 ms hold (half a frame), and the 5 Hz filter
-    assert sensor_delay_s(water) == pytest.approx(0.0265 + 1 / (2 * math.pi * 5.0))
+    # the hull's own chain (rigs/hull [defaults]: tracking.chain = "fusion") is not late
+    assert water.tracking.chain == "fusion" and sensor_delay_s(water) == 0.0
+    # the thesis' filter at 25 Hz: 5.5 ms latency (half the exposure, processing, network) +
+    # 0.5 ms jitter + half a PLC cycle + 20 ms hold (half a frame), and the 5 Hz filter
+    filtered = load_scenario(SCENARIOS / "rthmt_in_water.toml", ['tracking.chain="filter"'])
+    assert sensor_delay_s(filtered) == pytest.approx(0.0265 + 1 / (2 * math.pi * 5.0))
 
 
 def test_hull_in_water_loop_runs_on_tracking():
     from rthmt_mj.loop.hybrid import CHANNELS, HybridRun
 
-    s = load_scenario(SCENARIOS / "rthmt_decay_in_water.toml", ["duration_s=2.5"])
+    s = load_scenario(SCENARIOS / "rthmt_decay_in_water.toml",
+                      ["duration_s=2.5", 'tracking.chain="filter"'])  # the thesis' filter
     s = dataclasses.replace(s, tracking=dataclasses.replace(s.tracking, frame_rate_hz=100.0))
     run = HybridRun(s)
     result = run.run()

@@ -124,8 +124,8 @@ class MotionInLoop:
         for name, value in fusion_settings(FusionConfig(), s.tracking, imu_cfg,
                                            s.cycle_s).items():
             plc.write(name, value)
-        # the package's switch: ReadSurgePos sends the fused surge on (GVL.bUseFused)
-        plc.write("GVL.bUseFused", s.tracking.chain == "fusion")
+        # the package's switch: ReadMotion sets the flag ReadSurgePos sends the fused surge on by
+        plc.write("ReadMotion.bSendFused", s.tracking.chain == "fusion")
         self.vel = np.zeros(6)
         self.prev = None
         self.syms = {k: plc.symbol(f"ReadMotion.{v}") for k, v in {**self.QTM,

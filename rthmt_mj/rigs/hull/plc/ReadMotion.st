@@ -3,8 +3,9 @@
 // the hull, fused by FB_SurgeFusion into fSurge_m, the surge a basin sends the FEM. The twin
 // writes the settings from rthmt_mj/rig/fusion.py at start-up. The hull package runs it as a
 // task before MAIN (rigs/hull/rig.toml [plc]); it writes fSurge_m into GVL.SurgePosFused, which
-// ReadSurgePos sends on instead of the filtered optical surge when GVL.bUseFused (the
-// scenario's tracking.chain = "fusion", written at start-up; docs/explanation/in-water.md).
+// ReadSurgePos sends on instead of the filtered optical surge when GVL.bUseFused, which it
+// sets from bSendFused (the scenario's tracking.chain = "fusion", written at start-up;
+// docs/explanation/in-water.md).
 PROGRAM ReadMotion
 VAR
     nFrame AT %I* : UDINT;
@@ -23,6 +24,8 @@ VAR
     fMaxResidual_mm : LREAL := 2.0;
     fGate_m : LREAL := 0.01;
     nHoldCycles : UDINT := 60;
+    // the switch: send the fused surge on (the twin writes it from tracking.chain)
+    bSendFused : BOOL := FALSE;
     fSurge_m : LREAL;
     bHold : BOOL;
 END_VAR
@@ -38,4 +41,5 @@ fbFusion(nFrame := nFrame, fOptX_m := REAL_TO_LREAL(fX_mm) * 0.001,
 fSurge_m := fbFusion.fSurge_m;
 bHold := fbFusion.bHold;
 GVL.SurgePosFused := fSurge_m;
+GVL.bUseFused := bSendFused;
 END_PROGRAM
