@@ -1,0 +1,92 @@
+"""Issue 32's targets in water, held from the study inwater_targets (studies/inwater_targets.py:
+its committed result when it matches today's code and inputs, else the study run now, slow).
+The bounds are the issue's ("Targets"), typed here, not the study's: a target met is a plain
+assertion on the measured value; a target not met is a strict xfail with the limit that stops
+it (docs/explanation/in-water.md), so that it fails the day the target is met."""
+from __future__ import annotations
+
+import functools
+
+import pytest
+
+# the issue's targets: (row quantity prefix, bound, kind)
+DAMPING = 10.0  # % of the numerical reference's damping ratio
+DECAY_J4 = 5.0  # %
+SEA_J2 = 15.0  # %
+SEA_J4 = 5.0  # %
+DESIGN_FORCE = 10.0  # % of the twin's mooring force peak
+HELD_OFFSET = 10.0  # % of the FEM's mean force
+
+BOUNDS = {
+    "decay: damping ratio loop / reference - 1": ("abs", DAMPING),
+    "decay: J4 %": ("max", DECAY_J4),
+    "rthmt_in_water: J2 %": ("max", SEA_J2),
+    "rthmt_in_water: J4 %": ("max", SEA_J4),
+    "design check's mooring force peak / twin's - 1": ("abs", DESIGN_FORCE),
+    "force concept on the hull: held offset applied short": ("max", HELD_OFFSET),
+}
+
+# the targets not met, each with what stops it (docs/explanation/in-water.md)
+NOT_MET = {}
+
+
+@functools.lru_cache(maxsize=None)
+def _result() -> dict:
+    from rthmt_mj.study import find, load_result, run_study, stale_reasons
+    from tests.fem_helpers import ROOT
+
+    study = find("inwater_targets")
+    result = load_result(study.name, ROOT)
+    if result is None or stale_reasons(study, result, ROOT):
+        import tempfile
+        from pathlib import Path
+
+        with tempfile.TemporaryDirectory() as tmp:
+            result = run_study(study, ROOT, Path(tmp))
+    return result["values"]
+
+
+def _met(quantity: str, value: float) -> bool:
+    kind, bound = BOUNDS[quantity]
+    return (abs(value) if kind == "abs" else value) <= bound
+
+
+CASES = [(q, c) for q in BOUNDS for c in ("thesis filter", "fusion", "encoder")
+         if not q.startswith("force concept")] + [
+    ("force concept on the hull: held offset applied short", "fusion")]
+
+
+@pytest.mark.parametrize("quantity, chain", CASES)
+def test_target(quantity, chain):
+    rows = {(r["quantity"], r["chain"]): r for r in _result()["rows"]}
+    value = rows[(quantity, chain)]["value"]
+    if (quantity, chain) in NOT_MET:
+        assert not _met(quantity, value), value
+        pytest.xfail(f"{value:.1f} against {BOUNDS[quantity][1]:g} %: "
+                     f"{NOT_MET[(quantity, chain)]}")
+    assert _met(quantity, value), value
+
+
+def test_the_hull_ships_the_chain_that_meets_more_targets():
+    """rigs/hull's tracking.chain default is the in-water chain (the tracker through the
+    thesis' filter, or fused with the IMU) that meets more of the targets."""
+    from rthmt_mj.scenario import load_scenario
+    from rthmt_mj.shipped import SCENARIOS_DIR
+
+    values = _result()
+    met = {c: sum(1 for r in values["rows"] if r["chain"] == c and r["quantity"] in BOUNDS
+                  and _met(r["quantity"], r["value"])) for c in ("thesis filter", "fusion")}
+    chosen = load_scenario(SCENARIOS_DIR / "rthmt_in_water.toml").tracking.chain
+    assert {"filter": "thesis filter", "fusion": "fusion"}[chosen] == max(met, key=met.get)
+    assert met["fusion"] != met["thesis filter"]
+
+
+def test_without_the_drive_feed_forward_every_chain_damps_the_decay_too_much():
+    """The mechanism (studies/inwater_mechanism.py): the mooring drive's own lag makes the
+    springs a damper as a late surge does, so without the feed-forward no chain, the encoder
+    neither, keeps the decay's damping within the target."""
+    rows = {(r["quantity"], r["chain"]): r["value"] for r in _result()["rows"]}
+    for chain in ("thesis filter", "fusion", "encoder"):
+        off = rows[("decay, drive feed-forward off: damping ratio loop / reference - 1", chain)]
+        on = rows[("decay: damping ratio loop / reference - 1", chain)]
+        assert off > DAMPING and off > on, (chain, off, on)
