@@ -147,8 +147,36 @@ def _chain(chain: str, out_dir: Path) -> dict:
                 **{k: summary["metrics"].get(k) for k in ("J1_ms", "J2_pct", "J4_pct")},
                 "twin_mooring_force_peak_n": twin_mooring_force_peak(s, path),
                 "design_mooring_force_peak_n": design_mooring_force_peak(s)}
+    d["sea"]["pitch_fit"] = pitch_fit(s, path)
     shutil.rmtree(path)  # keep the result folder small: the numbers are above
     return d
+
+
+PITCH_FIT_FROM_S = 15.0  # after the sea's ramp (waves from 2 s, ramp 10 s) [choice]
+
+
+def pitch_fit(s, folder: Path) -> dict:
+    """The sea's force error (the springs' force on the hull, force_achieved_n, minus the FEM's,
+    force_command_n) fitted as e0 + c theta on the hull's pitch after PITCH_FIT_FROM_S: the
+    springs hook on the deck edge above the pitch axis, so a pitch theta moves each hook by
+    h theta that SurgeForce (which infers the spring lengths from the surge alone) does not
+    see, a force 2 k_spring h theta. Returns c, the hook height it implies (-c / 2 k), and the
+    window's J2 with and without the fitted term."""
+    from rthmt_mj.record.timeseries import read_timeseries
+
+    tab = read_timeseries(folder)
+    t = tab.column("t_s").to_numpy()
+    w = t > PITCH_FIT_FROM_S
+    desired = tab.column("force_command_n").to_numpy()[w]
+    err = tab.column("force_achieved_n").to_numpy()[w] - desired
+    theta = tab.column("pitch_rad").to_numpy()[w]
+    a = np.column_stack([np.ones_like(theta), theta])
+    coef, *_ = np.linalg.lstsq(a, err, rcond=None)
+    left = err - a @ coef
+    k = s.rig.spring_stiffness_n_per_m
+    return {"n_per_rad": float(coef[1]), "hook_height_m": float(-coef[1] / (2 * k)),
+            "J2_window_pct": 100 * float(err.std() / desired.std()),
+            "J2_without_pitch_pct": 100 * float(left.std() / desired.std())}
 
 
 def run(out_dir: Path) -> dict:
@@ -222,6 +250,13 @@ def run(out_dir: Path) -> dict:
                        fmt(d["sea"]["design_mooring_force_peak_n"], 2),
                        fmt(d["sea"]["twin_mooring_force_peak_n"], 2)]
                       for c, d in chains.items()]),
+        "pitch": table(["chain", "J2 % after the ramp", "force error per pitch N/rad",
+                        "hook height it implies m", "J2 % without it"],
+                       [[c, fmt(d["sea"]["pitch_fit"]["J2_window_pct"], 1),
+                         fmt(d["sea"]["pitch_fit"]["n_per_rad"], 1),
+                         fmt(d["sea"]["pitch_fit"]["hook_height_m"], 3),
+                         fmt(d["sea"]["pitch_fit"]["J2_without_pitch_pct"], 1)]
+                        for c, d in chains.items()]),
         "held_offset": table(["force concept on the hull", "FEM's mean force N", "applied N",
                               "short %", "outcome"],
                              [[name, fmt(h["command_mean_n"], 2), fmt(h["applied_mean_n"], 2),

@@ -12,7 +12,7 @@ import pytest
 # the issue's targets: (row quantity prefix, bound, kind)
 DAMPING = 10.0  # % of the numerical reference's damping ratio
 DECAY_J4 = 5.0  # %
-SEA_J2 = 15.0  # %
+SEA_J2_PCT = 15.0  # %
 SEA_J4 = 5.0  # %
 DESIGN_FORCE = 10.0  # % of the twin's mooring force peak
 HELD_OFFSET = 10.0  # % of the FEM's mean force
@@ -20,14 +20,32 @@ HELD_OFFSET = 10.0  # % of the FEM's mean force
 BOUNDS = {
     "decay: damping ratio loop / reference - 1": ("abs", DAMPING),
     "decay: J4 %": ("max", DECAY_J4),
-    "rthmt_in_water: J2 %": ("max", SEA_J2),
+    "rthmt_in_water: J2 %": ("max", SEA_J2_PCT),
     "rthmt_in_water: J4 %": ("max", SEA_J4),
     "design check's mooring force peak / twin's - 1": ("abs", DESIGN_FORCE),
     "force concept on the hull: held offset applied short": ("max", HELD_OFFSET),
 }
 
 # the targets not met, each with what stops it (docs/explanation/in-water.md)
-NOT_MET = {}
+FILTER_DELAY = ("the thesis' filter's 58 ms: SurgeForce infers the springs' force from the "
+                "late surge, a damper of 2 k_spring tau (studies/inwater_mechanism.py); the "
+                "hull ships the fused chain")
+SEA_J2 = ("the springs' force on the hull against the FEM's in the sea; the encoder, "
+          "with no sensing delay, misses it too (docs/explanation/in-water.md)")
+NOT_MET = {
+    ("decay: damping ratio loop / reference - 1", "thesis filter"): FILTER_DELAY,
+    ("decay: J4 %", "thesis filter"): FILTER_DELAY,
+    ("rthmt_in_water: J4 %", "thesis filter"): FILTER_DELAY,
+    ("design check's mooring force peak / twin's - 1", "thesis filter"):
+        "the twin's force peak under the filter's delay, which the design's linear response "
+        "does not carry",
+    ("rthmt_in_water: J2 %", "thesis filter"): SEA_J2,
+    ("rthmt_in_water: J2 %", "fusion"): SEA_J2,
+    ("rthmt_in_water: J2 %", "encoder"): SEA_J2,
+    ("force concept on the hull: held offset applied short", "fusion"):
+        "the forcer's rail friction (rig.drive_wagon_friction_n) against the held offset's "
+        "mean force; without it the concept applies it within 10 % (the study's limits)",
+}
 
 
 @functools.lru_cache(maxsize=None)
@@ -81,12 +99,23 @@ def test_the_hull_ships_the_chain_that_meets_more_targets():
     assert met["fusion"] != met["thesis filter"]
 
 
-def test_without_the_drive_feed_forward_every_chain_damps_the_decay_too_much():
+def test_without_the_drive_feed_forward_the_undelayed_chains_damp_the_decay_too_much():
     """The mechanism (studies/inwater_mechanism.py): the mooring drive's own lag makes the
-    springs a damper as a late surge does, so without the feed-forward no chain, the encoder
-    neither, keeps the decay's damping within the target."""
+    springs a damper as a late surge does, so without the feed-forward neither the fusion nor
+    the encoder keeps the decay's damping within the target, and with it both do. (On the
+    thesis filter's late surge the feed-forward leads the drive off that surge and damps
+    more, the study's rows: it takes the drive's lag, not the sensor's.)"""
     rows = {(r["quantity"], r["chain"]): r["value"] for r in _result()["rows"]}
-    for chain in ("thesis filter", "fusion", "encoder"):
+    for chain in ("fusion", "encoder"):
         off = rows[("decay, drive feed-forward off: damping ratio loop / reference - 1", chain)]
         on = rows[("decay: damping ratio loop / reference - 1", chain)]
-        assert off > DAMPING and off > on, (chain, off, on)
+        assert off > DAMPING >= abs(on), (chain, off, on)
+
+
+def test_the_held_offsets_limit_is_the_forcers_friction():
+    """What stops the force concept's held offset (issue 32: "show the physical limit"): the
+    same short run with the forcer's rail friction off applies the FEM's mean force within
+    the target; as shipped it does not."""
+    values = _result()
+    off = values["held_offset_limits"]["the forcer's rail friction off"]["shortfall"]
+    assert 100 * off <= HELD_OFFSET < 100 * values["held_offset"]["shortfall"]
