@@ -37,8 +37,8 @@ NOT_MET = {
     ("decay: J4 %", "thesis filter"): FILTER_DELAY,
     ("rthmt_in_water: J4 %", "thesis filter"): FILTER_DELAY,
     ("design check's mooring force peak / twin's - 1", "thesis filter"):
-        "the twin's force peak under the filter's delay, which the design's linear response "
-        "does not carry",
+        "the twin's peak under the thesis filter is far above the design's, whose sensing "
+        "model (design/sensing.py: the filter's ripple) does not give it; not found here",
     ("rthmt_in_water: J2 %", "thesis filter"): SEA_J2,
     ("rthmt_in_water: J2 %", "fusion"): SEA_J2,
     ("rthmt_in_water: J2 %", "encoder"): SEA_J2,
@@ -119,3 +119,28 @@ def test_the_held_offsets_limit_is_the_forcers_friction():
     values = _result()
     off = values["held_offset_limits"]["the forcer's rail friction off"]["shortfall"]
     assert 100 * off <= HELD_OFFSET < 100 * values["held_offset"]["shortfall"]
+
+
+# the fit's other terms (heave, surge velocity) moved the pitch coefficient by 0.1 % on an
+# encoder sea run; 10 % leaves room for the chain's noise and fails a fit on anything else
+HOOK_HEIGHT_REL = 0.10
+
+
+def test_the_seas_force_error_is_the_hooks_above_the_pitch_axis():
+    """What stops the sea's J2 (issue 32: "show the physical limit"): the force error's pitch
+    coefficient gives back the hooks' height above the pitch axis in the hull's MJCF (the
+    springs' sites; not the study's number), and without that one term J2 is within the
+    target on the chains without a sensing delay."""
+    import mujoco
+
+    from rthmt_mj.rig.package import load_package, shipped
+
+    pkg = load_package(shipped("hull"))
+    model = mujoco.MjModel.from_xml_path(str(pkg.model))
+    hooks = [model.site_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, n)][2]
+             for n in ("hull_hook_left", "hull_hook_right")]
+    assert hooks[0] == hooks[1] > 0
+    for chain in ("fusion", "encoder"):
+        fit = _result()["chains"][chain]["sea"]["pitch_fit"]
+        assert fit["hook_height_m"] == pytest.approx(hooks[0], rel=HOOK_HEIGHT_REL), chain
+        assert fit["J2_window_pct"] > SEA_J2_PCT >= fit["J2_without_pitch_pct"], (chain, fit)
