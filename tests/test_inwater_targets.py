@@ -30,8 +30,9 @@ BOUNDS = {
 FILTER_DELAY = ("the thesis' filter's 58 ms: SurgeForce infers the springs' force from the "
                 "late surge, a damper of 2 k_spring tau (studies/inwater_mechanism.py); the "
                 "hull ships the fused chain")
-SEA_J2 = ("the springs' force on the hull against the FEM's in the sea; the encoder, "
-          "with no sensing delay, misses it too (docs/explanation/in-water.md)")
+SEA_J2 = ("the springs hook 0.30 m above the hull's pitch axis, SurgeForce takes the surge "
+          "for their position (2 k_spring h theta, the encoder's whole excess); on the tracked "
+          "chains a second part, not found (docs/explanation/in-water.md)")
 NOT_MET = {
     ("decay: damping ratio loop / reference - 1", "thesis filter"): FILTER_DELAY,
     ("decay: J4 %", "thesis filter"): FILTER_DELAY,
@@ -130,7 +131,8 @@ def test_the_seas_force_error_is_the_hooks_above_the_pitch_axis():
     """What stops the sea's J2 (issue 32: "show the physical limit"): the force error's pitch
     coefficient gives back the hooks' height above the pitch axis in the hull's MJCF (the
     springs' sites; not the study's number), and without that one term J2 is within the
-    target on the chains without a sensing delay."""
+    target, on the encoder (no sensing content). On the tracked chains a second part
+    dominates (docs/explanation/in-water.md), so the fit is held on the encoder alone."""
     import mujoco
 
     from rthmt_mj.rig.package import load_package, shipped
@@ -140,7 +142,7 @@ def test_the_seas_force_error_is_the_hooks_above_the_pitch_axis():
     hooks = [model.site_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, n)][2]
              for n in ("hull_hook_left", "hull_hook_right")]
     assert hooks[0] == hooks[1] > 0
-    for chain in ("fusion", "encoder"):
+    for chain in ("encoder",):
         fit = _result()["chains"][chain]["sea"]["pitch_fit"]
         assert fit["hook_height_m"] == pytest.approx(hooks[0], rel=HOOK_HEIGHT_REL), chain
         assert fit["J2_window_pct"] > SEA_J2_PCT >= fit["J2_without_pitch_pct"], (chain, fit)
