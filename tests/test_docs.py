@@ -99,7 +99,11 @@ DEFINITIONS = {
         "2 kg": "the thesis' light carriage of 8.1.2, the `instability` scenario's definition",
         "15 %": "the model's acceptance, VALIDATION.md L-08/L-09",
         "25 kg": "the sled of tests/packages/sled, its definition",
-        "120 N/m": "the sled's coil, its definition"},
+        "120 N/m": "the sled's coil, its definition",
+        "0.2 s": "the kicked probe's gap between its pushes (map.kick_gap_s), its definition",
+        "24 s": "the sled map's probe length (studies/sled_map.toml), its definition",
+        "3 mm": "the sled map's K amplitude (studies/sled_map.toml), its definition",
+        "0.1 m": "the thesis map's K amplitude (map.stiffness_amplitude_full_m), its definition"},
     "tutorials/first-run.md": {"2 kg": "the thesis' light carriage of 8.1.2 (the scenario)"},
     "bridge.md": {"2 Hz": "the frequency the statement is about, not a measured number"},
     "your-own-rig.md": {
@@ -125,8 +129,15 @@ DEFINITIONS = {
         "1000 m": "the deck family's depths", "100 s": "the periods compared (1-100 s)",
         "5 m": "the surge amplitudes compared", "0.5 %": "MoorDyn's convergence bound and the "
         "fairlead accuracy target", "0.5 deg": "MoorDyn's convergence bound in phase",
-        "1 %": "the initial-condition bound", "3 %": "the |K| target", "3 deg": "the phase target",
-        "2 s": "the period the known failure is at"},
+        "1 %": "the initial-condition bound", "3 %": "the |K| target", "3 deg": "the phase target"},
+    "explanation/in-water.md": {
+        "25 Hz": "the tracker's frame rate of the scenarios (tracking.rate_hz's value)",
+        "0.12 m": "the in-water decay's pull, the scenario's definition",
+        "40 s": "the decay scenario's duration, the study's definition",
+        "120 s": "rthmt_in_water's duration, the study's definition",
+        "4 s": "the force concept's short run, the study's definition",
+        "0.30 m": "the hooks' height above the pitch axis, rigs/README.md's geometry",
+        "5 Hz": "FB_PoseFilter's low-pass, the listing's"},
 }
 CHECKED_DOCS = [p for p in sorted(DOCS.rglob("*.md"))
                 if p.relative_to(DOCS).as_posix() not in EXEMPT]
