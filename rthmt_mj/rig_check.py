@@ -472,11 +472,14 @@ class Checker:
                              "is not the one the ST reads")
 
 
-def check_package(folder, scenario=None, run: bool = True) -> list[str]:
+def check_package(folder, scenario=None, run: bool = True, warn: bool | None = None) -> list[str]:
     """Every problem of the rig package in ``folder``, one line each ([] if it passes).
     ``scenario``: the parameters to run it with (default: its [defaults], kind rthmt);
     ``run``: also the second with the drives off (a run's preflight leaves it out: the run
-    itself is that)."""
+    itself is that); ``warn``: also the warnings (ST defaults, force ranges) on stderr
+    (default: with ``run``, as `rthmt rig check` does; a run's preflight does not repeat them
+    on every run)."""
+    warn = run if warn is None else warn
     import dataclasses
 
     from .config import build
@@ -510,9 +513,9 @@ def check_package(folder, scenario=None, run: bool = True) -> list[str]:
         if iomap is not None:
             c.io_map(plc, iomap)
         c.symbols(plc, scenario)
-        if not c.problems:
+        if warn and not c.problems:
             c.constant_defaults(plc, scenario)  # warnings only
-    if model is not None:
+    if warn and model is not None:
         c.force_ranges(model, scenario)  # warnings only
     if run and model is not None and plc is not None and not c.problems:
         c.run_drives_off(scenario)
