@@ -24,7 +24,7 @@ LAYERS = [
     ("bridge", "rig_check", "profile"),  # the hardware path; tools on the engine
     ("run",),  # a scenario to a run folder; wires the twin mode's servers
     ("campaign", "compare"),
-    ("bench", "study"),  # speed benchmarks; studies as code (results, rendered docs)
+    ("bench", "study", "warm"),  # speed benchmarks; studies as code; the caches filled
     ("cli",),
 ]
 LEVEL = {room: i for i, rooms in enumerate(LAYERS) for room in rooms}
