@@ -11,6 +11,11 @@ speed work (2026-12-17, main at c81da55); re-written on 2026-12-17 for the link'
 Re-recorded on 2026-12-22 with main's code unchanged on mujoco 4.2.0, numpy 2.4.6, scipy
 1.17.1 (what moved: round-off only, as printed by the command).
 
+Re-recorded on 2026-12-22 for issue 32: rthmt_in_water runs the hull package's new defaults
+(tracking.chain = "fusion", rthmt.drive_feedforward = true: its surge reaches the FEM through
+the fused chain by design); rthmt_regular and rthmt_2dof moved by round-off only (within the
+test's tolerance before the re-record).
+
 Each case: the outcome, the FEM step count, and per recorded channel its sum, its sum of
 squares, its extremes and its last value over the run's rows.
 """

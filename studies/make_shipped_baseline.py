@@ -46,6 +46,12 @@ Run from the repository root:
     python -m studies.make_shipped_baseline [NAME ...]      record, print what moved
     python -m studies.make_shipped_baseline --check [--exact] [NAME ...]
                                                                     compare (a refactor's check)
+
+rthmt_decay_in_water and rthmt_in_water re-recorded on 2026-12-22 for issue 32: the hull
+package's defaults are now tracking.chain = "fusion" (ReadMotion: the tracker fused with the
+hull's IMU) and rthmt.drive_feedforward = true (rigs/hull/rig.toml, the reasons beside them;
+study inwater_targets): the in-water runs' surge reaches the FEM through another chain by
+design; every other scenario unchanged.
 """
 from __future__ import annotations
 
